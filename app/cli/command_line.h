@@ -1,0 +1,45 @@
+// A small command-line parser for the `mojo` subcommands: --name value, --name=value, flags,
+// positional arguments, and a generated --help text.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/io/error.h"
+
+namespace mojo::app {
+
+struct OptionSpec {
+  std::string name;        // "units" for --units
+  std::string value_name;  // "UNIT"; empty for a flag
+  std::string help;
+  std::string default_value;
+};
+
+class CommandLine {
+ public:
+  CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options)
+      : usage_(std::move(usage)), summary_(std::move(summary)), specs_(std::move(options)) {}
+
+  // Parses argv (without the program and subcommand names). --help sets helpRequested().
+  engine::Status parse(const std::vector<std::string>& args);
+
+  bool helpRequested() const { return help_; }
+  std::string helpText() const;
+  const std::vector<std::string>& positional() const { return positional_; }
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  std::string get(const std::string& name) const;  // the value or its default
+  engine::Expected<double> getDouble(const std::string& name) const;
+  engine::Expected<long> getInt(const std::string& name) const;
+
+ private:
+  const OptionSpec* find(const std::string& name) const;
+  std::string usage_, summary_;
+  std::vector<OptionSpec> specs_;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+}  // namespace mojo::app

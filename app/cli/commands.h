@@ -1,0 +1,19 @@
+// The registry of `mojo` subcommands: one entry per command, used by dispatch and help.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mojo::app {
+
+struct CliCommand {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>& args);  // exit code
+};
+
+const std::vector<CliCommand>& cliCommands();
+
+int runInfoCommand(const std::vector<std::string>& args);
+
+}  // namespace mojo::app

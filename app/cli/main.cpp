@@ -1,0 +1,61 @@
+// `mojo`: the command-line tool of MOJO Studio. Dispatches to subcommands (see commands.h).
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "app/cli/commands.h"
+
+#ifndef MOJO_VERSION
+#define MOJO_VERSION "unknown"
+#endif
+
+namespace mojo::app {
+
+const std::vector<CliCommand>& cliCommands() {
+  static const std::vector<CliCommand> kCommands = {
+      {"info",
+       "summarise motion files (BVH, ASF/AMC, AMASS npz): joints, frames, fps, units, glitches",
+       runInfoCommand},
+  };
+  return kCommands;
+}
+
+}  // namespace mojo::app
+
+namespace {
+
+void printUsage(FILE* out) {
+  std::fprintf(out,
+               "usage: mojo COMMAND [options] [args]\n\n"
+               "MOJO Studio %s: predicting how 3D bodies move (MOJO, CVPR 2021).\n\ncommands:\n",
+               MOJO_VERSION);
+  for (const auto& c : mojo::app::cliCommands())
+    std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+  std::fprintf(out, "\n'mojo COMMAND --help' describes a command.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    printUsage(stderr);
+    return 2;
+  }
+  std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    printUsage(stdout);
+    return 0;
+  }
+  if (name == "--version") {
+    std::printf("mojo %s\n", MOJO_VERSION);
+    return 0;
+  }
+  std::vector<std::string> args(argv + 2, argv + argc);
+  for (const auto& c : mojo::app::cliCommands()) {
+    if (name == c.name) return c.run(args);
+  }
+  std::fprintf(stderr, "mojo: unknown command '%s'\n\n", name.c_str());
+  printUsage(stderr);
+  return 2;
+}

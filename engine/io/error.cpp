@@ -1,0 +1,12 @@
+#include "engine/io/error.h"
+
+namespace mojo::engine {
+
+Error fileError(const std::string& file, long line, const std::string& message) {
+  if (line > 0) {
+    return Error(file + ":" + std::to_string(line) + ": " + message);
+  }
+  return Error(file + ": " + message);
+}
+
+}  // namespace mojo::engine

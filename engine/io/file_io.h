@@ -1,0 +1,34 @@
+// Reading whole files, gzip-transparent, and writing files atomically (temporary file + rename).
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "engine/io/error.h"
+
+namespace mojo::engine {
+
+struct ReadOptions {
+  // Refuse inputs (after decompression) larger than this, so a gzip bomb cannot exhaust memory.
+  std::size_t max_bytes = std::size_t(4) << 30;  // 4 GiB
+};
+
+// Reads a file into memory. Files whose first bytes are the gzip magic (1f 8b), whatever their
+// name, are decompressed; concatenated gzip members are read in turn. Errors name the file.
+Expected<std::string> readFile(const std::string& path, const ReadOptions& options = {});
+
+// Decompresses gzip bytes held in memory; `name` is used in error messages.
+Expected<std::string> gunzip(const std::string& bytes, const std::string& name,
+                             const ReadOptions& options = {});
+
+// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so an
+// existing file is never left half-written. Parent folders must exist.
+Status writeFileAtomic(const std::string& path, const std::string& bytes);
+
+// The file name without folders and without a trailing ".gz" ("a/b/x.bvh.gz" -> "x.bvh").
+std::string baseNameWithoutGz(const std::string& path);
+
+// Lower-case extension of the name without ".gz" ("x.BVH.gz" -> "bvh").
+std::string formatExtension(const std::string& path);
+
+}  // namespace mojo::engine

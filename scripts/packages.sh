@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages MOJO Studio needs, quietly and only when missing (idempotent).
+# Usage: scripts/packages.sh [build|test]   (test adds the fuzzing toolchain and python3-numpy)
+set -euo pipefail
+PACKAGES=(
+  cmake ninja-build g++ pkg-config ccache git
+  zlib1g-dev libeigen3-dev nlohmann-json3-dev libzip-dev
+  libtorch-dev libceres-dev
+  libglfw3-dev libglm-dev libosmesa6-dev libimgui-dev libtinygltf-dev libopenimageio-dev
+  libgtest-dev libgmock-dev
+)
+if [ "${1:-build}" = "test" ]; then
+  PACKAGES+=(clang-14 libclang-rt-14-dev python3-numpy)
+fi
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" > /tmp/mojo-apt.log 2>&1 || {
+    tail -30 /tmp/mojo-apt.log
+    exit 1
+  }
+fi

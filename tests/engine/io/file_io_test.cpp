@@ -1,0 +1,80 @@
+#include "engine/io/file_io.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace mojo::engine {
+namespace {
+
+TEST(ReadFile, PlainAndGzipAreTheSame) {
+  test::TempDir dir;
+  std::string text = "HIERARCHY\nROOT x\n";
+  for (int i = 0; i < 2000; ++i) text += "1 2 3 4 5 6\n";
+  test::writeFile(dir.file("a.bvh"), text);
+  test::writeFile(dir.file("a.bvh.gz"), test::gzipBytes(text));
+  auto plain = readFile(dir.file("a.bvh"));
+  auto gz = readFile(dir.file("a.bvh.gz"));
+  ASSERT_TRUE(plain.ok() && gz.ok());
+  EXPECT_EQ(*plain, text);
+  EXPECT_EQ(*gz, text);
+}
+
+TEST(ReadFile, ConcatenatedGzipMembers) {
+  std::string both = test::gzipBytes("first ") + test::gzipBytes("second");
+  auto out = gunzip(both, "x.gz");
+  ASSERT_TRUE(out.ok()) << out.error().message();
+  EXPECT_EQ(*out, "first second");
+}
+
+TEST(ReadFile, TruncatedGzipIsAnError) {
+  std::string gz = test::gzipBytes(std::string(10000, 'a') + "tail");
+  auto out = gunzip(gz.substr(0, gz.size() / 2), "half.gz");
+  ASSERT_FALSE(out.ok());
+  EXPECT_NE(out.error().message().find("half.gz"), std::string::npos);
+  EXPECT_NE(out.error().message().find("truncated"), std::string::npos);
+}
+
+TEST(ReadFile, CorruptGzipIsAnError) {
+  std::string gz = test::gzipBytes(std::string(5000, 'b'));
+  for (std::size_t i = 12; i < gz.size() - 8; i += 7) gz[i] = static_cast<char>(gz[i] ^ 0x5a);
+  auto out = gunzip(gz, "bad.gz");
+  ASSERT_FALSE(out.ok());
+  EXPECT_NE(out.error().message().find("bad.gz"), std::string::npos);
+}
+
+TEST(ReadFile, GzipBombIsRefused) {
+  std::string gz = test::gzipBytes(std::string(1 << 20, '\0'));
+  ReadOptions options;
+  options.max_bytes = 1000;
+  auto out = gunzip(gz, "bomb.gz", options);
+  ASSERT_FALSE(out.ok());
+  EXPECT_NE(out.error().message().find("limit"), std::string::npos);
+}
+
+TEST(ReadFile, MissingFileNamesThePath) {
+  auto out = readFile("/nonexistent/dir/clip.bvh");
+  ASSERT_FALSE(out.ok());
+  EXPECT_NE(out.error().message().find("/nonexistent/dir/clip.bvh"), std::string::npos);
+}
+
+TEST(WriteFileAtomic, ReplacesAndLeavesNoTemporary) {
+  test::TempDir dir;
+  std::string path = dir.file("out.txt");
+  ASSERT_TRUE(writeFileAtomic(path, "one").ok());
+  ASSERT_TRUE(writeFileAtomic(path, "two").ok());
+  EXPECT_EQ(*readFile(path), "two");
+  int files = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir.path())) (void)e, ++files;
+  EXPECT_EQ(files, 1);
+  EXPECT_FALSE(writeFileAtomic(dir.file("no/such/dir/x"), "y").ok());
+}
+
+TEST(FormatExtension, IgnoresGz) {
+  EXPECT_EQ(formatExtension("a/b/01_01.BVH.gz"), "bvh");
+  EXPECT_EQ(baseNameWithoutGz("a/b/01_01.bvh.gz"), "01_01.bvh");
+  EXPECT_EQ(formatExtension("noext"), "");
+}
+
+}  // namespace
+}  // namespace mojo::engine

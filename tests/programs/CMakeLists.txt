@@ -1,0 +1,10 @@
+# The real programs run as tests: exit codes, output and error messages.
+add_executable(program_tests mojo_cli_test.cpp)
+target_include_directories(program_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(program_tests PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(program_tests PRIVATE
+  MOJO_BINARY="$<TARGET_FILE:mojo>"
+  MOJO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MOJO_SHARED_DIR="${MOJO_SHARED_DIR}")
+add_dependencies(program_tests mojo)
+gtest_discover_tests(program_tests PROPERTIES LABELS program DISCOVERY_TIMEOUT 60)

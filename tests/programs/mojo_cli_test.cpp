@@ -1,0 +1,77 @@
+// Runs the `mojo` binary: help texts, the bundled demo clip, and bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "tests/test_util.h"
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  std::string cmd = std::string(MOJO_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+const std::string kDemo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+
+TEST(MojoCli, HelpForEveryCommand) {
+  Result top = run("--help");
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.output.find("info"), std::string::npos);
+  Result info = run("info --help");
+  EXPECT_EQ(info.exit_code, 0);
+  EXPECT_NE(info.output.find("--units"), std::string::npos);
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("frobnicate").exit_code, 2);
+}
+
+TEST(MojoCli, InfoOnTheDemoClip) {
+  Result r = run("info " + kDemo);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("bvh"), std::string::npos);
+  EXPECT_NE(r.output.find("frames"), std::string::npos);
+  EXPECT_NE(r.output.find("height"), std::string::npos);
+  Result j = run("info --json " + kDemo);
+  ASSERT_EQ(j.exit_code, 0);
+  EXPECT_NE(j.output.find("\"fps\":"), std::string::npos);
+}
+
+TEST(MojoCli, BadFilesExitNonZeroWithAReadableMessage) {
+  mojo::test::TempDir dir;
+  mojo::test::writeFile(dir.file("broken.bvh"), "HIERARCHY\nROOT a\n{\nOFFSET 0 x 0\n");
+  Result r = run("info " + dir.file("broken.bvh"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("broken.bvh:4:"), std::string::npos) << r.output;
+  Result missing = run("info " + dir.file("nope.bvh"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("cannot open"), std::string::npos);
+  mojo::test::writeFile(dir.file("junk.npz"), "PK not really");
+  Result junk = run("info " + dir.file("junk.npz"));
+  EXPECT_EQ(junk.exit_code, 1);
+  EXPECT_NE(junk.output.find("junk.npz"), std::string::npos);
+  // One bad file does not hide the good ones.
+  Result mixed = run("info " + dir.file("nope.bvh") + " " + kDemo);
+  EXPECT_EQ(mixed.exit_code, 1);
+  EXPECT_NE(mixed.output.find("demo_walk.bvh"), std::string::npos);
+  EXPECT_EQ(run("info --units parsec " + kDemo).exit_code, 2);
+  EXPECT_EQ(run("info --fps abc " + kDemo).exit_code, 2);
+  EXPECT_EQ(run("info --bogus " + kDemo).exit_code, 2);
+}
+
+}  // namespace
