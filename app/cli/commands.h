@@ -15,5 +15,6 @@ struct CliCommand {
 const std::vector<CliCommand>& cliCommands();
 
 int runInfoCommand(const std::vector<std::string>& args);
+int runBodyCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

@@ -17,6 +17,8 @@ const std::vector<CliCommand>& cliCommands() {
       {"info",
        "summarise motion files (BVH, ASF/AMC, AMASS npz): joints, frames, fps, units, glitches",
        runInfoCommand},
+      {"body", "look at body models: info MODEL, export MODEL --out x.obj (markers as spheres)",
+       runBodyCommand},
   };
   return kCommands;
 }

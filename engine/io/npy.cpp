@@ -554,4 +554,21 @@ NpyArray makeNpyString(const std::string& value) {
   return a;
 }
 
+NpyArray makeNpyStrings(const std::vector<std::string>& values) {
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size());
+  NpyArray a;
+  a.dtype = DType::kUnicode;
+  a.item_size = width * 4;
+  a.shape = {static_cast<std::int64_t>(values.size())};
+  a.data.assign(values.size() * a.item_size, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    for (std::size_t k = 0; k < values[i].size(); ++k) {
+      std::uint32_t cp = static_cast<unsigned char>(values[i][k]);
+      std::memcpy(a.data.data() + i * a.item_size + 4 * k, &cp, 4);
+    }
+  }
+  return a;
+}
+
 }  // namespace mojo::engine

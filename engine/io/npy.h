@@ -61,6 +61,7 @@ NpyArray makeNpyArray(const std::vector<double>& values, std::vector<std::int64_
 NpyArray makeNpyArray(const std::vector<float>& values, std::vector<std::int64_t> shape);
 NpyArray makeNpyArray(const std::vector<std::int64_t>& values, std::vector<std::int64_t> shape);
 NpyArray makeNpyArray(const std::vector<std::int32_t>& values, std::vector<std::int64_t> shape);
-NpyArray makeNpyString(const std::string& value);  // 0-d '<U n' array
+NpyArray makeNpyString(const std::string& value);                 // 0-d '<U n' array
+NpyArray makeNpyStrings(const std::vector<std::string>& values);  // [n] '<U m' (ASCII)
 
 }  // namespace mojo::engine

@@ -6,6 +6,10 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/body/body_model_file.h"
+#include "engine/body/marker_layout.h"
+#include "engine/export/obj_mesh.h"
+#include "tests/engine/body/synthetic_body.h"
 #include "tests/test_util.h"
 
 namespace {
@@ -72,6 +76,44 @@ TEST(MojoCli, BadFilesExitNonZeroWithAReadableMessage) {
   EXPECT_EQ(run("info --units parsec " + kDemo).exit_code, 2);
   EXPECT_EQ(run("info --fps abc " + kDemo).exit_code, 2);
   EXPECT_EQ(run("info --bogus " + kDemo).exit_code, 2);
+}
+
+TEST(MojoCli, BodyInfoAndExport) {
+  mojo::test::TempDir dir;
+  auto model = mojo::engine::BodyModel::fromArrays(mojo::test::syntheticBodyArrays());
+  ASSERT_TRUE(model.ok());
+  ASSERT_TRUE(mojo::engine::saveBodyModel(*model, dir.file("body.npz")).ok());
+  mojo::engine::MarkerLayout layout;
+  layout.name = "test";
+  layout.names = {"A", "B"};
+  layout.vertex_ids = {0, 59};
+  ASSERT_TRUE(mojo::engine::saveMarkerLayout(layout, dir.file("markers.json")).ok());
+
+  Result info = run("body info --joints " + dir.file("body.npz"));
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("60 vertices, 20 triangles"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("knee"), std::string::npos);
+
+  Result ex = run("body export " + dir.file("body.npz") +
+                  " --betas 1,-1 --pose 'knee=90,0,0' --degrees --markers " +
+                  dir.file("markers.json") + " --out " + dir.file("posed.obj"));
+  ASSERT_EQ(ex.exit_code, 0) << ex.output;
+  auto obj = mojo::engine::readObj(dir.file("posed.obj"));
+  ASSERT_TRUE(obj.ok()) << obj.error().message();
+  EXPECT_EQ(obj->vertices.size(), 60u + 2 * 42u);  // body + two subdivided icospheres
+
+  EXPECT_EQ(run("body export " + dir.file("body.npz") + " --pose 'elbow=1,0,0' --out " +
+                dir.file("x.obj"))
+                .exit_code,
+            2);
+  EXPECT_EQ(
+      run("body export " + dir.file("body.npz") + " --betas 1,2,3,4,5 --out " + dir.file("x.obj"))
+          .exit_code,
+      2);
+  Result missing = run("body info " + dir.file("absent.npz"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("absent.npz"), std::string::npos);
+  EXPECT_EQ(run("body frobnicate").exit_code, 2);
 }
 
 }  // namespace

@@ -1,0 +1,195 @@
+// `mojo body info MODEL` and `mojo body export MODEL --out x.obj`: look at a body model and its
+// markers (SMPL, SMPL-H, SMPL-X .npz files of the user's, or the built-in body).
+#include <cstdio>
+#include <sstream>
+
+#include "app/cli/command_line.h"
+#include "app/cli/commands.h"
+#include "engine/body/body_model_file.h"
+#include "engine/body/marker_layout.h"
+#include "engine/export/obj_mesh.h"
+#include "engine/io/text_parser.h"
+
+namespace mojo::app {
+namespace {
+
+using engine::Error;
+using engine::Expected;
+
+Expected<std::vector<double>> parseList(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double v = 0;
+    if (!engine::parseDouble(engine::trim(item), &v))
+      return Error(what + ": '" + item + "' is not a number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+// "left_elbow=0,0,-1.5;right_knee=1.2,0,0" (axis-angle, radians) into the pose.
+engine::Status applyPoseSpec(const engine::BodyModel& model, const std::string& spec, bool degrees,
+                             engine::BodyPose* pose) {
+  std::stringstream ss(spec);
+  std::string item;
+  while (std::getline(ss, item, ';')) {
+    if (engine::trim(item).empty()) continue;
+    std::size_t eq = item.find('=');
+    if (eq == std::string::npos) return Error("--pose: expected JOINT=x,y,z, found '" + item + "'");
+    std::string joint(engine::trim(std::string_view(item).substr(0, eq)));
+    const auto& names = model.arrays().joint_names;
+    int j = -1;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (names[k] == joint) j = static_cast<int>(k);
+    }
+    if (j < 0) {
+      std::string all;
+      for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+      return Error("--pose: the model has no joint '" + joint + "' (joints: " + all + ")");
+    }
+    MOJO_ASSIGN_OR_RETURN(auto v, parseList(item.substr(eq + 1), "--pose " + joint));
+    if (v.size() != 3) return Error("--pose " + joint + ": expected 3 axis-angle values");
+    for (int k = 0; k < 3; ++k)
+      pose->axis_angles[3 * j + k] = v[k] * (degrees ? 3.14159265358979323846 / 180 : 1.0);
+  }
+  return engine::Status::Ok();
+}
+
+int fail(const std::string& message, int code = 1) {
+  std::fprintf(stderr, "mojo body: %s\n", message.c_str());
+  return code;
+}
+
+int runBodyInfo(const std::vector<std::string>& args) {
+  CommandLine cl("mojo body info [options] MODEL.npz",
+                 "Summarises a body model file: kind, vertices, faces, joints with their parents,\n"
+                 "shape directions, pose correctives, hand PCA and the rest-pose stature.",
+                 {{"max-shapes", "N", "shape directions to keep", "300"},
+                  {"joints", "", "list every joint with its parent and rest position", ""}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1)
+    return fail("expected one model file (see mojo body info --help)", 2);
+  engine::BodyModelLoadOptions options;
+  auto max_shapes = cl.getInt("max-shapes");
+  if (!max_shapes.ok()) return fail(max_shapes.error().message(), 2);
+  options.max_shapes = static_cast<int>(*max_shapes);
+  auto model = engine::loadBodyModel(cl.positional()[0], options);
+  if (!model.ok()) return fail(model.error().message());
+  const auto& a = model->arrays();
+  double lo = 1e9, hi = -1e9;
+  for (int v = 0; v < model->numVertices(); ++v)
+    lo = std::min(lo, a.v_template[3 * v + 1]), hi = std::max(hi, a.v_template[3 * v + 1]);
+  std::printf("%s\n", cl.positional()[0].c_str());
+  std::printf("  kind       %s\n", engine::bodyKindName(model->kind()));
+  std::printf("  mesh       %d vertices, %d triangles\n", model->numVertices(), model->numFaces());
+  std::printf("  joints     %d\n", model->numJoints());
+  std::printf("  shapes     %d directions\n", model->numShapes());
+  std::printf("  correctives %s\n", model->hasPoseCorrectives() ? "yes (posedirs)" : "no");
+  std::printf(
+      "  hands      %s\n",
+      model->hasHandPca()
+          ? (std::to_string(model->handPcaComponents()) + " PCA components per hand").c_str()
+          : "no hand PCA");
+  std::printf("  stature    %.3f m (template, along +Y)\n", hi - lo);
+  if (cl.has("joints")) {
+    auto rest = model->restJoints({});
+    for (int j = 0; j < model->numJoints(); ++j) {
+      std::printf("  %3d %-18s parent %3d  (%.3f, %.3f, %.3f)\n", j, a.joint_names[j].c_str(),
+                  a.parents[j], rest[j].x(), rest[j].y(), rest[j].z());
+    }
+  }
+  return 0;
+}
+
+int runBodyExport(const std::vector<std::string>& args) {
+  CommandLine cl(
+      "mojo body export [options] MODEL.npz --out FILE.obj",
+      "Writes the posed body as an OBJ mesh (metres, Y up), with the markers of a layout\n"
+      "as small spheres in a second object, to look at in any mesh viewer.",
+      {{"out", "FILE", "the OBJ to write (atomically)", ""},
+       {"betas", "B1,B2,...", "shape coefficients", ""},
+       {"pose", "SPEC",
+        "joint rotations, 'left_elbow=0,0,-1.5;right_knee=1,0,0' (axis-angle, radians)", ""},
+       {"degrees", "", "--pose angles are degrees", ""},
+       {"markers", "LAYOUT.json", "marker layout (MoSh JSON) to show as spheres", ""},
+       {"marker-radius", "M", "sphere radius in metres", "0.012"},
+       {"max-shapes", "N", "shape directions to keep", "300"}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1 || !cl.has("out"))
+    return fail("expected MODEL and --out FILE.obj (see --help)", 2);
+  engine::BodyModelLoadOptions options;
+  auto max_shapes = cl.getInt("max-shapes");
+  auto radius = cl.getDouble("marker-radius");
+  if (!max_shapes.ok()) return fail(max_shapes.error().message(), 2);
+  if (!radius.ok() || *radius <= 0)
+    return fail("--marker-radius: expected a positive number of metres", 2);
+  options.max_shapes = static_cast<int>(*max_shapes);
+  auto model = engine::loadBodyModel(cl.positional()[0], options);
+  if (!model.ok()) return fail(model.error().message());
+  engine::BodyPose pose = model->restPose();
+  if (cl.has("betas")) {
+    auto betas = parseList(cl.get("betas"), "--betas");
+    if (!betas.ok()) return fail(betas.error().message(), 2);
+    if (static_cast<int>(betas->size()) > model->numShapes()) {
+      return fail("--betas: " + std::to_string(betas->size()) + " values, the model has " +
+                      std::to_string(model->numShapes()) + " shape directions",
+                  2);
+    }
+    std::copy(betas->begin(), betas->end(), pose.betas.begin());
+  }
+  if (auto st = applyPoseSpec(*model, cl.get("pose"), cl.has("degrees"), &pose); !st.ok())
+    return fail(st.error().message(), 2);
+  auto out = model->evaluate(pose);
+  if (!out.ok()) return fail(out.error().message());
+  std::vector<engine::ObjObject> objects(1);
+  objects[0].name = "body";
+  objects[0].mesh.vertices = out->vertices;
+  const auto& f = model->arrays().faces;
+  for (std::size_t i = 0; i + 2 < f.size(); i += 3)
+    objects[0].mesh.faces.emplace_back(f[i], f[i + 1], f[i + 2]);
+  if (cl.has("markers")) {
+    auto layout = engine::loadMarkerLayout(cl.get("markers"));
+    if (!layout.ok()) return fail(layout.error().message());
+    if (auto st = layout->validateFor(*model); !st.ok()) return fail(st.error().message());
+    engine::ObjObject markers;
+    markers.name = "markers_" + layout->name;
+    for (int m = 0; m < layout->size(); ++m) {
+      auto sphere = engine::makeSphere(out->vertices[layout->vertex_ids[m]], *radius, 1);
+      int base = static_cast<int>(markers.mesh.vertices.size());
+      markers.mesh.vertices.insert(markers.mesh.vertices.end(), sphere.vertices.begin(),
+                                   sphere.vertices.end());
+      for (auto t : sphere.faces) markers.mesh.faces.push_back(t + Eigen::Vector3i::Constant(base));
+    }
+    objects.push_back(markers);
+  }
+  if (auto st = engine::writeObj(objects, cl.get("out")); !st.ok())
+    return fail(st.error().message());
+  std::printf("wrote %s (%d vertices%s)\n", cl.get("out").c_str(), model->numVertices(),
+              objects.size() > 1 ? ", markers as spheres in object 2" : "");
+  return 0;
+}
+
+}  // namespace
+
+int runBodyCommand(const std::vector<std::string>& args) {
+  const char* usage =
+      "usage: mojo body SUBCOMMAND [options]\n\n"
+      "  info MODEL.npz            summarise a body model file\n"
+      "  export MODEL.npz --out X  write the posed body (and markers) as OBJ\n\n"
+      "'mojo body SUBCOMMAND --help' describes each.\n";
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    std::printf("%s", usage);
+    return args.empty() ? 2 : 0;
+  }
+  std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "info") return runBodyInfo(rest);
+  if (args[0] == "export") return runBodyExport(rest);
+  std::fprintf(stderr, "mojo body: unknown subcommand '%s'\n\n%s", args[0].c_str(), usage);
+  return 2;
+}
+
+}  // namespace mojo::app
