@@ -173,13 +173,48 @@ int runBodyExport(const std::vector<std::string>& args) {
   return 0;
 }
 
+int runBodyLayout(const std::vector<std::string>& args) {
+  CommandLine cl(
+      "mojo body layout [options] LAYOUT.json",
+      "Reads a MoSh/SOMA marker layout, checks it (against a body model with --model),\n"
+      "lists its markers, and writes it in MOJO Studio's layout format with --out.",
+      {{"model", "MODEL.npz", "check every vertex id against this body model", ""},
+       {"name", "NAME", "layout name to store (default: from the file)", ""},
+       {"surface", "TYPE", "surface_model_type to store (smplx, smpl, mojo-builtin)", ""},
+       {"out", "FILE", "write the layout here (atomically)", ""}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1) return fail("expected one layout file (see --help)", 2);
+  auto layout = engine::loadMarkerLayout(cl.positional()[0]);
+  if (!layout.ok()) return fail(layout.error().message());
+  if (cl.has("name")) layout->name = cl.get("name");
+  if (cl.has("surface")) layout->surface_model_type = cl.get("surface");
+  if (cl.has("model")) {
+    auto model = engine::loadBodyModel(cl.get("model"));
+    if (!model.ok()) return fail(model.error().message());
+    if (auto st = layout->validateFor(*model); !st.ok()) return fail(st.error().message());
+  }
+  std::printf("%s: %d markers on '%s'\n ", layout->name.c_str(), layout->size(),
+              layout->surface_model_type.c_str());
+  for (int m = 0; m < layout->size(); ++m)
+    std::printf(" %s=%d", layout->names[m].c_str(), layout->vertex_ids[m]);
+  std::printf("\n");
+  if (cl.has("out")) {
+    if (auto st = engine::saveMarkerLayout(*layout, cl.get("out")); !st.ok())
+      return fail(st.error().message());
+    std::printf("wrote %s\n", cl.get("out").c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int runBodyCommand(const std::vector<std::string>& args) {
   const char* usage =
       "usage: mojo body SUBCOMMAND [options]\n\n"
       "  info MODEL.npz            summarise a body model file\n"
-      "  export MODEL.npz --out X  write the posed body (and markers) as OBJ\n\n"
+      "  export MODEL.npz --out X  write the posed body (and markers) as OBJ\n"
+      "  layout LAYOUT.json        check, list and convert a marker layout\n\n"
       "'mojo body SUBCOMMAND --help' describes each.\n";
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::printf("%s", usage);
@@ -188,6 +223,7 @@ int runBodyCommand(const std::vector<std::string>& args) {
   std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "info") return runBodyInfo(rest);
   if (args[0] == "export") return runBodyExport(rest);
+  if (args[0] == "layout") return runBodyLayout(rest);
   std::fprintf(stderr, "mojo body: unknown subcommand '%s'\n\n%s", args[0].c_str(), usage);
   return 2;
 }
