@@ -2,9 +2,11 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
+#include "engine/body/body_model_file.h"
 #include "engine/io/file_io.h"
 #include "engine/motion/amass_reader.h"
 #include "engine/motion/clip_loader.h"
@@ -95,12 +97,16 @@ void printText(const json& j) {
   std::snprintf(buf, sizeof(buf), "%.3f s", j["duration_s"].get<double>());
   row("duration", buf);
   row("units", j["units"].get<std::string>() + ", up " + j["up_axis"].get<std::string>());
-  if (j.contains("height_m")) {
+  if (j.contains("height_source")) {
+    std::snprintf(buf, sizeof(buf), "%.3f m (body model %s, for these betas)",
+                  j["height_m"].get<double>(), j["height_source"].get<std::string>().c_str());
+    row("height", buf);
+  } else if (j.contains("height_m")) {
     std::snprintf(buf, sizeof(buf), "%.3f m (rest skeleton, feet to the top of the head)",
                   j["height_m"].get<double>());
     row("height", buf);
   } else {
-    row("height", "needs the body model (SMPL-H/SMPL-X) for these betas");
+    row("height", "needs the body model for these betas (--model MODEL.npz)");
   }
   if (j.contains("glitches")) {
     if (j["glitches"].empty()) row("glitches", "none detected");
@@ -123,6 +129,8 @@ int runInfoCommand(const std::vector<std::string>& args) {
        {"asf", "FILE", "ASF skeleton for .amc files (default: found beside them)", ""},
        {"cmu-index", "FILE", "CMU trial index (cmu_trials_index.csv) for true frame rates", ""},
        {"no-fps-lookup", "", "do not consult MANIFEST.csv / the CMU index for frame rates", ""},
+       {"model", "MODEL.npz",
+        "body model for AMASS files (SMPL-H/SMPL-X npz): their stature for the betas", ""},
        {"json", "", "print one JSON object per line instead of text", ""}});
   if (auto st = cl.parse(args); !st.ok()) {
     std::fprintf(stderr, "mojo info: %s\n", st.error().message().c_str());
@@ -154,6 +162,15 @@ int runInfoCommand(const std::vector<std::string>& args) {
     return 2;
   }
   bool as_json = cl.has("json");
+  std::optional<engine::BodyModel> model;
+  if (cl.has("model")) {
+    auto loaded = engine::loadBodyModel(cl.get("model"));
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "mojo info: %s\n", loaded.error().message().c_str());
+      return 2;
+    }
+    model = std::move(loaded).value();
+  }
   int failures = 0;
   for (const std::string& path : cl.positional()) {
     json summary;
@@ -165,6 +182,19 @@ int runInfoCommand(const std::vector<std::string>& args) {
         continue;
       }
       summary = amassSummary(*motion);
+      if (model) {
+        // Stature of the shaped template (feet to the top of the head, model frame +Y).
+        engine::BodyPose rest = model->restPose();
+        for (std::size_t b = 0; b < rest.betas.size() && b < motion->betas.size(); ++b)
+          rest.betas[b] = motion->betas[b];
+        auto body = model->evaluate(rest);
+        if (body.ok()) {
+          double lo = 1e9, hi = -1e9;
+          for (const auto& v : body->vertices) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
+          summary["height_m"] = hi - lo;
+          summary["height_source"] = cl.get("model");
+        }
+      }
     } else {
       auto loaded = engine::loadClip(path, options);
       if (!loaded.ok()) {

@@ -114,6 +114,20 @@ TEST(MojoCli, BodyInfoAndExport) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("absent.npz"), std::string::npos);
   EXPECT_EQ(run("body frobnicate").exit_code, 2);
+
+  // AMASS motion summarised with a body model: the stature for its betas.
+  mojo::engine::NpzFile amass;
+  amass.set("poses", mojo::engine::makeNpyArray(std::vector<double>(2 * 156, 0.0), {2, 156}));
+  amass.set("trans", mojo::engine::makeNpyArray(std::vector<double>(6, 0.0), {2, 3}));
+  amass.set("betas", mojo::engine::makeNpyArray(std::vector<double>(16, 0.0), {16}));
+  amass.set("mocap_framerate", mojo::engine::makeNpyArray(std::vector<double>{60.0}, {}));
+  ASSERT_TRUE(amass.write(dir.file("motion.npz")).ok());
+  Result plain = run("info " + dir.file("motion.npz"));
+  EXPECT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_NE(plain.output.find("--model"), std::string::npos);
+  Result with_model = run("info --model " + dir.file("body.npz") + " " + dir.file("motion.npz"));
+  EXPECT_EQ(with_model.exit_code, 0) << with_model.output;
+  EXPECT_NE(with_model.output.find("for these betas"), std::string::npos) << with_model.output;
 }
 
 }  // namespace
