@@ -7,7 +7,7 @@ PACKAGES=(
   zlib1g-dev libeigen3-dev nlohmann-json3-dev libzip-dev
   libtorch-dev libceres-dev
   libglfw3-dev libglm-dev libosmesa6-dev libimgui-dev libtinygltf-dev libopenimageio-dev
-  libgtest-dev libgmock-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
 )
 if [ "${1:-build}" = "test" ]; then
   PACKAGES+=(clang-14 libclang-rt-14-dev python3-numpy)
