@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 
+#include "engine/io/csv_table.h"
 #include "engine/io/file_io.h"
 #include "engine/io/text_parser.h"
 
@@ -17,53 +18,37 @@ using Table = std::map<std::string, double>;
 std::mutex g_mutex;
 std::map<std::string, Table> g_cache;  // by table path; an empty table when unreadable
 
-int columnIndex(const std::vector<std::string>& header, const std::string& name) {
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (trim(header[i]) == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
+// file -> true fps from a MANIFEST.csv (columns file and fps_true_cmu | fps_true | fps).
 Table parseManifest(const std::string& path) {
   Table table;
-  auto text = readFile(path);
-  if (!text.ok()) return table;
-  LineReader lines(*text);
-  std::string_view line;
-  if (!lines.next(&line)) return table;
-  auto header = splitCsvLine(line);
-  int file_col = columnIndex(header, "file");
-  int fps_col = columnIndex(header, "fps_true_cmu");
-  if (fps_col < 0) fps_col = columnIndex(header, "fps_true");
-  if (fps_col < 0) fps_col = columnIndex(header, "fps");
+  auto csv = readCsv(path);
+  if (!csv.ok()) return table;
+  int file_col = csv->column("file");
+  int fps_col = csv->column("fps_true_cmu");
+  if (fps_col < 0) fps_col = csv->column("fps_true");
+  if (fps_col < 0) fps_col = csv->column("fps");
   if (file_col < 0 || fps_col < 0) return table;
-  while (lines.next(&line)) {
-    auto f = splitCsvLine(line);
-    if (static_cast<int>(f.size()) <= std::max(file_col, fps_col)) continue;
+  for (const auto& row : csv->rows) {
     double fps = 0;
-    if (parseDouble(trim(f[fps_col]), &fps) && fps > 0) table[std::string(trim(f[file_col]))] = fps;
+    if (parseDouble(trim(row[fps_col]), &fps) && fps > 0)
+      table[std::string(trim(row[file_col]))] = fps;
   }
   return table;
 }
 
+// "subject_trial" -> fps from the CMU trial index (columns Subject, Trial #, framerate).
 Table parseCmuIndex(const std::string& path) {
   Table table;
-  auto text = readFile(path);
-  if (!text.ok()) return table;
-  LineReader lines(*text);
-  std::string_view line;
-  if (!lines.next(&line)) return table;
-  auto header = splitCsvLine(line);
-  int s_col = columnIndex(header, "Subject"), t_col = columnIndex(header, "Trial #"),
-      r_col = columnIndex(header, "framerate");
+  auto csv = readCsv(path);
+  if (!csv.ok()) return table;
+  int s_col = csv->column("Subject"), t_col = csv->column("Trial #"),
+      r_col = csv->column("framerate");
   if (s_col < 0 || t_col < 0 || r_col < 0) return table;
-  while (lines.next(&line)) {
-    auto f = splitCsvLine(line);
-    if (static_cast<int>(f.size()) <= std::max({s_col, t_col, r_col})) continue;
+  for (const auto& row : csv->rows) {
     long s = 0, t = 0;
     double r = 0;
-    if (parseLong(trim(f[s_col]), &s) && parseLong(trim(f[t_col]), &t) &&
-        parseDouble(trim(f[r_col]), &r) && r > 0) {
+    if (parseLong(trim(row[s_col]), &s) && parseLong(trim(row[t_col]), &t) &&
+        parseDouble(trim(row[r_col]), &r) && r > 0) {
       table[std::to_string(s) + "_" + std::to_string(t)] = r;
     }
   }

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <map>
 
+#include "engine/io/csv_table.h"
 #include "engine/io/file_io.h"
 #include "engine/io/text_parser.h"
 #include "engine/motion/asf_amc_reader.h"
 #include "engine/motion/clip_loader.h"
 #include "engine/motion/forward_kinematics.h"
+#include "engine/motion/frame_rate_table.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
@@ -25,17 +27,11 @@ struct ManifestRow {
 // file (without .gz) -> row, for one dataset folder.
 std::map<std::string, ManifestRow> readManifest(const fs::path& folder) {
   std::map<std::string, ManifestRow> rows;
-  auto text = readFile((folder / "MANIFEST.csv").string());
-  if (!text.ok()) return rows;
-  LineReader lines(*text);
-  std::string_view line;
-  lines.next(&line);
-  auto header = splitCsvLine(line);
-  while (lines.next(&line)) {
-    auto f = splitCsvLine(line);
-    if (f.size() < header.size()) continue;
+  auto csv = readCsv((folder / "MANIFEST.csv").string());
+  if (!csv.ok()) return rows;
+  for (const auto& r : csv->rows) {
     ManifestRow row;
-    for (std::size_t i = 0; i < header.size(); ++i) row.fields[header[i]] = f[i];
+    for (std::size_t i = 0; i < csv->header.size(); ++i) row.fields[csv->header[i]] = r[i];
     rows[row.fields["file"]] = row;
   }
   return rows;
@@ -115,6 +111,15 @@ TEST(SharedMocap, TrueFrameRates) {
   EXPECT_EQ(raw->clip.source.header_fps, 30.0);
   EXPECT_EQ(raw->clip.fps, 120.0);
   EXPECT_NEAR(raw->clip.source.unit_scale, 0.056444, 1e-6);  // raw amc2bvh: CMU units, detected
+  // The real CMU trial index: every trial, and subject 60 (salsa) captured at 60 fps.
+  std::string index = (mocap / "cmu_index/cmu_trials_index.csv").string();
+  auto trials = loadCmuIndexForTest(index);
+  ASSERT_TRUE(trials.ok());
+  EXPECT_GT(*trials, 2000u);
+  auto salsa_rate = findTrueFrameRate("/elsewhere/60_01.bvh", index);
+  ASSERT_TRUE(salsa_rate.has_value());
+  EXPECT_EQ(salsa_rate->fps, 60.0);
+  EXPECT_EQ(findTrueFrameRate("/elsewhere/01_01.bvh", index)->fps, 120.0);
   auto daz = loadClip((mocap / "cmu_daz/02/02_01.bvh.gz").string());
   EXPECT_NEAR(daz->clip.source.unit_scale, 0.01, 1e-12);
 }
