@@ -14,7 +14,7 @@ namespace mojo::engine {
 
 class NpzFile {
  public:
-  // Reads `path` (gzip-transparent). `max_member_bytes` bounds each uncompressed member.
+  // Reads `path` (gzip-transparent); each member may hold at most 4 GiB uncompressed.
   static Expected<NpzFile> read(const std::string& path);
   static Expected<NpzFile> parse(const std::string& bytes, const std::string& name);
 
