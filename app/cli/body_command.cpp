@@ -6,6 +6,7 @@
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
+#include "engine/body/builtin_body.h"
 #include "engine/body/marker_layout.h"
 #include "engine/export/obj_mesh.h"
 #include "engine/io/text_parser.h"
@@ -207,6 +208,54 @@ int runBodyLayout(const std::vector<std::string>& args) {
   return 0;
 }
 
+int runBodyBuild(const std::vector<std::string>& args) {
+  CommandLine cl(
+      "mojo body build [options] --out BODY.npz",
+      "Generates MOJO Studio's built-in open body model (deterministic) in the SMPL npz\n"
+      "layout, and its CMU-41 and SSM2-67 marker layouts beside it\n"
+      "(BODY_CMU41.json, BODY_SSM2_67.json, or in --markers-dir).",
+      {{"out", "FILE", "the body model to write (deflate npz, atomically)", ""},
+       {"markers-dir", "DIR", "folder for the two marker layouts (default: beside --out)", ""},
+       {"grid", "M", "surface-net cell size in metres (vertex spacing)", "0.013"},
+       {"smoothing", "N", "Taubin smoothing passes", "6"}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (!cl.has("out") || !cl.positional().empty())
+    return fail("expected --out BODY.npz (see --help)", 2);
+  engine::BuiltinBodyOptions options;
+  auto grid = cl.getDouble("grid");
+  auto smoothing = cl.getInt("smoothing");
+  if (!grid.ok()) return fail(grid.error().message(), 2);
+  if (!smoothing.ok()) return fail(smoothing.error().message(), 2);
+  options.grid = *grid;
+  options.smoothing_iterations = static_cast<int>(*smoothing);
+  if (auto st = options.validate(); !st.ok()) return fail(st.error().message(), 2);
+  auto body = engine::buildBuiltinBody(options);
+  if (!body.ok()) return fail(body.error().message());
+  auto model = engine::BodyModel::fromArrays(body->arrays);
+  if (!model.ok())
+    return fail("internal: the generated body is invalid: " + model.error().message());
+  std::string out = cl.get("out");
+  std::string stem = out.size() > 4 && out.compare(out.size() - 4, 4, ".npz") == 0
+                         ? out.substr(0, out.size() - 4)
+                         : out;
+  std::string dir = cl.get("markers-dir");
+  std::string base =
+      stem.substr(stem.find_last_of('/') == std::string::npos ? 0 : stem.find_last_of('/') + 1);
+  std::string prefix = dir.empty() ? stem : dir + "/" + base;
+  if (auto st = engine::saveBodyModel(*model, out, true); !st.ok())
+    return fail(st.error().message());
+  for (const engine::MarkerLayout* layout : {&body->cmu41, &body->ssm2_67}) {
+    std::string path = prefix + "_" + layout->name + ".json";
+    if (auto st = engine::saveMarkerLayout(*layout, path); !st.ok())
+      return fail(st.error().message());
+    std::printf("wrote %s\n", path.c_str());
+  }
+  for (const auto& line : body->report) std::printf("  %s\n", line.c_str());
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int runBodyCommand(const std::vector<std::string>& args) {
@@ -214,7 +263,8 @@ int runBodyCommand(const std::vector<std::string>& args) {
       "usage: mojo body SUBCOMMAND [options]\n\n"
       "  info MODEL.npz            summarise a body model file\n"
       "  export MODEL.npz --out X  write the posed body (and markers) as OBJ\n"
-      "  layout LAYOUT.json        check, list and convert a marker layout\n\n"
+      "  layout LAYOUT.json        check, list and convert a marker layout\n"
+      "  build --out BODY.npz      generate the built-in open body model and its markers\n\n"
       "'mojo body SUBCOMMAND --help' describes each.\n";
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::printf("%s", usage);
@@ -224,6 +274,7 @@ int runBodyCommand(const std::vector<std::string>& args) {
   if (args[0] == "info") return runBodyInfo(rest);
   if (args[0] == "export") return runBodyExport(rest);
   if (args[0] == "layout") return runBodyLayout(rest);
+  if (args[0] == "build") return runBodyBuild(rest);
   std::fprintf(stderr, "mojo body: unknown subcommand '%s'\n\n%s", args[0].c_str(), usage);
   return 2;
 }

@@ -137,7 +137,7 @@ Expected<BodyModel> loadBodyModel(const std::string& path, const BodyModelLoadOp
   return bodyModelFromNpz(npz, options);
 }
 
-Status saveBodyModel(const BodyModel& model, const std::string& path) {
+Status saveBodyModel(const BodyModel& model, const std::string& path, bool compress) {
   const BodyModelArrays& a = model.arrays();
   const std::int64_t V = a.num_vertices, J = a.num_joints, S = a.num_shapes;
   NpzFile npz;
@@ -163,7 +163,7 @@ Status saveBodyModel(const BodyModel& model, const std::string& path) {
   }
   npz.set("joint_names", makeNpyStrings(a.joint_names));
   if (a.kind == BodyKind::kBuiltin) npz.set("mojo_body_kind", makeNpyString("builtin"));
-  return npz.write(path);
+  return npz.write(path, compress);
 }
 
 }  // namespace mojo::engine

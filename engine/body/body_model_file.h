@@ -23,7 +23,7 @@ struct BodyModelLoadOptions {
 Expected<BodyModel> loadBodyModel(const std::string& path,
                                   const BodyModelLoadOptions& options = {});
 Expected<BodyModel> bodyModelFromNpz(const NpzFile& npz, const BodyModelLoadOptions& options = {});
-// Writes the arrays in the same npz layout (atomically).
-Status saveBodyModel(const BodyModel& model, const std::string& path);
+// Writes the arrays in the same npz layout (atomically), deflate-compressed when asked.
+Status saveBodyModel(const BodyModel& model, const std::string& path, bool compress = false);
 
 }  // namespace mojo::engine

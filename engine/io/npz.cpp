@@ -55,12 +55,14 @@ std::vector<std::string> NpzFile::keys() const {
   return out;
 }
 
-std::string NpzFile::serialize() const {
+std::string NpzFile::serialize(bool compress) const {
   std::vector<std::pair<std::string, std::string>> members;
   for (const auto& [k, v] : arrays_) members.emplace_back(k + ".npy", serializeNpy(v));
-  return buildStoredZip(members);
+  return buildZip(members, compress);
 }
 
-Status NpzFile::write(const std::string& path) const { return writeFileAtomic(path, serialize()); }
+Status NpzFile::write(const std::string& path, bool compress) const {
+  return writeFileAtomic(path, serialize(compress));
+}
 
 }  // namespace mojo::engine

@@ -29,9 +29,9 @@ class NpzFile {
   const std::string& name() const { return name_; }
 
   void set(const std::string& key, NpyArray array) { arrays_[key] = std::move(array); }
-  // Serialises as an np.savez-compatible (stored) archive.
-  std::string serialize() const;
-  Status write(const std::string& path) const;  // atomic
+  // Serialises as an np.savez (stored) or np.savez_compressed (deflate) archive.
+  std::string serialize(bool compress = false) const;
+  Status write(const std::string& path, bool compress = false) const;  // atomic
 
  private:
   std::string name_;

@@ -172,21 +172,47 @@ Expected<std::string> ZipArchive::read(const ZipEntry& e, std::uint64_t max_byte
 }
 
 std::string buildStoredZip(const std::vector<std::pair<std::string, std::string>>& members) {
+  return buildZip(members, false);
+}
+
+namespace {
+std::string deflateRaw(const std::string& data) {
+  z_stream zs{};
+  deflateInit2(&zs, 6, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+  std::string out(deflateBound(&zs, data.size()) + 16, '\0');
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  zs.avail_in = static_cast<uInt>(data.size());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = static_cast<uInt>(out.size());
+  int rc = deflate(&zs, Z_FINISH);
+  MOJO_CHECK(rc == Z_STREAM_END);
+  out.resize(zs.total_out);
+  deflateEnd(&zs);
+  return out;
+}
+}  // namespace
+
+std::string buildZip(const std::vector<std::pair<std::string, std::string>>& members,
+                     bool compress) {
   std::string out, central;
-  for (const auto& [name, data] : members) {
-    std::uint32_t crc = static_cast<std::uint32_t>(
-        crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data.data()),
-              static_cast<uInt>(data.size())));
+  for (const auto& [name, raw] : members) {
+    MOJO_CHECK(raw.size() < 0xFFFFFFFFu);  // no ZIP64 writing
+    const std::string packed = compress ? deflateRaw(raw) : std::string();
+    const std::string& data = compress ? packed : raw;
+    const int method = compress ? 8 : 0;
+    std::uint32_t crc = static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0),
+                                                         reinterpret_cast<const Bytef*>(raw.data()),
+                                                         static_cast<uInt>(raw.size())));
     std::uint64_t offset = out.size();
     putLe(&out, kLocalSig, 4);
-    putLe(&out, 20, 2);    // version needed
-    putLe(&out, 0, 2);     // flags
-    putLe(&out, 0, 2);     // stored
-    putLe(&out, 0, 2);     // time
-    putLe(&out, 0x21, 2);  // date 1980-01-01
+    putLe(&out, 20, 2);      // version needed
+    putLe(&out, 0, 2);       // flags
+    putLe(&out, method, 2);  // 0 stored, 8 deflate
+    putLe(&out, 0, 2);       // time
+    putLe(&out, 0x21, 2);    // date 1980-01-01
     putLe(&out, crc, 4);
-    putLe(&out, data.size(), 4);
-    putLe(&out, data.size(), 4);
+    putLe(&out, data.size(), 4);  // compressed
+    putLe(&out, raw.size(), 4);   // uncompressed
     putLe(&out, name.size(), 2);
     putLe(&out, 0, 2);
     out += name;
@@ -195,12 +221,12 @@ std::string buildStoredZip(const std::vector<std::pair<std::string, std::string>
     putLe(&central, 20, 2);
     putLe(&central, 20, 2);
     putLe(&central, 0, 2);
-    putLe(&central, 0, 2);
+    putLe(&central, method, 2);
     putLe(&central, 0, 2);
     putLe(&central, 0x21, 2);
     putLe(&central, crc, 4);
     putLe(&central, data.size(), 4);
-    putLe(&central, data.size(), 4);
+    putLe(&central, raw.size(), 4);
     putLe(&central, name.size(), 2);
     putLe(&central, 0, 2);
     putLe(&central, 0, 2);

@@ -36,7 +36,8 @@ class ZipArchive {
   std::vector<ZipEntry> entries_;
 };
 
-// Builds a STORED zip archive (numpy's np.savez layout) from named members.
+// Builds a zip archive from named members: STORED (np.savez) or DEFLATE (np.savez_compressed).
 std::string buildStoredZip(const std::vector<std::pair<std::string, std::string>>& members);
+std::string buildZip(const std::vector<std::pair<std::string, std::string>>& members, bool deflate);
 
 }  // namespace mojo::engine

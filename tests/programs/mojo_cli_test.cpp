@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "engine/body/body_model_file.h"
@@ -76,6 +77,27 @@ TEST(MojoCli, BadFilesExitNonZeroWithAReadableMessage) {
   EXPECT_EQ(run("info --units parsec " + kDemo).exit_code, 2);
   EXPECT_EQ(run("info --fps abc " + kDemo).exit_code, 2);
   EXPECT_EQ(run("info --bogus " + kDemo).exit_code, 2);
+}
+
+TEST(MojoCli, BodyBuildWritesTheBuiltinBodyAndItsMarkers) {
+  mojo::test::TempDir dir;
+  Result r = run("body build --out " + dir.file("b.npz"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("b_CMU41.json")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("b_SSM2_67.json")));
+  Result info = run("body info " + dir.file("b.npz"));
+  EXPECT_EQ(info.exit_code, 0);
+  EXPECT_NE(info.output.find("MOJO built-in body"), std::string::npos) << info.output;
+  Result check = run("body layout " + dir.file("b_SSM2_67.json") + " --model " + dir.file("b.npz"));
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  // The committed asset is what the command makes.
+  auto shipped =
+      mojo::engine::loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz");
+  auto made = mojo::engine::loadBodyModel(dir.file("b.npz"));
+  ASSERT_TRUE(shipped.ok() && made.ok());
+  EXPECT_EQ(shipped->arrays().v_template, made->arrays().v_template);
+  EXPECT_EQ(run("body build --out " + dir.file("x.npz") + " --grid 0.5").exit_code, 2);
+  EXPECT_EQ(run("body build").exit_code, 2);
 }
 
 TEST(MojoCli, BodyInfoAndExport) {

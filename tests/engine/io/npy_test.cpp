@@ -123,6 +123,18 @@ TEST(Npz, StoredArchiveRoundTripAndMissingKey) {
   EXPECT_NE(missing.error().message().find("a, b"), std::string::npos);
 }
 
+TEST(Npz, CompressedArchiveRoundTrip) {
+  NpzFile npz;
+  npz.set("zeros", makeNpyArray(std::vector<double>(5000, 0.0), {5000}));
+  npz.set("s", makeNpyString("hello"));
+  std::string packed = npz.serialize(true);
+  EXPECT_LT(packed.size(), npz.serialize(false).size() / 10);
+  auto back = NpzFile::parse(packed, "c.npz");
+  ASSERT_TRUE(back.ok()) << back.error().message();
+  EXPECT_EQ(back->get("zeros")->toDoubles(), std::vector<double>(5000, 0.0));
+  EXPECT_EQ(back->get("s")->toStrings()[0], "hello");
+}
+
 TEST(Npz, CorruptCrcAndTruncation) {
   NpzFile npz;
   npz.set("a", makeNpyArray(std::vector<double>{1, 2, 3}, {3}));
