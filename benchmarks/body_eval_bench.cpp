@@ -9,6 +9,7 @@
 
 #include "engine/body/body_model.h"
 #include "engine/body/body_model_eval.h"
+#include "engine/body/builtin_body.h"
 
 namespace {
 
@@ -35,7 +36,8 @@ const BodyModel& smplxSizedModel() {
     for (double& p : a.posedirs) p = 0.001 * u(rng);
     a.j_regressor.assign(static_cast<std::size_t>(J) * V, 0.0);
     for (int j = 0; j < J; ++j) {
-      for (int k = 0; k < 20; ++k) a.j_regressor[static_cast<std::size_t>(j) * V + (j * 97 + k * 13) % V] = 0.05;
+      for (int k = 0; k < 20; ++k)
+        a.j_regressor[static_cast<std::size_t>(j) * V + (j * 97 + k * 13) % V] = 0.05;
     }
     a.weights.assign(static_cast<std::size_t>(V) * J, 0.0);
     for (int v = 0; v < V; ++v) {
@@ -51,6 +53,16 @@ const BodyModel& smplxSizedModel() {
   return model;
 }
 
+// The built-in body (30 joints, no pose correctives) with its real CMU-41 / SSM2-67 markers.
+const mojo::engine::BuiltinBody& builtin() {
+  static const mojo::engine::BuiltinBody b = std::move(mojo::engine::buildBuiltinBody()).value();
+  return b;
+}
+const BodyModel& builtinModel() {
+  static const BodyModel m = std::move(BodyModel::fromArrays(builtin().arrays)).value();
+  return m;
+}
+
 std::vector<int> markerIds(int n) {
   std::vector<int> ids;
   for (int i = 0; i < n; ++i) ids.push_back((i * 2551) % 10475);
@@ -60,10 +72,12 @@ std::vector<int> markerIds(int n) {
 void BM_MarkersDouble(benchmark::State& state) {
   const BodyModel& m = smplxSizedModel();
   auto ids = markerIds(static_cast<int>(state.range(0)));
-  std::vector<double> t(3, 0.1), pose(3 * m.numJoints(), 0.05), betas(m.numShapes(), 0.3), out(3 * ids.size());
+  std::vector<double> t(3, 0.1), pose(3 * m.numJoints(), 0.05), betas(m.numShapes(), 0.3),
+      out(3 * ids.size());
   for (auto _ : state) {
-    mojo::engine::evaluateBodyPoints<double>(m, t.data(), pose.data(), betas.data(), m.numShapes(), ids.data(),
-                                             static_cast<int>(ids.size()), out.data(), nullptr);
+    mojo::engine::evaluateBodyPoints<double>(m, t.data(), pose.data(), betas.data(), m.numShapes(),
+                                             ids.data(), static_cast<int>(ids.size()), out.data(),
+                                             nullptr);
     benchmark::DoNotOptimize(out.data());
   }
 }
@@ -80,12 +94,46 @@ void BM_MarkersWithBodyJacobian(benchmark::State& state) {
   for (int i = 0; i < 3 * m.numJoints(); ++i) pose[i] = i < 66 ? Jet(0.05, 3 + i) : Jet(0.05);
   for (auto& b : betas) b = Jet(0.3);
   for (auto _ : state) {
-    mojo::engine::evaluateBodyPoints<Jet>(m, t.data(), pose.data(), betas.data(), m.numShapes(), ids.data(),
-                                          static_cast<int>(ids.size()), out.data(), nullptr);
+    mojo::engine::evaluateBodyPoints<Jet>(m, t.data(), pose.data(), betas.data(), m.numShapes(),
+                                          ids.data(), static_cast<int>(ids.size()), out.data(),
+                                          nullptr);
     benchmark::DoNotOptimize(out.data());
   }
 }
 BENCHMARK(BM_MarkersWithBodyJacobian)->Arg(41)->Arg(67)->Unit(benchmark::kMicrosecond);
+
+void BM_BuiltinMarkersDouble(benchmark::State& state) {
+  const BodyModel& m = builtinModel();
+  const auto& ids =
+      state.range(0) == 41 ? builtin().cmu41.vertex_ids : builtin().ssm2_67.vertex_ids;
+  std::vector<double> t(3, 0.1), pose(3 * m.numJoints(), 0.05), betas(m.numShapes(), 0.3),
+      out(3 * ids.size());
+  for (auto _ : state) {
+    mojo::engine::evaluateBodyPoints<double>(m, t.data(), pose.data(), betas.data(), m.numShapes(),
+                                             ids.data(), static_cast<int>(ids.size()), out.data(),
+                                             nullptr);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_BuiltinMarkersDouble)->Arg(41)->Arg(67)->Unit(benchmark::kMicrosecond);
+
+void BM_BuiltinMarkersWithBodyJacobian(benchmark::State& state) {
+  const BodyModel& m = builtinModel();
+  using Jet = ceres::Jet<double, 69>;
+  const auto& ids =
+      state.range(0) == 41 ? builtin().cmu41.vertex_ids : builtin().ssm2_67.vertex_ids;
+  std::vector<Jet> t(3), pose(3 * m.numJoints()), betas(m.numShapes()), out(3 * ids.size());
+  for (int i = 0; i < 3; ++i) t[i] = Jet(0.1, i);
+  for (int i = 0; i < 3 * m.numJoints(); ++i) pose[i] = i < 66 ? Jet(0.05, 3 + i) : Jet(0.05);
+  for (auto& b : betas) b = Jet(0.3);
+  for (auto _ : state) {
+    mojo::engine::evaluateBodyPoints<Jet>(m, t.data(), pose.data(), betas.data(), m.numShapes(),
+                                          ids.data(), static_cast<int>(ids.size()), out.data(),
+                                          nullptr);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_BuiltinMarkersWithBodyJacobian)->Arg(41)->Arg(67)->Unit(benchmark::kMicrosecond);
 
 void BM_FullMesh(benchmark::State& state) {
   const BodyModel& m = smplxSizedModel();

@@ -5,6 +5,7 @@
 
 #include "engine/body/body_model_eval.h"
 #include "engine/motion/amass_reader.h"
+#include "engine/motion/rotation.h"
 
 namespace mojo::engine {
 namespace {
@@ -28,6 +29,18 @@ std::vector<std::string> fingerNames(const std::string& side) {
 }
 
 }  // namespace
+
+void setJointRotation(BodyPose* pose, int joint, const Eigen::Matrix3d& rotation) {
+  MOJO_CHECK(joint >= 0 && 3 * joint + 2 < static_cast<int>(pose->axis_angles.size()));
+  Eigen::Vector3d aa = quaternionToAxisAngle(Eigen::Quaterniond(rotation));
+  for (int k = 0; k < 3; ++k) pose->axis_angles[3 * joint + k] = aa[k];
+}
+
+Eigen::Matrix3d jointRotation(const BodyPose& pose, int joint) {
+  MOJO_CHECK(joint >= 0 && 3 * joint + 2 < static_cast<int>(pose.axis_angles.size()));
+  const double* a = pose.axis_angles.data() + 3 * joint;
+  return axisAngleToQuaternion(Eigen::Vector3d(a[0], a[1], a[2])).toRotationMatrix();
+}
 
 const char* bodyKindName(BodyKind kind) {
   switch (kind) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,10 @@ struct BodyPose {
   std::vector<double> axis_angles;                        // [J * 3]
   std::vector<double> betas;                              // [S] (missing entries are 0)
 };
+
+// Per-joint rotations as matrices: joint j's 3 axis-angle values <-> a rotation matrix.
+void setJointRotation(BodyPose* pose, int joint, const Eigen::Matrix3d& rotation);
+Eigen::Matrix3d jointRotation(const BodyPose& pose, int joint);
 
 class BodyModel {
  public:

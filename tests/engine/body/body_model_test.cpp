@@ -163,6 +163,19 @@ TEST(BodyModel, JetDerivativeAtTheIdentityRotation) {
   EXPECT_DOUBLE_EQ(r[1].v[2], -1.0);
 }
 
+TEST(BodyModel, RotationMatricesAsPoseInput) {
+  auto model = BodyModel::fromArrays(test::syntheticBodyArrays());
+  BodyPose a = test::randomPose(*model, 12), b = a;
+  for (int j = 0; j < model->numJoints(); ++j) setJointRotation(&b, j, jointRotation(a, j));
+  auto va = model->evaluate(a), vb = model->evaluate(b);
+  for (int v = 0; v < model->numVertices(); ++v)
+    EXPECT_LT((va->vertices[v] - vb->vertices[v]).norm(), 1e-12);
+  Eigen::Matrix3d r =
+      Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  setJointRotation(&b, 2, r);
+  EXPECT_LT((jointRotation(b, 2) - r).norm(), 1e-12);
+}
+
 TEST(BodyModel, ValidationNamesTheArray) {
   auto expectError = [](BodyModelArrays a, const std::string& fragment) {
     auto m = BodyModel::fromArrays(std::move(a));

@@ -227,6 +227,22 @@ TEST(BuiltinBody, MarkersLandWhereTheirNamesSay) {
   }
 }
 
+TEST(BuiltinBody, MarkersRelativeToTheJoints) {
+  auto rest = model().evaluate(model().restPose());
+  const auto& v = rest->vertices;
+  const auto& j = rest->joints;
+  const MarkerLayout& l = body().ssm2_67;
+  auto at = [&](const char* name) { return v[l.vertex_ids[l.find(name)]]; };
+  for (const char* head : {"LFHD", "RFHD", "LBHD", "RBHD"})
+    EXPECT_GT(at(head).y(), j[joint("neck")].y()) << head;
+  EXPECT_LT(at("LHEE").z(), j[joint("left_ankle")].z());
+  EXPECT_GT(at("LTOE").z(), j[joint("left_foot")].z());
+  EXPECT_GT(at("LELB").x(), j[joint("left_shoulder")].x());
+  EXPECT_LT(at("C7").z(), j[joint("neck")].z());
+  EXPECT_GT(at("LKNE").x(), j[joint("left_knee")].x());  // lateral knee, outside the joint
+  EXPECT_LT(at("LKNI").x(), j[joint("left_knee")].x());  // medial knee, inside
+}
+
 TEST(BuiltinBody, SkinningBendsElbowsAndKneesWithoutCollapse) {
   for (int v = 0; v < model().numVertices(); ++v) {
     double sum = 0;
