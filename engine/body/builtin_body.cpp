@@ -294,11 +294,39 @@ Mesh surfaceNets(const std::vector<Prim>& prims, double h, double blend) {
     return (static_cast<std::size_t>(k) * (ny + 1) + j) * (nx + 1) + i;
   };
   std::vector<double> f(static_cast<std::size_t>(nx + 1) * (ny + 1) * (nz + 1));
-  for (int k = 0; k <= nz; ++k) {
-    for (int j = 0; j <= ny; ++j) {
-      for (int i = 0; i <= nx; ++i) {
-        double v = field(prims, lo + h * Vec3(i, j, k), blend);
-        f[node(i, j, k)] = v == 0.0 ? 1e-12 : v;  // no exact zeros: every crossing is strict
+  // Blocks of 8^3 nodes evaluate only the primitives within 15 cm of the block (the others add
+  // less than 1 mm to the smooth union); a block far from every primitive is outside.
+  constexpr int kBlock = 8;
+  constexpr double kMargin = 0.15;
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (const Prim& p : prims) {
+    Eigen::AlignedBox3d b;
+    if (p.cone) {
+      double r = std::max(p.r1, p.r2);
+      b.extend(p.a.p - Vec3::Constant(r)).extend(p.a.p + Vec3::Constant(r));
+      b.extend(p.b.p - Vec3::Constant(r)).extend(p.b.p + Vec3::Constant(r));
+    } else {
+      b.extend(p.a.p - p.radii).extend(p.a.p + p.radii);
+    }
+    boxes.push_back(b);
+  }
+  std::vector<Prim> local;
+  for (int bk = 0; bk <= nz; bk += kBlock) {
+    for (int bj = 0; bj <= ny; bj += kBlock) {
+      for (int bi = 0; bi <= nx; bi += kBlock) {
+        Eigen::AlignedBox3d block(lo + h * Vec3(bi, bj, bk), lo + h * Vec3(bi + kBlock, bj + kBlock, bk + kBlock));
+        local.clear();
+        for (std::size_t i = 0; i < prims.size(); ++i) {
+          if (boxes[i].exteriorDistance(block) < kMargin) local.push_back(prims[i]);
+        }
+        for (int k = bk; k < std::min(bk + kBlock, nz + 1); ++k) {
+          for (int j = bj; j < std::min(bj + kBlock, ny + 1); ++j) {
+            for (int i = bi; i < std::min(bi + kBlock, nx + 1); ++i) {
+              double v = local.empty() ? 1.0 : field(local, lo + h * Vec3(i, j, k), blend);
+              f[node(i, j, k)] = v == 0.0 ? 1e-12 : v;  // no exact zeros: every crossing is strict
+            }
+          }
+        }
       }
     }
   }

@@ -95,7 +95,13 @@ TEST(MojoCli, BodyBuildWritesTheBuiltinBodyAndItsMarkers) {
       mojo::engine::loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz");
   auto made = mojo::engine::loadBodyModel(dir.file("b.npz"));
   ASSERT_TRUE(shipped.ok() && made.ok());
-  EXPECT_EQ(shipped->arrays().v_template, made->arrays().v_template);
+  ASSERT_EQ(shipped->numVertices(), made->numVertices());
+  double worst = 0;
+  for (std::size_t i = 0; i < made->arrays().v_template.size(); ++i) {
+    worst =
+        std::max(worst, std::abs(shipped->arrays().v_template[i] - made->arrays().v_template[i]));
+  }
+  EXPECT_LT(worst, 1e-9);
   EXPECT_EQ(run("body build --out " + dir.file("x.npz") + " --grid 0.5").exit_code, 2);
   EXPECT_EQ(run("body build").exit_code, 2);
 }

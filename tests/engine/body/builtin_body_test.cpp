@@ -16,22 +16,29 @@
 namespace mojo::engine {
 namespace {
 
-const BuiltinBody& body() {
-  static const BuiltinBody b = [] {
-    auto built = buildBuiltinBody();
-    if (!built.ok()) {
-      ADD_FAILURE() << built.error().message();
+// The shipped artefacts (assets/body, assets/markers), which DeterministicAndMatchesTheAsset
+// shows are what the generator makes.
+struct Shipped {
+  BodyModel model;
+  MarkerLayout cmu41, ssm2_67;
+};
+
+const Shipped& shipped() {
+  static const Shipped s = [] {
+    const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
+    auto m = loadBodyModel(root + "body/mojo_body.npz");
+    auto c = loadMarkerLayout(root + "markers/mojo_body_CMU41.json");
+    auto x = loadMarkerLayout(root + "markers/mojo_body_SSM2_67.json");
+    if (!m.ok() || !c.ok() || !x.ok()) {
+      std::fprintf(stderr, "cannot load the shipped built-in body from %s\n", root.c_str());
       std::abort();
     }
-    return std::move(built).value();
+    return Shipped{std::move(m).value(), std::move(c).value(), std::move(x).value()};
   }();
-  return b;
+  return s;
 }
 
-const BodyModel& model() {
-  static const BodyModel m = std::move(BodyModel::fromArrays(body().arrays)).value();
-  return m;
-}
+const BodyModel& model() { return shipped().model; }
 
 TriangleMesh posedMesh(const BodyPose& pose) {
   TriangleMesh mesh;
@@ -213,8 +220,8 @@ TEST(BuiltinBody, EachShapeParameterDoesWhatItsNameSays) {
 
 TEST(BuiltinBody, MarkersLandWhereTheirNamesSay) {
   // Same names and order as the SMPL-X layouts (CMU-41 alphabetical, SSM2-67 MOJO's order).
-  for (const auto& [mine, ref] : {std::make_pair(&body().cmu41, "smplx_CMU41"),
-                                  std::make_pair(&body().ssm2_67, "smplx_SSM2_67")}) {
+  for (const auto& [mine, ref] : {std::make_pair(&shipped().cmu41, "smplx_CMU41"),
+                                  std::make_pair(&shipped().ssm2_67, "smplx_SSM2_67")}) {
     auto theirs =
         loadMarkerLayout(std::string(MOJO_SOURCE_DIR) + "/assets/markers/" + ref + ".json");
     ASSERT_TRUE(theirs.ok());
@@ -231,7 +238,7 @@ TEST(BuiltinBody, MarkersRelativeToTheJoints) {
   auto rest = model().evaluate(model().restPose());
   const auto& v = rest->vertices;
   const auto& j = rest->joints;
-  const MarkerLayout& l = body().ssm2_67;
+  const MarkerLayout& l = shipped().ssm2_67;
   auto at = [&](const char* name) { return v[l.vertex_ids[l.find(name)]]; };
   for (const char* head : {"LFHD", "RFHD", "LBHD", "RBHD"})
     EXPECT_GT(at(head).y(), j[joint("neck")].y()) << head;
@@ -291,20 +298,33 @@ TEST(BuiltinBody, RegressorReproducesTheJointsAndFollowsTheShape) {
   EXPECT_LT(rest[joint("right_shoulder")].x(), 0);
 }
 
-TEST(BuiltinBody, DeterministicAndRoundTripsThroughNpz) {
-  auto again = buildBuiltinBody();
-  ASSERT_TRUE(again.ok());
-  EXPECT_EQ(again->arrays.v_template, body().arrays.v_template);
-  EXPECT_EQ(again->arrays.weights, body().arrays.weights);
-  EXPECT_EQ(again->arrays.shapedirs, body().arrays.shapedirs);
-  EXPECT_EQ(again->cmu41.vertex_ids, body().cmu41.vertex_ids);
+TEST(BuiltinBody, DeterministicAndMatchesTheAsset) {
+  auto built = buildBuiltinBody();
+  ASSERT_TRUE(built.ok()) << built.error().message();
+  const BodyModelArrays& a = built->arrays;
+  const BodyModelArrays& b = model().arrays();
+  ASSERT_EQ(a.v_template.size(), b.v_template.size());
+  EXPECT_EQ(a.faces, b.faces);
+  auto maxDiff = [](const std::vector<double>& x, const std::vector<double>& y) {
+    double d = x.size() == y.size() ? 0.0 : 1e9;
+    for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
+      d = std::max(d, std::abs(x[i] - y[i]));
+    return d;
+  };
+  // Bit-identical from the same build; 1e-9 allows other compiler flags (sanitizer builds).
+  EXPECT_LT(maxDiff(a.v_template, b.v_template), 1e-9);
+  EXPECT_LT(maxDiff(a.shapedirs, b.shapedirs), 1e-9);
+  EXPECT_LT(maxDiff(a.weights, b.weights), 1e-9);
+  EXPECT_LT(maxDiff(a.j_regressor, b.j_regressor), 1e-9);
+  EXPECT_EQ(built->cmu41.vertex_ids, shipped().cmu41.vertex_ids);
+  EXPECT_EQ(built->ssm2_67.vertex_ids, shipped().ssm2_67.vertex_ids);
+  EXPECT_EQ(model().kind(), BodyKind::kBuiltin);
+  EXPECT_EQ(model().arrays().joint_names, builtinJointNames());
   test::TempDir dir;
   ASSERT_TRUE(saveBodyModel(model(), dir.file("b.npz"), true).ok());
   auto loaded = loadBodyModel(dir.file("b.npz"));
   ASSERT_TRUE(loaded.ok()) << loaded.error().message();
-  EXPECT_EQ(loaded->kind(), BodyKind::kBuiltin);
-  EXPECT_EQ(loaded->arrays().joint_names, builtinJointNames());
-  EXPECT_EQ(loaded->arrays().v_template, body().arrays.v_template);
+  EXPECT_EQ(loaded->arrays().v_template, b.v_template);
 }
 
 TEST(BuiltinBody, InvalidOptions) {
