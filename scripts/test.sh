@@ -19,7 +19,7 @@ cmake --build build -j "$JOBS"
 (cd build && ctest -j "$JOBS" --output-on-failure --timeout 600)
 
 echo "== sanitizer build of the engine tests (build-asan/: address,undefined)"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMOJO_SANITIZE=address,undefined \
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOJO_SANITIZE=address,undefined \
   -DMOJO_BUILD_MODEL=OFF -DMOJO_BUILD_APP=OFF > build-asan.configure.log 2>&1 || {
   cat build-asan.configure.log; exit 1; }
 cmake --build build-asan -j "$JOBS"
