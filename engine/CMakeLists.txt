@@ -3,7 +3,8 @@ file(GLOB MOJO_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/motion/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/body/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/export/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/export/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cpp)
 add_library(mojo_engine STATIC ${MOJO_ENGINE_SOURCES})
 target_include_directories(mojo_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mojo_engine PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json mojo_warnings)
+target_link_libraries(mojo_engine PUBLIC Eigen3::Eigen Ceres::ceres PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json mojo_warnings)

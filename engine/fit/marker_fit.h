@@ -1,0 +1,44 @@
+// Fitting a body model to markers of one frame (MOJO's "projection", mojo-method.md section 6)
+// with Ceres Levenberg-Marquardt: squared marker residuals plus Gaussian priors on the body and
+// hand joint rotations, in three stages: (1) translation and global orientation; (2) + body
+// joints; (3) + hand joints. Shape is fixed; every call builds a fresh problem (no solver state
+// leaks between frames or samples); warm starts come through `init`.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "engine/body/body_model.h"
+#include "engine/body/marker_layout.h"
+#include "engine/io/error.h"
+
+namespace mojo::engine {
+
+struct MarkerFitOptions {
+  double pose_prior_weight = 1e-5;         // lambda_1 on |theta_body|^2 (rad^2; markers in m^2)
+  double hand_prior_weight = 1e-5;         // lambda_2 on |theta_hand|^2
+  int stage_iterations[3] = {20, 40, 20};  // LM iterations per stage; 0 skips a stage
+  double function_tolerance = 1e-12;
+  Status validate() const;
+};
+
+struct MarkerFitResult {
+  BodyPose pose;                      // fitted translation and rotations (betas as given)
+  std::vector<double> marker_errors;  // [M] metres, |fitted - target| per marker
+  double rmse = 0;                    // metres, over markers
+  int iterations = 0;                 // LM iterations, all stages
+  bool converged = false;
+};
+
+// Joints that the hand stage fits: SMPL-H/SMPL-X finger joints, the built-in body's thumb and
+// finger joints; empty for models without hands. The body stage fits joints 1..21.
+std::vector<int> handJoints(const BodyModel& model);
+
+// `targets` [M] are the marker positions in the model frame (metres); `init` carries the betas
+// and the warm start. Targets must be finite and match the layout.
+Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout& layout,
+                                     const std::vector<Eigen::Vector3d>& targets,
+                                     const BodyPose& init, const MarkerFitOptions& options = {});
+
+}  // namespace mojo::engine

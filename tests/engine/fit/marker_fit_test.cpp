@@ -1,0 +1,135 @@
+// Fitting the built-in body to its own markers (synthetic truth): random plausible poses and
+// shapes, markers with 0 and 5 mm noise.
+#include "engine/fit/marker_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "engine/body/body_model_file.h"
+
+namespace mojo::engine {
+namespace {
+
+struct Setup {
+  BodyModel model;
+  MarkerLayout cmu41, ssm2;
+};
+
+const Setup& setup() {
+  static const Setup s = [] {
+    const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
+    return Setup{std::move(loadBodyModel(root + "body/mojo_body.npz")).value(),
+                 std::move(loadMarkerLayout(root + "markers/mojo_body_CMU41.json")).value(),
+                 std::move(loadMarkerLayout(root + "markers/mojo_body_SSM2_67.json")).value()};
+  }();
+  return s;
+}
+
+// A plausible pose: moderate rotations of every body joint, a random heading, a random shape.
+BodyPose randomTruth(std::mt19937* rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  BodyPose p = setup().model.restPose();
+  for (int j = 1; j < setup().model.numJoints(); ++j) {
+    for (int k = 0; k < 3; ++k) p.axis_angles[3 * j + k] = 0.25 * n(*rng);
+  }
+  p.axis_angles[1] = 3.0 * n(*rng);  // heading about +Y
+  for (double& b : p.betas) b = n(*rng);
+  p.translation = Eigen::Vector3d(n(*rng), 0.1 * n(*rng), n(*rng));
+  return p;
+}
+
+struct Errors {
+  double rmse, joint;
+};
+
+Errors fitOnce(const BodyPose& truth, const BodyPose& init, const MarkerLayout& layout,
+               double noise, std::mt19937* rng) {
+  const BodyModel& m = setup().model;
+  auto markers = m.evaluateSubset(truth, layout.vertex_ids)->vertices;
+  std::normal_distribution<double> n(0.0, noise);
+  if (noise > 0) {
+    for (auto& v : markers) v += Eigen::Vector3d(n(*rng), n(*rng), n(*rng));
+  }
+  auto fit = fitMarkers(m, layout, markers, init);
+  EXPECT_TRUE(fit.ok()) << (fit.ok() ? "" : fit.error().message());
+  if (!fit.ok()) return {1, 1};
+  auto a = m.evaluateSubset(truth, {})->joints, b = m.evaluateSubset(fit->pose, {})->joints;
+  double worst = 0;
+  for (int j = 0; j < 22; ++j) worst = std::max(worst, (a[j] - b[j]).norm());
+  // RMSE against the noise-free markers.
+  auto clean = m.evaluateSubset(truth, layout.vertex_ids)->vertices;
+  auto fitted = m.evaluateSubset(fit->pose, layout.vertex_ids)->vertices;
+  double sum = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i) sum += (clean[i] - fitted[i]).squaredNorm();
+  return {std::sqrt(sum / clean.size()), worst};
+}
+
+TEST(MarkerFit, WarmStartRecoversTheTruthWithoutNoise) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (const MarkerLayout* layout : {&setup().cmu41, &setup().ssm2}) {
+    for (int trial = 0; trial < 6; ++trial) {
+      BodyPose truth = randomTruth(&rng);
+      BodyPose init = truth;  // the previous frame: 0.1 rad and 3 cm away
+      for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.1 * n(rng);
+      init.translation += Eigen::Vector3d(0.03, -0.02, 0.03);
+      Errors e = fitOnce(truth, init, *layout, 0.0, &rng);
+      EXPECT_LT(e.rmse, 0.001) << layout->name << " trial " << trial;
+      EXPECT_LT(e.joint, 0.005) << layout->name << " trial " << trial;
+    }
+  }
+}
+
+TEST(MarkerFit, FiveMillimetreNoise) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    BodyPose truth = randomTruth(&rng);
+    BodyPose init = truth;
+    for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.1 * n(rng);
+    // 5 mm RMS marker displacement (per axis 5 / sqrt(3) mm); with 69 parameters and 201
+    // residuals about sqrt(69 / 201) of it remains in the fit.
+    Errors e = fitOnce(truth, init, setup().ssm2, 0.005 / std::sqrt(3.0), &rng);
+    EXPECT_LT(e.rmse, 0.004) << trial;
+    EXPECT_LT(e.joint, 0.03) << trial;
+  }
+}
+
+TEST(MarkerFit, FromTheRestPoseForGentlePoses) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    BodyPose truth = setup().model.restPose();
+    for (int j = 1; j < 22; ++j) {
+      for (int k = 0; k < 3; ++k) truth.axis_angles[3 * j + k] = 0.15 * n(rng);
+    }
+    truth.axis_angles[1] = 0.5 * n(rng);
+    truth.translation = Eigen::Vector3d(0.3, 0.0, -0.2);
+    BodyPose init = setup().model.restPose();
+    Errors e = fitOnce(truth, init, setup().ssm2, 0.0, &rng);
+    EXPECT_LT(e.rmse, 0.001) << trial;
+  }
+}
+
+TEST(MarkerFit, BadInput) {
+  const BodyModel& m = setup().model;
+  auto markers = m.evaluateSubset(m.restPose(), setup().cmu41.vertex_ids)->vertices;
+  auto wrong = markers;
+  wrong.pop_back();
+  EXPECT_FALSE(fitMarkers(m, setup().cmu41, wrong, m.restPose()).ok());
+  auto nan = markers;
+  nan[3].x() = std::nan("");
+  auto r = fitMarkers(m, setup().cmu41, nan, m.restPose());
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message().find(setup().cmu41.names[3]), std::string::npos);
+  MarkerFitOptions o;
+  o.pose_prior_weight = -1;
+  EXPECT_FALSE(fitMarkers(m, setup().cmu41, markers, m.restPose(), o).ok());
+  BodyPose short_pose = m.restPose();
+  short_pose.axis_angles.resize(6);
+  EXPECT_FALSE(fitMarkers(m, setup().cmu41, markers, short_pose).ok());
+}
+
+}  // namespace
+}  // namespace mojo::engine
