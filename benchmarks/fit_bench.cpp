@@ -31,13 +31,15 @@ void BM_ProjectionFitWarmStart(benchmark::State& state) {
   auto markers = model().evaluateSubset(truth, layout.vertex_ids)->vertices;
   BodyPose init = truth;
   for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
-  double rmse = 0;
+  int iterations = 0;
   for (auto _ : state) {
     auto fit = fitMarkers(model(), layout, markers, init);
-    rmse = fit->rmse;
-    benchmark::DoNotOptimize(rmse);
+    iterations = fit->iterations;
+    benchmark::DoNotOptimize(fit->pose.axis_angles.data());
   }
-  state.counters["rmse_mm"] = rmse * 1e3;
+  auto fit = fitMarkers(model(), layout, markers, init);
+  state.counters["rmse_mm"] = benchmark::Counter(fit->rmse * 1e3);
+  state.counters["iterations"] = benchmark::Counter(iterations);
 }
 BENCHMARK(BM_ProjectionFitWarmStart)->Arg(41)->Arg(67)->Unit(benchmark::kMillisecond);
 

@@ -19,7 +19,10 @@ struct MarkerFitOptions {
   double pose_prior_weight = 1e-5;         // lambda_1 on |theta_body|^2 (rad^2; markers in m^2)
   double hand_prior_weight = 1e-5;         // lambda_2 on |theta_hand|^2
   int stage_iterations[3] = {20, 40, 20};  // LM iterations per stage; 0 skips a stage
-  double function_tolerance = 1e-12;
+  double function_tolerance = 1e-8;
+  // Analytic Jacobians for models without pose correctives (the built-in body); automatic
+  // differentiation (Ceres Jets) otherwise or when false.
+  bool analytic_jacobian = true;
   Status validate() const;
 };
 

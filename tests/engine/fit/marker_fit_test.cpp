@@ -112,6 +112,31 @@ TEST(MarkerFit, FromTheRestPoseForGentlePoses) {
   }
 }
 
+TEST(MarkerFit, AnalyticAndAutomaticJacobiansReachTheSamePose) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    BodyPose truth = randomTruth(&rng);
+    auto markers = setup().model.evaluateSubset(truth, setup().ssm2.vertex_ids)->vertices;
+    for (auto& v : markers)
+      v += 0.003 * Eigen::Vector3d(n(rng), n(rng), n(rng));  // a non-zero optimum
+    BodyPose init = truth;
+    for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.1 * n(rng);
+    MarkerFitOptions analytic, automatic;
+    automatic.analytic_jacobian = false;
+    auto a = fitMarkers(setup().model, setup().ssm2, markers, init, analytic);
+    auto b = fitMarkers(setup().model, setup().ssm2, markers, init, automatic);
+    ASSERT_TRUE(a.ok() && b.ok());
+    // The same optimum: equal marker fit (poorly constrained twists may differ a little).
+    EXPECT_NEAR(a->rmse, b->rmse, 2e-5) << trial;
+    auto pa = setup().model.evaluateSubset(a->pose, setup().ssm2.vertex_ids)->vertices;
+    auto pb = setup().model.evaluateSubset(b->pose, setup().ssm2.vertex_ids)->vertices;
+    double worst = 0;
+    for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
+    EXPECT_LT(worst, 5e-4) << trial;
+  }
+}
+
 TEST(MarkerFit, BadInput) {
   const BodyModel& m = setup().model;
   auto markers = m.evaluateSubset(m.restPose(), setup().cmu41.vertex_ids)->vertices;
