@@ -1,0 +1,299 @@
+#include "engine/fit/joint_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "engine/body/body_model_eval.h"
+#include "engine/io/text_parser.h"
+
+namespace mojo::engine {
+namespace {
+
+// Skeleton joint names per SMPL body joint (index 0..21), one table per family; "" = none.
+struct Family {
+  const char* name;
+  const char* joints[22];
+};
+
+const Family kFamilies[] = {
+    {"CMU MotionBuilder / HDM05 BVH",
+     {"Hips",
+      "LeftUpLeg",
+      "RightUpLeg",
+      "Spine",
+      "LeftLeg",
+      "RightLeg",
+      "",
+      "LeftFoot",
+      "RightFoot",
+      "Spine1",
+      "LeftToeBase",
+      "RightToeBase",
+      "Neck1",
+      "LeftShoulder",
+      "RightShoulder",
+      "Head",
+      "LeftArm",
+      "RightArm",
+      "LeftForeArm",
+      "RightForeArm",
+      "LeftHand",
+      "RightHand"}},
+    {"Acclaim ASF (CMU, HDM05)",
+     {"root",      "lfemur",    "rfemur",    "upperback", "ltibia",   "rtibia",
+      "",          "lfoot",     "rfoot",     "thorax",    "ltoes",    "rtoes",
+      "lowerneck", "lclavicle", "rclavicle", "head",      "lhumerus", "rhumerus",
+      "lradius",   "rradius",   "lwrist",    "rwrist"}},
+    {"CMU Daz", {"hip",    "lThigh", "rThigh",   "abdomen",  "lShin", "rShin",   "",        "lFoot",
+                 "rFoot",  "chest",  "",         "",         "neck",  "lCollar", "rCollar", "head",
+                 "lShldr", "rShldr", "lForeArm", "rForeArm", "lHand", "rHand"}},
+};
+
+// Name fragments for the fallback (lower case; side from l/left/_l, r/right/_r).
+const char* kFallback[22][3] = {{"hips", "pelvis", "hip"},
+                                {"upperleg", "upleg", "thigh"},
+                                {"upperleg", "upleg", "thigh"},
+                                {"spine", "lowerback", "abdomen"},
+                                {"lowerleg", "leg", "shin"},
+                                {"lowerleg", "leg", "shin"},
+                                {"spine1", "spine2", "chest"},
+                                {"foot", "ankle", ""},
+                                {"foot", "ankle", ""},
+                                {"spine2", "chest", "upperchest"},
+                                {"toe", "toebase", ""},
+                                {"toe", "toebase", ""},
+                                {"neck", "", ""},
+                                {"shoulder", "collar", "clavicle"},
+                                {"shoulder", "collar", "clavicle"},
+                                {"head", "", ""},
+                                {"upperarm", "arm", "shldr"},
+                                {"upperarm", "arm", "shldr"},
+                                {"forearm", "lowerarm", "elbow"},
+                                {"forearm", "lowerarm", "elbow"},
+                                {"hand", "wrist", ""},
+                                {"hand", "wrist", ""}};
+
+int sideOf(int smpl_joint) {
+  static const int kSide[22] = {0,  1, -1, 0,  1, -1, 0,  1, -1, 0, 1,
+                                -1, 0, 1,  -1, 0, 1,  -1, 1, -1, 1, -1};
+  return kSide[smpl_joint];
+}
+
+struct JointResidual {
+  const BodyModel* model;
+  std::vector<std::pair<int, Eigen::Vector3d>> targets;  // (body joint, position)
+  std::vector<double> weights;
+
+  template <typename T>
+  bool operator()(T const* const* p, T* residuals) const {
+    const int J = model->numJoints();
+    std::vector<T> joints(3 * J);
+    evaluateBodyPoints<T>(*model, p[0], p[1], p[2], model->numShapes(), nullptr, 0, nullptr,
+                          joints.data());
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        residuals[3 * i + k] =
+            T(weights[i]) * (joints[3 * targets[i].first + k] - T(targets[i].second[k]));
+      }
+    }
+    return true;
+  }
+};
+
+class ScaledIdentity : public ceres::CostFunction {
+ public:
+  ScaledIdentity(int size, double weight, int skip) : scale_(std::sqrt(weight)), skip_(skip) {
+    set_num_residuals(size - skip);
+    mutable_parameter_block_sizes()->push_back(size);
+  }
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    const int n = num_residuals(), size = n + skip_;
+    for (int i = 0; i < n; ++i) r[i] = scale_ * x[0][skip_ + i];
+    if (jac && jac[0]) {
+      std::fill(jac[0], jac[0] + n * size, 0.0);
+      for (int i = 0; i < n; ++i) jac[0][i * size + skip_ + i] = scale_;
+    }
+    return true;
+  }
+
+ private:
+  double scale_;
+  int skip_;
+};
+
+}  // namespace
+
+Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& skeleton,
+                                                              const BodyModel& model,
+                                                              std::string* family) {
+  if (model.numJoints() < 22)
+    return Error("retargeting needs a body model with the 22 SMPL body joints");
+  auto exact = [&](const std::string& n) {
+    for (int j = 0; j < skeleton.numJoints(); ++j) {
+      if (!skeleton.joint(j).end_site && skeleton.joint(j).name == n) return j;
+    }
+    return -1;
+  };
+  for (const Family& f : kFamilies) {
+    std::vector<JointCorrespondence> out;
+    for (int b = 0; b < 22; ++b) {
+      if (!*f.joints[b]) continue;
+      int s = exact(f.joints[b]);
+      // Collar joints are defined differently by every skeleton (the CMU/Acclaim clavicle starts
+      // at the midline, SMPL's collar sits ~7 cm out): not used.
+      if (s >= 0 && b != 13 && b != 14) out.push_back({s, b, 1.0});
+    }
+    if (out.size() >= 16) {
+      if (family) *family = f.name;
+      return out;
+    }
+  }
+  // Fallback: names containing a fragment, with the side from the name.
+  std::vector<JointCorrespondence> out;
+  std::vector<bool> taken(skeleton.numJoints(), false);
+  for (int b = 0; b < 22; ++b) {
+    int best = -1;
+    for (const char* frag : kFallback[b]) {
+      if (!*frag || best >= 0) continue;
+      for (int j = 0; j < skeleton.numJoints() && best < 0; ++j) {
+        if (taken[j] || skeleton.joint(j).end_site) continue;
+        std::string n = toLower(skeleton.joint(j).name);
+        int side = 0;
+        if (startsWith(n, "left") || startsWith(n, "l_") || n.find("_l") == n.size() - 2 ||
+            (n.size() > 1 && n[0] == 'l' &&
+             std::isupper(static_cast<unsigned char>(skeleton.joint(j).name[1]))))
+          side = 1;
+        if (startsWith(n, "right") || startsWith(n, "r_") || n.find("_r") == n.size() - 2 ||
+            (n.size() > 1 && n[0] == 'r' &&
+             std::isupper(static_cast<unsigned char>(skeleton.joint(j).name[1]))))
+          side = -1;
+        if (side != sideOf(b)) continue;
+        std::string stripped = n;
+        for (const char* s : {"left", "right", "l_", "r_", "_l", "_r"}) {
+          auto pos = stripped.find(s);
+          if (pos != std::string::npos) stripped.erase(pos, std::string(s).size());
+        }
+        if (stripped == frag ||
+            (stripped.find(frag) != std::string::npos && std::string(frag).size() >= 4))
+          best = j;
+      }
+    }
+    if (best >= 0) {
+      taken[best] = true;
+      if (b != 13 && b != 14) out.push_back({best, b, 1.0});
+    }
+  }
+  if (out.size() < 12) {
+    return Error("cannot map the skeleton to the body: only " + std::to_string(out.size()) +
+                 " of the 22 body joints matched by name (expected CMU, HDM05, Daz names or "
+                 "Hips/UpperLeg_L style)");
+  }
+  if (family) *family = "name matching";
+  return out;
+}
+
+Status JointFitOptions::validate() const {
+  if (!(pose_prior_weight >= 0) || !(shape_prior_weight >= 0))
+    return Error("joint fit: prior weights must be >= 0");
+  if (max_iterations < 1 || max_iterations > 100000)
+    return Error("joint fit: max_iterations must be 1 to 100000");
+  return Status::Ok();
+}
+
+Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
+                                         const std::vector<JointCorrespondence>& pairs,
+                                         const std::vector<std::vector<Eigen::Vector3d>>& targets,
+                                         const std::vector<BodyPose>& init,
+                                         const JointFitOptions& options) {
+  MOJO_RETURN_IF_ERROR(options.validate());
+  if (targets.empty()) return Error("joint fit: no frames");
+  if (!init.empty() && init.size() != targets.size())
+    return Error("joint fit: one initial pose per frame expected");
+  for (const auto& frame : targets) {
+    if (frame.size() != pairs.size())
+      return Error("joint fit: every frame needs one position per correspondence");
+    for (const auto& p : frame) {
+      if (!p.allFinite()) return Error("joint fit: a target joint position is not finite");
+    }
+  }
+  const int J = model.numJoints(), S = model.numShapes(), F = static_cast<int>(targets.size());
+  JointFitResult result;
+  result.betas.assign(S, 0.0);
+  result.poses.resize(F);
+  std::vector<std::vector<double>> trans(F, std::vector<double>(3)),
+      pose(F, std::vector<double>(3 * J, 0.0));
+  for (int f = 0; f < F; ++f) {
+    if (!init.empty()) {
+      MOJO_RETURN_IF_ERROR(model.checkPose(init[f]));
+      for (int k = 0; k < 3; ++k) trans[f][k] = init[f].translation[k];
+      pose[f] = init[f].axis_angles;
+    } else {
+      // Rest pose placed so the pelvis correspondence (or the first) lands on its target.
+      auto rest = model.restJoints({});
+      int c0 = 0;
+      for (std::size_t c = 0; c < pairs.size(); ++c) {
+        if (pairs[c].body_joint == 0) c0 = static_cast<int>(c);
+      }
+      Eigen::Vector3d t = targets[f][c0] - rest[pairs[c0].body_joint];
+      for (int k = 0; k < 3; ++k) trans[f][k] = t[k];
+    }
+  }
+  ceres::Problem problem;
+  std::vector<double> betas(std::max(S, 1), 0.0);
+  for (int f = 0; f < F; ++f) {
+    auto* functor = new JointResidual{&model, {}, {}};
+    for (std::size_t c = 0; c < pairs.size(); ++c) {
+      functor->targets.emplace_back(pairs[c].body_joint, targets[f][c]);
+      functor->weights.push_back(pairs[c].weight);
+    }
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<JointResidual, 8>(functor);
+    cost->AddParameterBlock(3);
+    cost->AddParameterBlock(3 * J);
+    cost->AddParameterBlock(std::max(S, 1));
+    cost->SetNumResiduals(3 * static_cast<int>(pairs.size()));
+    problem.AddResidualBlock(cost, nullptr, {trans[f].data(), pose[f].data(), betas.data()});
+    if (options.pose_prior_weight > 0) {
+      problem.AddResidualBlock(new ScaledIdentity(3 * J, options.pose_prior_weight, 3), nullptr,
+                               pose[f].data());
+    }
+  }
+  if (S > 0 && options.shape_prior_weight > 0) {
+    problem.AddResidualBlock(new ScaledIdentity(S, options.shape_prior_weight * F, 0), nullptr,
+                             betas.data());
+  }
+  if (S == 0) problem.SetParameterBlockConstant(betas.data());
+  ceres::Solver::Options so;
+  so.linear_solver_type = F > 4 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(so.sparse_linear_algebra_library_type)) {
+    so.linear_solver_type = ceres::DENSE_QR;
+  }
+  so.max_num_iterations = options.max_iterations;
+  so.num_threads = 2;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (summary.termination_type == ceres::FAILURE) return Error("joint fit: " + summary.message);
+  result.betas.assign(betas.begin(), betas.begin() + S);
+  for (int f = 0; f < F; ++f) {
+    BodyPose& p = result.poses[f];
+    p.translation = Eigen::Vector3d(trans[f][0], trans[f][1], trans[f][2]);
+    p.axis_angles = pose[f];
+    p.betas = result.betas;
+    MOJO_ASSIGN_OR_RETURN(auto out, model.evaluateSubset(p, {}));
+    for (std::size_t c = 0; c < pairs.size(); ++c) {
+      result.joint_errors.push_back((out.joints[pairs[c].body_joint] - targets[f][c]).norm());
+    }
+  }
+  std::vector<double> sorted = result.joint_errors;
+  std::sort(sorted.begin(), sorted.end());
+  double sum = 0;
+  for (double e : sorted) sum += e;
+  result.mean_error = sum / sorted.size();
+  result.p95_error = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+  return result;
+}
+
+}  // namespace mojo::engine

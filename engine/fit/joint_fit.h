@@ -1,0 +1,53 @@
+// Fitting a body model to joint positions: retargeting skeleton mocap onto a body (to make MOJO
+// training data) and estimating one body shape from a window of frames. Ceres Levenberg-Marquardt
+// with automatic differentiation; joint positions in the body model's frame (metres, Y up).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "engine/body/body_model.h"
+#include "engine/io/error.h"
+#include "engine/motion/clip.h"
+
+namespace mojo::engine {
+
+// A skeleton joint that corresponds to a body joint.
+struct JointCorrespondence {
+  int skeleton_joint = -1;
+  int body_joint = -1;
+  double weight = 1.0;
+};
+
+// The correspondence of a mocap skeleton to the 22 SMPL body joints, by skeleton family (CMU
+// MotionBuilder / HDM05 BVH, Acclaim ASF, Daz), else by name matching (Hips/UpperLeg_L/
+// LowerArm_R/...). `family` receives the family's name. Errors when fewer than 12 joints match.
+Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& skeleton,
+                                                              const BodyModel& model,
+                                                              std::string* family = nullptr);
+
+struct JointFitOptions {
+  double pose_prior_weight = 1e-4;   // on |theta|^2 of joints 1.. (rad^2 vs m^2 residuals)
+  double shape_prior_weight = 1e-4;  // on |beta|^2 (standard-deviation units)
+  int max_iterations = 100;
+  Status validate() const;
+};
+
+struct JointFitResult {
+  std::vector<double> betas;
+  std::vector<BodyPose> poses;           // one per frame
+  std::vector<double> joint_errors;      // [frames * correspondences] metres
+  double mean_error = 0, p95_error = 0;  // metres
+};
+
+// One shared shape and per-frame poses fitted to targets[f][c] (the positions of
+// correspondence c in frame f). `init` gives the starting poses (empty: rest pose at each
+// frame's first target); the shape starts at the mean.
+Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
+                                         const std::vector<JointCorrespondence>& pairs,
+                                         const std::vector<std::vector<Eigen::Vector3d>>& targets,
+                                         const std::vector<BodyPose>& init = {},
+                                         const JointFitOptions& options = {});
+
+}  // namespace mojo::engine
