@@ -45,7 +45,7 @@ const Family kFamilies[] = {
     {"Acclaim ASF (CMU, HDM05)",
      {"root",      "lfemur",    "rfemur",    "upperback", "ltibia",   "rtibia",
       "",          "lfoot",     "rfoot",     "thorax",    "ltoes",    "rtoes",
-      "lowerneck", "lclavicle", "rclavicle", "head",      "lhumerus", "rhumerus",
+      "upperneck", "lclavicle", "rclavicle", "head",      "lhumerus", "rhumerus",
       "lradius",   "rradius",   "lwrist",    "rwrist"}},
     {"CMU Daz", {"hip",    "lThigh", "rThigh",   "abdomen",  "lShin", "rShin",   "",        "lFoot",
                  "rFoot",  "chest",  "",         "",         "neck",  "lCollar", "rCollar", "head",
