@@ -19,6 +19,7 @@ const std::vector<CliCommand>& cliCommands() {
        runInfoCommand},
       {"body", "look at body models: info MODEL, export MODEL --out x.obj (markers as spheres)",
        runBodyCommand},
+      {"fit", "retarget a clip onto a body model: shape, poses, joints and markers per frame", runFitCommand},
   };
   return kCommands;
 }

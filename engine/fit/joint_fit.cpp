@@ -243,6 +243,8 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
   }
   ceres::Problem problem;
   std::vector<double> betas(std::max(S, 1), 0.0);
+  for (std::size_t k = 0; k < options.betas.size() && static_cast<int>(k) < S; ++k)
+    betas[k] = options.betas[k];
   for (int f = 0; f < F; ++f) {
     auto* functor = new JointResidual{&model, {}, {}};
     for (std::size_t c = 0; c < pairs.size(); ++c) {
@@ -260,11 +262,11 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
                                pose[f].data());
     }
   }
-  if (S > 0 && options.shape_prior_weight > 0) {
+  if (S > 0 && options.shape_prior_weight > 0 && options.fit_shape) {
     problem.AddResidualBlock(new ScaledIdentity(S, options.shape_prior_weight * F, 0), nullptr,
                              betas.data());
   }
-  if (S == 0) problem.SetParameterBlockConstant(betas.data());
+  if (S == 0 || !options.fit_shape) problem.SetParameterBlockConstant(betas.data());
   ceres::Solver::Options so;
   so.linear_solver_type = F > 4 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(so.sparse_linear_algebra_library_type)) {

@@ -31,6 +31,8 @@ struct JointFitOptions {
   double pose_prior_weight = 1e-4;   // on |theta|^2 of joints 1.. (rad^2 vs m^2 residuals)
   double shape_prior_weight = 1e-4;  // on |beta|^2 (standard-deviation units)
   int max_iterations = 100;
+  bool fit_shape = true;      // false: keep `betas` fixed (per-frame fits after a shape fit)
+  std::vector<double> betas;  // the starting (or fixed) shape; empty = the mean
   Status validate() const;
 };
 

@@ -10,6 +10,7 @@
 #include "engine/body/body_model_file.h"
 #include "engine/body/marker_layout.h"
 #include "engine/export/obj_mesh.h"
+#include "engine/io/npz.h"
 #include "tests/engine/body/synthetic_body.h"
 #include "tests/test_util.h"
 
@@ -104,6 +105,27 @@ TEST(MojoCli, BodyBuildWritesTheBuiltinBodyAndItsMarkers) {
   EXPECT_LT(worst, 1e-9);
   EXPECT_EQ(run("body build --out " + dir.file("x.npz") + " --grid 0.5").exit_code, 2);
   EXPECT_EQ(run("body build").exit_code, 2);
+}
+
+TEST(MojoCli, FitRetargetsTheDemoClip) {
+  mojo::test::TempDir dir;
+  Result r = run("fit " + kDemo + " --fps 15 --out " + dir.file("fit.npz"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("joint residuals: mean"), std::string::npos) << r.output;
+  auto npz = mojo::engine::NpzFile::read(dir.file("fit.npz"));
+  ASSERT_TRUE(npz.ok()) << npz.error().message();
+  // 8 s at 15 fps: 121 frames; the built-in body has 30 joints; CMU-41 markers.
+  EXPECT_EQ(npz->get("poses")->shape, (std::vector<std::int64_t>{121, 90}));
+  EXPECT_EQ(npz->get("markers")->shape, (std::vector<std::int64_t>{121, 41, 3}));
+  EXPECT_EQ(npz->get("joints")->shape, (std::vector<std::int64_t>{121, 30, 3}));
+  auto errors = npz->get("joint_errors")->toDoubles();
+  double sum = 0;
+  for (double e : errors) sum += e;
+  EXPECT_LT(sum / errors.size(), 0.02);  // metres: the demo's CMU-style skeleton fits within 2 cm
+  EXPECT_EQ(run("fit " + dir.file("absent.bvh") + " --out " + dir.file("x.npz")).exit_code, 1);
+  EXPECT_EQ(run("fit " + kDemo + " --fps -3 --out " + dir.file("x.npz")).exit_code, 2);
+  EXPECT_EQ(run("fit " + kDemo).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.npz")));
 }
 
 TEST(MojoCli, BodyInfoAndExport) {

@@ -1,0 +1,159 @@
+// `mojo fit CLIP`: retargets a skeleton clip onto a body model (the built-in body by default):
+// one shape from a window of frames, then every frame's pose warm-started from the previous one;
+// writes the body parameters, joints and markers per frame and prints the joint residuals.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "app/cli/command_line.h"
+#include "app/cli/commands.h"
+#include "engine/body/body_model_file.h"
+#include "engine/body/marker_layout.h"
+#include "engine/fit/joint_fit.h"
+#include "engine/io/npz.h"
+#include "engine/motion/clip_loader.h"
+#include "engine/motion/forward_kinematics.h"
+#include "engine/motion/resample.h"
+
+#ifndef MOJO_ASSETS_DIR
+#define MOJO_ASSETS_DIR "assets"
+#endif
+
+namespace mojo::app {
+namespace {
+
+int fail(const std::string& m, int code = 1) {
+  std::fprintf(stderr, "mojo fit: %s\n", m.c_str());
+  return code;
+}
+
+}  // namespace
+
+int runFitCommand(const std::vector<std::string>& args) {
+  CommandLine cl(
+      "mojo fit [options] CLIP --out FITTED.npz",
+      "Retargets a BVH or ASF/AMC clip onto a body model: the shape from --shape-frames\n"
+      "frames spread over the clip, then each frame's pose (warm start from the previous\n"
+      "frame). Writes betas, trans (F,3), poses (F,3J) axis-angle, joints (F,J,3), markers\n"
+      "(F,M,3) of --markers, joint_errors (F,C) in metres, and fps; prints residual\n"
+      "statistics. Glitches are repaired first (T-pose, corrupt leading frames, spikes).",
+      {{"out", "FILE", "the result (npz, atomically)", ""},
+       {"model", "MODEL.npz", "body model", std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
+       {"markers", "LAYOUT.json", "marker layout for the markers array",
+        std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_CMU41.json"},
+       {"fps", "FPS", "resample to this rate first (0 = keep the clip's)", "0"},
+       {"shape-frames", "N", "frames used to fit the shape", "30"},
+       {"units", "UNIT", "length unit of the clip (see mojo info)", "auto"}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1 || !cl.has("out"))
+    return fail("expected CLIP and --out FITTED.npz (see --help)", 2);
+  auto fps = cl.getDouble("fps");
+  auto shape_frames = cl.getInt("shape-frames");
+  if (!fps.ok() || *fps < 0) return fail("--fps: expected a rate >= 0", 2);
+  if (!shape_frames.ok() || *shape_frames < 1 || *shape_frames > 1000)
+    return fail("--shape-frames: expected 1 to 1000", 2);
+  auto model = engine::loadBodyModel(cl.get("model"));
+  if (!model.ok()) return fail(model.error().message());
+  auto layout = engine::loadMarkerLayout(cl.get("markers"));
+  if (!layout.ok()) return fail(layout.error().message());
+  if (auto st = layout->validateFor(*model); !st.ok()) return fail(st.error().message());
+
+  engine::ClipLoadOptions load;
+  load.read.units = cl.get("units");
+  load.repair = true;
+  auto loaded = engine::loadClip(cl.positional()[0], load);
+  if (!loaded.ok()) return fail(loaded.error().message());
+  engine::Clip clip = loaded->clip;
+  for (const auto& n : loaded->notes) std::printf("note: %s\n", n.c_str());
+  if (*fps > 0) {
+    auto resampled = engine::resampleClip(clip, {*fps});
+    if (!resampled.ok()) return fail(resampled.error().message());
+    clip = *resampled;
+  }
+  std::string family;
+  auto pairs = engine::bodyCorrespondence(clip.skeleton, *model, &family);
+  if (!pairs.ok()) return fail(cl.positional()[0] + ": " + pairs.error().message());
+  const int F = clip.numFrames(), C = static_cast<int>(pairs->size());
+  if (F < 1) return fail("the clip has no frames");
+  // Body frame: Y up. Z-up clips are turned to Y up first.
+  const Eigen::Matrix3d to_y_up =
+      clip.up == engine::UpAxis::kZ ? Eigen::Matrix3d(engine::toZUp(engine::UpAxis::kY).transpose())
+                                    : Eigen::Matrix3d::Identity();
+  std::vector<std::vector<Eigen::Vector3d>> targets(F);
+  for (int f = 0; f < F; ++f) {
+    auto pose = engine::forwardKinematics(clip, f);
+    for (const auto& p : *pairs) targets[f].push_back(to_y_up * pose[p.skeleton_joint].position);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  // 1. Shape from a window of frames.
+  const int W = std::min<int>(F, static_cast<int>(*shape_frames));
+  std::vector<std::vector<Eigen::Vector3d>> window;
+  for (int k = 0; k < W; ++k)
+    window.push_back(targets[W == 1 ? 0 : static_cast<long>(k) * (F - 1) / (W - 1)]);
+  engine::JointFitOptions shape_options;
+  shape_options.max_iterations = 200;
+  auto shape = engine::fitJointsWindow(*model, *pairs, window, {}, shape_options);
+  if (!shape.ok()) return fail(shape.error().message());
+  // 2. Every frame, shape fixed, warm-started from the previous frame.
+  engine::JointFitOptions frame_options;
+  frame_options.fit_shape = false;
+  frame_options.betas = shape->betas;
+  frame_options.max_iterations = 50;
+  std::vector<engine::BodyPose> poses;
+  std::vector<double> errors;
+  for (int f = 0; f < F; ++f) {
+    std::vector<engine::BodyPose> init;
+    if (!poses.empty()) init.push_back(poses.back());
+    auto fit = engine::fitJointsWindow(*model, *pairs, {targets[f]}, init, frame_options);
+    if (!fit.ok()) return fail("frame " + std::to_string(f) + ": " + fit.error().message());
+    poses.push_back(fit->poses[0]);
+    errors.insert(errors.end(), fit->joint_errors.begin(), fit->joint_errors.end());
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const int J = model->numJoints(), M = layout->size();
+  std::vector<double> trans, axis, joints, markers;
+  for (const auto& p : poses) {
+    trans.insert(trans.end(), p.translation.data(), p.translation.data() + 3);
+    axis.insert(axis.end(), p.axis_angles.begin(), p.axis_angles.end());
+    auto out = model->evaluateSubset(p, layout->vertex_ids);
+    if (!out.ok()) return fail(out.error().message());
+    for (const auto& v : out->joints) joints.insert(joints.end(), {v.x(), v.y(), v.z()});
+    for (const auto& v : out->vertices) markers.insert(markers.end(), {v.x(), v.y(), v.z()});
+  }
+  engine::NpzFile npz;
+  npz.set("betas",
+          engine::makeNpyArray(shape->betas, {static_cast<std::int64_t>(shape->betas.size())}));
+  npz.set("trans", engine::makeNpyArray(trans, {F, 3}));
+  npz.set("poses", engine::makeNpyArray(axis, {F, 3 * J}));
+  npz.set("joints", engine::makeNpyArray(joints, {F, J, 3}));
+  npz.set("markers", engine::makeNpyArray(markers, {F, M, 3}));
+  npz.set("joint_errors", engine::makeNpyArray(errors, {F, C}));
+  npz.set("fps", engine::makeNpyArray(std::vector<double>{clip.fps}, {}));
+  npz.set("marker_names", engine::makeNpyStrings(layout->names));
+  if (auto st = npz.write(cl.get("out"), true); !st.ok()) return fail(st.error().message());
+
+  std::vector<double> sorted = errors;
+  std::sort(sorted.begin(), sorted.end());
+  double sum = 0;
+  for (double e : sorted) sum += e;
+  engine::BodyPose rest = model->restPose();
+  rest.betas = shape->betas;
+  auto body = model->evaluate(rest);
+  double lo = 1e9, hi = -1e9;
+  for (const auto& v : body->vertices) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
+  std::printf("%s: %d frames at %.6g fps, %s, %d joint correspondences\n",
+              cl.positional()[0].c_str(), F, clip.fps, family.c_str(), C);
+  std::printf(
+      "  joint residuals: mean %.1f mm, median %.1f mm, 95th percentile %.1f mm, max %.1f mm\n",
+      1e3 * sum / sorted.size(), 1e3 * sorted[sorted.size() / 2],
+      1e3 * sorted[(sorted.size() - 1) * 95 / 100], 1e3 * sorted.back());
+  std::printf("  stature of the fitted body %.3f m; fitting took %.2f s (%.1f ms per frame)\n",
+              hi - lo, seconds, 1e3 * seconds / F);
+  std::printf("wrote %s\n", cl.get("out").c_str());
+  return 0;
+}
+
+}  // namespace mojo::app
