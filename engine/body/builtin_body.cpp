@@ -314,7 +314,8 @@ Mesh surfaceNets(const std::vector<Prim>& prims, double h, double blend) {
   for (int bk = 0; bk <= nz; bk += kBlock) {
     for (int bj = 0; bj <= ny; bj += kBlock) {
       for (int bi = 0; bi <= nx; bi += kBlock) {
-        Eigen::AlignedBox3d block(lo + h * Vec3(bi, bj, bk), lo + h * Vec3(bi + kBlock, bj + kBlock, bk + kBlock));
+        Eigen::AlignedBox3d block(lo + h * Vec3(bi, bj, bk),
+                                  lo + h * Vec3(bi + kBlock, bj + kBlock, bk + kBlock));
         local.clear();
         for (std::size_t i = 0; i < prims.size(); ++i) {
           if (boxes[i].exteriorDistance(block) < kMargin) local.push_back(prims[i]);
@@ -718,24 +719,7 @@ Expected<BuiltinBody> buildBuiltinBody(const BuiltinBodyOptions& options) {
   }
 
   // Markers: the vertex nearest to each landmark target.
-  std::map<std::string, int> marker_vertex;
-  for (const MarkerTarget& t : markerTargets()) {
-    for (int side : {1, -1}) {
-      if (!t.mirrored && side < 0) continue;
-      Vec3 target(side * t.x, t.y, t.z);
-      std::string name = t.mirrored ? std::string(side > 0 ? "L" : "R") + t.name : t.name;
-      int best = 0;
-      double bd = 1e9;
-      for (int v = 0; v < V; ++v) {
-        double d = (mesh.vertices[v] - target).squaredNorm();
-        if (d < bd) bd = d, best = v;
-      }
-      marker_vertex[name] = best;
-    }
-  }
-  marker_vertex["RBUSTLO"] = marker_vertex["RBUST"];
-  marker_vertex["RFRM2IN"] = [&] {
-    Vec3 target(-0.58, 1.40, 0.03);
+  auto nearestVertex = [&](const Vec3& target) {
     int best = 0;
     double bd = 1e9;
     for (int v = 0; v < V; ++v) {
@@ -743,7 +727,18 @@ Expected<BuiltinBody> buildBuiltinBody(const BuiltinBodyOptions& options) {
       if (d < bd) bd = d, best = v;
     }
     return best;
-  }();
+  };
+  std::map<std::string, int> marker_vertex;
+  for (const MarkerTarget& t : markerTargets()) {
+    for (int side : {1, -1}) {
+      if (!t.mirrored && side < 0) continue;
+      Vec3 target(side * t.x, t.y, t.z);
+      std::string name = t.mirrored ? std::string(side > 0 ? "L" : "R") + t.name : t.name;
+      marker_vertex[name] = nearestVertex(target);
+    }
+  }
+  marker_vertex["RBUSTLO"] = marker_vertex["RBUST"];
+  marker_vertex["RFRM2IN"] = nearestVertex(Vec3(-0.58, 1.40, 0.03));
   auto makeLayout = [&](const std::string& name, const std::vector<std::string>& order) {
     MarkerLayout l;
     l.name = name;

@@ -320,6 +320,21 @@ Expected<MarkerFitResult> fitMarkersSparse(const BodyModel& model, const MarkerL
   return result;
 }
 
+// Fills marker_errors and rmse of a fitted pose.
+Status measureMarkerErrors(const BodyModel& model, const MarkerLayout& layout,
+                           const std::vector<Eigen::Vector3d>& targets, MarkerFitResult* result) {
+  MOJO_ASSIGN_OR_RETURN(auto fitted, model.evaluateSubset(result->pose, layout.vertex_ids));
+  double sum = 0;
+  result->marker_errors.clear();
+  for (int i = 0; i < layout.size(); ++i) {
+    double e = (fitted.vertices[i] - targets[i]).norm();
+    result->marker_errors.push_back(e);
+    sum += e * e;
+  }
+  result->rmse = std::sqrt(sum / layout.size());
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status MarkerFitOptions::validate() const {
@@ -361,6 +376,12 @@ Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout&
   if (model.numJoints() < 22) return Error("fit: the body model needs the 22 SMPL body joints");
 
   const std::vector<int> hands = handJoints(model);
+  if (options.analytic_jacobian && !model.hasPoseCorrectives()) {
+    MOJO_ASSIGN_OR_RETURN(MarkerFitResult fast,
+                          fitMarkersSparse(model, layout, targets, init, options, hands));
+    MOJO_RETURN_IF_ERROR(measureMarkerErrors(model, layout, targets, &fast));
+    return fast;
+  }
   std::vector<double> t(init.translation.data(), init.translation.data() + 3);
   std::vector<double> global(init.axis_angles.begin(), init.axis_angles.begin() + 3);
   std::vector<double> body(init.axis_angles.begin() + 3, init.axis_angles.begin() + 66);
@@ -374,19 +395,6 @@ Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout&
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  if (options.analytic_jacobian && !model.hasPoseCorrectives()) {
-    MOJO_ASSIGN_OR_RETURN(MarkerFitResult sparse,
-                          fitMarkersSparse(model, layout, targets, init, options, hands));
-    MOJO_ASSIGN_OR_RETURN(auto fitted, model.evaluateSubset(sparse.pose, layout.vertex_ids));
-    double sum = 0;
-    for (int i = 0; i < layout.size(); ++i) {
-      double e = (fitted.vertices[i] - targets[i]).norm();
-      sparse.marker_errors.push_back(e);
-      sum += e * e;
-    }
-    sparse.rmse = std::sqrt(sum / layout.size());
-    return sparse;
-  }
   auto* cost =
       new ceres::DynamicAutoDiffCostFunction<MarkerResidual, 8>(new MarkerResidual(functor));
   for (int size : {3, 3, 63, static_cast<int>(hand.size())}) cost->AddParameterBlock(size);
@@ -434,14 +442,7 @@ Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout&
   for (std::size_t h = 0; h < hands.size(); ++h) {
     for (int k = 0; k < 3; ++k) result.pose.axis_angles[3 * hands[h] + k] = hand[3 * h + k];
   }
-  MOJO_ASSIGN_OR_RETURN(auto fitted, model.evaluateSubset(result.pose, layout.vertex_ids));
-  double sum = 0;
-  for (int i = 0; i < layout.size(); ++i) {
-    double e = (fitted.vertices[i] - targets[i]).norm();
-    result.marker_errors.push_back(e);
-    sum += e * e;
-  }
-  result.rmse = std::sqrt(sum / layout.size());
+  MOJO_RETURN_IF_ERROR(measureMarkerErrors(model, layout, targets, &result));
   return result;
 }
 
