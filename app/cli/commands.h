@@ -17,5 +17,6 @@ const std::vector<CliCommand>& cliCommands();
 int runInfoCommand(const std::vector<std::string>& args);
 int runBodyCommand(const std::vector<std::string>& args);
 int runFitCommand(const std::vector<std::string>& args);
+int runPrepareCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

@@ -9,10 +9,9 @@
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
 #include "engine/body/marker_layout.h"
-#include "engine/fit/joint_fit.h"
+#include "engine/fit/retarget.h"
 #include "engine/io/npz.h"
 #include "engine/motion/clip_loader.h"
-#include "engine/motion/forward_kinematics.h"
 #include "engine/motion/resample.h"
 
 #ifndef MOJO_ASSETS_DIR
@@ -71,47 +70,25 @@ int runFitCommand(const std::vector<std::string>& args) {
     if (!resampled.ok()) return fail(resampled.error().message());
     clip = *resampled;
   }
-  std::string family;
-  auto pairs = engine::bodyCorrespondence(clip.skeleton, *model, &family);
-  if (!pairs.ok()) return fail(cl.positional()[0] + ": " + pairs.error().message());
-  const int F = clip.numFrames(), C = static_cast<int>(pairs->size());
+  auto targets = engine::retargetTargets(clip, *model);
+  if (!targets.ok()) return fail(cl.positional()[0] + ": " + targets.error().message());
+  const int F = clip.numFrames(), C = static_cast<int>(targets->pairs.size());
   if (F < 1) return fail("the clip has no frames");
-  // Body frame: Y up. Z-up clips are turned to Y up first.
-  const Eigen::Matrix3d to_y_up =
-      clip.up == engine::UpAxis::kZ ? Eigen::Matrix3d(engine::toZUp(engine::UpAxis::kY).transpose())
-                                    : Eigen::Matrix3d::Identity();
-  std::vector<std::vector<Eigen::Vector3d>> targets(F);
-  for (int f = 0; f < F; ++f) {
-    auto pose = engine::forwardKinematics(clip, f);
-    for (const auto& p : *pairs) targets[f].push_back(to_y_up * pose[p.skeleton_joint].position);
-  }
   const auto start = std::chrono::steady_clock::now();
-  // 1. Shape from a window of frames.
-  const int W = std::min<int>(F, static_cast<int>(*shape_frames));
-  std::vector<std::vector<Eigen::Vector3d>> window;
-  for (int k = 0; k < W; ++k)
-    window.push_back(targets[W == 1 ? 0 : static_cast<long>(k) * (F - 1) / (W - 1)]);
-  engine::JointFitOptions shape_options;
-  shape_options.max_iterations = 200;
-  auto shape = engine::fitJointsWindow(*model, *pairs, window, {}, shape_options);
-  if (!shape.ok()) return fail(shape.error().message());
-  // 2. Every frame, shape fixed, warm-started from the previous frame.
-  engine::JointFitOptions frame_options;
-  frame_options.fit_shape = false;
-  frame_options.betas = shape->betas;
-  frame_options.max_iterations = 50;
-  std::vector<engine::BodyPose> poses;
-  std::vector<double> errors;
-  for (int f = 0; f < F; ++f) {
-    std::vector<engine::BodyPose> init;
-    if (!poses.empty()) init.push_back(poses.back());
-    auto fit = engine::fitJointsWindow(*model, *pairs, {targets[f]}, init, frame_options);
-    if (!fit.ok()) return fail("frame " + std::to_string(f) + ": " + fit.error().message());
-    poses.push_back(fit->poses[0]);
-    errors.insert(errors.end(), fit->joint_errors.begin(), fit->joint_errors.end());
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  engine::RetargetOptions options;
+  options.shape_frames = static_cast<int>(*shape_frames);
+  auto betas = engine::fitRetargetShape(*model, {&*targets}, options);
+  if (!betas.ok()) return fail(betas.error().message());
+  const auto shape_done = std::chrono::steady_clock::now();
+  auto fitted = engine::retargetFrames(*model, *targets, *betas, options);
+  if (!fitted.ok()) return fail(fitted.error().message());
+  const auto end = std::chrono::steady_clock::now();
+  const double shape_seconds = std::chrono::duration<double>(shape_done - start).count();
+  const double frame_seconds = std::chrono::duration<double>(end - shape_done).count();
+  const std::vector<engine::BodyPose>& poses = fitted->poses;
+  const std::vector<double>& errors = fitted->joint_errors;
+  const std::string& family = targets->family;
+  auto shape = &*fitted;
 
   const int J = model->numJoints(), M = layout->size();
   std::vector<double> trans, axis, joints, markers;
@@ -150,8 +127,10 @@ int runFitCommand(const std::vector<std::string>& args) {
       "  joint residuals: mean %.1f mm, median %.1f mm, 95th percentile %.1f mm, max %.1f mm\n",
       1e3 * sum / sorted.size(), 1e3 * sorted[sorted.size() / 2],
       1e3 * sorted[(sorted.size() - 1) * 95 / 100], 1e3 * sorted.back());
-  std::printf("  stature of the fitted body %.3f m; fitting took %.2f s (%.1f ms per frame)\n",
-              hi - lo, seconds, 1e3 * seconds / F);
+  std::printf(
+      "  stature of the fitted body %.3f m; shape fit %.2f s, poses %.2f ms per frame"
+      " (%d re-solved from a torso alignment)\n",
+      hi - lo, shape_seconds, 1e3 * frame_seconds / F, fitted->refits);
   std::printf("wrote %s\n", cl.get("out").c_str());
   return 0;
 }

@@ -19,7 +19,11 @@ const std::vector<CliCommand>& cliCommands() {
        runInfoCommand},
       {"body", "look at body models: info MODEL, export MODEL --out x.obj (markers as spheres)",
        runBodyCommand},
-      {"fit", "retarget a clip onto a body model: shape, poses, joints and markers per frame", runFitCommand},
+      {"fit", "retarget a clip onto a body model: shape, poses, joints and markers per frame",
+       runFitCommand},
+      {"prepare",
+       "mocap clips -> a MOJO dataset: retargeted markers and joints in canonical windows",
+       runPrepareCommand},
   };
   return kCommands;
 }

@@ -7,6 +7,8 @@
 #include <map>
 
 #include "engine/body/body_model_eval.h"
+#include "engine/fit/pose_prior.h"
+#include "engine/fit/skinned_point_solver.h"
 #include "engine/io/text_parser.h"
 
 namespace mojo::engine {
@@ -47,6 +49,11 @@ const Family kFamilies[] = {
       "",          "lfoot",     "rfoot",     "thorax",    "ltoes",    "rtoes",
       "upperneck", "lclavicle", "rclavicle", "head",      "lhumerus", "rhumerus",
       "lradius",   "rradius",   "lwrist",    "rwrist"}},
+    {"SMPL joints (AMASS)",
+     {"pelvis",     "left_hip",    "right_hip",    "spine1",     "left_knee",     "right_knee",
+      "spine2",     "left_ankle",  "right_ankle",  "spine3",     "left_foot",     "right_foot",
+      "neck",       "left_collar", "right_collar", "head",       "left_shoulder", "right_shoulder",
+      "left_elbow", "right_elbow", "left_wrist",   "right_wrist"}},
     {"CMU Daz", {"hip",    "lThigh", "rThigh",   "abdomen",  "lShin", "rShin",   "",        "lFoot",
                  "rFoot",  "chest",  "",         "",         "neck",  "lCollar", "rCollar", "head",
                  "lShldr", "rShldr", "lForeArm", "rForeArm", "lHand", "rHand"}},
@@ -295,6 +302,71 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
   for (double e : sorted) sum += e;
   result.mean_error = sum / sorted.size();
   result.p95_error = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+  return result;
+}
+
+Expected<JointFitResult> fitJointsFrame(const BodyModel& model,
+                                        const std::vector<JointCorrespondence>& pairs,
+                                        const std::vector<Eigen::Vector3d>& targets,
+                                        const BodyPose& init, const JointFitOptions& options) {
+  MOJO_RETURN_IF_ERROR(options.validate());
+  MOJO_RETURN_IF_ERROR(model.checkPose(init));
+  if (targets.size() != pairs.size())
+    return Error("joint fit: one target per correspondence expected");
+  for (const auto& p : targets) {
+    if (!p.allFinite()) return Error("joint fit: a target joint position is not finite");
+  }
+  if (model.hasPoseCorrectives()) {
+    JointFitOptions o = options;
+    o.fit_shape = false;
+    o.betas = init.betas;
+    return fitJointsWindow(model, pairs, {targets}, {init}, o);
+  }
+  const int J = model.numJoints();
+  const auto& parents = model.arrays().parents;
+  SkinnedPointProblem problem;
+  problem.model = &model;
+  problem.rest_joints = model.restJoints(init.betas);
+  for (std::size_t c = 0; c < pairs.size(); ++c) {
+    const int b = pairs[c].body_joint;
+    if (b < 0 || b >= J) return Error("joint fit: a correspondence names no body joint");
+    SkinnedPoint p;
+    p.rest = problem.rest_joints[b];
+    p.weights = {{parents[b] >= 0 ? parents[b] : b, 1.0}};  // a joint moves with its parent
+    p.target = targets[c];
+    p.scale = pairs[c].weight;
+    problem.points.push_back(std::move(p));
+  }
+  // Stage 1: translation and global orientation; stage 2: the body joints. Hands stay as given.
+  problem.stage_of.assign(J, 3);
+  problem.stage_of[0] = 0;
+  for (int j = 1; j <= 21 && j < J; ++j) problem.stage_of[j] = 1;
+  std::vector<double> weight(J, 0.0);
+  for (int j = 1; j <= 21 && j < J; ++j) weight[j] = options.pose_prior_weight;
+  problem.priors = isotropicPriorTerms(J, weight);
+  problem.stage_iterations[0] = 10;
+  problem.stage_iterations[1] = options.max_iterations;
+  problem.stage_iterations[2] = 0;
+  problem.function_tolerance = 1e-9;
+  MOJO_ASSIGN_OR_RETURN(auto solved,
+                        solveSkinnedPoints(problem, init.translation, init.axis_angles));
+  JointFitResult result;
+  result.betas = init.betas;
+  result.betas.resize(model.numShapes(), 0.0);
+  BodyPose pose = init;
+  pose.translation = solved.translation;
+  pose.axis_angles = solved.axis_angles;
+  pose.betas = result.betas;
+  MOJO_ASSIGN_OR_RETURN(auto out, model.evaluateSubset(pose, {}));
+  for (std::size_t c = 0; c < pairs.size(); ++c)
+    result.joint_errors.push_back((out.joints[pairs[c].body_joint] - targets[c]).norm());
+  double sum = 0;
+  for (double e : result.joint_errors) sum += e;
+  std::vector<double> sorted = result.joint_errors;
+  std::sort(sorted.begin(), sorted.end());
+  result.mean_error = sum / sorted.size();
+  result.p95_error = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+  result.poses.push_back(std::move(pose));
   return result;
 }
 

@@ -52,4 +52,12 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
                                          const std::vector<BodyPose>& init = {},
                                          const JointFitOptions& options = {});
 
+// One frame's pose with the shape fixed (init.betas), warm-started from `init`: the analytic
+// solver (skinned_point_solver.h) for models without pose correctives, else the Ceres window fit
+// with fit_shape off. `targets[c]` is the position of correspondence c (model frame, metres).
+Expected<JointFitResult> fitJointsFrame(const BodyModel& model,
+                                        const std::vector<JointCorrespondence>& pairs,
+                                        const std::vector<Eigen::Vector3d>& targets,
+                                        const BodyPose& init, const JointFitOptions& options = {});
+
 }  // namespace mojo::engine

@@ -11,13 +11,20 @@
 
 #include "engine/body/body_model.h"
 #include "engine/body/marker_layout.h"
+#include "engine/fit/pose_prior.h"
 #include "engine/io/error.h"
 
 namespace mojo::engine {
 
 struct MarkerFitOptions {
-  double pose_prior_weight = 1e-5;         // lambda_1 on |theta_body|^2 (rad^2; markers in m^2)
-  double hand_prior_weight = 1e-5;         // lambda_2 on |theta_hand|^2
+  double pose_prior_weight = 1e-5;  // lambda_1 on |theta_body|^2 (rad^2; markers in m^2)
+  double hand_prior_weight = 1e-5;  // lambda_2 on |theta_hand|^2
+  // A learned prior (pose_prior.h) replaces the isotropic body term when given: weight times the
+  // squared Mahalanobis distance per body joint, plus joint_limit_weight (m^2 per rad^2) times the
+  // squared excess over the learned joint-angle limits. Not owned; must outlive the call.
+  const PosePrior* pose_prior = nullptr;
+  double learned_prior_weight = 1e-6;
+  double joint_limit_weight = 0.1;
   int stage_iterations[3] = {20, 40, 20};  // LM iterations per stage; 0 skips a stage
   double function_tolerance = 1e-8;
   // Analytic Jacobians for models without pose correctives (the built-in body); automatic

@@ -1,0 +1,273 @@
+#include "engine/fit/skinned_point_solver.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "engine/body/body_model_eval.h"
+
+namespace mojo::engine {
+namespace {
+
+constexpr int kMaxChain = 64;
+constexpr int kMaxWeights = 8;
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Right Jacobian of SO(3): R(theta + d) ~= R(theta) exp([Jr(theta) d]x).
+Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& theta) {
+  const double a = theta.norm();
+  const Eigen::Matrix3d k = skew(theta);
+  if (a < 1e-8) return Eigen::Matrix3d::Identity() - 0.5 * k;
+  return Eigen::Matrix3d::Identity() - (1 - std::cos(a)) / (a * a) * k +
+         (a - std::sin(a)) / (a * a * a) * k * k;
+}
+
+// One point's residual (3) and its Jacobian blocks: the translation (identity), then the
+// axis-angle of every joint on the point's kinematic chain (the ancestors of its skinning
+// joints). A change d of joint k's axis-angle turns its subtree by w = Rw_parent R_k Jr(theta_k) d
+// about the joint centre c_k, so the point moves by sum_j w_ij (w x (y_ij - c_k)) over its joints
+// j below k.
+class PointCost {
+ public:
+  PointCost(const std::vector<int>& parents, const std::vector<Eigen::Vector3d>& rest_joints,
+            const SkinnedPoint& p)
+      : parents_(parents),
+        joints_(rest_joints),
+        point_(p.rest),
+        target_(p.target),
+        scale_(p.scale) {
+    std::vector<bool> on_chain(parents.size(), false);
+    for (const auto& [j, w] : p.weights) {
+      for (int a = j; a >= 0; a = parents_[a]) on_chain[a] = true;
+    }
+    for (std::size_t j = 0; j < parents.size(); ++j) {
+      if (on_chain[j]) chain_.push_back(static_cast<int>(j));  // parents before children
+    }
+    slot_.assign(parents.size(), -1);
+    for (std::size_t c = 0; c < chain_.size(); ++c) slot_[chain_[c]] = static_cast<int>(c);
+    for (const auto& [j, w] : p.weights) weights_.emplace_back(slot_[j], w);
+    MOJO_CHECK(chain_.size() <= kMaxChain && weights_.size() <= kMaxWeights);
+  }
+  const std::vector<int>& chain() const { return chain_; }
+
+  // x: translation [3] then all joints' axis-angles [3 J]. jac: 1 + chain blocks of 3x3 row-major.
+  void evaluate(const double* x, double* residual, double (*jac)[9]) const {
+    const int n = static_cast<int>(chain_.size());
+    Eigen::Matrix3d local[kMaxChain], world[kMaxChain];
+    Eigen::Vector3d centre[kMaxChain];
+    int parent_slot[kMaxChain];
+    for (int c = 0; c < n; ++c) {
+      const int j = chain_[c];
+      double r[9];
+      axisAngleToMatrix(x + 3 + 3 * j, r);
+      local[c] = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r);
+      const int p = parents_[j] < 0 ? -1 : slot_[parents_[j]];
+      parent_slot[c] = p;
+      if (p < 0) {
+        world[c] = local[c];
+        centre[c] = joints_[j];
+      } else {
+        world[c] = world[p] * local[c];
+        centre[c] = centre[p] + world[p] * (joints_[j] - joints_[parents_[j]]);
+      }
+    }
+    Eigen::Vector3d y[kMaxWeights];
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    for (std::size_t q = 0; q < weights_.size(); ++q) {
+      const int c = weights_[q].first;
+      y[q] = world[c] * (point_ - joints_[chain_[c]]) + centre[c];
+      v += weights_[q].second * y[q];
+    }
+    const Eigen::Vector3d r = scale_ * (v + Eigen::Vector3d(x[0], x[1], x[2]) - target_);
+    for (int k = 0; k < 3; ++k) residual[k] = r[k];
+    if (!jac) return;
+    for (int k = 0; k < 9; ++k) jac[0][k] = (k % 4 == 0) ? scale_ : 0.0;
+    for (int c = 0; c < n; ++c) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      for (std::size_t q = 0; q < weights_.size(); ++q) {
+        for (int a = weights_[q].first; a >= 0;
+             a = parent_slot[a]) {  // c an ancestor of q's joint?
+          if (a == c) {
+            d += weights_[q].second * (y[q] - centre[c]);
+            break;
+          }
+        }
+      }
+      const int p = parent_slot[c];
+      const double* th = x + 3 + 3 * chain_[c];
+      const Eigen::Matrix3d m = (p < 0 ? Eigen::Matrix3d::Identity() : world[p]) * local[c] *
+                                rightJacobian(Eigen::Vector3d(th[0], th[1], th[2]));
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> out(jac[1 + c]);
+      out = -scale_ * skew(d) * m;
+    }
+  }
+
+ private:
+  const std::vector<int>& parents_;
+  const std::vector<Eigen::Vector3d>& joints_;
+  Eigen::Vector3d point_, target_;
+  double scale_;
+  std::vector<int> chain_, slot_;
+  std::vector<std::pair<int, double>> weights_;  // (chain slot, weight)
+};
+
+}  // namespace
+
+Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& problem,
+                                                const Eigen::Vector3d& translation,
+                                                const std::vector<double>& axis_angles) {
+  if (!problem.model) return Error("skinned point fit: no body model");
+  const BodyModel& model = *problem.model;
+  const int J = model.numJoints();
+  if (static_cast<int>(problem.rest_joints.size()) != J ||
+      static_cast<int>(problem.stage_of.size()) != J ||
+      static_cast<int>(problem.priors.size()) != J || static_cast<int>(axis_angles.size()) != 3 * J)
+    return Error("skinned point fit: rest joints, stages, priors and pose must cover all " +
+                 std::to_string(J) + " joints");
+  if (problem.points.empty()) return Error("skinned point fit: no points");
+  for (const auto& p : problem.points) {
+    if (!p.target.allFinite() || !p.rest.allFinite() || !std::isfinite(p.scale))
+      return Error("skinned point fit: a point or target is not finite");
+    if (p.weights.empty() || p.weights.size() > kMaxWeights)
+      return Error("skinned point fit: every point needs 1 to 8 skinning weights");
+    for (const auto& [j, w] : p.weights) {
+      if (j < 0 || j >= J) return Error("skinned point fit: a skinning weight names no joint");
+    }
+  }
+  std::vector<PointCost> costs;
+  costs.reserve(problem.points.size());
+  const auto& parents = model.arrays().parents;
+  for (const auto& p : problem.points) costs.emplace_back(parents, problem.rest_joints, p);
+
+  const int N = 3 + 3 * J;
+  Eigen::VectorXd x(N);
+  x.head<3>() = translation;
+  for (int k = 0; k < 3 * J; ++k) x[3 + k] = axis_angles[k];
+  double jac[1 + kMaxChain][9];
+
+  auto cost = [&](const Eigen::VectorXd& v, Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr,
+                  const std::vector<int>* index) {
+    double c = 0;
+    for (const PointCost& pc : costs) {
+      const auto& chain = pc.chain();
+      double r[3];
+      pc.evaluate(v.data(), r, jtj ? jac : nullptr);
+      c += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+      if (!jtj) continue;
+      // Active columns of this point: translation (always active) and its chain joints.
+      int cols[1 + kMaxChain], count = 0;
+      const double* jb[1 + kMaxChain];
+      cols[count] = 0, jb[count++] = jac[0];
+      for (std::size_t q = 0; q < chain.size(); ++q) {
+        const int idx = (*index)[3 + 3 * chain[q]];
+        if (idx >= 0) cols[count] = idx, jb[count++] = jac[1 + q];
+      }
+      const Eigen::Vector3d rv(r[0], r[1], r[2]);
+      for (int a = 0; a < count; ++a) {
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> ja(jb[a]);
+        jtr->segment<3>(cols[a]) += ja.transpose() * rv;
+        for (int b = a; b < count; ++b) {
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> jbm(jb[b]);
+          const Eigen::Matrix3d blk = ja.transpose() * jbm;
+          jtj->block<3, 3>(cols[a], cols[b]) += blk;
+          if (b != a) jtj->block<3, 3>(cols[b], cols[a]) += blk.transpose();
+        }
+      }
+    }
+    for (int j = 1; j < J; ++j) {
+      const JointPriorTerm& t = problem.priors[j];
+      const Eigen::Vector3d th = v.segment<3>(3 + 3 * j);
+      const Eigen::Vector3d e = th - t.mean;
+      const Eigen::Vector3d ae = t.precision * e;
+      c += e.dot(ae);
+      Eigen::Vector3d g = ae;
+      Eigen::Vector3d h = Eigen::Vector3d::Zero();
+      if (t.limit_weight > 0) {
+        for (int k = 0; k < 3; ++k) {
+          const double over = th[k] > t.upper[k]   ? th[k] - t.upper[k]
+                              : th[k] < t.lower[k] ? th[k] - t.lower[k]
+                                                   : 0.0;
+          if (over != 0) {
+            c += t.limit_weight * over * over;
+            g[k] += t.limit_weight * over;
+            h[k] = t.limit_weight;
+          }
+        }
+      }
+      if (jtj && (*index)[3 + 3 * j] >= 0) {
+        const int idx = (*index)[3 + 3 * j];
+        jtr->segment<3>(idx) += g;
+        jtj->block<3, 3>(idx, idx) += t.precision;
+        jtj->block<3, 3>(idx, idx).diagonal() += h;
+      }
+    }
+    return c;
+  };
+
+  SkinnedPointResult result;
+  bool converged = true;
+  double current = 0;
+  for (int stage = 0; stage < 3; ++stage) {
+    const int max_iterations = problem.stage_iterations[stage];
+    std::vector<int> index(N, -1);  // full parameter -> active parameter
+    int n = 0;
+    for (int k = 0; k < 3; ++k) index[k] = n++;
+    int joints_in_stage = 0;
+    for (int j = 0; j < J; ++j) {
+      if (problem.stage_of[j] <= stage) {
+        for (int k = 0; k < 3; ++k) index[3 + 3 * j + k] = n++;
+        if (problem.stage_of[j] == stage) ++joints_in_stage;
+      }
+    }
+    if (max_iterations == 0 || (stage > 0 && joints_in_stage == 0)) continue;
+    Eigen::MatrixXd jtj(n, n), damped(n, n);
+    Eigen::VectorXd jtr(n), step(n), candidate(N);
+    double lambda = 1e-4;
+    jtj.setZero();
+    jtr.setZero();
+    current = cost(x, &jtj, &jtr, &index);
+    converged = false;
+    for (int it = 0; it < max_iterations; ++it) {
+      ++result.iterations;
+      damped = jtj;
+      for (int d = 0; d < n; ++d) damped(d, d) += lambda * std::max(jtj(d, d), 1e-9);
+      step = damped.ldlt().solve(-jtr);
+      candidate = x;
+      for (int k = 0; k < N; ++k) {
+        if (index[k] >= 0) candidate[k] += step[index[k]];
+      }
+      const double trial = cost(candidate, nullptr, nullptr, &index);
+      if (trial < current) {
+        const double decrease = (current - trial) / std::max(current, 1e-30);
+        x = candidate;
+        current = trial;
+        lambda = std::max(lambda / 3, 1e-9);
+        if (decrease < problem.function_tolerance || step.norm() < 1e-10) {
+          converged = true;
+          break;
+        }
+        jtj.setZero();
+        jtr.setZero();
+        current = cost(x, &jtj, &jtr, &index);
+      } else {
+        lambda *= 4;
+        if (lambda > 1e8) {
+          converged = true;  // no further decrease possible: a minimum to working precision
+          break;
+        }
+      }
+    }
+  }
+  if (!x.allFinite()) return Error("skinned point fit: the solution is not finite");
+  result.converged = converged;
+  result.cost = current;
+  result.translation = x.head<3>();
+  result.axis_angles.assign(x.data() + 3, x.data() + N);
+  return result;
+}
+
+}  // namespace mojo::engine

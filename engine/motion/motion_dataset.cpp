@@ -1,0 +1,248 @@
+#include "engine/motion/motion_dataset.h"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/npz.h"
+
+namespace mojo::engine {
+namespace {
+
+using Json = nlohmann::json;
+
+std::vector<std::int64_t> dims(std::initializer_list<long> d) {
+  return std::vector<std::int64_t>(d.begin(), d.end());
+}
+
+std::string sizeMismatch(const std::string& what, std::size_t got, std::size_t want) {
+  return "dataset: " + what + " holds " + std::to_string(got) + " values, expected " +
+         std::to_string(want);
+}
+
+}  // namespace
+
+int MotionDataset::layoutIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < layouts.size(); ++i) {
+    if (layouts[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int MotionDataset::splitIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < splits.size(); ++i) {
+    if (splits[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Status MotionDataset::validate() const {
+  const std::size_t n = window_clip.size(), t = windowFrames();
+  if (past_frames < 1 || future_frames < 1) return Error("dataset: window lengths must be >= 1");
+  if (!(fps > 0)) return Error("dataset: fps must be positive");
+  if (markers.size() != layouts.size())
+    return Error("dataset: one marker array per layout expected");
+  for (std::size_t l = 0; l < layouts.size(); ++l) {
+    const std::size_t want = n * t * layouts[l].markers.size() * 3;
+    if (markers[l].size() != want)
+      return Error(sizeMismatch("markers_" + layouts[l].name, markers[l].size(), want));
+  }
+  const std::size_t nj = joint_names.size();
+  if (joints.size() != n * t * nj * 3)
+    return Error(sizeMismatch("joints", joints.size(), n * t * nj * 3));
+  if (canonical_rotation.size() != n * 9 || canonical_origin.size() != n * 3)
+    return Error("dataset: canonical_rotation/origin do not match the window count");
+  if (betas.size() != n * num_shapes)
+    return Error(sizeMismatch("betas", betas.size(), n * num_shapes));
+  if (trans.size() != n * t * 3) return Error(sizeMismatch("trans", trans.size(), n * t * 3));
+  if (poses.size() != n * t * 3 * num_joints)
+    return Error(sizeMismatch("poses", poses.size(), n * t * 3 * num_joints));
+  if (window_start.size() != n || window_split.size() != n || window_mirrored.size() != n ||
+      window_source_frames.size() != 2 * n || window_max_jump.size() != n ||
+      window_max_accel.size() != n)
+    return Error("dataset: the window_* arrays do not match the window count");
+  for (std::size_t w = 0; w < n; ++w) {
+    if (window_clip[w] < 0 || window_clip[w] >= static_cast<int>(clips.size()))
+      return Error("dataset: window " + std::to_string(w) + " names clip " +
+                   std::to_string(window_clip[w]) + " of " + std::to_string(clips.size()));
+    if (window_split[w] < 0 || window_split[w] >= static_cast<int>(splits.size()))
+      return Error("dataset: window " + std::to_string(w) + " has an unknown split");
+  }
+  return Status::Ok();
+}
+
+std::string fnv1a64Hex(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+Status writeMotionDataset(const MotionDataset& d, const std::string& path) {
+  MOJO_RETURN_IF_ERROR(d.validate());
+  Json meta;
+  meta["format"] = "mojo-dataset";
+  meta["version"] = MotionDataset::kVersion;
+  meta["created_by"] = d.created_by;
+  meta["body_model"] = {{"path", d.body_model},
+                        {"hash_fnv1a64", d.body_model_hash},
+                        {"joints", d.num_joints},
+                        {"shapes", d.num_shapes}};
+  meta["fps"] = d.fps;
+  meta["past_frames"] = d.past_frames;
+  meta["future_frames"] = d.future_frames;
+  meta["stride"] = d.stride;
+  meta["frames"] =
+      "canonical: x = horizontal (right hip - left hip) at the window's first frame, "
+      "z up, y = z x x (facing +y), origin = pelvis at frame 0 on the ground; metres";
+  for (const auto& l : d.layouts)
+    meta["layouts"].push_back({{"name", l.name}, {"markers", l.markers}});
+  meta["joint_names"] = d.joint_names;
+  meta["splits"] = d.splits;
+  meta["options"] = Json::parse(d.options_json, nullptr, false);
+  if (meta["options"].is_discarded()) return Error("dataset: options_json is not valid JSON");
+  meta["clips"] = Json::array();
+  for (const auto& c : d.clips) {
+    meta["clips"].push_back({{"path", c.path},
+                             {"split", c.split},
+                             {"family", c.family},
+                             {"skeleton_group", c.skeleton_group},
+                             {"source_fps", c.source_fps},
+                             {"source_frames", c.source_frames},
+                             {"frames", c.frames},
+                             {"windows", c.windows},
+                             {"mean_error_m", c.mean_error},
+                             {"p95_error_m", c.p95_error},
+                             {"max_error_m", c.max_error},
+                             {"stature_m", c.stature},
+                             {"ground_m", c.ground},
+                             {"refits", c.refits}});
+  }
+  meta["skipped"] = Json::array();
+  for (const auto& [clip, reason] : d.skipped)
+    meta["skipped"].push_back({{"path", clip}, {"reason", reason}});
+
+  const long n = d.numWindows(), t = d.windowFrames();
+  NpzFile npz;
+  npz.set("meta", makeNpyString(meta.dump(1)));
+  for (std::size_t l = 0; l < d.layouts.size(); ++l) {
+    npz.set("markers_" + d.layouts[l].name,
+            makeNpyArray(d.markers[l],
+                         dims({n, t, static_cast<long>(d.layouts[l].markers.size()), 3})));
+  }
+  npz.set("joints",
+          makeNpyArray(d.joints, dims({n, t, static_cast<long>(d.joint_names.size()), 3})));
+  npz.set("canonical_rotation", makeNpyArray(d.canonical_rotation, dims({n, 3, 3})));
+  npz.set("canonical_origin", makeNpyArray(d.canonical_origin, dims({n, 3})));
+  npz.set("betas", makeNpyArray(d.betas, dims({n, d.num_shapes})));
+  npz.set("trans", makeNpyArray(d.trans, dims({n, t, 3})));
+  npz.set("poses", makeNpyArray(d.poses, dims({n, t, 3L * d.num_joints})));
+  npz.set("window_clip", makeNpyArray(d.window_clip, dims({n})));
+  npz.set("window_start", makeNpyArray(d.window_start, dims({n})));
+  npz.set("window_source_frames", makeNpyArray(d.window_source_frames, dims({n, 2})));
+  npz.set("window_split", makeNpyArray(d.window_split, dims({n})));
+  npz.set("window_mirrored", makeNpyArray(d.window_mirrored, dims({n})));
+  npz.set("window_max_jump", makeNpyArray(d.window_max_jump, dims({n})));
+  npz.set("window_max_accel", makeNpyArray(d.window_max_accel, dims({n})));
+  return npz.write(path, true);
+}
+
+Expected<MotionDataset> readMotionDataset(const std::string& path) {
+  MOJO_ASSIGN_OR_RETURN(NpzFile npz, NpzFile::read(path));
+  MOJO_ASSIGN_OR_RETURN(NpyArray meta_array, npz.get("meta"));
+  auto meta_strings = meta_array.toStrings();
+  if (!meta_array.isString() || meta_strings.size() != 1)
+    return Error(path + ": member 'meta' must be one JSON string");
+  Json meta = Json::parse(meta_strings[0], nullptr, false);
+  if (meta.is_discarded() || !meta.is_object())
+    return Error(path + ": member 'meta' is not a JSON object");
+  if (meta.value("format", "") != "mojo-dataset")
+    return Error(path + ": not a MOJO dataset (meta.format must be 'mojo-dataset')");
+  if (meta.value("version", 0) != MotionDataset::kVersion)
+    return Error(path + ": dataset version " + meta.value("version", Json()).dump() +
+                 " is not supported (this build reads version " +
+                 std::to_string(MotionDataset::kVersion) + "; run mojo prepare again)");
+  MotionDataset d;
+  try {
+    d.created_by = meta.value("created_by", "");
+    d.body_model = meta.at("body_model").value("path", "");
+    d.body_model_hash = meta.at("body_model").value("hash_fnv1a64", "");
+    d.num_joints = meta.at("body_model").at("joints").get<int>();
+    d.num_shapes = meta.at("body_model").at("shapes").get<int>();
+    d.fps = meta.at("fps").get<double>();
+    d.past_frames = meta.at("past_frames").get<int>();
+    d.future_frames = meta.at("future_frames").get<int>();
+    d.stride = meta.at("stride").get<int>();
+    for (const auto& l : meta.at("layouts"))
+      d.layouts.push_back(
+          {l.at("name").get<std::string>(), l.at("markers").get<std::vector<std::string>>()});
+    d.joint_names = meta.at("joint_names").get<std::vector<std::string>>();
+    d.splits = meta.at("splits").get<std::vector<std::string>>();
+    d.options_json = meta.value("options", Json::object()).dump();
+    for (const auto& c : meta.at("clips")) {
+      DatasetClip clip;
+      clip.path = c.at("path").get<std::string>();
+      clip.split = c.at("split").get<std::string>();
+      clip.family = c.value("family", "");
+      clip.skeleton_group = c.value("skeleton_group", 0);
+      clip.source_fps = c.value("source_fps", 0.0);
+      clip.source_frames = c.value("source_frames", 0);
+      clip.frames = c.value("frames", 0);
+      clip.windows = c.value("windows", 0);
+      clip.mean_error = c.value("mean_error_m", 0.0);
+      clip.p95_error = c.value("p95_error_m", 0.0);
+      clip.max_error = c.value("max_error_m", 0.0);
+      clip.stature = c.value("stature_m", 0.0);
+      clip.ground = c.value("ground_m", 0.0);
+      clip.refits = c.value("refits", 0);
+      d.clips.push_back(clip);
+    }
+    for (const auto& s : meta.value("skipped", Json::array()))
+      d.skipped.emplace_back(s.at("path").get<std::string>(), s.at("reason").get<std::string>());
+  } catch (const std::exception& e) {
+    return Error(path + ": malformed dataset metadata: " + e.what());
+  }
+  auto floats = [&](const std::string& key, std::vector<float>* out) -> Status {
+    MOJO_ASSIGN_OR_RETURN(NpyArray a, npz.get(key));
+    if (!a.isNumeric()) return Error(path + ": member '" + key + "' is not numeric");
+    *out = a.toFloats();
+    return Status::Ok();
+  };
+  auto doubles = [&](const std::string& key, std::vector<double>* out) -> Status {
+    MOJO_ASSIGN_OR_RETURN(NpyArray a, npz.get(key));
+    if (!a.isNumeric()) return Error(path + ": member '" + key + "' is not numeric");
+    *out = a.toDoubles();
+    return Status::Ok();
+  };
+  auto ints = [&](const std::string& key, std::vector<std::int32_t>* out) -> Status {
+    MOJO_ASSIGN_OR_RETURN(NpyArray a, npz.get(key));
+    if (!a.isNumeric()) return Error(path + ": member '" + key + "' is not numeric");
+    auto v = a.toInt64();
+    out->assign(v.begin(), v.end());
+    return Status::Ok();
+  };
+  d.markers.resize(d.layouts.size());
+  for (std::size_t l = 0; l < d.layouts.size(); ++l)
+    MOJO_RETURN_IF_ERROR(floats("markers_" + d.layouts[l].name, &d.markers[l]));
+  MOJO_RETURN_IF_ERROR(floats("joints", &d.joints));
+  MOJO_RETURN_IF_ERROR(doubles("canonical_rotation", &d.canonical_rotation));
+  MOJO_RETURN_IF_ERROR(doubles("canonical_origin", &d.canonical_origin));
+  MOJO_RETURN_IF_ERROR(floats("betas", &d.betas));
+  MOJO_RETURN_IF_ERROR(floats("trans", &d.trans));
+  MOJO_RETURN_IF_ERROR(floats("poses", &d.poses));
+  MOJO_RETURN_IF_ERROR(ints("window_clip", &d.window_clip));
+  MOJO_RETURN_IF_ERROR(ints("window_start", &d.window_start));
+  MOJO_RETURN_IF_ERROR(ints("window_source_frames", &d.window_source_frames));
+  MOJO_RETURN_IF_ERROR(ints("window_split", &d.window_split));
+  MOJO_RETURN_IF_ERROR(ints("window_mirrored", &d.window_mirrored));
+  MOJO_RETURN_IF_ERROR(floats("window_max_jump", &d.window_max_jump));
+  MOJO_RETURN_IF_ERROR(floats("window_max_accel", &d.window_max_accel));
+  if (auto st = d.validate(); !st.ok()) return Error(path + ": " + st.error().message());
+  for (float v : d.joints) {
+    if (!std::isfinite(v)) return Error(path + ": member 'joints' holds a non-finite value");
+  }
+  return d;
+}
+
+}  // namespace mojo::engine

@@ -1,0 +1,87 @@
+// The MOJO training dataset file (`mojo prepare` writes it, training and evaluation read it): an
+// .npz whose member "meta" is a JSON text (format "mojo-dataset", version 1: body model and its
+// hash, marker layouts, fps, window lengths, splits, clips with their retargeting statistics,
+// skipped clips with reasons, the options used) and whose arrays hold N windows of T frames:
+//   markers_<LAYOUT>  [N, T, M, 3] float32  canonical frame, metres (one per layout)
+//   joints            [N, T, 22, 3] float32 canonical frame, metres (the SMPL body joints)
+//   canonical_rotation [N, 3, 3], canonical_origin [N, 3] float64: canonical = R (world - o),
+//                     world = the body model frame turned Z up (canonical_frame.h)
+//   betas [N, S], trans [N, T, 3], poses [N, T, 3 J] float32: the fitted body, model frame (Y up)
+//   window_clip, window_start [N] int32 (index into meta clips; first frame at the dataset fps)
+//   window_source_frames [N, 2] int32 (first and last frame of the source file covered)
+//   window_split [N] int32 (index into meta splits), window_mirrored [N] int32 (0/1)
+//   window_max_jump [N] float32: largest frame-to-frame marker displacement, metres
+//   window_max_accel [N] float32: largest marker second difference, metres per frame^2
+// numpy reads it: d = np.load(f); json.loads(str(d["meta"])).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/io/error.h"
+
+namespace mojo::engine {
+
+struct DatasetLayout {
+  std::string name;                  // e.g. "CMU41"
+  std::vector<std::string> markers;  // [M] in layout order
+};
+
+struct DatasetClip {
+  std::string path;        // as given on the command line or found in a folder
+  std::string split;       // "train", "validation", "test"
+  std::string family;      // skeleton family used for retargeting
+  int skeleton_group = 0;  // clips of one skeleton (performer) share the fitted shape
+  double source_fps = 0;
+  int source_frames = 0;
+  int frames = 0;                                       // at the dataset fps
+  int windows = 0;                                      // unmirrored windows taken from it
+  double mean_error = 0, p95_error = 0, max_error = 0;  // metres, retargeting joint residuals
+  double stature = 0;                                   // metres, of the fitted body
+  double ground = 0;  // metres: the clip's floor height in the world (Z up); canonical z = 0 there
+  int refits = 0;
+};
+
+struct MotionDataset {
+  static constexpr int kVersion = 1;
+  // Metadata.
+  std::string body_model;       // path or name
+  std::string body_model_hash;  // FNV-1a 64 of the model file, hex
+  int num_joints = 0, num_shapes = 0;
+  double fps = 15;
+  int past_frames = 15, future_frames = 45;
+  int stride = 60;
+  std::vector<DatasetLayout> layouts;
+  std::vector<std::string> joint_names;  // the 22 body joints
+  std::vector<std::string> splits = {"train", "validation", "test"};
+  std::string options_json = "{}";  // the options used (a JSON object text)
+  std::vector<DatasetClip> clips;
+  std::vector<std::pair<std::string, std::string>> skipped;  // (clip, reason)
+  std::string created_by;
+  // Windows.
+  std::vector<std::vector<float>> markers;  // per layout [N * T * M * 3]
+  std::vector<float> joints;                // [N * T * 22 * 3]
+  std::vector<double> canonical_rotation;   // [N * 9] row-major
+  std::vector<double> canonical_origin;     // [N * 3]
+  std::vector<float> betas, trans, poses;   // [N * S], [N * T * 3], [N * T * 3 J]
+  std::vector<std::int32_t> window_clip, window_start, window_source_frames, window_split,
+      window_mirrored;
+  std::vector<float> window_max_jump, window_max_accel;
+
+  int windowFrames() const { return past_frames + future_frames; }
+  int numWindows() const { return static_cast<int>(window_clip.size()); }
+  int layoutIndex(const std::string& name) const;  // -1 when absent
+  int splitIndex(const std::string& name) const;   // -1 when absent
+  // Checks that every array has the size the metadata implies.
+  Status validate() const;
+};
+
+Status writeMotionDataset(const MotionDataset& dataset, const std::string& path);  // atomic
+Expected<MotionDataset> readMotionDataset(const std::string& path);
+
+// FNV-1a 64-bit of bytes, as 16 hex digits.
+std::string fnv1a64Hex(const std::string& bytes);
+
+}  // namespace mojo::engine

@@ -1,0 +1,194 @@
+#include "engine/fit/dataset_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/body/body_model_file.h"
+#include "engine/motion/bvh_writer.h"
+#include "engine/motion/canonical_frame.h"
+#include "tests/engine/fit/walking_clip.h"
+#include "tests/test_util.h"
+
+namespace mojo::engine {
+namespace {
+
+struct Fixture {
+  BodyModel model;
+  MarkerLayout cmu, ssm;
+};
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
+    return Fixture{std::move(loadBodyModel(root + "body/mojo_body.npz")).value(),
+                   std::move(loadMarkerLayout(root + "markers/mojo_body_CMU41.json")).value(),
+                   std::move(loadMarkerLayout(root + "markers/mojo_body_SSM2_67.json")).value()};
+  }();
+  return f;
+}
+
+class DatasetBuilder : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto& f = fixture();
+    std::filesystem::create_directories(dir_.file("clips"));
+    ASSERT_TRUE(
+        writeBvh(test::walkingClip(f.model, 8.5, 30), dir_.file("clips/walk_long.bvh")).ok());
+    ASSERT_TRUE(
+        writeBvh(test::walkingClip(f.model, 2.0, 30), dir_.file("clips/walk_short.bvh")).ok());
+    test::writeFile(dir_.file("clips/broken.bvh"), "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0\n");
+    in_.model = &f.model;
+    in_.model_path = "mojo_body.npz";
+    in_.model_hash = "0";
+    in_.layouts = {&f.cmu, &f.ssm};
+    auto clips = discoverClips({dir_.file("clips")});
+    ASSERT_TRUE(clips.ok()) << clips.error().message();
+    in_.clips = *clips;
+    options_.units = "m";
+    options_.threads = 2;
+  }
+  std::string skipReason(const MotionDataset& d, const std::string& name) {
+    for (const auto& [path, reason] : d.skipped) {
+      if (path.find(name) != std::string::npos) return reason;
+    }
+    return "";
+  }
+  test::TempDir dir_;
+  PrepareInputs in_;
+  PrepareOptions options_;
+};
+
+TEST_F(DatasetBuilder, WindowsInTheCanonicalFrameWithBadClipsSkipped) {
+  auto d = prepareDataset(in_, options_);
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  ASSERT_EQ(d->clips.size(), 1u);
+  EXPECT_NE(d->clips[0].path.find("walk_long"), std::string::npos);
+  // 8.5 s at 15 fps = 128 frames: windows at 0 and 60.
+  ASSERT_EQ(d->numWindows(), 2);
+  EXPECT_EQ(d->window_start[1], 60);
+  EXPECT_EQ(d->window_source_frames[2], 120);  // source frame of 15 fps frame 60 at 30 fps
+  EXPECT_NE(skipReason(*d, "walk_short").find("too short"), std::string::npos);
+  EXPECT_NE(skipReason(*d, "broken"), "");
+  EXPECT_LT(d->clips[0].mean_error, 0.005);  // the skeleton is the body's own
+  EXPECT_EQ(d->clips[0].split, "train");     // matches no rule: --unmatched train
+  const int T = d->windowFrames();
+  for (int w = 0; w < d->numWindows(); ++w) {
+    const float* j0 = d->joints.data() + static_cast<std::size_t>(w) * T * 22 * 3;
+    // Frame 0: pelvis at the horizontal origin, hips along x (right hip at +x), z up.
+    EXPECT_NEAR(j0[0], 0, 1e-5);
+    EXPECT_NEAR(j0[1], 0, 1e-5);
+    EXPECT_GT(j0[2], 0.7);
+    EXPECT_LT(j0[3 * 1 + 0], 0);  // left hip
+    EXPECT_GT(j0[3 * 2 + 0], 0);  // right hip
+    EXPECT_NEAR(j0[3 * 1 + 1], j0[3 * 2 + 1], 1e-5);
+    // Walking forward: the pelvis moves to +y over the window.
+    const float* last = j0 + (T - 1) * 22 * 3;
+    EXPECT_GT(last[1], 2.0);
+    EXPECT_NEAR(last[0], 0, 0.2);
+    EXPECT_LT(d->window_max_jump[w], 0.4);  // feet swing at up to ~4 m/s
+    EXPECT_LT(d->window_max_accel[w], 0.2);
+  }
+  // The canonical transform maps the stored markers back to the world (Z up) body.
+  const auto& f = fixture();
+  BodyPose pose = f.model.restPose();
+  pose.betas.assign(d->betas.begin(), d->betas.begin() + d->num_shapes);
+  pose.translation = Eigen::Vector3d(d->trans[0], d->trans[1], d->trans[2]);
+  for (int k = 0; k < 3 * d->num_joints; ++k) pose.axis_angles[k] = d->poses[k];
+  auto out = f.model.evaluateSubset(pose, f.cmu.vertex_ids);
+  ASSERT_TRUE(out.ok());
+  CanonicalFrame frame;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) frame.rotation(r, c) = d->canonical_rotation[3 * r + c];
+  frame.origin =
+      Eigen::Vector3d(d->canonical_origin[0], d->canonical_origin[1], d->canonical_origin[2]);
+  for (int m = 0; m < f.cmu.size(); ++m) {
+    const Eigen::Vector3d c = frame.toCanonical(yUpToZUp() * out->vertices[m]);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], d->markers[0][3 * m + k], 2e-4);
+  }
+}
+
+TEST_F(DatasetBuilder, MirroredCopiesSwapSidesAndStrideOverlaps) {
+  options_.mirror = true;
+  options_.stride = 30;
+  auto d = prepareDataset(in_, options_);
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  // 128 frames, stride 30: starts 0, 30, 60 -> 3 windows, and 3 mirrored.
+  ASSERT_EQ(d->numWindows(), 6);
+  int mirrored = 0;
+  for (int w = 0; w < 6; ++w) mirrored += d->window_mirrored[w];
+  EXPECT_EQ(mirrored, 3);
+  EXPECT_EQ(d->clips[0].windows, 3);
+  // Window 3 mirrors window 0: its left hip follows the original right hip with x negated.
+  const int T = d->windowFrames();
+  ASSERT_EQ(d->window_mirrored[3], 1);
+  ASSERT_EQ(d->window_start[3], 0);
+  const float* a = d->joints.data();
+  const float* b = d->joints.data() + 3ul * T * 22 * 3;
+  double worst = 0;
+  for (int t = 0; t < T; ++t) {
+    for (auto [l, r] : {std::pair{1, 2}, {16, 17}, {20, 21}, {7, 8}}) {
+      const float* ar = a + (t * 22 + r) * 3;
+      const float* bl = b + (t * 22 + l) * 3;
+      worst = std::max({worst, double(std::abs(-ar[0] - bl[0])), double(std::abs(ar[1] - bl[1])),
+                        double(std::abs(ar[2] - bl[2]))});
+    }
+  }
+  EXPECT_LT(worst, 0.01);  // metres: the built-in body is symmetric to mesh precision
+}
+
+TEST_F(DatasetBuilder, SplitRulesAndCancellation) {
+  SplitRules rules;
+  rules.rules = {{"*walk_long*", "validation", ""}};
+  rules.unmatched = "";
+  in_.split = rules;
+  auto d = prepareDataset(in_, options_);
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  EXPECT_EQ(d->clips[0].split, "validation");
+  EXPECT_EQ(d->window_split[0], d->splitIndex("validation"));
+  EXPECT_NE(skipReason(*d, "walk_short").find("excluded"), std::string::npos);
+
+  std::atomic<bool> cancel{true};
+  auto stopped = prepareDataset(in_, options_, {}, &cancel);
+  ASSERT_FALSE(stopped.ok());
+  EXPECT_NE(stopped.error().message().find("cancelled"), std::string::npos);
+}
+
+TEST_F(DatasetBuilder, RoundTripThroughTheFile) {
+  auto d = prepareDataset(in_, options_);
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  const std::string path = dir_.file("data.npz");
+  ASSERT_TRUE(writeMotionDataset(*d, path).ok());
+  auto back = readMotionDataset(path);
+  ASSERT_TRUE(back.ok()) << back.error().message();
+  EXPECT_EQ(back->numWindows(), d->numWindows());
+  EXPECT_EQ(back->layouts.size(), 2u);
+  EXPECT_EQ(back->layouts[1].name, fixture().ssm.name);
+  EXPECT_EQ(back->markers[1], d->markers[1]);
+  EXPECT_EQ(back->joints, d->joints);
+  EXPECT_EQ(back->clips[0].path, d->clips[0].path);
+  EXPECT_EQ(back->skipped.size(), d->skipped.size());
+  EXPECT_DOUBLE_EQ(back->canonical_origin[1], d->canonical_origin[1]);
+}
+
+TEST_F(DatasetBuilder, InvalidInputsAreRefused) {
+  PrepareOptions bad = options_;
+  bad.fps = 0;
+  EXPECT_FALSE(prepareDataset(in_, bad).ok());
+  bad = options_;
+  bad.max_marker_jump = -1;
+  EXPECT_FALSE(prepareDataset(in_, bad).ok());
+  PrepareInputs none = in_;
+  none.layouts.clear();
+  EXPECT_FALSE(prepareDataset(none, options_).ok());
+  none = in_;
+  none.clips.clear();
+  EXPECT_FALSE(prepareDataset(none, options_).ok());
+  none = in_;
+  none.model = nullptr;
+  EXPECT_FALSE(prepareDataset(none, options_).ok());
+}
+
+}  // namespace
+}  // namespace mojo::engine

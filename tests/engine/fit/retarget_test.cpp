@@ -1,0 +1,95 @@
+#include "engine/fit/retarget.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "engine/body/body_model_file.h"
+#include "tests/engine/fit/walking_clip.h"
+
+namespace mojo::engine {
+namespace {
+
+const BodyModel& builtin() {
+  static const BodyModel m =
+      std::move(loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz")).value();
+  return m;
+}
+
+std::vector<JointCorrespondence> identityPairs() {
+  std::vector<JointCorrespondence> pairs;
+  for (int j = 0; j < 22; ++j) pairs.push_back({j, j, 1.0});
+  return pairs;
+}
+
+TEST(Retarget, FrameFitMatchesTheCeresWindowFit) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const BodyModel& m = builtin();
+  BodyPose truth = m.restPose();
+  for (int j = 1; j < 22; ++j)
+    for (int k = 0; k < 3; ++k) truth.axis_angles[3 * j + k] = 0.25 * n(rng);
+  truth.axis_angles[1] = 2.5;  // facing almost backwards
+  truth.translation = Eigen::Vector3d(0.4, 0.05, -1.0);
+  auto out = m.evaluateSubset(truth, {});
+  std::vector<Eigen::Vector3d> targets(out->joints.begin(), out->joints.begin() + 22);
+  const auto pairs = identityPairs();
+  // From the torso alignment (the way the first frame of a clip starts).
+  const BodyPose start = alignedRestPose(m, pairs, targets, {});
+  // Its global orientation is within a radian of the truth's (the spine is bent at random).
+  auto rot = [](const std::vector<double>& a) {
+    const Eigen::Vector3d v(a[0], a[1], a[2]);
+    return Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+  };
+  EXPECT_LT(Eigen::AngleAxisd(rot(start.axis_angles).transpose() * rot(truth.axis_angles)).angle(),
+            1.0);
+  JointFitOptions o;
+  o.pose_prior_weight = 1e-7;
+  auto fast = fitJointsFrame(m, pairs, targets, start, o);
+  ASSERT_TRUE(fast.ok()) << fast.error().message();
+  EXPECT_LT(fast->mean_error, 1e-3);
+  EXPECT_LT(fast->p95_error, 3e-3);
+  o.fit_shape = false;
+  auto slow = fitJointsWindow(m, pairs, {targets}, {start}, o);
+  ASSERT_TRUE(slow.ok());
+  EXPECT_NEAR(fast->mean_error, slow->mean_error, 1e-3);
+  // Bad input.
+  EXPECT_FALSE(fitJointsFrame(m, pairs, {}, start, o).ok());
+  targets[3].x() = NAN;
+  EXPECT_FALSE(fitJointsFrame(m, pairs, targets, start, o).ok());
+}
+
+TEST(Retarget, WalkingClipThroughShapeAndFrames) {
+  const BodyModel& m = builtin();
+  const Clip clip = test::walkingClip(m, 3.0, 15);
+  auto targets = retargetTargets(clip, m);
+  ASSERT_TRUE(targets.ok()) << targets.error().message();
+  EXPECT_EQ(targets->family, "SMPL joints (AMASS)");
+  EXPECT_EQ(targets->frames.size(), 46u);
+  RetargetOptions o;
+  auto betas = fitRetargetShape(m, {&*targets}, o);
+  ASSERT_TRUE(betas.ok()) << betas.error().message();
+  for (double b : *betas) EXPECT_LT(std::abs(b), 0.2);  // the clip is the mean body
+  auto fit = retargetFrames(m, *targets, *betas, o);
+  ASSERT_TRUE(fit.ok()) << fit.error().message();
+  EXPECT_EQ(fit->poses.size(), 46u);
+  EXPECT_LT(fit->mean_error, 0.004);
+  EXPECT_LT(fit->max_error, 0.02);
+  EXPECT_EQ(fit->refits, 0);
+  RetargetOptions bad;
+  bad.shape_frames = 0;
+  EXPECT_FALSE(fitRetargetShape(m, {&*targets}, bad).ok());
+  EXPECT_FALSE(fitRetargetShape(m, {}, o).ok());
+}
+
+TEST(Retarget, SkeletonSignatureFollowsBoneLengths) {
+  const BodyModel& m = builtin();
+  Clip a = test::walkingClip(m, 1.0, 15), b = a;
+  EXPECT_EQ(skeletonSignature(a.skeleton), skeletonSignature(b.skeleton));
+  b.skeleton.mutableJoint(4).offset.y() -= 0.01;
+  EXPECT_NE(skeletonSignature(a.skeleton), skeletonSignature(b.skeleton));
+}
+
+}  // namespace
+}  // namespace mojo::engine
