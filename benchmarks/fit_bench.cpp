@@ -6,8 +6,10 @@
 
 #include <random>
 
+#include "benchmarks/synthetic_smplx.h"
 #include "engine/body/builtin_body.h"
 #include "engine/fit/marker_fit.h"
+#include "engine/util/thread_pool.h"
 
 namespace {
 
@@ -41,7 +43,69 @@ void BM_ProjectionFitWarmStart(benchmark::State& state) {
   state.counters["rmse_mm"] = benchmark::Counter(fit->rmse * 1e3);
   state.counters["iterations"] = benchmark::Counter(iterations);
 }
-BENCHMARK(BM_ProjectionFitWarmStart)->Arg(41)->Arg(67)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProjectionFitWarmStart)
+    ->Arg(41)
+    ->Arg(67)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// K samples at once, as the recursive projection runs them (one frame of every sample), on a pool
+// of state.range(1) threads. Reported per sample.
+void BM_ProjectionFitBatch(benchmark::State& state) {
+  const MarkerLayout& layout = builtin().cmu41;
+  const int K = static_cast<int>(state.range(0));
+  ThreadPool pool(static_cast<int>(state.range(1)));
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<std::vector<Eigen::Vector3d>> targets;
+  std::vector<BodyPose> inits;
+  for (int k = 0; k < K; ++k) {
+    BodyPose truth = model().restPose();
+    for (int i = 3; i < 3 * model().numJoints(); ++i) truth.axis_angles[i] = 0.25 * n(rng);
+    targets.push_back(model().evaluateSubset(truth, layout.vertex_ids)->vertices);
+    for (int i = 0; i < 66; ++i) truth.axis_angles[i] += 0.05 * n(rng);
+    inits.push_back(truth);
+  }
+  for (auto _ : state) {
+    auto fits = fitMarkersBatch(model(), layout, targets, inits, {}, &pool);
+    benchmark::DoNotOptimize(fits.data());
+  }
+  state.SetItemsProcessed(state.iterations() * K);
+}
+BENCHMARK(BM_ProjectionFitBatch)
+    ->Args({50, 1})
+    ->Args({50, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The same fit on a 10,475-vertex, 55-joint model of SMPL-X's size: with pose correctives (Ceres
+// and automatic differentiation, the SMPL-X path) and without (the analytic path).
+void BM_ProjectionFitSmplxSized(benchmark::State& state) {
+  const bool correctives = state.range(0) != 0;
+  static const BodyModel with =
+      std::move(BodyModel::fromArrays(mojo::bench::smplxSizedArrays(builtin(), true))).value();
+  static const BodyModel without =
+      std::move(BodyModel::fromArrays(mojo::bench::smplxSizedArrays(builtin(), false))).value();
+  const BodyModel& m = correctives ? with : without;
+  MarkerLayout layout = builtin().cmu41;
+  for (int i = 0; i < layout.size(); ++i) layout.vertex_ids[i] = i;  // markers are vertices 0..40
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n(0.0, 1.0);
+  BodyPose truth = m.restPose();
+  for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.25 * n(rng);
+  auto markers = m.evaluateSubset(truth, layout.vertex_ids)->vertices;
+  BodyPose init = truth;
+  for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
+  double rmse = 0;
+  for (auto _ : state) {
+    auto fit = fitMarkers(m, layout, markers, init);
+    rmse = fit->rmse;
+    benchmark::DoNotOptimize(fit->pose.axis_angles.data());
+  }
+  state.counters["rmse_mm"] = benchmark::Counter(rmse * 1e3);
+}
+BENCHMARK(BM_ProjectionFitSmplxSized)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -18,5 +18,6 @@ int runInfoCommand(const std::vector<std::string>& args);
 int runBodyCommand(const std::vector<std::string>& args);
 int runFitCommand(const std::vector<std::string>& args);
 int runPrepareCommand(const std::vector<std::string>& args);
+int runPriorCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

@@ -24,6 +24,8 @@ const std::vector<CliCommand>& cliCommands() {
       {"prepare",
        "mocap clips -> a MOJO dataset: retargeted markers and joints in canonical windows",
        runPrepareCommand},
+      {"prior", "learn the projection's pose prior (Gaussian + joint limits) from a dataset",
+       runPriorCommand},
   };
   return kCommands;
 }

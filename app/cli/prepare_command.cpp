@@ -158,6 +158,23 @@ void printSummary(const engine::MotionDataset& d, double seconds, const std::str
                 1e3 * percentile(ground, 0.5), jumps.empty() ? 0.0 : percentile(jumps, 1.0),
                 deformation);
   }
+  // Per skeleton (performer): one fitted shape each.
+  std::map<int, std::vector<int>> by_group;
+  for (std::size_t c = 0; c < d.clips.size(); ++c)
+    by_group[d.clips[c].skeleton_group].push_back(static_cast<int>(c));
+  std::printf("\nper skeleton (one fitted shape per performer's skeleton):\n");
+  std::printf("  %-5s %-34s %5s %10s %9s %9s\n", "group", "first clip", "clips", "stature m",
+              "mean mm", "p95 mm");
+  for (const auto& [g, clips] : by_group) {
+    double mean = 0;
+    std::vector<double> p95;
+    for (int c : clips) mean += d.clips[c].mean_error, p95.push_back(d.clips[c].p95_error);
+    std::string first =
+        d.clips[clips[0]].path.substr(std::min(root.size(), d.clips[clips[0]].path.size()));
+    if (first.size() > 34) first = "..." + first.substr(first.size() - 31);
+    std::printf("  %-5d %-34s %5zu %10.3f %9.1f %9.1f\n", g, first.c_str(), clips.size(),
+                d.clips[clips[0]].stature, 1e3 * mean / clips.size(), 1e3 * percentile(p95, 0.5));
+  }
   if (!d.skipped.empty()) {
     std::map<std::string, int> reasons;
     for (const auto& [path, reason] : d.skipped) {

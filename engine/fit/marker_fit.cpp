@@ -8,6 +8,7 @@
 
 #include "engine/body/body_model_eval.h"
 #include "engine/fit/pose_prior.h"
+#include "engine/util/thread_pool.h"
 
 namespace mojo::engine {
 namespace {
@@ -281,6 +282,31 @@ Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout&
   }
   MOJO_RETURN_IF_ERROR(measureMarkerErrors(model, layout, targets, &result));
   return result;
+}
+
+std::vector<Expected<MarkerFitResult>> fitMarkersBatch(
+    const BodyModel& model, const MarkerLayout& layout,
+    const std::vector<std::vector<Eigen::Vector3d>>& targets, const std::vector<BodyPose>& inits,
+    const MarkerFitOptions& options, ThreadPool* pool) {
+  std::vector<Expected<MarkerFitResult>> out(targets.size(),
+                                             Expected<MarkerFitResult>(Error("not fitted")));
+  if (inits.size() != targets.size()) {
+    for (auto& r : out) r = Error("fit batch: one initial pose per target set expected");
+    return out;
+  }
+  auto one = [&](std::size_t i) {
+    try {
+      out[i] = fitMarkers(model, layout, targets[i], inits[i], options);
+    } catch (const std::exception& e) {  // Ceres or Eigen failures stay in their slot
+      out[i] = Error(std::string("fit: ") + e.what());
+    }
+  };
+  if (pool) {
+    pool->parallelFor(targets.size(), one);
+  } else {
+    for (std::size_t i = 0; i < targets.size(); ++i) one(i);
+  }
+  return out;
 }
 
 }  // namespace mojo::engine

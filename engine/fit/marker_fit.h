@@ -51,4 +51,14 @@ Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout&
                                      const std::vector<Eigen::Vector3d>& targets,
                                      const BodyPose& init, const MarkerFitOptions& options = {});
 
+class ThreadPool;
+
+// Many independent fits (samples or sequences) on a thread pool: result i fits targets[i] from
+// inits[i]. A fit that fails (a diverging sample, non-finite targets) is reported in its own
+// slot; the others are unaffected. `pool` may be null (runs on the caller).
+std::vector<Expected<MarkerFitResult>> fitMarkersBatch(
+    const BodyModel& model, const MarkerLayout& layout,
+    const std::vector<std::vector<Eigen::Vector3d>>& targets, const std::vector<BodyPose>& inits,
+    const MarkerFitOptions& options, ThreadPool* pool);
+
 }  // namespace mojo::engine

@@ -26,93 +26,107 @@ Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& theta) {
          (a - std::sin(a)) / (a * a * a) * k * k;
 }
 
+// The posed skeleton of one parameter vector, shared by every point: per joint its world
+// rotation, its centre, and the derivative map M_k = Rw_parent R_k Jr(theta_k) (a change d of joint
+// k's axis-angle turns its subtree by the angle vector M_k d about the centre).
+struct Kinematics {
+  std::vector<Eigen::Matrix3d> world, turn;
+  std::vector<Eigen::Vector3d> centre;
+
+  void compute(const std::vector<int>& parents, const std::vector<Eigen::Vector3d>& joints,
+               const double* x, bool derivatives) {
+    const std::size_t J = parents.size();
+    world.resize(J), centre.resize(J), turn.resize(J);
+    for (std::size_t j = 0; j < J; ++j) {
+      double r[9];
+      const double* th = x + 3 + 3 * j;
+      axisAngleToMatrix(th, r);
+      const Eigen::Matrix3d local =
+          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r);
+      const int p = parents[j];
+      if (p < 0) {
+        world[j] = local;
+        centre[j] = joints[j];
+      } else {
+        world[j] = world[p] * local;
+        centre[j] = centre[p] + world[p] * (joints[j] - joints[p]);
+      }
+      if (derivatives) {
+        turn[j] = (p < 0 ? Eigen::Matrix3d::Identity() : world[p]) * local *
+                  rightJacobian(Eigen::Vector3d(th[0], th[1], th[2]));
+      }
+    }
+  }
+};
+
 // One point's residual (3) and its Jacobian blocks: the translation (identity), then the
 // axis-angle of every joint on the point's kinematic chain (the ancestors of its skinning
-// joints). A change d of joint k's axis-angle turns its subtree by w = Rw_parent R_k Jr(theta_k) d
-// about the joint centre c_k, so the point moves by sum_j w_ij (w x (y_ij - c_k)) over its joints
-// j below k.
+// joints). Joint k's change turns the point by w = M_k d about c_k, so the point moves by
+// sum_j w_ij (w x (y_ij - c_k)) over its skinning joints j below k.
 class PointCost {
  public:
   PointCost(const std::vector<int>& parents, const std::vector<Eigen::Vector3d>& rest_joints,
             const SkinnedPoint& p)
-      : parents_(parents),
-        joints_(rest_joints),
-        point_(p.rest),
-        target_(p.target),
-        scale_(p.scale) {
+      : target_(p.target), scale_(p.scale) {
     std::vector<bool> on_chain(parents.size(), false);
     for (const auto& [j, w] : p.weights) {
-      for (int a = j; a >= 0; a = parents_[a]) on_chain[a] = true;
+      for (int a = j; a >= 0; a = parents[a]) on_chain[a] = true;
     }
     for (std::size_t j = 0; j < parents.size(); ++j) {
       if (on_chain[j]) chain_.push_back(static_cast<int>(j));  // parents before children
     }
-    slot_.assign(parents.size(), -1);
-    for (std::size_t c = 0; c < chain_.size(); ++c) slot_[chain_[c]] = static_cast<int>(c);
-    for (const auto& [j, w] : p.weights) weights_.emplace_back(slot_[j], w);
-    MOJO_CHECK(chain_.size() <= kMaxChain && weights_.size() <= kMaxWeights);
+    MOJO_CHECK(chain_.size() <= kMaxChain && p.weights.size() <= kMaxWeights);
+    for (const auto& [j, w] : p.weights) {
+      Weight q;
+      q.joint = j;
+      q.weight = w;
+      q.offset = p.rest - rest_joints[j];
+      // Chain slots of j's ancestors (j included): bit c set when chain_[c] is above j.
+      for (std::size_t c = 0; c < chain_.size(); ++c) {
+        for (int a = j; a >= 0; a = parents[a]) {
+          if (a == chain_[c]) q.above |= (1ull << c);
+        }
+      }
+      weights_.push_back(q);
+    }
   }
   const std::vector<int>& chain() const { return chain_; }
 
-  // x: translation [3] then all joints' axis-angles [3 J]. jac: 1 + chain blocks of 3x3 row-major.
-  void evaluate(const double* x, double* residual, double (*jac)[9]) const {
-    const int n = static_cast<int>(chain_.size());
-    Eigen::Matrix3d local[kMaxChain], world[kMaxChain];
-    Eigen::Vector3d centre[kMaxChain];
-    int parent_slot[kMaxChain];
-    for (int c = 0; c < n; ++c) {
-      const int j = chain_[c];
-      double r[9];
-      axisAngleToMatrix(x + 3 + 3 * j, r);
-      local[c] = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r);
-      const int p = parents_[j] < 0 ? -1 : slot_[parents_[j]];
-      parent_slot[c] = p;
-      if (p < 0) {
-        world[c] = local[c];
-        centre[c] = joints_[j];
-      } else {
-        world[c] = world[p] * local[c];
-        centre[c] = centre[p] + world[p] * (joints_[j] - joints_[parents_[j]]);
-      }
-    }
+  // jac: 1 + chain blocks of 3x3 row-major.
+  void evaluate(const Kinematics& k, const double* x, double* residual, double (*jac)[9]) const {
     Eigen::Vector3d y[kMaxWeights];
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
     for (std::size_t q = 0; q < weights_.size(); ++q) {
-      const int c = weights_[q].first;
-      y[q] = world[c] * (point_ - joints_[chain_[c]]) + centre[c];
-      v += weights_[q].second * y[q];
+      const int j = weights_[q].joint;
+      y[q] = k.world[j] * weights_[q].offset + k.centre[j];
+      v += weights_[q].weight * y[q];
     }
     const Eigen::Vector3d r = scale_ * (v + Eigen::Vector3d(x[0], x[1], x[2]) - target_);
-    for (int k = 0; k < 3; ++k) residual[k] = r[k];
+    for (int i = 0; i < 3; ++i) residual[i] = r[i];
     if (!jac) return;
-    for (int k = 0; k < 9; ++k) jac[0][k] = (k % 4 == 0) ? scale_ : 0.0;
-    for (int c = 0; c < n; ++c) {
+    for (int i = 0; i < 9; ++i) jac[0][i] = (i % 4 == 0) ? scale_ : 0.0;
+    for (std::size_t c = 0; c < chain_.size(); ++c) {
+      const int j = chain_[c];
       Eigen::Vector3d d = Eigen::Vector3d::Zero();
       for (std::size_t q = 0; q < weights_.size(); ++q) {
-        for (int a = weights_[q].first; a >= 0;
-             a = parent_slot[a]) {  // c an ancestor of q's joint?
-          if (a == c) {
-            d += weights_[q].second * (y[q] - centre[c]);
-            break;
-          }
-        }
+        if (weights_[q].above & (1ull << c)) d += weights_[q].weight * (y[q] - k.centre[j]);
       }
-      const int p = parent_slot[c];
-      const double* th = x + 3 + 3 * chain_[c];
-      const Eigen::Matrix3d m = (p < 0 ? Eigen::Matrix3d::Identity() : world[p]) * local[c] *
-                                rightJacobian(Eigen::Vector3d(th[0], th[1], th[2]));
       Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> out(jac[1 + c]);
-      out = -scale_ * skew(d) * m;
+      out = -scale_ * skew(d) * k.turn[j];
     }
   }
 
  private:
-  const std::vector<int>& parents_;
-  const std::vector<Eigen::Vector3d>& joints_;
-  Eigen::Vector3d point_, target_;
+  struct Weight {
+    int joint = 0;
+    double weight = 0;
+    Eigen::Vector3d offset;        // rest point - rest joint
+    unsigned long long above = 0;  // chain slots of the joint and its ancestors
+  };
+  Eigen::Vector3d target_;
   double scale_;
-  std::vector<int> chain_, slot_;
-  std::vector<std::pair<int, double>> weights_;  // (chain slot, weight)
+  std::vector<int> chain_;
+  std::vector<Weight> weights_;
 };
 
 }  // namespace
@@ -142,6 +156,7 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
   costs.reserve(problem.points.size());
   const auto& parents = model.arrays().parents;
   for (const auto& p : problem.points) costs.emplace_back(parents, problem.rest_joints, p);
+  Kinematics kin;
 
   const int N = 3 + 3 * J;
   Eigen::VectorXd x(N);
@@ -152,10 +167,11 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
   auto cost = [&](const Eigen::VectorXd& v, Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr,
                   const std::vector<int>* index) {
     double c = 0;
+    kin.compute(parents, problem.rest_joints, v.data(), jtj != nullptr);
     for (const PointCost& pc : costs) {
       const auto& chain = pc.chain();
       double r[3];
-      pc.evaluate(v.data(), r, jtj ? jac : nullptr);
+      pc.evaluate(kin, v.data(), r, jtj ? jac : nullptr);
       c += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
       if (!jtj) continue;
       // Active columns of this point: translation (always active) and its chain joints.

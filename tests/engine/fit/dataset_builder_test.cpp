@@ -48,6 +48,7 @@ class DatasetBuilder : public ::testing::Test {
     in_.clips = *clips;
     options_.units = "m";
     options_.threads = 2;
+    options_.retarget.shape_frames = 8;  // fast enough for the sanitizer build
   }
   std::string skipReason(const MotionDataset& d, const std::string& name) {
     for (const auto& [path, reason] : d.skipped) {

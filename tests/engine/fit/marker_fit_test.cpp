@@ -7,6 +7,7 @@
 #include <random>
 
 #include "engine/body/body_model_file.h"
+#include "engine/util/thread_pool.h"
 
 namespace mojo::engine {
 namespace {
@@ -154,6 +155,39 @@ TEST(MarkerFit, BadInput) {
   BodyPose short_pose = m.restPose();
   short_pose.axis_angles.resize(6);
   EXPECT_FALSE(fitMarkers(m, setup().cmu41, markers, short_pose).ok());
+}
+
+TEST(MarkerFit, BatchOnAThreadPoolKeepsFailuresInTheirSlot) {
+  const auto& s = setup();
+  std::mt19937 rng(11);
+  std::vector<std::vector<Eigen::Vector3d>> targets;
+  std::vector<BodyPose> inits, truths;
+  for (int k = 0; k < 6; ++k) {
+    BodyPose truth = randomTruth(&rng);
+    targets.push_back(s.model.evaluateSubset(truth, s.cmu41.vertex_ids)->vertices);
+    BodyPose init = truth;
+    for (int i = 3; i < 66; ++i) init.axis_angles[i] += 0.05;
+    inits.push_back(init);
+  }
+  targets[3][5].x() = std::nan("");
+  ThreadPool pool(2);
+  auto fits = fitMarkersBatch(s.model, s.cmu41, targets, inits, {}, &pool);
+  ASSERT_EQ(fits.size(), 6u);
+  for (int k = 0; k < 6; ++k) {
+    if (k == 3) {
+      ASSERT_FALSE(fits[k].ok());
+      EXPECT_NE(fits[k].error().message().find("not finite"), std::string::npos);
+    } else {
+      ASSERT_TRUE(fits[k].ok()) << k;
+      EXPECT_LT(fits[k]->rmse, 1e-3);
+      // The same as a fit on the caller's thread.
+      auto single = fitMarkers(s.model, s.cmu41, targets[k], inits[k]);
+      EXPECT_EQ(single->pose.axis_angles, fits[k]->pose.axis_angles);
+    }
+  }
+  inits.pop_back();
+  for (const auto& f : fitMarkersBatch(s.model, s.cmu41, targets, inits, {}, nullptr))
+    EXPECT_FALSE(f.ok());
 }
 
 }  // namespace

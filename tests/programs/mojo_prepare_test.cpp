@@ -1,0 +1,105 @@
+// `mojo prepare` and `mojo prior` as a user runs them: the demo clip to a dataset, the prior
+// learned from it, bad options, and Ctrl-C leaving nothing behind.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "engine/fit/pose_prior.h"
+#include "engine/motion/motion_dataset.h"
+#include "tests/programs/run_program.h"
+#include "tests/test_util.h"
+
+namespace {
+
+using mojo::test::run;
+const std::string kDemo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+
+TEST(MojoPrepare, DemoClipToDatasetAndPrior) {
+  mojo::test::TempDir dir;
+  auto r = run("prepare " + kDemo + " --mirror --out " + dir.file("demo.npz"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("windows"), std::string::npos);
+  auto d = mojo::engine::readMotionDataset(dir.file("demo.npz"));
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  EXPECT_EQ(d->clips.size(), 1u);
+  EXPECT_EQ(d->numWindows(), 2 * d->clips[0].windows);
+  EXPECT_GE(d->clips[0].windows, 1);
+  EXPECT_EQ(d->layouts.size(), 2u);
+  EXPECT_NE(d->created_by.find("--mirror"), std::string::npos);
+  auto p = run("prior " + dir.file("demo.npz") + " --out " + dir.file("prior.json"));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  auto prior = mojo::engine::loadPosePrior(dir.file("prior.json"));
+  ASSERT_TRUE(prior.ok()) << prior.error().message();
+  EXPECT_EQ(prior->numJoints(), d->num_joints);
+  EXPECT_EQ(prior->body_model, d->body_model_hash);
+  auto empty = run("prior " + dir.file("demo.npz") + " --split test --out " + dir.file("p2.json"));
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_NE(empty.output.find("holds no windows"), std::string::npos);
+  EXPECT_EQ(run("prior " + dir.file("demo.npz") + " --split holdout --out " + dir.file("p2.json"))
+                .exit_code,
+            2);
+}
+
+TEST(MojoPrepare, BadInputAndOptions) {
+  mojo::test::TempDir dir;
+  EXPECT_EQ(run("prepare " + kDemo).exit_code, 2);  // no --out
+  EXPECT_EQ(run("prepare " + kDemo + " --out x.npz --fps 0").exit_code, 2);
+  EXPECT_EQ(run("prepare " + kDemo + " --out x.npz --past 2.5").exit_code, 2);
+  EXPECT_EQ(run("prepare " + kDemo + " --out x.npz --layouts NOPE").exit_code, 2);
+  EXPECT_EQ(run("prepare " + kDemo + " --out x.npz --ground sky").exit_code, 2);
+  auto missing = run("prepare " + dir.file("none.bvh") + " --out " + dir.file("x.npz"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("none.bvh"), std::string::npos);
+  // Only a clip too short for one window: an error, and no file.
+  mojo::test::writeFile(dir.file("short.bvh"),
+                        "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition "
+                        "Zposition Zrotation Xrotation Yrotation\n End Site\n {\n  OFFSET 0 10 0\n "
+                        "}\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n0 0 0 0 0 0\n0 0 0 0 0 0\n");
+  auto none = run("prepare " + dir.file("short.bvh") + " --out " + dir.file("x.npz"));
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.output.find("nothing written"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("x.npz")));
+  // An existing file is replaced only by a complete dataset.
+  mojo::test::writeFile(dir.file("keep.npz"), "precious");
+  run("prepare " + dir.file("short.bvh") + " --out " + dir.file("keep.npz"));
+  std::ifstream in(dir.file("keep.npz"));
+  std::string kept((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(kept, "precious");
+}
+
+TEST(MojoPrepare, InterruptWritesNothing) {
+  mojo::test::TempDir dir;
+  std::filesystem::create_directories(dir.file("clips"));
+  for (int i = 0; i < 30; ++i)
+    std::filesystem::copy_file(kDemo, dir.file("clips/c" + std::to_string(i) + ".bvh"));
+  const std::string out = dir.file("out.npz");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string clips = dir.file("clips");
+    const int null_fd = open("/dev/null", O_WRONLY);
+    dup2(null_fd, 1);
+    dup2(null_fd, 2);
+    execl(MOJO_BINARY, MOJO_BINARY, "prepare", clips.c_str(), "--threads", "1", "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find("out.npz"), std::string::npos) << e.path();
+}
+
+}  // namespace
