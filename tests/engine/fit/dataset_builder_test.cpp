@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/body/body_model_file.h"
+#include "engine/io/npz.h"
 #include "engine/motion/bvh_writer.h"
 #include "engine/motion/canonical_frame.h"
 #include "tests/engine/fit/walking_clip.h"
@@ -171,6 +172,49 @@ TEST_F(DatasetBuilder, RoundTripThroughTheFile) {
   EXPECT_EQ(back->clips[0].path, d->clips[0].path);
   EXPECT_EQ(back->skipped.size(), d->skipped.size());
   EXPECT_DOUBLE_EQ(back->canonical_origin[1], d->canonical_origin[1]);
+}
+
+TEST_F(DatasetBuilder, AmassClipsEvaluatedWithTheGivenModel) {
+  // An AMASS-style file (Z up, SMPL-H pose layout) of the walk; the built-in body stands in for
+  // the user's SMPL-X file it would be evaluated with.
+  const int T = 130;
+  std::vector<double> poses(T * 156, 0.0), trans(T * 3);
+  const Eigen::Matrix3d up =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (int f = 0; f < T; ++f) {
+    auto p = test::walkPose(f / 15.0, 0.0);
+    for (int k = 3; k < 66; ++k) poses[f * 156 + k] = p[k];
+    const Eigen::AngleAxisd g(up *
+                              Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()).toRotationMatrix());
+    for (int k = 0; k < 3; ++k) poses[f * 156 + k] = (g.angle() * g.axis())[k];
+    trans[3 * f] = 0.05 * f, trans[3 * f + 1] = 0.02 * f, trans[3 * f + 2] = 0.0;
+  }
+  NpzFile npz;
+  npz.set("poses", makeNpyArray(poses, {T, 156}));
+  npz.set("trans", makeNpyArray(trans, {T, 3}));
+  npz.set("betas", makeNpyArray(std::vector<double>(16, 0.0), {16}));
+  npz.set("mocap_framerate", makeNpyArray(std::vector<double>{15.0}, {}));
+  npz.set("gender", makeNpyString("neutral"));
+  std::filesystem::create_directories(dir_.file("amass"));
+  ASSERT_TRUE(npz.write(dir_.file("amass/walk_poses.npz")).ok());
+  PrepareInputs in = in_;
+  auto clips = discoverClips({dir_.file("amass")});
+  ASSERT_TRUE(clips.ok());
+  in.clips = *clips;
+  auto without = prepareDataset(in, options_);
+  ASSERT_TRUE(without.ok());
+  EXPECT_EQ(without->numWindows(), 0);  // the clip needs --amass-model
+  EXPECT_NE(skipReason(*without, "walk_poses").find("--amass-model"), std::string::npos);
+  options_.amass_model = std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz";
+  auto d = prepareDataset(in, options_);
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  ASSERT_EQ(d->numWindows(), 2);
+  EXPECT_EQ(d->clips[0].family, "SMPL joints (AMASS)");
+  EXPECT_LT(d->clips[0].mean_error, 0.005);
+  const float* j0 = d->joints.data();
+  EXPECT_NEAR(j0[0], 0, 1e-5);
+  EXPECT_LT(j0[3], 0);    // left hip at -x
+  EXPECT_GT(j0[2], 0.7);  // Z up
 }
 
 TEST_F(DatasetBuilder, InvalidInputsAreRefused) {
