@@ -1,0 +1,134 @@
+#include "model/cvae.h"
+
+#include "model/dct_basis.h"
+
+namespace mojo::model {
+
+torch::nn::Sequential tanhMlp(int in, const std::vector<int>& widths) {
+  torch::nn::Sequential s;
+  for (int w : widths) {
+    s->push_back(torch::nn::Linear(in, w));
+    s->push_back(torch::nn::Tanh());
+    in = w;
+  }
+  return s;
+}
+
+int64_t parameterCount(const torch::nn::Module& module) {
+  int64_t n = 0;
+  for (const auto& p : module.parameters()) n += p.numel();
+  return n;
+}
+
+CvaeImpl::CvaeImpl(const CvaeOptions& o) : options_(o) {
+  TORCH_CHECK(o.validate().ok(), "invalid CVAE options: ", o.validate().error().message());
+  const int D = o.input_dims, H = o.hidden, L = o.latent_dims;
+  past_ = register_module("past_encoder", torch::nn::GRU(torch::nn::GRUOptions(D, H)));
+  future_ = register_module("future_encoder", torch::nn::GRU(torch::nn::GRUOptions(D, H)));
+  encoder_mlp_ = register_module("encoder_mlp", tanhMlp(2 * H, o.encoder_mlp));
+  mu_ = register_module("mu", torch::nn::Linear(o.encoder_mlp.back(), L));
+  logvar_ = register_module("logvar", torch::nn::Linear(o.encoder_mlp.back(), L));
+  std::vector<int> init = o.decoder_mlp;
+  init.push_back(H);
+  decoder_init_ = register_module("decoder_init", tanhMlp(H, init));
+  cell_ =
+      register_module("decoder_cell", torch::nn::GRUCell(torch::nn::GRUCellOptions(D + H + L, H)));
+  decoder_mlp_ = register_module("decoder_mlp", tanhMlp(H, o.decoder_mlp));
+  out_ = register_module("decoder_out", torch::nn::Linear(o.decoder_mlp.back(), D));
+  dct_ = register_buffer("dct", dctMatrix(o.future_frames));
+}
+
+torch::Tensor CvaeImpl::encodePast(const torch::Tensor& x) {
+  auto [out, h] = past_->forward(x);
+  return h[0];  // [B, H]
+}
+
+std::pair<torch::Tensor, torch::Tensor> CvaeImpl::encodeFuture(const torch::Tensor& h_x,
+                                                               const torch::Tensor& y) {
+  auto [h_y, last] = future_->forward(y);  // [F, B, H], [1, B, H]
+  torch::Tensor features;
+  if (options_.latent_mode == "global") {
+    features = torch::cat({h_x, last[0]}, -1).unsqueeze(0);  // [1, B, 2H]
+  } else {
+    features = torch::cat({h_x.unsqueeze(0).expand({h_y.size(0), -1, -1}), h_y}, -1);  // [F, B, 2H]
+    if (options_.dct) features = torch::einsum("wt,tbc->wbc", {dct_, features});
+  }
+  auto h = encoder_mlp_->forward(features);
+  return {mu_->forward(h), logvar_->forward(h)};
+}
+
+torch::Tensor CvaeImpl::latentsPerFrame(const torch::Tensor& z) {
+  const int64_t F = options_.future_frames;
+  if (options_.latent_mode == "global") return z.expand({F, -1, -1});
+  if (options_.dct) return torch::einsum("wt,wbc->tbc", {dct_, z});  // D^T Z
+  return z;
+}
+
+torch::Tensor CvaeImpl::initialState(const torch::Tensor& h_x) {
+  return decoder_init_->forward(h_x);
+}
+
+torch::Tensor CvaeImpl::decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
+                                   const torch::Tensor& y_prev, torch::Tensor* state) {
+  *state = cell_->forward(torch::cat({h_x, z_i, y_prev}, -1), *state);
+  auto delta = out_->forward(decoder_mlp_->forward(*state));
+  return options_.residual ? y_prev + delta : delta;
+}
+
+torch::Tensor CvaeImpl::decode(const torch::Tensor& x, const torch::Tensor& h_x,
+                               const torch::Tensor& z) {
+  const auto zf = latentsPerFrame(z);
+  torch::Tensor state = initialState(h_x);
+  torch::Tensor y_prev = x[x.size(0) - 1];
+  std::vector<torch::Tensor> ys;
+  for (int64_t i = 0; i < options_.future_frames; ++i) {
+    y_prev = decodeStep(h_x, zf[i], y_prev, &state);
+    ys.push_back(y_prev);
+  }
+  return torch::stack(ys);
+}
+
+CvaeForward CvaeImpl::forward(const torch::Tensor& x, const torch::Tensor& y) {
+  CvaeForward out;
+  const auto h_x = encodePast(x);
+  std::tie(out.mu, out.logvar) = encodeFuture(h_x, y);
+  const auto z = out.mu + torch::exp(0.5 * out.logvar) * torch::randn_like(out.mu);
+  out.y = decode(x, h_x, z);
+  return out;
+}
+
+CvaeLossTerms CvaeImpl::loss(const torch::Tensor& x, const torch::Tensor& y,
+                             const CvaeForward& out) const {
+  const auto& o = options_;
+  const double B = static_cast<double>(y.size(1));
+  CvaeLossTerms t;
+  torch::Tensor rec, kld;
+  if (o.reconstruction == "l1_mean") {
+    rec = (y - out.y).abs().mean();
+    kld = 0.5 * (-1 - out.logvar + out.mu.pow(2) + out.logvar.exp()).mean();
+  } else {
+    rec = (y - out.y).pow(2).sum() / B;
+    kld = 0.5 * (-1 - out.logvar + out.mu.pow(2) + out.logvar.exp()).sum() / B;
+  }
+  torch::Tensor total = rec;
+  t.reconstruction = rec.item<double>();
+  if (o.velocity_weight > 0) {
+    const auto dy = y.slice(0, 1) - y.slice(0, 0, -1);
+    const auto dr = out.y.slice(0, 1) - out.y.slice(0, 0, -1);
+    const auto vel = (dy - dr).abs().mean();
+    total = total + o.velocity_weight * vel;
+    t.velocity = vel.item<double>();
+  }
+  if (o.first_frame_weight > 0) {
+    const auto first = (x[x.size(0) - 1] - out.y[0]).pow(2).sum() / B;
+    total = total + o.first_frame_weight * first;
+    t.first_frame = first.item<double>();
+  }
+  const auto k = o.robust_kld ? torch::sqrt(1 + kld.pow(2)) - 1 : kld;
+  total = total + o.kld_weight * k;
+  t.kld = kld.item<double>();
+  t.total = total;
+  return t;
+}
+
+}  // namespace mojo::model

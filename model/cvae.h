@@ -1,0 +1,62 @@
+// The CVAE of every MOJO variant (options in cvae_options.h; mojo-method.md section 3). Shapes
+// are time-major: past x [P, B, D], future y [F, B, D]; latents z [S, B, L] with S = F bands or
+// frames (sequence mode) or 1 (global mode). Coordinates are metres in the canonical frame.
+#pragma once
+
+#include <torch/torch.h>
+
+#include "model/cvae_options.h"
+
+namespace mojo::model {
+
+// Linear layers with tanh after every layer (the last included): in -> widths...
+torch::nn::Sequential tanhMlp(int in, const std::vector<int>& widths);
+
+struct CvaeForward {
+  torch::Tensor y;       // [F, B, D] reconstruction
+  torch::Tensor mu;      // [S, B, L]
+  torch::Tensor logvar;  // [S, B, L]
+};
+
+struct CvaeLossTerms {
+  torch::Tensor total;                                                // scalar, what is minimised
+  double reconstruction = 0, velocity = 0, first_frame = 0, kld = 0;  // unweighted values
+};
+
+class CvaeImpl : public torch::nn::Module {
+ public:
+  explicit CvaeImpl(const CvaeOptions& options);
+
+  // h_x [B, H]: the past encoder's last hidden state.
+  torch::Tensor encodePast(const torch::Tensor& x);
+  // mu, logvar [S, B, L] of the future given the past.
+  std::pair<torch::Tensor, torch::Tensor> encodeFuture(const torch::Tensor& h_x,
+                                                       const torch::Tensor& y);
+  // The future [F, B, D] from the past and latents z [S, B, L]: free-running, y_prev = x[-1] first.
+  torch::Tensor decode(const torch::Tensor& x, const torch::Tensor& h_x, const torch::Tensor& z);
+  // One decoder step (for projection between steps): state [B, H] in/out; returns y_i [B, D].
+  torch::Tensor decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
+                           const torch::Tensor& y_prev, torch::Tensor* state);
+  torch::Tensor initialState(const torch::Tensor& h_x);
+  // The per-frame latent z_i [F, B, L] of latents z [S, B, L] (the inverse DCT for MOJO).
+  torch::Tensor latentsPerFrame(const torch::Tensor& z);
+  // Reconstruction with the reparameterisation trick (noise from the global generator).
+  CvaeForward forward(const torch::Tensor& x, const torch::Tensor& y);
+  CvaeLossTerms loss(const torch::Tensor& x, const torch::Tensor& y, const CvaeForward& out) const;
+
+  const CvaeOptions& options() const { return options_; }
+
+ private:
+  CvaeOptions options_;
+  torch::nn::GRU past_{nullptr}, future_{nullptr};
+  torch::nn::Sequential encoder_mlp_{nullptr}, decoder_init_{nullptr}, decoder_mlp_{nullptr};
+  torch::nn::Linear mu_{nullptr}, logvar_{nullptr}, out_{nullptr};
+  torch::nn::GRUCell cell_{nullptr};
+  torch::Tensor dct_;  // [F, F] buffer (rows: bands)
+};
+TORCH_MODULE(Cvae);
+
+// Number of trainable parameters.
+int64_t parameterCount(const torch::nn::Module& module);
+
+}  // namespace mojo::model

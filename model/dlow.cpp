@@ -1,0 +1,131 @@
+#include "model/dlow.h"
+
+#include <nlohmann/json.hpp>
+
+namespace mojo::model {
+
+using engine::Error;
+
+engine::Status DlowOptions::validate(const CvaeOptions& cvae) const {
+  const int steps = cvae.latentSteps();
+  if (bands < 1 || bands > steps)
+    return Error("dlow: bands must be 1 to " + std::to_string(steps) + " for this CVAE");
+  if (samples < 2 || samples > 10000) return Error("dlow: samples (K) must be 2 to 10000");
+  if (hidden < 1 || mlp.empty()) return Error("dlow: hidden and mlp must be positive");
+  for (int w : mlp) {
+    if (w < 1) return Error("dlow: mlp widths must be positive");
+  }
+  if (!(kl_weight >= 0) || !(diversity_weight >= 0) || !(reconstruction_weight >= 0) ||
+      !(diversity_scale > 0))
+    return Error("dlow: loss weights must be >= 0 and diversity_scale > 0");
+  return engine::Status::Ok();
+}
+
+std::string DlowOptions::toJson() const {
+  return nlohmann::json({{"bands", bands},
+                         {"samples", samples},
+                         {"hidden", hidden},
+                         {"mlp", mlp},
+                         {"kl_weight", kl_weight},
+                         {"diversity_weight", diversity_weight},
+                         {"reconstruction_weight", reconstruction_weight},
+                         {"diversity_scale", diversity_scale}})
+      .dump();
+}
+
+engine::Expected<DlowOptions> DlowOptions::fromJson(const std::string& text) {
+  auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return Error("dlow options: not a JSON object");
+  DlowOptions o;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    static const char* kKnown[] = {"bands",
+                                   "samples",
+                                   "hidden",
+                                   "mlp",
+                                   "kl_weight",
+                                   "diversity_weight",
+                                   "reconstruction_weight",
+                                   "diversity_scale"};
+    bool known = false;
+    for (const char* k : kKnown) known = known || it.key() == k;
+    if (!known) return Error("dlow options: unknown field '" + it.key() + "'");
+  }
+  try {
+    o.bands = j.value("bands", o.bands);
+    o.samples = j.value("samples", o.samples);
+    o.hidden = j.value("hidden", o.hidden);
+    o.mlp = j.value("mlp", o.mlp);
+    o.kl_weight = j.value("kl_weight", o.kl_weight);
+    o.diversity_weight = j.value("diversity_weight", o.diversity_weight);
+    o.reconstruction_weight = j.value("reconstruction_weight", o.reconstruction_weight);
+    o.diversity_scale = j.value("diversity_scale", o.diversity_scale);
+  } catch (const std::exception& e) {
+    return Error(std::string("dlow options: a field has the wrong type: ") + e.what());
+  }
+  return o;
+}
+
+DlowImpl::DlowImpl(const DlowOptions& o, const CvaeOptions& cvae) : options_(o), cvae_(cvae) {
+  TORCH_CHECK(o.validate(cvae).ok(), "invalid DLow options: ", o.validate(cvae).error().message());
+  rnn_ = register_module("q_rnn", torch::nn::GRU(torch::nn::GRUOptions(cvae.input_dims, o.hidden)));
+  mlp_ = register_module("q_mlp", tanhMlp(o.hidden, o.mlp));
+  for (int l = 0; l < o.bands; ++l) {
+    heads_a_->push_back(torch::nn::Linear(o.mlp.back(), cvae.latent_dims * o.samples));
+    heads_b_->push_back(torch::nn::Linear(o.mlp.back(), cvae.latent_dims * o.samples));
+  }
+  register_module("heads_logvar", heads_a_);
+  register_module("heads_mean", heads_b_);
+}
+
+std::pair<torch::Tensor, torch::Tensor> DlowImpl::forward(const torch::Tensor& x) {
+  auto [out, h] = rnn_->forward(x);
+  const auto f = mlp_->forward(h[0]);  // [B, 512]
+  const int64_t B = x.size(1), K = options_.samples, L = cvae_.latent_dims;
+  std::vector<torch::Tensor> a, b;
+  for (int l = 0; l < options_.bands; ++l) {
+    a.push_back(heads_a_[l]->as<torch::nn::Linear>()->forward(f).view({B, K, L}));
+    b.push_back(heads_b_[l]->as<torch::nn::Linear>()->forward(f).view({B, K, L}));
+  }
+  return {torch::stack(a), torch::stack(b)};
+}
+
+torch::Tensor DlowImpl::latents(const torch::Tensor& a, const torch::Tensor& b,
+                                const torch::Tensor& eps, torch::Tensor high) const {
+  const int64_t Lb = a.size(0), B = a.size(1), K = a.size(2), L = a.size(3);
+  const auto low = (torch::exp(0.5 * a) * eps.unsqueeze(2) + b).reshape({Lb, B * K, L});
+  const int64_t rest = cvae_.latentSteps() - Lb;
+  if (rest == 0) return low;
+  if (!high.defined()) high = torch::randn({rest, B * K, L}, a.options());
+  return torch::cat({low, high}, 0);
+}
+
+DlowLossTerms DlowImpl::loss(Cvae& cvae, const torch::Tensor& x, const torch::Tensor& y) {
+  const int64_t B = x.size(1), K = options_.samples, F = y.size(0), D = y.size(2);
+  auto [a, b] = forward(x);
+  const auto eps = torch::randn({a.size(0), B, a.size(3)}, a.options());
+  const auto z = latents(a, b, eps);
+  // Decode every sample: inputs repeated K times (sample k of input b at b * K + k).
+  const auto xk = x.unsqueeze(2).expand({-1, -1, K, -1}).reshape({x.size(0), B * K, D});
+  const auto h = cvae->encodePast(xk);
+  const auto yk = cvae->decode(xk, h, z).view({F, B, K, D});
+  DlowLossTerms t;
+  // KL(N(b, exp a) || N(0, I)): summed over dims, averaged over samples, bands and batch.
+  const auto kl = (0.5 * (a.exp() + b.pow(2) - 1 - a)).sum(-1).mean();
+  // Diversity: mean over the K(K-1)/2 pairs of exp(-|Y_i - Y_j|^2 / scale), whole sequences.
+  const auto flat = yk.permute({1, 2, 0, 3}).reshape({B, K, F * D});
+  const auto d2 = torch::cdist(flat, flat).pow(2);  // [B, K, K]
+  const auto iu = torch::triu_indices(K, K, 1);
+  const auto pairs = d2.index({torch::indexing::Slice(), iu[0], iu[1]});
+  const auto div = torch::exp(-pairs / options_.diversity_scale).mean();
+  // Reconstruction: the best of the K samples, L1 summed over time and dims, batch mean.
+  const auto err = (yk - y.unsqueeze(2)).abs().sum(std::vector<int64_t>{0, 3});  // [B, K]
+  const auto rec = std::get<0>(err.min(1)).mean();
+  t.total = options_.kl_weight * kl + options_.diversity_weight * div +
+            options_.reconstruction_weight * rec;
+  t.kl = kl.item<double>();
+  t.diversity = div.item<double>();
+  t.reconstruction = rec.item<double>();
+  return t;
+}
+
+}  // namespace mojo::model

@@ -1,0 +1,56 @@
+// DLow's diverse sampling on the lowest L latent bands (mojo-method.md section 5): a Q network
+// (its own GRU over the past -> MLP 256 -> 1024 -> 512, tanh) with, per band l < L, two heads
+// Linear(512 -> 16 K) giving the log-variance a and mean b of K samples. One eps ~ N(0, I) per band
+// and input is shared by the K samples: z_lk = exp(a_lk / 2) eps_l + b_lk; bands L.. are N(0, I)
+// per sample. For a CVAE with one global latent, L = 1 and that latent is the only "band".
+#pragma once
+
+#include <torch/torch.h>
+
+#include "model/cvae.h"
+
+namespace mojo::model {
+
+struct DlowOptions {
+  int bands = 9;     // L: the lowest bands driven by Q (1 for a global latent)
+  int samples = 50;  // K
+  int hidden = 256;
+  std::vector<int> mlp = {1024, 512};
+  double kl_weight = 1.0, diversity_weight = 25.0, reconstruction_weight = 2.0;
+  double diversity_scale = 100.0;  // exp(-|Y_i - Y_j|^2 / scale)
+  engine::Status validate(const CvaeOptions& cvae) const;
+  std::string toJson() const;
+  static engine::Expected<DlowOptions> fromJson(const std::string& json);
+};
+
+struct DlowLossTerms {
+  torch::Tensor total;
+  double kl = 0, diversity = 0, reconstruction = 0;
+};
+
+class DlowImpl : public torch::nn::Module {
+ public:
+  DlowImpl(const DlowOptions& options, const CvaeOptions& cvae);
+
+  // a, b: [L, B, K, latent_dims] from the past x [P, B, D].
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& x);
+  // Latents [S, B * K, latent_dims] (sample k of input b at b * K + k): Q-driven low bands from
+  // `eps` [L, B, latent_dims] (shared by the K samples), N(0, I) above. `high` [S - L, B * K,
+  // latent_dims] optional (drawn from the global generator when undefined).
+  torch::Tensor latents(const torch::Tensor& a, const torch::Tensor& b, const torch::Tensor& eps,
+                        torch::Tensor high = {}) const;
+  // The DLow losses for a frozen CVAE on a batch (x [P, B, D], y [F, B, D]).
+  DlowLossTerms loss(Cvae& cvae, const torch::Tensor& x, const torch::Tensor& y);
+
+  const DlowOptions& options() const { return options_; }
+
+ private:
+  DlowOptions options_;
+  CvaeOptions cvae_;
+  torch::nn::GRU rnn_{nullptr};
+  torch::nn::Sequential mlp_{nullptr};
+  torch::nn::ModuleList heads_a_, heads_b_;
+};
+TORCH_MODULE(Dlow);
+
+}  // namespace mojo::model
