@@ -19,5 +19,7 @@ int runBodyCommand(const std::vector<std::string>& args);
 int runFitCommand(const std::vector<std::string>& args);
 int runPrepareCommand(const std::vector<std::string>& args);
 int runPriorCommand(const std::vector<std::string>& args);
+int runTrainCommand(const std::vector<std::string>& args);
+int runTrainDlowCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

@@ -26,6 +26,12 @@ const std::vector<CliCommand>& cliCommands() {
        runPrepareCommand},
       {"prior", "learn the projection's pose prior (Gaussian + joint limits) from a dataset",
        runPriorCommand},
+#ifdef MOJO_HAVE_MODEL
+      {"train", "train a MOJO CVAE on a prepared dataset (JSON config; resumable)",
+       runTrainCommand},
+      {"train-dlow", "train DLow's Q network on a trained CVAE's lowest latent bands",
+       runTrainDlowCommand},
+#endif
   };
   return kCommands;
 }

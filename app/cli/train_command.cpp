@@ -1,0 +1,139 @@
+// `mojo train CONFIG.json` and `mojo train-dlow CONFIG.json`: train the CVAE or the DLow Q network
+// (model/training.h) with a progress bar (loss terms, speed, ETA), a validation pass per epoch,
+// log.csv and loss.svg in the run folder, atomic checkpoints and exact resume. Ctrl-C saves a
+// checkpoint and exits; the same command resumes.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "app/cli/command_line.h"
+#include "app/cli/commands.h"
+#include "model/training.h"
+
+namespace mojo::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onTrainInterrupt(int) {
+  g_stop.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
+
+std::string duration(double s) {
+  char b[32];
+  if (s < 60)
+    std::snprintf(b, sizeof b, "%.0fs", s);
+  else if (s < 3600)
+    std::snprintf(b, sizeof b, "%dm%02ds", int(s) / 60, int(s) % 60);
+  else
+    std::snprintf(b, sizeof b, "%dh%02dm", int(s) / 3600, (int(s) % 3600) / 60);
+  return b;
+}
+
+int runTraining(const std::vector<std::string>& args, const std::string& kind) {
+  const std::string name = kind == "cvae" ? "train" : "train-dlow";
+  auto fail = [&](const std::string& m, int code) {
+    std::fprintf(stderr, "mojo %s: %s\n", name.c_str(), m.c_str());
+    return code;
+  };
+  CommandLine cl(
+      "mojo " + name + " [options] CONFIG.json",
+      std::string(
+          kind == "cvae"
+              ? "Trains a MOJO CVAE (variants: mojo, mojo_dct, vae_dct, vanilla, dlow) on a\n"
+                "dataset made by mojo prepare."
+              : "Trains DLow's Q network on the lowest L latent bands of a trained CVAE\n"
+                "(frozen).") +
+          " CONFIG is JSON: every field of docs/training.md, defaults\n"
+          "reproducing the paper. Options below override the file. A run folder with a\n"
+          "checkpoint of the same config is resumed exactly.",
+      {{"out", "DIR", "the run folder (config 'out')", ""},
+       {"epochs", "N", "epochs (config 'epochs')", ""},
+       {"threads", "N", "LibTorch threads (0 = all cores)", ""},
+       {"device", "DEV", "cpu or cuda", ""},
+       {"max-steps", "N", "stop after N steps in total (resumable)", ""},
+       {"quiet", "", "no progress bar", ""}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1) return fail("expected one CONFIG.json (see --help)", 2);
+  auto config = model::TrainConfig::load(cl.positional()[0]);
+  if (!config.ok()) return fail(config.error().message(), 2);
+  if (config->kind != kind)
+    return fail(cl.positional()[0] + " is a '" + config->kind + "' config; use mojo " +
+                    (config->kind == "cvae" ? "train" : "train-dlow"),
+                2);
+  if (cl.has("out")) config->out = cl.get("out");
+  auto integer = [&](const char* opt, long lo, long hi, long* out) {
+    if (!cl.has(opt)) return true;
+    auto v = cl.getInt(opt);
+    if (!v.ok() || *v < lo || *v > hi) return false;
+    *out = *v;
+    return true;
+  };
+  long epochs = config->epochs, threads = config->threads, max_steps = config->max_steps;
+  if (!integer("epochs", 1, 100000, &epochs)) return fail("--epochs: expected 1 to 100000", 2);
+  if (!integer("threads", 0, 1024, &threads)) return fail("--threads: expected 0 to 1024", 2);
+  if (!integer("max-steps", 0, 1L << 40, &max_steps)) return fail("--max-steps: expected >= 0", 2);
+  if (cl.has("epochs"))
+    config->lr_fixed_epochs = std::min<int>(config->lr_fixed_epochs, int(epochs));
+  config->epochs = static_cast<int>(epochs);
+  config->threads = static_cast<int>(threads);
+  config->max_steps = max_steps;
+  if (cl.has("device")) config->device = cl.get("device");
+  if (auto st = config->validate(); !st.ok()) return fail(st.error().message(), 2);
+
+  std::printf("mojo %s: %s\n  config: %s\n", name.c_str(), cl.positional()[0].c_str(),
+              config->toJson().c_str());
+  std::fflush(stdout);
+  const bool tty = isatty(fileno(stderr)) && !cl.has("quiet");
+  auto progress = [&](const model::TrainProgress& p) {
+    std::string terms;
+    for (const auto& [k, v] : p.terms) {
+      char b[64];
+      std::snprintf(b, sizeof b, " %s %.4g", k.c_str(), v);
+      terms += b;
+    }
+    if (p.epoch_done) {
+      std::string val;
+      for (const auto& [k, v] : p.validation) {
+        char b[64];
+        std::snprintf(b, sizeof b, " %s %.4g", k.c_str(), v);
+        val += b;
+      }
+      if (tty) std::fprintf(stderr, "\r\033[K");
+      std::printf("epoch %d/%d  lr %.3g |%s | validation%s\n", p.epoch, p.epochs, p.lr,
+                  terms.c_str(), val.empty() ? " -" : val.c_str());
+      std::fflush(stdout);
+    } else if (tty) {
+      const int width = 24;
+      const int filled =
+          static_cast<int>(width * p.batch_in_epoch / std::max(1L, p.steps_per_epoch));
+      std::fprintf(stderr, "\r\033[K  epoch %d/%d [%s%s]%s | %.0f windows/s, ETA %s", p.epoch,
+                   p.epochs, std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), terms.c_str(), p.windows_per_second,
+                   duration(p.eta_seconds).c_str());
+    }
+  };
+  std::signal(SIGINT, onTrainInterrupt);
+  auto summary = model::runTraining(*config, progress, &g_stop);
+  std::signal(SIGINT, SIG_DFL);
+  if (!summary.ok()) return fail(summary.error().message(), 1);
+  std::printf("%s after %d epoch(s), %ld steps, %s; %d training and %d validation windows%s\n",
+              summary->interrupted ? "stopped (checkpoint saved; run the same command to resume)"
+                                   : "finished",
+              summary->epochs_done, summary->steps, duration(summary->seconds).c_str(),
+              summary->train_windows, summary->validation_windows,
+              summary->resumed ? " (resumed)" : "");
+  std::printf("run folder: %s (config.json, log.csv, loss.svg, checkpoint.pt%s)\n",
+              config->out.c_str(), summary->interrupted ? "" : ", model.pt");
+  return g_stop.load() ? 130 : 0;
+}
+
+}  // namespace
+
+int runTrainCommand(const std::vector<std::string>& args) { return runTraining(args, "cvae"); }
+int runTrainDlowCommand(const std::vector<std::string>& args) { return runTraining(args, "dlow"); }
+
+}  // namespace mojo::app

@@ -1,0 +1,24 @@
+// Options of the DLow Q network and its losses (mojo-method.md section 5). Torch-free.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/io/error.h"
+#include "model/cvae_options.h"
+
+namespace mojo::model {
+
+struct DlowOptions {
+  int bands = 9;     // L: the lowest bands driven by Q (1 for a global latent)
+  int samples = 50;  // K
+  int hidden = 256;
+  std::vector<int> mlp = {1024, 512};
+  double kl_weight = 1.0, diversity_weight = 25.0, reconstruction_weight = 2.0;
+  double diversity_scale = 100.0;  // exp(-|Y_i - Y_j|^2 / scale)
+  engine::Status validate(const CvaeOptions& cvae) const;
+  std::string toJson() const;
+  static engine::Expected<DlowOptions> fromJson(const std::string& json);
+};
+
+}  // namespace mojo::model

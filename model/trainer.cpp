@@ -1,0 +1,547 @@
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <random>
+
+#include "engine/export/svg_plot.h"
+#include "engine/io/file_io.h"
+#include "engine/metrics/prediction_metrics.h"
+#include "engine/motion/motion_dataset.h"
+#include "model/checkpoint.h"
+#include "model/cvae.h"
+#include "model/dlow.h"
+#include "model/training.h"
+#include "model/window_data.h"
+
+namespace mojo::model {
+
+using engine::Error;
+using Json = nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------
+// TrainConfig
+
+engine::Status TrainConfig::validate() const {
+  if (kind != "cvae" && kind != "dlow") return Error("train config: kind must be 'cvae' or 'dlow'");
+  if (dataset.empty()) return Error("train config: 'dataset' (a mojo prepare .npz) is required");
+  if (kind == "dlow" && cvae_model.empty())
+    return Error("train config: kind 'dlow' needs 'cvae_model' (the trained CVAE's model.pt)");
+  if (epochs < 1 || epochs > 100000) return Error("train config: epochs must be 1 to 100000");
+  if (batch < 1 || batch > 100000) return Error("train config: batch must be 1 to 100000");
+  if (!(lr > 0 && lr < 1)) return Error("train config: lr must be in (0, 1)");
+  if (lr_fixed_epochs < 0 || lr_fixed_epochs > epochs)
+    return Error("train config: lr_fixed_epochs must be 0 to epochs");
+  if (threads < 0 || threads > 1024) return Error("train config: threads must be 0 to 1024");
+  if (device != "cpu" && device != "cuda")
+    return Error("train config: device must be 'cpu' or 'cuda'");
+  if (checkpoint_every < 1) return Error("train config: checkpoint_every must be >= 1");
+  if (metrics_every < 0 || metrics_samples < 1 || metrics_samples > 1000)
+    return Error("train config: metrics_every >= 0 and metrics_samples 1 to 1000 expected");
+  if (max_steps < 0) return Error("train config: max_steps must be >= 0");
+  if (out.empty()) return Error("train config: 'out' (the run folder) is required");
+  auto o = Json::parse(cvae_overrides, nullptr, false);
+  if (o.is_discarded() || !o.is_object())
+    return Error("train config: 'cvae' must be a JSON object");
+  return engine::Status::Ok();
+}
+
+std::string TrainConfig::toJson() const {
+  Json j = {{"kind", kind},
+            {"dataset", dataset},
+            {"representation", representation},
+            {"train_split", train_split},
+            {"validation_split", validation_split},
+            {"use_mirrored", use_mirrored},
+            {"variant", variant},
+            {"cvae", Json::parse(cvae_overrides, nullptr, false)},
+            {"dlow", Json::parse(dlow.toJson())},
+            {"cvae_model", cvae_model},
+            {"epochs", epochs},
+            {"batch", batch},
+            {"lr", lr},
+            {"lr_fixed_epochs", lr_fixed_epochs},
+            {"seed", seed},
+            {"threads", threads},
+            {"device", device},
+            {"checkpoint_every", checkpoint_every},
+            {"metrics_every", metrics_every},
+            {"metrics_samples", metrics_samples},
+            {"max_steps", max_steps},
+            {"out", out}};
+  return j.dump();
+}
+
+engine::Expected<TrainConfig> TrainConfig::fromJson(const std::string& text,
+                                                    const std::string& name) {
+  auto j = Json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return Error(name + ": not a JSON object");
+  TrainConfig c;
+  static const char* kKnown[] = {"kind",
+                                 "dataset",
+                                 "representation",
+                                 "train_split",
+                                 "validation_split",
+                                 "use_mirrored",
+                                 "variant",
+                                 "cvae",
+                                 "dlow",
+                                 "cvae_model",
+                                 "epochs",
+                                 "batch",
+                                 "lr",
+                                 "lr_fixed_epochs",
+                                 "seed",
+                                 "threads",
+                                 "device",
+                                 "checkpoint_every",
+                                 "metrics_every",
+                                 "metrics_samples",
+                                 "max_steps",
+                                 "out",
+                                 "comment"};
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool known = false;
+    for (const char* k : kKnown) known = known || it.key() == k;
+    if (!known) return Error(name + ": unknown field '" + it.key() + "'");
+  }
+  try {
+    c.kind = j.value("kind", c.kind);
+    if (c.kind == "dlow") c.lr = 1e-4;
+    c.dataset = j.value("dataset", c.dataset);
+    c.representation = j.value("representation", c.representation);
+    c.train_split = j.value("train_split", c.train_split);
+    c.validation_split = j.value("validation_split", c.validation_split);
+    c.use_mirrored = j.value("use_mirrored", c.use_mirrored);
+    c.variant = j.value("variant", c.variant);
+    if (j.contains("cvae")) c.cvae_overrides = j["cvae"].dump();
+    if (j.contains("dlow")) {
+      auto d = DlowOptions::fromJson(j["dlow"].dump());
+      if (!d.ok()) return Error(name + ": " + d.error().message());
+      c.dlow = *d;
+    }
+    c.cvae_model = j.value("cvae_model", c.cvae_model);
+    c.epochs = j.value("epochs", c.epochs);
+    c.batch = j.value("batch", c.batch);
+    c.lr = j.value("lr", c.lr);
+    c.lr_fixed_epochs = j.value("lr_fixed_epochs", std::min(c.lr_fixed_epochs, c.epochs));
+    c.seed = j.value("seed", c.seed);
+    c.threads = j.value("threads", c.threads);
+    c.device = j.value("device", c.device);
+    c.checkpoint_every = j.value("checkpoint_every", c.checkpoint_every);
+    c.metrics_every = j.value("metrics_every", c.metrics_every);
+    c.metrics_samples = j.value("metrics_samples", c.metrics_samples);
+    c.max_steps = j.value("max_steps", c.max_steps);
+    c.out = j.value("out", c.out);
+  } catch (const std::exception& e) {
+    return Error(name + ": a field has the wrong type: " + e.what());
+  }
+  return c;
+}
+
+engine::Expected<TrainConfig> TrainConfig::load(const std::string& path) {
+  MOJO_ASSIGN_OR_RETURN(std::string text, engine::readFile(path));
+  return fromJson(text, path);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Training
+
+namespace {
+
+double lrAt(const TrainConfig& c, int epoch0) {
+  const double decay = std::max(0, epoch0 - c.lr_fixed_epochs) /
+                       static_cast<double>(c.epochs - c.lr_fixed_epochs + 1);
+  return c.lr * (1.0 - decay);
+}
+
+// The config fields that must match for a resume (not threads, max_steps, out, device).
+std::string resumeKey(const TrainConfig& c) {
+  auto j = Json::parse(c.toJson());
+  for (const char* k : {"threads", "max_steps", "out", "device", "checkpoint_every"}) j.erase(k);
+  return j.dump();
+}
+
+void writeLog(const std::string& dir, const std::vector<std::map<std::string, double>>& rows) {
+  if (rows.empty()) return;
+  std::vector<std::string> cols;
+  for (const auto& r : rows)
+    for (const auto& [k, v] : r)
+      if (std::find(cols.begin(), cols.end(), k) == cols.end()) cols.push_back(k);
+  std::sort(cols.begin(), cols.end(), [](const std::string& a, const std::string& b) {
+    auto rank = [](const std::string& s) {
+      return s == "epoch" ? 0 : s == "step" ? 1 : s == "lr" ? 2 : 3;
+    };
+    return rank(a) != rank(b) ? rank(a) < rank(b) : a < b;
+  });
+  std::string csv;
+  for (std::size_t i = 0; i < cols.size(); ++i) csv += (i ? "," : "") + cols[i];
+  csv += "\n";
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      if (i) csv += ",";
+      auto it = r.find(cols[i]);
+      if (it != r.end()) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.8g", it->second);
+        csv += b;
+      }
+    }
+    csv += "\n";
+  }
+  (void)engine::writeFileAtomic(dir + "/log.csv", csv);
+  std::vector<engine::PlotSeries> series;
+  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+  int ci = 0;
+  for (const auto& k : cols) {
+    if (k.rfind("train_", 0) != 0 && k != "val_loss") continue;
+    engine::PlotSeries s;
+    s.name = k;
+    s.color = colors[ci++ % 6];
+    for (const auto& r : rows) {
+      auto it = r.find(k);
+      if (it != r.end()) s.x.push_back(r.at("epoch")), s.y.push_back(it->second);
+    }
+    series.push_back(s);
+  }
+  engine::PlotOptions po;
+  po.title = "training (" + dir + ")";
+  po.x_label = "epoch";
+  po.y_label = "loss terms (log scale)";
+  po.log_y = true;
+  (void)engine::writeFileAtomic(dir + "/loss.svg", engine::svgLinePlot(series, po));
+}
+
+}  // namespace
+
+engine::Expected<TrainSummary> runTraining(
+    const TrainConfig& config, const std::function<void(const TrainProgress&)>& progress,
+    const std::atomic<bool>* cancel) {
+  MOJO_RETURN_IF_ERROR(config.validate());
+  const auto start_time = std::chrono::steady_clock::now();
+  if (config.threads > 0) torch::set_num_threads(config.threads);
+  torch::Device device(torch::kCPU);
+  if (config.device == "cuda") {
+    if (!torch::cuda::is_available())
+      return Error("train: --device cuda, but this LibTorch build has no usable CUDA device");
+    device = torch::Device(torch::kCUDA);
+  }
+  MOJO_ASSIGN_OR_RETURN(engine::MotionDataset dataset, engine::readMotionDataset(config.dataset));
+  MOJO_ASSIGN_OR_RETURN(WindowData train, windowData(dataset, config.representation,
+                                                     config.train_split, config.use_mirrored));
+  auto val_or = windowData(dataset, config.representation, config.validation_split, false);
+  WindowData val = val_or.ok() ? *val_or : WindowData{};
+  if (train.windows.size(0) == 0)
+    return Error(config.dataset + ": split '" + config.train_split + "' holds no windows");
+  const int D = train.dims, P = dataset.past_frames, F = dataset.future_frames;
+
+  // The networks.
+  CvaeOptions cvae_options;
+  Json cvae_meta;
+  if (config.kind == "cvae") {
+    MOJO_ASSIGN_OR_RETURN(cvae_options, CvaeOptions::preset(config.variant, D));
+    auto overrides = Json::parse(config.cvae_overrides);
+    auto merged = Json::parse(cvae_options.toJson());
+    for (auto it = overrides.begin(); it != overrides.end(); ++it) merged[it.key()] = it.value();
+    merged["input_dims"] = D;
+    merged["past_frames"] = P;
+    merged["future_frames"] = F;
+    MOJO_ASSIGN_OR_RETURN(cvae_options, CvaeOptions::fromJson(merged.dump()));
+  } else {
+    MOJO_ASSIGN_OR_RETURN(std::string meta, readModelMeta(config.cvae_model));
+    cvae_meta = Json::parse(meta, nullptr, false);
+    if (cvae_meta.is_discarded() || cvae_meta.value("kind", "") != "cvae")
+      return Error(config.cvae_model + ": not a trained CVAE model file");
+    if (cvae_meta.value("representation", "") != config.representation)
+      return Error(config.cvae_model + ": trained on '" + cvae_meta.value("representation", "") +
+                   "', the config asks for '" + config.representation + "'");
+    if (cvae_meta.value("body_model_hash", "") != dataset.body_model_hash)
+      return Error(config.cvae_model + ": trained on another body model (hash " +
+                   cvae_meta.value("body_model_hash", "") + ", the dataset's is " +
+                   dataset.body_model_hash + ")");
+    MOJO_ASSIGN_OR_RETURN(cvae_options, CvaeOptions::fromJson(cvae_meta["cvae"].dump()));
+  }
+  torch::manual_seed(config.seed);
+  Cvae cvae(cvae_options);
+  Dlow dlow{nullptr};
+  std::vector<torch::Tensor> params;
+  if (config.kind == "cvae") {
+    params = cvae->parameters();
+  } else {
+    MOJO_RETURN_IF_ERROR(loadModelWeights(config.cvae_model, "model", cvae.get()));
+    for (auto& p : cvae->parameters()) p.set_requires_grad(false);
+    MOJO_RETURN_IF_ERROR(config.dlow.validate(cvae_options));
+    dlow = Dlow(config.dlow, cvae_options);
+    dlow->to(device);
+    params = dlow->parameters();
+  }
+  cvae->to(device);
+  torch::optim::Adam optimizer(params, torch::optim::AdamOptions(config.lr));
+
+  // Metadata of the files this run writes.
+  Json meta = {{"format", "mojo-model"},
+               {"version", 1},
+               {"kind", config.kind},
+               {"cvae", Json::parse(cvae_options.toJson())},
+               {"representation", config.representation},
+               {"layout", train.layout},
+               {"marker_names", train.marker_names},
+               {"body_model", dataset.body_model},
+               {"body_model_hash", dataset.body_model_hash},
+               {"fps", dataset.fps},
+               {"past_frames", P},
+               {"future_frames", F},
+               {"config", Json::parse(config.toJson())},
+               {"resume_key", resumeKey(config)},
+               {"data",
+                {{"dataset", config.dataset},
+                 {"train_windows", train.windows.size(0)},
+                 {"validation_windows", val.windows.defined() ? val.windows.size(0) : 0},
+                 {"clips", train.clips}}}};
+  if (config.kind == "dlow") meta["dlow"] = Json::parse(config.dlow.toJson());
+  std::error_code ec;
+  std::filesystem::create_directories(config.out, ec);
+  if (ec) return Error(config.out + ": cannot create the run folder: " + ec.message());
+  {
+    Json summary = meta;
+    summary.erase("resume_key");
+    MOJO_RETURN_IF_ERROR(
+        engine::writeFileAtomic(config.out + "/config.json", summary.dump(1) + "\n"));
+  }
+  auto modules = [&]() {
+    std::vector<std::pair<std::string, const torch::nn::Module*>> m;
+    if (config.kind == "cvae") {
+      m.emplace_back("model", cvae.get());
+    } else {
+      m.emplace_back("model", dlow.get());
+      m.emplace_back("cvae", cvae.get());
+    }
+    return m;
+  };
+
+  // Resume.
+  TrainSummary summary;
+  summary.train_windows = static_cast<int>(train.windows.size(0));
+  summary.validation_windows = val.windows.defined() ? static_cast<int>(val.windows.size(0)) : 0;
+  const std::string ckpt = config.out + "/checkpoint.pt";
+  int start_epoch = 0;
+  long start_batch = 0, step = 0;
+  std::vector<std::map<std::string, double>> log_rows;
+  if (std::filesystem::exists(ckpt)) {
+    MOJO_ASSIGN_OR_RETURN(std::string text, readModelMeta(ckpt));
+    auto saved = Json::parse(text, nullptr, false);
+    if (saved.is_discarded() || saved.value("resume_key", "") != resumeKey(config))
+      return Error(config.out +
+                   " holds a checkpoint of a different configuration: use another "
+                   "--out folder, or delete " +
+                   ckpt + " to start afresh");
+    torch::nn::Module* trained = config.kind == "cvae"
+                                     ? static_cast<torch::nn::Module*>(cvae.get())
+                                     : static_cast<torch::nn::Module*>(dlow.get());
+    MOJO_RETURN_IF_ERROR(loadModelWeights(ckpt, "model", trained, &optimizer));
+    start_epoch = saved.value("epoch", 0);
+    start_batch = saved.value("batch_in_epoch", 0L);
+    step = saved.value("step", 0L);
+    for (const auto& r : saved.value("log", Json::array()))
+      log_rows.push_back(r.get<std::map<std::string, double>>());
+    summary.resumed = true;
+  }
+  auto saveCheckpoint = [&](int epoch, long batch_in_epoch) -> engine::Status {
+    Json m = meta;
+    m["epoch"] = epoch;
+    m["batch_in_epoch"] = batch_in_epoch;
+    m["step"] = step;
+    m["log"] = log_rows;
+    return saveModelFile(ckpt, m.dump(), modules(), &optimizer);
+  };
+
+  const long N = train.windows.size(0);
+  const long steps_per_epoch = (N + config.batch - 1) / config.batch;
+  double windows_done = 0;
+  const auto loop_start = std::chrono::steady_clock::now();
+  const long steps_total = steps_per_epoch * config.epochs;
+  auto batchTensors = [&](const torch::Tensor& windows, const torch::Tensor& idx) {
+    auto w = windows.index_select(0, idx).to(device);               // [B, T, D]
+    auto x = w.slice(1, 0, P).permute({1, 0, 2}).contiguous();      // [P, B, D]
+    auto y = w.slice(1, P, P + F).permute({1, 0, 2}).contiguous();  // [F, B, D]
+    return std::make_pair(x, y);
+  };
+
+  for (int epoch = start_epoch; epoch < config.epochs; ++epoch) {
+    const double lr = lrAt(config, epoch);
+    for (auto& group : optimizer.param_groups())
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    std::vector<int64_t> order(N);
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937_64 rng(config.seed * 1000003ull + static_cast<unsigned long>(epoch));
+    std::shuffle(order.begin(), order.end(), rng);
+    std::map<std::string, double> sums;
+    long counted = 0, skipped_nan = 0;
+    config.kind == "cvae" ? cvae->train() : dlow->train();
+    for (long b = epoch == start_epoch ? start_batch : 0; b < steps_per_epoch; ++b) {
+      const long lo = b * config.batch, hi = std::min(N, lo + config.batch);
+      auto idx = torch::from_blob(order.data() + lo, {hi - lo}, torch::kInt64).clone();
+      auto [x, y] = batchTensors(train.windows, idx);
+      torch::manual_seed(config.seed * 7919ull + static_cast<unsigned long>(step));
+      optimizer.zero_grad();
+      std::map<std::string, double> terms;
+      torch::Tensor total;
+      if (config.kind == "cvae") {
+        auto out = cvae->forward(x, y);
+        auto t = cvae->loss(x, y, out);
+        total = t.total;
+        terms = {{"total", total.item<double>()},
+                 {"reconstruction", t.reconstruction},
+                 {"velocity", t.velocity},
+                 {"first_frame", t.first_frame},
+                 {"kld", t.kld}};
+      } else {
+        auto t = dlow->loss(cvae, x, y);
+        total = t.total;
+        terms = {{"total", total.item<double>()},
+                 {"kl", t.kl},
+                 {"diversity", t.diversity},
+                 {"reconstruction", t.reconstruction}};
+      }
+      if (!std::isfinite(terms["total"])) {
+        ++skipped_nan;  // NaN batches are skipped (mojo-method.md section 3)
+      } else {
+        total.backward();
+        optimizer.step();
+        for (const auto& [k, v] : terms) sums[k] += v;
+        ++counted;
+      }
+      ++step;
+      windows_done += static_cast<double>(hi - lo);
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+      if (progress) {
+        TrainProgress p;
+        p.epoch = epoch + 1;
+        p.epochs = config.epochs;
+        p.step = step;
+        p.steps_per_epoch = steps_per_epoch;
+        p.batch_in_epoch = b + 1;
+        for (const auto& [k, v] : sums) p.terms[k] = v / std::max(1L, counted);
+        p.windows_per_second = windows_done / std::max(elapsed, 1e-9);
+        const long remaining = steps_total - step;
+        p.eta_seconds = remaining * elapsed / std::max(1.0, windows_done / config.batch);
+        p.lr = lr;
+        progress(p);
+      }
+      const bool stop =
+          (cancel && cancel->load()) || (config.max_steps > 0 && step >= config.max_steps);
+      if (stop) {
+        MOJO_RETURN_IF_ERROR(saveCheckpoint(epoch, b + 1));
+        summary.interrupted = true;
+        summary.steps = step;
+        summary.epochs_done = epoch;
+        summary.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+        return summary;
+      }
+    }
+    // Validation: the loss on the validation windows, and sampling metrics every metrics_every.
+    std::map<std::string, double> row = {
+        {"epoch", epoch + 1.0}, {"step", double(step)}, {"lr", lr}};
+    for (const auto& [k, v] : sums) row["train_" + k] = v / std::max(1L, counted);
+    if (skipped_nan) row["nan_batches"] = double(skipped_nan);
+    row["windows_per_second"] =
+        windows_done /
+        std::max(
+            1e-9,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count());
+    std::map<std::string, double> validation;
+    if (val.windows.defined() && val.windows.size(0) > 0) {
+      torch::NoGradGuard no_grad;
+      cvae->eval();
+      if (dlow) dlow->eval();
+      torch::manual_seed(config.seed + 17);
+      const long V = val.windows.size(0);
+      double loss_sum = 0;
+      long loss_n = 0;
+      for (long lo = 0; lo < V; lo += 256) {
+        auto idx = torch::arange(lo, std::min(V, lo + 256), torch::kInt64);
+        auto [x, y] = batchTensors(val.windows, idx);
+        double l = 0;
+        if (config.kind == "cvae") {
+          l = cvae->loss(x, y, cvae->forward(x, y)).total.item<double>();
+        } else {
+          l = dlow->loss(cvae, x, y).total.item<double>();
+        }
+        loss_sum += l * idx.size(0);
+        loss_n += idx.size(0);
+      }
+      validation["val_loss"] = loss_sum / loss_n;
+      const bool metrics = config.metrics_every > 0 &&
+                           ((epoch + 1) % config.metrics_every == 0 || epoch + 1 == config.epochs);
+      if (metrics) {
+        const int K = config.kind == "dlow" ? config.dlow.samples : config.metrics_samples;
+        double div = 0, ade = 0, fde = 0;
+        for (long lo = 0; lo < V; lo += 32) {
+          auto idx = torch::arange(lo, std::min(V, lo + 32), torch::kInt64);
+          auto [x, y] = batchTensors(val.windows, idx);
+          const long B = idx.size(0);
+          auto xk = x.unsqueeze(2).expand({-1, -1, K, -1}).reshape({P, B * K, D});
+          torch::Tensor z;
+          if (config.kind == "cvae") {
+            z = torch::randn({cvae_options.latentSteps(), B * K, cvae_options.latent_dims});
+          } else {
+            auto [a, bb] = dlow->forward(x);
+            z = dlow->latents(a, bb, torch::randn({a.size(0), B, a.size(3)}));
+          }
+          auto pred = cvae->decode(xk, cvae->encodePast(xk), z.to(device));  // [F, B*K, D]
+          auto pk = pred.view({F, B, K, D}).permute({1, 2, 0, 3}).contiguous().to(torch::kCPU);
+          auto gt = y.permute({1, 0, 2}).contiguous().to(torch::kCPU);
+          for (long i = 0; i < B; ++i) {
+            auto m =
+                engine::sampleSetMetrics(pk[i].data_ptr<float>(), gt[i].data_ptr<float>(), K, F, D);
+            div += m.diversity, ade += m.ade, fde += m.fde;
+          }
+        }
+        validation["diversity"] = div / V;
+        validation["ade"] = ade / V;
+        validation["fde"] = fde / V;
+        validation["metrics_samples"] = K;
+      }
+    }
+    for (const auto& [k, v] : validation) row[k] = v;
+    log_rows.push_back(row);
+    writeLog(config.out, log_rows);
+    summary.last_validation = validation;
+    if (progress) {
+      TrainProgress p;
+      p.epoch = epoch + 1;
+      p.epochs = config.epochs;
+      p.step = step;
+      p.steps_per_epoch = steps_per_epoch;
+      p.batch_in_epoch = steps_per_epoch;
+      for (const auto& [k, v] : sums) p.terms[k] = v / std::max(1L, counted);
+      p.lr = lr;
+      p.epoch_done = true;
+      p.validation = validation;
+      progress(p);
+    }
+    if ((epoch + 1) % config.checkpoint_every == 0 || epoch + 1 == config.epochs)
+      MOJO_RETURN_IF_ERROR(saveCheckpoint(epoch + 1, 0));
+  }
+  // The final model (weights only) for sampling.
+  Json final_meta = meta;
+  final_meta.erase("resume_key");
+  final_meta["epoch"] = config.epochs;
+  final_meta["step"] = step;
+  final_meta["validation"] = summary.last_validation;
+  MOJO_RETURN_IF_ERROR(saveModelFile(config.out + "/model.pt", final_meta.dump(), modules()));
+  summary.epochs_done = config.epochs;
+  summary.steps = step;
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return summary;
+}
+
+}  // namespace mojo::model

@@ -1,0 +1,80 @@
+// Training the CVAE (`mojo train`) and the DLow Q network (`mojo train-dlow`) on a dataset made by
+// `mojo prepare` (mojo-method.md sections 3-5). Torch-free interface: the app includes this, the
+// LibTorch code lives in trainer.cpp.
+//
+// A run writes into its folder: config.json (the resolved config and a summary of the data),
+// log.csv (one row per epoch), loss.svg (the curves), checkpoint.pt + checkpoint.json (the latest
+// state: weights, Adam state, epoch and step; written atomically every checkpoint_every epochs, at
+// the end and on interruption) and model.pt + model.json (the final weights for sampling). A run
+// started again on a folder with a checkpoint of the same config resumes exactly where it stopped
+// (the shuffle order and the noise of every step are functions of the seed and the step).
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/io/error.h"
+#include "model/cvae_options.h"
+#include "model/dlow_options.h"
+
+namespace mojo::model {
+
+struct TrainConfig {
+  std::string kind = "cvae";  // "cvae" or "dlow"
+  std::string dataset;        // a `mojo prepare` .npz
+  std::string representation =
+      "CMU41";  // a marker layout of the dataset, "joints", or "joints+LAYOUT"
+  std::string train_split = "train", validation_split = "validation";
+  bool use_mirrored = true;           // mirrored windows of the dataset, if any
+  std::string variant = "mojo";       // CVAE preset (cvae_options.h); `cvae` overrides fields
+  std::string cvae_overrides = "{}";  // JSON object of CvaeOptions fields
+  DlowOptions dlow;                   // kind "dlow"
+  std::string cvae_model;             // kind "dlow": the trained CVAE (model.pt), frozen
+  int epochs = 500;
+  int batch = 64;
+  double lr = 1e-3;           // 1e-4 for DLow (the paper)
+  int lr_fixed_epochs = 100;  // constant, then linear decay to lr / (epochs - fixed + 1)
+  unsigned long seed = 1;
+  int threads = 0;             // 0 = all cores
+  std::string device = "cpu";  // "cpu" or "cuda" (a CUDA build of LibTorch)
+  int checkpoint_every = 10;   // epochs
+  int metrics_every = 10;      // epochs between validation sampling metrics (0 = never)
+  int metrics_samples = 50;    // K of those metrics
+  long max_steps = 0;  // stop (checkpointed, resumable) after this many steps in total; 0 = none
+  std::string out;     // the run folder
+
+  engine::Status validate() const;
+  std::string toJson() const;
+  // A JSON config file: every field optional except dataset (and cvae_model for dlow); unknown
+  // fields are errors naming them.
+  static engine::Expected<TrainConfig> fromJson(const std::string& text, const std::string& name);
+  static engine::Expected<TrainConfig> load(const std::string& path);
+};
+
+struct TrainProgress {
+  int epoch = 0, epochs = 0;  // epoch is 1-based while running
+  long step = 0, steps_per_epoch = 0, batch_in_epoch = 0;
+  std::map<std::string, double> terms;  // running means of the loss terms this epoch
+  double windows_per_second = 0, eta_seconds = 0, lr = 0;
+  bool epoch_done = false;                   // the last call of an epoch carries validation:
+  std::map<std::string, double> validation;  // val_loss, diversity, ade, fde (metres)
+};
+
+struct TrainSummary {
+  int epochs_done = 0;
+  long steps = 0;
+  bool interrupted = false;  // stopped by the cancel flag or max_steps (checkpoint written)
+  bool resumed = false;
+  int train_windows = 0, validation_windows = 0;
+  std::map<std::string, double> last_validation;
+  double seconds = 0;
+};
+
+engine::Expected<TrainSummary> runTraining(
+    const TrainConfig& config, const std::function<void(const TrainProgress&)>& progress = {},
+    const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace mojo::model

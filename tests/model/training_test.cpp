@@ -1,0 +1,188 @@
+// Training runs on a tiny dataset the test makes: the loss goes down, an interrupted and resumed
+// run ends with exactly the weights of an uninterrupted one, and bad configs are refused.
+#include "model/training.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/motion/motion_dataset.h"
+#include "model/checkpoint.h"
+#include "model/cvae.h"
+#include "tests/test_util.h"
+
+namespace mojo::model {
+namespace {
+
+// 24 training and 6 validation windows of 8 frames (3 + 5) of two markers moving on circles.
+void writeTinyDataset(const std::string& path) {
+  engine::MotionDataset d;
+  d.body_model = "tiny";
+  d.body_model_hash = "00";
+  d.num_joints = 1;
+  d.num_shapes = 1;
+  d.fps = 15;
+  d.past_frames = 3;
+  d.future_frames = 5;
+  d.stride = 8;
+  d.layouts = {{"L", {"A", "B"}}};
+  for (int j = 0; j < 22; ++j) d.joint_names.push_back("j" + std::to_string(j));
+  d.clips.resize(2);
+  d.clips[0].path = "train.bvh", d.clips[0].split = "train";
+  d.clips[1].path = "val.bvh", d.clips[1].split = "validation";
+  const int N = 30, T = 8;
+  d.markers.resize(1);
+  for (int w = 0; w < N; ++w) {
+    const double phase = 0.37 * w, speed = 0.3 + 0.05 * (w % 5);
+    for (int t = 0; t < T; ++t) {
+      const double a = phase + speed * t;
+      const float v[6] = {float(std::cos(a)),           float(std::sin(a)),       0.5f,
+                          float(0.5 * std::cos(2 * a)), float(0.5 * std::sin(a)), 1.0f};
+      d.markers[0].insert(d.markers[0].end(), v, v + 6);
+      for (int k = 0; k < 66; ++k) d.joints.push_back(float(0.01 * k * std::sin(a)));
+      d.trans.insert(d.trans.end(), {0, 0, 0});
+      d.poses.insert(d.poses.end(), {0, 0, 0});
+    }
+    d.canonical_rotation.insert(d.canonical_rotation.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
+    d.canonical_origin.insert(d.canonical_origin.end(), {0, 0, 0});
+    d.betas.push_back(0);
+    const bool val = w >= 24;
+    d.window_clip.push_back(val ? 1 : 0);
+    d.window_start.push_back(w * 8);
+    d.window_source_frames.insert(d.window_source_frames.end(), {w * 8, w * 8 + 7});
+    d.window_split.push_back(val ? 1 : 0);
+    d.window_mirrored.push_back(0);
+    d.window_max_jump.push_back(0.1f);
+    d.window_max_accel.push_back(0.01f);
+  }
+  ASSERT_TRUE(engine::writeMotionDataset(d, path).ok());
+}
+
+TrainConfig tinyConfig(const test::TempDir& dir, const std::string& out) {
+  TrainConfig c;
+  c.dataset = dir.file("tiny.npz");
+  c.representation = "L";
+  c.cvae_overrides =
+      R"({"hidden": 16, "encoder_mlp": [16], "decoder_mlp": [16], "latent_dims": 4})";
+  c.epochs = 4;
+  c.lr_fixed_epochs = 2;
+  c.batch = 8;
+  c.lr = 3e-3;
+  c.threads = 1;
+  c.metrics_every = 2;
+  c.metrics_samples = 5;
+  c.out = dir.file(out);
+  return c;
+}
+
+std::vector<torch::Tensor> weightsOf(const std::string& model_file) {
+  auto meta = nlohmann::json::parse(*readModelMeta(model_file));
+  Cvae m(*CvaeOptions::fromJson(meta["cvae"].dump()));
+  EXPECT_TRUE(loadModelWeights(model_file, "model", m.get()).ok());
+  return m->parameters();
+}
+
+TEST(Training, LossGoesDownAndFilesAreWritten) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"));
+  TrainConfig c = tinyConfig(dir, "run");
+  c.epochs = 30;
+  c.lr_fixed_epochs = 20;
+  std::vector<double> losses;
+  auto s = runTraining(c, [&](const TrainProgress& p) {
+    if (p.epoch_done) losses.push_back(p.terms.at("reconstruction"));
+  });
+  ASSERT_TRUE(s.ok()) << s.error().message();
+  EXPECT_EQ(s->train_windows, 24);
+  EXPECT_EQ(s->validation_windows, 6);
+  ASSERT_EQ(losses.size(), 30u);
+  EXPECT_LT(losses.back(), 0.5 * losses.front());
+  EXPECT_TRUE(s->last_validation.count("ade"));
+  for (const char* f : {"config.json", "log.csv", "loss.svg", "checkpoint.pt", "checkpoint.json",
+                        "model.pt", "model.json"})
+    EXPECT_TRUE(std::filesystem::exists(c.out + "/" + f)) << f;
+  std::ifstream log(c.out + "/log.csv");
+  std::string header;
+  std::getline(log, header);
+  EXPECT_EQ(header.rfind("epoch,step,lr,", 0), 0u) << header;
+  EXPECT_NE(header.find("val_loss"), std::string::npos);
+}
+
+TEST(Training, InterruptedAndResumedEqualsUninterrupted) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"));
+  TrainConfig a = tinyConfig(dir, "a");
+  ASSERT_TRUE(runTraining(a).ok());
+  TrainConfig b = tinyConfig(dir, "b");
+  b.max_steps = 5;  // 3 steps per epoch: stops inside epoch 2
+  auto first = runTraining(b);
+  ASSERT_TRUE(first.ok()) << first.error().message();
+  EXPECT_TRUE(first->interrupted);
+  EXPECT_FALSE(std::filesystem::exists(b.out + "/model.pt"));
+  b.max_steps = 0;
+  auto second = runTraining(b);
+  ASSERT_TRUE(second.ok()) << second.error().message();
+  EXPECT_TRUE(second->resumed);
+  EXPECT_EQ(second->steps, 12);
+  auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
+  ASSERT_EQ(wa.size(), wb.size());
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+  // A different config on the same folder is refused.
+  TrainConfig c = b;
+  c.lr = 1e-3;
+  auto refused = runTraining(c);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message().find("different configuration"), std::string::npos);
+}
+
+TEST(Training, DlowOnTheTrainedCvae) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"));
+  TrainConfig c = tinyConfig(dir, "cvae");
+  ASSERT_TRUE(runTraining(c).ok());
+  TrainConfig q = tinyConfig(dir, "dlow");
+  q.kind = "dlow";
+  q.cvae_model = c.out + "/model.pt";
+  q.dlow.bands = 2;
+  q.dlow.samples = 4;
+  q.dlow.hidden = 8;
+  q.dlow.mlp = {16, 8};
+  q.lr = 1e-3;
+  std::vector<double> diversity;
+  auto s = runTraining(q, [&](const TrainProgress& p) {
+    if (p.epoch_done) diversity.push_back(p.terms.at("diversity"));
+  });
+  ASSERT_TRUE(s.ok()) << s.error().message();
+  EXPECT_TRUE(std::filesystem::exists(q.out + "/model.pt"));
+  auto meta = nlohmann::json::parse(*readModelMeta(q.out + "/model.pt"));
+  EXPECT_EQ(meta["kind"], "dlow");
+  EXPECT_EQ(meta["dlow"]["bands"], 2);
+  // A CVAE of another representation is refused.
+  TrainConfig joints = q;
+  joints.representation = "joints";
+  joints.out = dir.file("dlow2");
+  auto refused = runTraining(joints);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message().find("trained on"), std::string::npos);
+}
+
+TEST(Training, ConfigErrorsNameTheField) {
+  auto bad = TrainConfig::fromJson(R"({"dataset": "x.npz", "epoch": 3})", "cfg.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message().find("'epoch'"), std::string::npos);
+  auto type = TrainConfig::fromJson(R"({"dataset": "x.npz", "epochs": "many"})", "cfg.json");
+  EXPECT_FALSE(type.ok());
+  auto c = TrainConfig::fromJson(R"({"dataset": "x.npz", "out": "r", "kind": "dlow"})", "cfg.json");
+  ASSERT_TRUE(c.ok());
+  EXPECT_DOUBLE_EQ(c->lr, 1e-4);  // DLow's default
+  EXPECT_NE(c->validate().error().message().find("cvae_model"), std::string::npos);
+  TrainConfig missing;
+  missing.dataset = "/nonexistent.npz";
+  missing.out = "/tmp/x";
+  EXPECT_FALSE(runTraining(missing).ok());
+}
+
+}  // namespace
+}  // namespace mojo::model
