@@ -36,10 +36,13 @@ void BM_Sample50(benchmark::State& state) {
   Cvae m(*CvaeOptions::preset("mojo", 123));
   m->eval();
   torch::NoGradGuard g;
-  auto x = 0.3 * torch::randn({15, 1, 123}).expand({15, 50, 123}).contiguous();
+  // As model/sampler.cpp does it: the history encoded once, the fast inference decoder.
+  auto x1 = 0.3 * torch::randn({15, 1, 123});
   for (auto _ : state) {
+    auto h = m->encodePast(x1).expand({50, -1}).contiguous();
+    auto x = x1.expand({15, 50, 123}).contiguous();
     auto z = torch::randn({45, 50, 16});
-    auto y = m->decode(x, m->encodePast(x), z);
+    auto y = m->decodeFast(x, h, z);
     benchmark::DoNotOptimize(y.data_ptr<float>());
   }
 }

@@ -34,6 +34,10 @@ class CvaeImpl : public torch::nn::Module {
                                                        const torch::Tensor& y);
   // The future [F, B, D] from the past and latents z [S, B, L]: free-running, y_prev = x[-1] first.
   torch::Tensor decode(const torch::Tensor& x, const torch::Tensor& h_x, const torch::Tensor& z);
+  // The same numbers for inference (no autograd): the GRU cell's input terms of h_x and of all
+  // the latents are computed once instead of at every step.
+  torch::Tensor decodeFast(const torch::Tensor& x, const torch::Tensor& h_x,
+                           const torch::Tensor& z);
   // One decoder step (for projection between steps): state [B, H] in/out; returns y_i [B, D].
   torch::Tensor decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
                            const torch::Tensor& y_prev, torch::Tensor* state);

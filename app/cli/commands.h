@@ -21,5 +21,7 @@ int runPrepareCommand(const std::vector<std::string>& args);
 int runPriorCommand(const std::vector<std::string>& args);
 int runTrainCommand(const std::vector<std::string>& args);
 int runTrainDlowCommand(const std::vector<std::string>& args);
+int runSampleCommand(const std::vector<std::string>& args);
+int runModelInfoCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

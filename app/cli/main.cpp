@@ -31,6 +31,10 @@ const std::vector<CliCommand>& cliCommands() {
        runTrainCommand},
       {"train-dlow", "train DLow's Q network on a trained CVAE's lowest latent bands",
        runTrainDlowCommand},
+      {"sample",
+       "K futures of a trained model for a dataset window (DLow or N(0, I), no projection)",
+       runSampleCommand},
+      {"model-info", "a trained model's metadata and latent spectrum", runModelInfoCommand},
 #endif
   };
   return kCommands;

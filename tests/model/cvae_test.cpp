@@ -51,6 +51,20 @@ TEST(Cvae, ResidualDecoderStartsFromTheLastObservedFrame) {
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(torch::allclose(y[i], x[2]));
 }
 
+TEST(Cvae, FastInferenceDecodeMatchesTheTrainingDecode) {
+  torch::manual_seed(4);
+  for (const char* v : {"mojo", "vae_dct", "vanilla"}) {
+    auto o = *CvaeOptions::preset(v, 9);
+    o.past_frames = 4, o.future_frames = 6;
+    Cvae m(o);
+    torch::NoGradGuard g;
+    auto x = torch::randn({4, 5, 9});
+    auto h = m->encodePast(x);
+    auto z = torch::randn({o.latentSteps(), 5, o.latent_dims});
+    EXPECT_TRUE(torch::allclose(m->decode(x, h, z), m->decodeFast(x, h, z), 1e-5, 1e-5)) << v;
+  }
+}
+
 TEST(Cvae, LossTermsOnHandComputedCases) {
   auto o = *CvaeOptions::preset("mojo", 2);
   o.past_frames = 1, o.future_frames = 3;

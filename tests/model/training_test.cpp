@@ -11,6 +11,7 @@
 #include "engine/motion/motion_dataset.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
+#include "model/sampler.h"
 #include "tests/test_util.h"
 
 namespace mojo::model {
@@ -166,6 +167,55 @@ TEST(Training, DlowOnTheTrainedCvae) {
   auto refused = runTraining(joints);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message().find("trained on"), std::string::npos);
+}
+
+TEST(Sampler, DeterministicFuturesWithDlowAndWithout) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"));
+  TrainConfig c = tinyConfig(dir, "cvae");
+  ASSERT_TRUE(runTraining(c).ok());
+  TrainConfig q = tinyConfig(dir, "dlow");
+  q.kind = "dlow";
+  q.cvae_model = c.out + "/model.pt";
+  q.dlow.bands = 2, q.dlow.samples = 4, q.dlow.hidden = 8, q.dlow.mlp = {16, 8};
+  q.epochs = 2;
+  ASSERT_TRUE(runTraining(q).ok());
+  auto plain = Sampler::load(c.out + "/model.pt");
+  ASSERT_TRUE(plain.ok()) << plain.error().message();
+  EXPECT_EQ((*plain)->info().dims, 6);
+  std::vector<float> history(3 * 6, 0.1f);
+  SampleOptions o;
+  o.samples = 7;
+  o.seed = 3;
+  auto a = (*plain)->sample(history, o), b = (*plain)->sample(history, o);
+  ASSERT_TRUE(a.ok()) << a.error().message();
+  EXPECT_EQ(a->futures.size(), 7u * 5 * 6);
+  EXPECT_EQ(a->futures, b->futures);
+  o.seed = 4;
+  EXPECT_NE((*plain)->sample(history, o)->futures, a->futures);
+  // DLow: at most its K; its L bands or fewer.
+  auto dl = Sampler::load(q.out + "/model.pt");
+  ASSERT_TRUE(dl.ok()) << dl.error().message();
+  EXPECT_EQ((*dl)->info().dlow_bands, 2);
+  o.samples = 4;
+  EXPECT_TRUE((*dl)->sample(history, o).ok());
+  o.samples = 5;
+  EXPECT_FALSE((*dl)->sample(history, o).ok());
+  o.samples = 4, o.bands = 3;
+  EXPECT_FALSE((*dl)->sample(history, o).ok());
+  o.bands = -1, o.dlow = false, o.samples = 9;
+  EXPECT_TRUE((*dl)->sample(history, o).ok());
+  // Bad histories and mismatching bodies or layouts.
+  EXPECT_FALSE((*plain)->sample(std::vector<float>(5, 0.f), o).ok());
+  history[4] = NAN;
+  EXPECT_FALSE((*plain)->sample(history, o).ok());
+  EXPECT_FALSE((*plain)->checkCompatible("ffff", "").ok());
+  EXPECT_FALSE((*plain)->checkCompatible("", "SSM2_67").ok());
+  EXPECT_TRUE((*plain)->checkCompatible("00", "L").ok());
+  auto spectrum = (*plain)->latentSpectrum(std::vector<float>(2 * 8 * 6, 0.2f), 2);
+  ASSERT_TRUE(spectrum.ok());
+  EXPECT_EQ(spectrum->size(), 5u);
+  EXPECT_FALSE(Sampler::load(dir.file("tiny.npz")).ok());
 }
 
 TEST(Training, ConfigErrorsNameTheField) {

@@ -7,4 +7,7 @@ target_compile_definitions(program_tests PRIVATE
   MOJO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MOJO_SHARED_DIR="${MOJO_SHARED_DIR}")
 add_dependencies(program_tests mojo)
+if(MOJO_BUILD_MODEL)
+  target_sources(program_tests PRIVATE mojo_train_test.cpp)
+endif()
 gtest_discover_tests(program_tests PROPERTIES LABELS program DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,196 @@
+// `mojo sample MODEL.pt --dataset D.npz --window I --out FUTURES.npz`: K futures of a trained model
+// for one history (no projection), with DLow or plain N(0, I) sampling; and `mojo model-info
+// MODEL.pt [--spectrum D.npz]`: a model's metadata and its latent spectrum (mean |mu| per band).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app/cli/command_line.h"
+#include "app/cli/commands.h"
+#include "engine/io/npz.h"
+#include "engine/metrics/prediction_metrics.h"
+#include "engine/motion/motion_dataset.h"
+#include "model/sampler.h"
+
+namespace mojo::app {
+namespace {
+
+// The D values per frame of a dataset window in the model's representation.
+engine::Expected<std::vector<float>> windowValues(const engine::MotionDataset& d, int w,
+                                                  const model::ModelInfo& info) {
+  const int T = d.windowFrames();
+  bool joints = info.representation == "joints" || info.representation.rfind("joints+", 0) == 0;
+  int layout = info.layout.empty() ? -1 : d.layoutIndex(info.layout);
+  if (!info.layout.empty() && layout < 0)
+    return engine::Error("the dataset has no '" + info.layout + "' markers (the model's layout)");
+  const int M = layout >= 0 ? static_cast<int>(d.layouts[layout].markers.size()) : 0;
+  std::vector<float> v;
+  for (int t = 0; t < T; ++t) {
+    if (joints) {
+      const float* j = d.joints.data() + (static_cast<std::size_t>(w) * T + t) * 66;
+      v.insert(v.end(), j, j + 66);
+    }
+    if (layout >= 0) {
+      const float* m = d.markers[layout].data() + (static_cast<std::size_t>(w) * T + t) * M * 3;
+      v.insert(v.end(), m, m + 3 * M);
+    }
+  }
+  if (static_cast<int>(v.size()) != T * info.dims)
+    return engine::Error("the dataset's frames have " + std::to_string(v.size() / T) +
+                         " values, the model expects " + std::to_string(info.dims));
+  return v;
+}
+
+}  // namespace
+
+int runSampleCommand(const std::vector<std::string>& args) {
+  auto fail = [](const std::string& m, int code) {
+    std::fprintf(stderr, "mojo sample: %s\n", m.c_str());
+    return code;
+  };
+  CommandLine cl("mojo sample [options] MODEL.pt --dataset D.npz --window I --out FUTURES.npz",
+                 "Samples K futures of a trained CVAE or DLow model for the history of a dataset\n"
+                 "window (its first past_frames frames), without projection. Writes futures\n"
+                 "(K, F, M, 3) for markers or (K, F, D) otherwise, history, ground_truth, names,\n"
+                 "the window's canonical transform, and prints Diversity, ADE and FDE (metres).",
+                 {{"dataset", "D.npz", "a dataset made by mojo prepare", ""},
+                  {"window", "I", "the window index", "0"},
+                  {"samples", "K", "number of futures", "50"},
+                  {"bands", "L", "bands driven by DLow (-1: the model's; 0: plain N(0, I))", "-1"},
+                  {"no-dlow", "", "sample every band from N(0, I) even with a DLow model", ""},
+                  {"seed", "S", "random seed", "0"},
+                  {"out", "FILE", "the futures (npz, atomically)", ""}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1 || !cl.has("dataset") || !cl.has("out"))
+    return fail("expected MODEL.pt, --dataset and --out (see --help)", 2);
+  auto k = cl.getInt("samples"), l = cl.getInt("bands"), w = cl.getInt("window"),
+       seed = cl.getInt("seed");
+  if (!k.ok() || !l.ok() || !w.ok() || !seed.ok() || *seed < 0)
+    return fail("--samples, --bands, --window and --seed take whole numbers", 2);
+  auto sampler = model::Sampler::load(cl.positional()[0]);
+  if (!sampler.ok()) return fail(sampler.error().message(), 1);
+  const auto& info = (*sampler)->info();
+  model::SampleOptions o;
+  o.samples = static_cast<int>(*k);
+  o.bands = static_cast<int>(*l);
+  o.dlow = !cl.has("no-dlow");
+  o.seed = static_cast<unsigned long>(*seed);
+  if (auto st = o.validate(info); !st.ok()) return fail(st.error().message(), 2);
+  auto d = engine::readMotionDataset(cl.get("dataset"));
+  if (!d.ok()) return fail(d.error().message(), 1);
+  if (auto st = (*sampler)->checkCompatible(d->body_model_hash, ""); !st.ok())
+    return fail(st.error().message(), 1);
+  if (d->past_frames != info.past_frames || d->future_frames != info.future_frames)
+    return fail("the dataset's windows are " + std::to_string(d->past_frames) + " + " +
+                    std::to_string(d->future_frames) + " frames, the model's " +
+                    std::to_string(info.past_frames) + " + " + std::to_string(info.future_frames),
+                1);
+  if (*w < 0 || *w >= d->numWindows())
+    return fail("--window: the dataset has windows 0 to " + std::to_string(d->numWindows() - 1), 2);
+  auto values = windowValues(*d, static_cast<int>(*w), info);
+  if (!values.ok()) return fail(values.error().message(), 1);
+  const int P = info.past_frames, F = info.future_frames, D = info.dims;
+  std::vector<float> history(values->begin(), values->begin() + P * D);
+  std::vector<float> truth(values->begin() + P * D, values->end());
+  const auto start = std::chrono::steady_clock::now();
+  auto set = (*sampler)->sample(history, o);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!set.ok()) return fail(set.error().message(), 1);
+  auto m = engine::sampleSetMetrics(set->futures.data(), truth.data(), o.samples, F, D);
+  const bool markers = info.representation == info.layout;
+  const std::int64_t K = o.samples;
+  engine::NpzFile npz;
+  if (markers) {
+    const std::int64_t M = D / 3;
+    npz.set("futures", engine::makeNpyArray(set->futures, {K, F, M, 3}));
+    npz.set("history", engine::makeNpyArray(history, {P, M, 3}));
+    npz.set("ground_truth", engine::makeNpyArray(truth, {F, M, 3}));
+    npz.set("marker_names", engine::makeNpyStrings(info.marker_names));
+  } else {
+    npz.set("futures", engine::makeNpyArray(set->futures, {K, F, D}));
+    npz.set("history", engine::makeNpyArray(history, {P, D}));
+    npz.set("ground_truth", engine::makeNpyArray(truth, {F, D}));
+  }
+  std::vector<double> rot(d->canonical_rotation.begin() + 9 * *w,
+                          d->canonical_rotation.begin() + 9 * *w + 9);
+  std::vector<double> org(d->canonical_origin.begin() + 3 * *w,
+                          d->canonical_origin.begin() + 3 * *w + 3);
+  npz.set("canonical_rotation", engine::makeNpyArray(rot, {3, 3}));
+  npz.set("canonical_origin", engine::makeNpyArray(org, {3}));
+  npz.set("fps", engine::makeNpyArray(std::vector<double>{info.fps}, {}));
+  npz.set("representation", engine::makeNpyString(info.representation));
+  if (auto st = npz.write(cl.get("out"), true); !st.ok()) return fail(st.error().message(), 1);
+  std::printf(
+      "%s (%s %s, %s): %d futures of %d frames for window %ld (%s) in %.1f ms, %s\n",
+      cl.positional()[0].c_str(), info.kind.c_str(), info.variant.c_str(),
+      info.representation.c_str(), o.samples, F, *w, d->clips[d->window_clip[*w]].path.c_str(), ms,
+      o.dlow && info.dlow_bands > 0
+          ? ("DLow on " + std::to_string(o.bands < 0 ? info.dlow_bands : o.bands) + " bands")
+                .c_str()
+          : "N(0, I) on every band");
+  std::printf(
+      "  against the recorded future: diversity %.3f, ADE %.3f, FDE %.3f (metres, whole-frame "
+      "norms)\n",
+      m.diversity, m.ade, m.fde);
+  std::printf("wrote %s\n", cl.get("out").c_str());
+  return 0;
+}
+
+int runModelInfoCommand(const std::vector<std::string>& args) {
+  auto fail = [](const std::string& m, int code) {
+    std::fprintf(stderr, "mojo model-info: %s\n", m.c_str());
+    return code;
+  };
+  CommandLine cl(
+      "mojo model-info [options] MODEL.pt",
+      "Prints a trained model's metadata; with --spectrum, the mean |mu| per latent band\n"
+      "of its CVAE encoder over a dataset split (the paper's appendix: information\n"
+      "concentrates in the low bands).",
+      {{"spectrum", "D.npz", "dataset for the latent spectrum", ""},
+       {"split", "SPLIT", "its split", "validation"}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1) return fail("expected MODEL.pt (see --help)", 2);
+  auto sampler = model::Sampler::load(cl.positional()[0]);
+  if (!sampler.ok()) return fail(sampler.error().message(), 1);
+  const auto& info = (*sampler)->info();
+  auto meta = nlohmann::json::parse(info.meta_json);
+  std::printf("%s: %s, variant %s, representation %s (D = %d), %d + %d frames at %g fps, body %s\n",
+              cl.positional()[0].c_str(), info.kind.c_str(), info.variant.c_str(),
+              info.representation.c_str(), info.dims, info.past_frames, info.future_frames,
+              info.fps, info.body_model_hash.c_str());
+  if (info.dlow_bands > 0)
+    std::printf("  DLow: L = %d bands, K = %d\n", info.dlow_bands, info.dlow_samples);
+  std::printf("  trained %d epochs, %ld steps on %s\n", meta.value("epoch", 0),
+              meta.value("step", 0L), meta["data"].value("dataset", "").c_str());
+  if (meta.contains("validation"))
+    std::printf("  validation: %s\n", meta["validation"].dump().c_str());
+  if (!cl.has("spectrum")) return 0;
+  auto d = engine::readMotionDataset(cl.get("spectrum"));
+  if (!d.ok()) return fail(d.error().message(), 1);
+  const int split = d->splitIndex(cl.get("split"));
+  if (split < 0) return fail("--split: no split '" + cl.get("split") + "'", 2);
+  std::vector<float> all;
+  int n = 0;
+  for (int w = 0; w < d->numWindows(); ++w) {
+    if (d->window_split[w] != split || d->window_mirrored[w]) continue;
+    auto v = windowValues(*d, w, info);
+    if (!v.ok()) return fail(v.error().message(), 1);
+    all.insert(all.end(), v->begin(), v->end());
+    ++n;
+  }
+  if (n == 0) return fail("the split holds no windows", 1);
+  auto spectrum = (*sampler)->latentSpectrum(all, n);
+  if (!spectrum.ok()) return fail(spectrum.error().message(), 1);
+  std::printf("  latent spectrum over %d %s windows (mean |mu| per band, band k = %.3f k Hz):\n   ",
+              n, cl.get("split").c_str(), info.fps / (2.0 * info.future_frames));
+  for (std::size_t b = 0; b < spectrum->size(); ++b)
+    std::printf(" %s%.3f", b % 15 == 0 && b ? "\n    " : "", (*spectrum)[b]);
+  std::printf("\n");
+  return 0;
+}
+
+}  // namespace mojo::app

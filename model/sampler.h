@@ -1,0 +1,62 @@
+// Sampling K futures of a trained model for one history (`mojo sample`), without projection:
+// the CVAE's prior N(0, I) on every latent band, or DLow's Q network on the lowest bands (mojo-
+// method.md section 5). Deterministic for a seed. Torch-free interface (LibTorch in sampler.cpp).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/io/error.h"
+
+namespace mojo::model {
+
+struct ModelInfo {
+  std::string path, kind;  // "cvae" or "dlow"
+  std::string variant;     // the CVAE preset
+  std::string representation, layout, body_model_hash;
+  std::vector<std::string> marker_names;
+  double fps = 15;
+  int past_frames = 15, future_frames = 45, dims = 0;
+  int dlow_bands = 0, dlow_samples = 0;  // 0 without DLow
+  int latent_steps = 45, latent_dims = 16;
+  std::string meta_json;
+};
+
+struct SampleOptions {
+  int samples = 50;  // K; with DLow at most the Q network's K
+  int bands = -1;    // L: bands driven by DLow (-1: all of the model's; 0: plain N(0, I))
+  bool dlow = true;  // use the Q network when the model has one
+  unsigned long seed = 0;
+  engine::Status validate(const ModelInfo& info) const;
+};
+
+struct SampleSet {
+  int samples = 0, frames = 0, dims = 0;
+  std::vector<float> futures;  // [K, F, D] canonical frame, metres
+};
+
+class Sampler {
+ public:
+  static engine::Expected<std::unique_ptr<Sampler>> load(const std::string& path);
+  ~Sampler();
+  const ModelInfo& info() const;
+  // Refuses a model trained on another body model or marker layout (empty arguments skip that
+  // check).
+  engine::Status checkCompatible(const std::string& body_model_hash,
+                                 const std::string& layout) const;
+  // history: [P * D] (canonical frame, metres). Non-finite values are refused.
+  engine::Expected<SampleSet> sample(const std::vector<float>& history,
+                                     const SampleOptions& options) const;
+  // Mean |mu| per latent band of the CVAE's encoder over windows [N, P + F, D] (the latent
+  // spectrum of the paper's appendix).
+  engine::Expected<std::vector<double>> latentSpectrum(const std::vector<float>& windows,
+                                                       int n) const;
+
+ private:
+  Sampler();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mojo::model

@@ -1,0 +1,60 @@
+// `mojo train`, `mojo sample` and `mojo model-info` as a user runs them, on the demo clip's
+// dataset with a small network (a few epochs).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "engine/io/npz.h"
+#include "tests/programs/run_program.h"
+#include "tests/test_util.h"
+
+namespace {
+
+using mojo::test::run;
+
+TEST(MojoTrain, TrainSampleAndInspectOnTheDemoClip) {
+  mojo::test::TempDir dir;
+  const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+  ASSERT_EQ(run("prepare " + demo + " --mirror --out " + dir.file("demo.npz")).exit_code, 0);
+  mojo::test::writeFile(dir.file("cfg.json"),
+                        "{\"dataset\": \"" + dir.file("demo.npz") +
+                            "\", \"epochs\": 3, \"batch\": 2, "
+                            "\"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
+                            "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
+                            dir.file("run") + "\"}");
+  auto t = run("train " + dir.file("cfg.json"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_NE(t.output.find("epoch 3/3"), std::string::npos) << t.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("run/model.pt")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("run/loss.svg")));
+  auto s = run("sample " + dir.file("run/model.pt") + " --dataset " + dir.file("demo.npz") +
+               " --window 1 --samples 6 --seed 2 --out " + dir.file("f.npz"));
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  auto npz = mojo::engine::NpzFile::read(dir.file("f.npz"));
+  ASSERT_TRUE(npz.ok());
+  EXPECT_EQ(npz->find("futures")->shapeString(), "(6, 45, 41, 3)");
+  EXPECT_EQ(npz->find("history")->shapeString(), "(15, 41, 3)");
+  auto info = run("model-info " + dir.file("run/model.pt") + " --spectrum " + dir.file("demo.npz") +
+                  " --split train");
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("latent spectrum"), std::string::npos);
+  // Bad input.
+  mojo::test::writeFile(dir.file("bad.json"), "{\"dataset\": \"x.npz\", \"epoks\": 3}");
+  auto bad = run("train " + dir.file("bad.json"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("epoks"), std::string::npos);
+  EXPECT_EQ(run("sample " + dir.file("run/model.pt") + " --dataset " + dir.file("demo.npz") +
+                " --samples 0 --out " + dir.file("g.npz"))
+                .exit_code,
+            2);
+  EXPECT_EQ(run("sample " + dir.file("run/model.pt") + " --dataset " + dir.file("demo.npz") +
+                " --window 99 --out " + dir.file("g.npz"))
+                .exit_code,
+            2);
+  EXPECT_EQ(run("sample " + dir.file("demo.npz") + " --dataset " + dir.file("demo.npz") +
+                " --out " + dir.file("g.npz"))
+                .exit_code,
+            1);
+}
+
+}  // namespace
