@@ -88,28 +88,40 @@ torch::Tensor CvaeImpl::decode(const torch::Tensor& x, const torch::Tensor& h_x,
   return torch::stack(ys);
 }
 
-torch::Tensor CvaeImpl::decodeFast(const torch::Tensor& x, const torch::Tensor& h_x,
-                                   const torch::Tensor& z) {
+CvaeImpl::FastDecoder CvaeImpl::startFastDecode(const torch::Tensor& h_x, const torch::Tensor& z) {
   torch::NoGradGuard no_grad;
   const int64_t H = options_.hidden, L = options_.latent_dims;
   const auto& w_ih = cell_->weight_ih;  // [3H, H + L + D], input order [h_x, z_i, y_prev]
-  const auto w_h = w_ih.slice(1, 0, H), w_z = w_ih.slice(1, H, H + L), w_y = w_ih.slice(1, H + L);
-  const auto w_y_t = w_y.t().contiguous(), w_hh_t = cell_->weight_hh.t().contiguous();
-  const auto base = torch::addmm(cell_->bias_ih, h_x, w_h.t());  // [B, 3H]
-  const auto gz = torch::matmul(latentsPerFrame(z), w_z.t());    // [F, B, 3H]
-  torch::Tensor state = initialState(h_x);
+  FastDecoder d;
+  d.w_y_t = w_ih.slice(1, H + L).t().contiguous();
+  d.w_hh_t = cell_->weight_hh.t().contiguous();
+  d.base = torch::addmm(cell_->bias_ih, h_x, w_ih.slice(1, 0, H).t());    // [B, 3H]
+  d.gz = torch::matmul(latentsPerFrame(z), w_ih.slice(1, H, H + L).t());  // [F, B, 3H]
+  d.state = initialState(h_x);
+  return d;
+}
+
+torch::Tensor CvaeImpl::fastStep(FastDecoder* d, int64_t i, const torch::Tensor& y_prev) {
+  torch::NoGradGuard no_grad;
+  const auto gi = d->base + d->gz[i] + torch::mm(y_prev, d->w_y_t);
+  const auto gh = torch::addmm(cell_->bias_hh, d->state, d->w_hh_t);
+  const auto gi3 = gi.chunk(3, 1), gh3 = gh.chunk(3, 1);
+  const auto r = torch::sigmoid(gi3[0] + gh3[0]);
+  const auto u = torch::sigmoid(gi3[1] + gh3[1]);
+  const auto n = torch::tanh(gi3[2] + r * gh3[2]);
+  d->state = (1 - u) * n + u * d->state;
+  const auto delta = out_->forward(decoder_mlp_->forward(d->state));
+  return options_.residual ? y_prev + delta : delta;
+}
+
+torch::Tensor CvaeImpl::decodeFast(const torch::Tensor& x, const torch::Tensor& h_x,
+                                   const torch::Tensor& z) {
+  torch::NoGradGuard no_grad;
+  FastDecoder d = startFastDecode(h_x, z);
   torch::Tensor y_prev = x[x.size(0) - 1];
   std::vector<torch::Tensor> ys;
   for (int64_t i = 0; i < options_.future_frames; ++i) {
-    const auto gi = base + gz[i] + torch::mm(y_prev, w_y_t);
-    const auto gh = torch::addmm(cell_->bias_hh, state, w_hh_t);
-    const auto gi3 = gi.chunk(3, 1), gh3 = gh.chunk(3, 1);
-    const auto r = torch::sigmoid(gi3[0] + gh3[0]);
-    const auto u = torch::sigmoid(gi3[1] + gh3[1]);
-    const auto n = torch::tanh(gi3[2] + r * gh3[2]);
-    state = (1 - u) * n + u * state;
-    const auto delta = out_->forward(decoder_mlp_->forward(state));
-    y_prev = options_.residual ? y_prev + delta : delta;
+    y_prev = fastStep(&d, i, y_prev);
     ys.push_back(y_prev);
   }
   return torch::stack(ys);

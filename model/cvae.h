@@ -38,6 +38,12 @@ class CvaeImpl : public torch::nn::Module {
   // the latents are computed once instead of at every step.
   torch::Tensor decodeFast(const torch::Tensor& x, const torch::Tensor& h_x,
                            const torch::Tensor& z);
+  // decodeFast one step at a time (recursive projection changes y_prev between steps).
+  struct FastDecoder {
+    torch::Tensor base, gz, w_y_t, w_hh_t, state;
+  };
+  FastDecoder startFastDecode(const torch::Tensor& h_x, const torch::Tensor& z);
+  torch::Tensor fastStep(FastDecoder* d, int64_t i, const torch::Tensor& y_prev);
   // One decoder step (for projection between steps): state [B, H] in/out; returns y_i [B, D].
   torch::Tensor decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
                            const torch::Tensor& y_prev, torch::Tensor* state);

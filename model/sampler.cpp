@@ -8,16 +8,13 @@
 #include "model/checkpoint.h"
 #include "model/cvae.h"
 #include "model/dlow.h"
+#include "model/loaded_model.h"
 
 namespace mojo::model {
 
 using engine::Error;
 
-struct Sampler::Impl {
-  ModelInfo info;
-  Cvae cvae{nullptr};
-  Dlow dlow{nullptr};
-};
+struct Sampler::Impl : LoadedModel {};
 
 Sampler::Sampler() : impl_(std::make_unique<Impl>()) {}
 Sampler::~Sampler() = default;
@@ -40,7 +37,7 @@ engine::Status SampleOptions::validate(const ModelInfo& info) const {
   return engine::Status::Ok();
 }
 
-engine::Expected<std::unique_ptr<Sampler>> Sampler::load(const std::string& path) {
+engine::Expected<LoadedModel> loadTrainedModel(const std::string& path) {
   MOJO_ASSIGN_OR_RETURN(std::string text, readModelMeta(path));
   auto meta = nlohmann::json::parse(text, nullptr, false);
   if (meta.is_discarded() || meta.value("format", "") != "mojo-model")
@@ -48,8 +45,8 @@ engine::Expected<std::unique_ptr<Sampler>> Sampler::load(const std::string& path
   if (meta.value("version", 0) != 1)
     return Error(path + ": model file version " + meta.value("version", nlohmann::json()).dump() +
                  " is not supported (expected 1)");
-  std::unique_ptr<Sampler> s(new Sampler());
-  ModelInfo& info = s->impl_->info;
+  LoadedModel lm;
+  ModelInfo& info = lm.info;
   info.path = path;
   info.meta_json = text;
   try {
@@ -69,22 +66,48 @@ engine::Expected<std::unique_ptr<Sampler>> Sampler::load(const std::string& path
   info.dims = cvae.input_dims;
   info.latent_steps = cvae.latentSteps();
   info.latent_dims = cvae.latent_dims;
-  s->impl_->cvae = Cvae(cvae);
+  lm.cvae = Cvae(cvae);
   if (info.kind == "cvae") {
-    MOJO_RETURN_IF_ERROR(loadModelWeights(path, "model", s->impl_->cvae.get()));
+    MOJO_RETURN_IF_ERROR(loadModelWeights(path, "model", lm.cvae.get()));
   } else if (info.kind == "dlow") {
-    MOJO_RETURN_IF_ERROR(loadModelWeights(path, "cvae", s->impl_->cvae.get()));
+    MOJO_RETURN_IF_ERROR(loadModelWeights(path, "cvae", lm.cvae.get()));
     MOJO_ASSIGN_OR_RETURN(DlowOptions d, DlowOptions::fromJson(meta["dlow"].dump()));
     MOJO_RETURN_IF_ERROR(d.validate(cvae));
-    s->impl_->dlow = Dlow(d, cvae);
-    MOJO_RETURN_IF_ERROR(loadModelWeights(path, "model", s->impl_->dlow.get()));
-    s->impl_->dlow->eval();
+    lm.dlow = Dlow(d, cvae);
+    MOJO_RETURN_IF_ERROR(loadModelWeights(path, "model", lm.dlow.get()));
+    lm.dlow->eval();
     info.dlow_bands = d.bands;
     info.dlow_samples = d.samples;
   } else {
     return Error(path + ": unknown model kind '" + info.kind + "'");
   }
-  s->impl_->cvae->eval();
+  lm.cvae->eval();
+  return lm;
+}
+
+torch::Tensor drawLatents(LoadedModel& m, const torch::Tensor& x1, const SampleOptions& o,
+                          at::Generator& gen) {
+  torch::NoGradGuard no_grad;
+  const ModelInfo& info = m.info;
+  const int K = o.samples;
+  torch::Tensor z = torch::randn({info.latent_steps, K, info.latent_dims}, gen);
+  if (o.dlow && m.dlow) {
+    const int L = o.bands < 0 ? info.dlow_bands : o.bands;
+    if (L > 0) {
+      auto [a, b] = m.dlow->forward(x1);  // [Lq, 1, Kq, dims]
+      const auto eps = torch::randn({L, 1, 1, info.latent_dims}, gen);
+      const auto low =
+          torch::exp(0.5 * a.slice(0, 0, L).slice(2, 0, K)) * eps + b.slice(0, 0, L).slice(2, 0, K);
+      z.slice(0, 0, L).copy_(low.reshape({L, K, info.latent_dims}));
+    }
+  }
+  return z;
+}
+
+engine::Expected<std::unique_ptr<Sampler>> Sampler::load(const std::string& path) {
+  MOJO_ASSIGN_OR_RETURN(LoadedModel lm, loadTrainedModel(path));
+  std::unique_ptr<Sampler> s(new Sampler());
+  static_cast<LoadedModel&>(*s->impl_) = std::move(lm);
   return s;
 }
 
@@ -120,18 +143,7 @@ engine::Expected<SampleSet> Sampler::sample(const std::vector<float>& history,
   const auto h1 = cvae->encodePast(x1);
   const auto h = h1.expand({K, -1}).contiguous();
   const auto x = x1.expand({P, K, D}).contiguous();
-  torch::Tensor z = torch::randn({info.latent_steps, K, info.latent_dims}, gen);
-  const bool use_dlow = o.dlow && impl_->dlow;
-  if (use_dlow) {
-    const int L = o.bands < 0 ? info.dlow_bands : o.bands;
-    if (L > 0) {
-      auto [a, b] = impl_->dlow->forward(x1);  // [Lq, 1, Kq, dims]
-      const auto eps = torch::randn({L, 1, 1, info.latent_dims}, gen);
-      const auto low =
-          torch::exp(0.5 * a.slice(0, 0, L).slice(2, 0, K)) * eps + b.slice(0, 0, L).slice(2, 0, K);
-      z.slice(0, 0, L).copy_(low.reshape({L, K, info.latent_dims}));
-    }
-  }
+  const torch::Tensor z = drawLatents(*impl_, x1, o, gen);
   const auto y = cvae->decodeFast(x, h, z);  // [F, K, D]
   SampleSet out;
   out.samples = K, out.frames = F, out.dims = D;

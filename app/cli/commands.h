@@ -23,5 +23,6 @@ int runTrainCommand(const std::vector<std::string>& args);
 int runTrainDlowCommand(const std::vector<std::string>& args);
 int runSampleCommand(const std::vector<std::string>& args);
 int runModelInfoCommand(const std::vector<std::string>& args);
+int runPredictCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

@@ -35,6 +35,8 @@ const std::vector<CliCommand>& cliCommands() {
        "K futures of a trained model for a dataset window (DLow or N(0, I), no projection)",
        runSampleCommand},
       {"model-info", "a trained model's metadata and latent spectrum", runModelInfoCommand},
+      {"predict", "K futures with recursive projection for a clip frame or a dataset window",
+       runPredictCommand},
 #endif
   };
   return kCommands;

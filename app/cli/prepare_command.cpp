@@ -193,6 +193,7 @@ void printSummary(const engine::MotionDataset& d, double seconds, const std::str
 }  // namespace
 
 int runPrepareCommand(const std::vector<std::string>& args) {
+  std::signal(SIGINT, onInterrupt);  // from the start: Ctrl-C at any point writes nothing
   CommandLine cl(
       "mojo prepare [options] INPUT... --out DATASET.npz",
       "Turns motion capture into a MOJO dataset: every clip (files, folders, glob patterns,\n"
@@ -328,7 +329,6 @@ int runPrepareCommand(const std::vector<std::string>& args) {
     last_stage = p.stage;
     last_percent = percent;
   };
-  std::signal(SIGINT, onInterrupt);
   auto dataset = engine::prepareDataset(in, options, progress, &g_interrupted);
   if (g_interrupted.load()) return fail("interrupted: nothing written", 130);
   if (!dataset.ok()) return fail(dataset.error().message());
@@ -345,8 +345,9 @@ int runPrepareCommand(const std::vector<std::string>& args) {
   if (auto st = engine::writeMotionDataset(*dataset, cl.get("out")); !st.ok())
     return fail(st.error().message());
   if (g_interrupted.load()) {
-    std::remove(cl.get("out").c_str());
-    return fail("interrupted while writing: nothing kept", 130);
+    // The file was complete and renamed into place before the interrupt was seen: keep it.
+    std::printf("interrupted after %s was written completely\n", cl.get("out").c_str());
+    return 130;
   }
   std::signal(SIGINT, SIG_DFL);
   const double seconds =

@@ -80,19 +80,31 @@ TEST(MojoPrepare, InterruptWritesNothing) {
   for (int i = 0; i < 30; ++i)
     std::filesystem::copy_file(kDemo, dir.file("clips/c" + std::to_string(i) + ".bvh"));
   const std::string out = dir.file("out.npz");
+  int pipe_fd[2];
+  ASSERT_EQ(pipe(pipe_fd), 0);
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     const std::string clips = dir.file("clips");
     const int null_fd = open("/dev/null", O_WRONLY);
-    dup2(null_fd, 1);
+    dup2(pipe_fd[1], 1);
     dup2(null_fd, 2);
+    close(pipe_fd[0]);
     execl(MOJO_BINARY, MOJO_BINARY, "prepare", clips.c_str(), "--threads", "1", "--out",
           out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  close(pipe_fd[1]);
+  // The first line is printed once the handler is installed and the work begins.
+  std::string seen;
+  char c;
+  while (seen.find("clip(s)") == std::string::npos && read(pipe_fd[0], &c, 1) == 1) seen += c;
+  ASSERT_NE(seen.find("clip(s)"), std::string::npos) << seen;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGINT);
+  while (read(pipe_fd[0], &c, 1) == 1) {
+  }
+  close(pipe_fd[0]);
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));

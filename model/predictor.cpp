@@ -1,0 +1,206 @@
+#include "model/predictor.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "engine/fit/marker_shape_fit.h"
+#include "engine/motion/canonical_frame.h"
+#include "engine/util/thread_pool.h"
+#include "model/loaded_model.h"
+
+namespace mojo::model {
+
+using engine::Error;
+
+struct Predictor::Impl {
+  LoadedModel model;
+  const engine::BodyModel* body = nullptr;
+  engine::MarkerLayout layout;
+};
+
+Predictor::Predictor() : impl_(std::make_unique<Impl>()) {}
+Predictor::~Predictor() = default;
+const ModelInfo& Predictor::info() const { return impl_->model.info; }
+
+engine::Status PredictOptions::validate(const ModelInfo& info) const {
+  SampleOptions s;
+  s.samples = samples, s.bands = bands, s.dlow = dlow;
+  MOJO_RETURN_IF_ERROR(s.validate(info));
+  if (threads < 0 || threads > 1024) return Error("predict: threads must be 0 to 1024");
+  if (shape_frames < 1 || shape_frames > info.past_frames)
+    return Error("predict: shape_frames must be 1 to " + std::to_string(info.past_frames));
+  return fit.validate();
+}
+
+engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& path,
+                                                             const engine::BodyModel& body,
+                                                             const std::string& body_hash,
+                                                             const engine::MarkerLayout& layout) {
+  MOJO_ASSIGN_OR_RETURN(LoadedModel lm, loadTrainedModel(path));
+  const ModelInfo& info = lm.info;
+  if (info.layout.empty() || info.representation != info.layout)
+    return Error(path + ": recursive projection needs a marker model; this one predicts '" +
+                 info.representation + "'");
+  if (!body_hash.empty() && !info.body_model_hash.empty() && body_hash != info.body_model_hash)
+    return Error(path + ": trained on another body model (hash " + info.body_model_hash +
+                 ", the given one is " + body_hash + ")");
+  if (layout.names != info.marker_names)
+    return Error(path + ": trained on the '" + info.layout + "' layout; the given layout '" +
+                 layout.name + "' has other markers");
+  MOJO_RETURN_IF_ERROR(layout.validateFor(body));
+  std::unique_ptr<Predictor> p(new Predictor());
+  p->impl_->model = std::move(lm);
+  p->impl_->body = &body;
+  p->impl_->layout = layout;
+  return p;
+}
+
+engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
+    const std::vector<float>& history, const PredictOptions& o,
+    const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel) const {
+  const ModelInfo& info = impl_->model.info;
+  MOJO_RETURN_IF_ERROR(o.validate(info));
+  const int P = info.past_frames, F = info.future_frames, D = info.dims, M = D / 3, K = o.samples;
+  if (static_cast<int>(history.size()) != P * D)
+    return Error("predict: the history holds " + std::to_string(history.size()) +
+                 " values, expected " + std::to_string(P) + " frames x " + std::to_string(M) +
+                 " markers x 3 (a history shorter than " + std::to_string(P) + " frames?)");
+  for (float v : history) {
+    if (!std::isfinite(v)) return Error("predict: the history holds a non-finite marker position");
+  }
+  const engine::BodyModel& body = *impl_->body;
+  const engine::MarkerLayout& layout = impl_->layout;
+  // Canonical (Z up) <-> body model frame (Y up).
+  const Eigen::Matrix3d to_model = engine::yUpToZUp().transpose();
+  auto result = std::make_shared<PredictionResult>();
+  result->options = o;
+  result->samples = K, result->frames = F, result->markers = M;
+  result->body_joints = body.numJoints(), result->shapes = body.numShapes();
+  using clock = std::chrono::steady_clock;
+  auto t0 = clock::now();
+
+  // 1. The shape (and the last observed pose) from the history.
+  std::vector<std::vector<Eigen::Vector3d>> observed;
+  const int n = o.shape_frames;
+  std::vector<int> picks;
+  for (int k = 0; k < n; ++k)
+    picks.push_back(n == 1 ? P - 1 : (P - 1) - (n - 1 - k) * (P - 1) / (n - 1));
+  for (int f : picks) {
+    std::vector<Eigen::Vector3d> frame;
+    for (int m = 0; m < M; ++m) {
+      const float* v = history.data() + (static_cast<std::size_t>(f) * M + m) * 3;
+      frame.push_back(to_model * Eigen::Vector3d(v[0], v[1], v[2]));
+    }
+    observed.push_back(frame);
+  }
+  engine::BodyPose last_pose;
+  if (o.projection) {
+    engine::MarkerShapeFitOptions so;
+    so.pose = o.fit;
+    MOJO_ASSIGN_OR_RETURN(auto shape, engine::fitMarkerShape(body, layout, observed, so));
+    result->betas = shape.betas;
+    result->history_fit_rmse = shape.rmse;
+    last_pose = shape.poses.back();
+  }
+  auto t1 = clock::now();
+  result->seconds_shape = std::chrono::duration<double>(t1 - t0).count();
+
+  // 2. The network, step by step, with the projection in between.
+  torch::NoGradGuard no_grad;
+  auto gen = at::detail::createCPUGenerator(o.seed);
+  auto x1 =
+      torch::from_blob(const_cast<float*>(history.data()), {P, 1, D}, torch::kFloat32).clone();
+  auto& cvae = impl_->model.cvae;
+  SampleOptions so;
+  so.samples = K, so.bands = o.bands, so.dlow = o.dlow;
+  const auto z = drawLatents(impl_->model, x1, so, gen);
+  const auto h = cvae->encodePast(x1).expand({K, -1}).contiguous();
+  auto decoder = cvae->startFastDecode(h, z);
+  torch::Tensor y_prev = x1[P - 1].expand({K, D}).contiguous();
+  const std::size_t frame_values = static_cast<std::size_t>(M) * 3;
+  result->marker_positions.assign(static_cast<std::size_t>(K) * F * frame_values, 0.f);
+  result->sample_errors.assign(K, "");
+  if (o.projection) {
+    result->raw_markers.assign(result->marker_positions.size(), 0.f);
+    result->joint_positions.assign(static_cast<std::size_t>(K) * F * 22 * 3, 0.f);
+    result->poses.assign(static_cast<std::size_t>(K) * F * 3 * body.numJoints(), 0.f);
+    result->translations.assign(static_cast<std::size_t>(K) * F * 3, 0.f);
+    result->residuals.assign(static_cast<std::size_t>(K) * F, 0.f);
+  }
+  std::vector<engine::BodyPose> poses(K, last_pose);
+  for (auto& p : poses) p.betas = result->betas;
+  std::vector<bool> projecting(K, o.projection);
+  engine::ThreadPool pool(o.threads);
+  double network = 0, fitting = 0;
+  for (int i = 0; i < F; ++i) {
+    if (cancel && cancel->load()) return Error("predict: cancelled");
+    auto s0 = clock::now();
+    torch::Tensor y = cvae->fastStep(&decoder, i, y_prev).contiguous();  // [K, D]
+    auto s1 = clock::now();
+    network += std::chrono::duration<double>(s1 - s0).count();
+    const float* yv = y.data_ptr<float>();
+    auto out = [&](std::vector<float>& v, int k) {
+      return v.data() + (static_cast<std::size_t>(k) * F + i) * frame_values;
+    };
+    if (!o.projection) {
+      for (int k = 0; k < K; ++k)
+        std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
+      y_prev = y;
+    } else {
+      torch::Tensor fed = y.clone();
+      float* fv = fed.data_ptr<float>();
+      pool.parallelFor(K, [&](std::size_t kk) {
+        const int k = static_cast<int>(kk);
+        std::copy(yv + k * D, yv + (k + 1) * D, out(result->raw_markers, k));
+        if (!projecting[k]) {
+          std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
+          return;
+        }
+        std::vector<Eigen::Vector3d> targets(M);
+        for (int m = 0; m < M; ++m) {
+          const float* v = yv + k * D + 3 * m;
+          targets[m] = to_model * Eigen::Vector3d(v[0], v[1], v[2]);
+        }
+        auto fit = engine::fitMarkers(body, layout, targets, poses[k], o.fit);
+        engine::Expected<engine::BodyModel::Output> evaluated = Error("not fitted");
+        if (fit.ok()) evaluated = body.evaluateSubset(fit->pose, layout.vertex_ids);
+        if (!fit.ok() || !evaluated.ok() || !std::isfinite(fit->rmse)) {
+          projecting[k] = false;  // reported; the sample goes on unprojected
+          result->sample_errors[k] =
+              "frame " + std::to_string(i) + ": " +
+              (fit.ok() ? std::string("the fitted body is not finite") : fit.error().message());
+          std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
+          return;
+        }
+        poses[k] = fit->pose;
+        const Eigen::Matrix3d to_canonical = to_model.transpose();
+        float* dst = out(result->marker_positions, k);
+        for (int m = 0; m < M; ++m) {
+          const Eigen::Vector3d c = to_canonical * evaluated->vertices[m];
+          for (int a = 0; a < 3; ++a) dst[3 * m + a] = fv[k * D + 3 * m + a] = float(c[a]);
+        }
+        float* jd = result->joint_positions.data() + (static_cast<std::size_t>(k) * F + i) * 66;
+        for (int j = 0; j < 22; ++j) {
+          const Eigen::Vector3d c = to_canonical * evaluated->joints[j];
+          for (int a = 0; a < 3; ++a) jd[3 * j + a] = float(c[a]);
+        }
+        float* pd =
+            result->poses.data() + (static_cast<std::size_t>(k) * F + i) * 3 * body.numJoints();
+        for (int q = 0; q < 3 * body.numJoints(); ++q) pd[q] = float(fit->pose.axis_angles[q]);
+        float* td = result->translations.data() + (static_cast<std::size_t>(k) * F + i) * 3;
+        for (int a = 0; a < 3; ++a) td[a] = float(fit->pose.translation[a]);
+        result->residuals[static_cast<std::size_t>(k) * F + i] = float(fit->rmse);
+      });
+      y_prev = fed;
+      fitting += std::chrono::duration<double>(clock::now() - s1).count();
+    }
+    if (progress) progress(i + 1, F);
+  }
+  result->seconds_network = network;
+  result->seconds_fitting = fitting;
+  return std::shared_ptr<const PredictionResult>(std::move(result));
+}
+
+}  // namespace mojo::model

@@ -1,0 +1,76 @@
+// MOJO end to end (mojo-method.md section 6): K futures of a marker history with recursive
+// projection. The body shape is estimated from the observed frames (engine/fit/
+// marker_shape_fit.h), the network runs step by step, and with projection on, after every step
+// the body is fitted to every sample's predicted markers (all samples on a thread pool, warm-
+// started from the sample's previous fit) and the fitted body's markers are fed back as the next
+// step's input. Deterministic for a seed; a progress callback per step; cooperative cancellation;
+// a fit that fails for one sample is reported for that sample (it continues unprojected).
+// Torch-free interface.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/body/body_model.h"
+#include "engine/body/marker_layout.h"
+#include "engine/fit/marker_fit.h"
+#include "engine/io/error.h"
+#include "model/sampler.h"
+
+namespace mojo::model {
+
+struct PredictOptions {
+  int samples = 50;  // K
+  int bands = -1;    // L for DLow (-1: the model's; 0: N(0, I) everywhere)
+  bool dlow = true;
+  bool projection = true;
+  unsigned long seed = 0;
+  int threads = 0;       // fitting threads (0 = all cores)
+  int shape_frames = 8;  // observed frames used to estimate the shape (spread, the last included)
+  engine::MarkerFitOptions fit;  // the projection fit
+  engine::Status validate(const ModelInfo& info) const;
+};
+
+// An immutable result (shared as shared_ptr<const PredictionResult>). Canonical frame of the
+// history's first frame (Z up, metres); body parameters in the body model frame, which is the
+// canonical frame turned Y up ((x, y, z) -> (x, z, -y)).
+struct PredictionResult {
+  int samples = 0, frames = 0, markers = 0, joints = 22, body_joints = 0, shapes = 0;
+  std::vector<float> marker_positions;  // [K, F, M, 3] the output (projected when projection is on)
+  std::vector<float> raw_markers;       // [K, F, M, 3] the network's outputs before projection
+  std::vector<float> joint_positions;   // [K, F, 22, 3] of the fitted bodies (projection on)
+  std::vector<float> poses;             // [K, F, 3 J] axis-angles of the fitted bodies
+  std::vector<float> translations;      // [K, F, 3]
+  std::vector<double> betas;            // [S] estimated from the history
+  std::vector<float> residuals;         // [K, F] marker RMSE of each fit, metres
+  std::vector<std::string> sample_errors;  // [K] "" or why the sample's projection stopped
+  double history_fit_rmse = 0;             // metres, of the shape estimate on the history
+  double seconds_shape = 0, seconds_network = 0, seconds_fitting = 0;
+  PredictOptions options;
+};
+
+class Predictor {
+ public:
+  // The body model and layout must be the ones the model was trained with (hash and name).
+  static engine::Expected<std::unique_ptr<Predictor>> load(const std::string& model_path,
+                                                           const engine::BodyModel& body,
+                                                           const std::string& body_hash,
+                                                           const engine::MarkerLayout& layout);
+  ~Predictor();
+  const ModelInfo& info() const;
+  // history: [P * 3M] markers, canonical frame. progress(step, steps) after every decoder step.
+  engine::Expected<std::shared_ptr<const PredictionResult>> predict(
+      const std::vector<float>& history, const PredictOptions& options,
+      const std::function<void(int, int)>& progress = {},
+      const std::atomic<bool>* cancel = nullptr) const;
+
+ private:
+  Predictor();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mojo::model

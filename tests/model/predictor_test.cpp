@@ -1,0 +1,129 @@
+// The Predictor on a small MOJO model trained on the demo clip's dataset (a few epochs): shapes,
+// projection producing valid bodies, determinism, per-sample reporting and bad input.
+#include "model/predictor.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/body/body_model_file.h"
+#include "engine/fit/dataset_builder.h"
+#include "engine/io/file_io.h"
+#include "engine/metrics/body_deformation.h"
+#include "model/training.h"
+#include "tests/test_util.h"
+
+namespace mojo::model {
+namespace {
+
+struct Trained {
+  test::TempDir dir;
+  engine::BodyModel body;
+  engine::MarkerLayout layout;
+  std::string hash, model;
+  engine::MotionDataset data;
+};
+
+const Trained& trained() {
+  static Trained* t = [] {
+    auto* t = new Trained;
+    const std::string assets = std::string(MOJO_SOURCE_DIR) + "/assets/";
+    t->body = std::move(engine::loadBodyModel(assets + "body/mojo_body.npz")).value();
+    t->layout = std::move(engine::loadMarkerLayout(assets + "markers/mojo_body_CMU41.json")).value();
+    t->hash = engine::fnv1a64Hex(std::move(engine::readFile(assets + "body/mojo_body.npz")).value());
+    engine::PrepareInputs in;
+    in.model = &t->body;
+    in.model_hash = t->hash;
+    in.layouts = {&t->layout};
+    in.clips = std::move(engine::discoverClips({assets + "demo/demo_walk.bvh"})).value();
+    engine::PrepareOptions po;
+    po.stride = 15;
+    po.retarget.shape_frames = 8;
+    t->data = std::move(engine::prepareDataset(in, po)).value();
+    EXPECT_TRUE(engine::writeMotionDataset(t->data, t->dir.file("demo.npz")).ok());
+    TrainConfig c;
+    c.dataset = t->dir.file("demo.npz");
+    c.cvae_overrides = R"({"hidden": 32, "encoder_mlp": [32], "decoder_mlp": [32]})";
+    c.epochs = 3;
+    c.batch = 4;
+    c.threads = 1;
+    c.metrics_every = 0;
+    c.out = t->dir.file("run");
+    EXPECT_TRUE(runTraining(c).ok());
+    t->model = c.out + "/model.pt";
+    return t;
+  }();
+  return *t;
+}
+
+std::vector<float> history(const Trained& t, int w) {
+  const int T = t.data.windowFrames(), M = t.layout.size();
+  const float* v = t.data.markers[0].data() + static_cast<std::size_t>(w) * T * M * 3;
+  return std::vector<float>(v, v + 15 * M * 3);
+}
+
+TEST(Predictor, ProjectedFuturesAreValidBodies) {
+  const Trained& t = trained();
+  auto p = Predictor::load(t.model, t.body, t.hash, t.layout);
+  ASSERT_TRUE(p.ok()) << p.error().message();
+  PredictOptions o;
+  o.samples = 3;
+  o.threads = 2;
+  int steps = 0;
+  auto r = (*p)->predict(history(t, 0), o, [&](int i, int n) { steps = i, EXPECT_EQ(n, 45); });
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_EQ(steps, 45);
+  const auto& res = **r;
+  EXPECT_EQ(res.marker_positions.size(), 3u * 45 * 41 * 3);
+  EXPECT_EQ(res.joint_positions.size(), 3u * 45 * 22 * 3);
+  EXPECT_EQ(res.betas.size(), static_cast<std::size_t>(t.body.numShapes()));
+  EXPECT_LT(res.history_fit_rmse, 0.02);
+  for (const auto& e : res.sample_errors) EXPECT_EQ(e, "");
+  // The outputs are markers of a body: the head group is rigid.
+  auto groups = engine::deformationGroups(t.layout.names);
+  ASSERT_TRUE(groups.ok());
+  std::vector<std::vector<Eigen::Vector3d>> frames(45);
+  for (int f = 0; f < 45; ++f)
+    for (int m = 0; m < 41; ++m) {
+      const float* v = res.marker_positions.data() + (static_cast<std::size_t>(f) * 41 + m) * 3;
+      frames[f].emplace_back(v[0], v[1], v[2]);
+    }
+  EXPECT_LT(engine::bodyDeformation(frames, *groups).head, 0.005);
+  // Deterministic for a seed, whatever the thread count.
+  o.threads = 1;
+  auto again = (*p)->predict(history(t, 0), o);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ((*again)->marker_positions, res.marker_positions);
+  o.projection = false;
+  auto raw = (*p)->predict(history(t, 0), o);
+  ASSERT_TRUE(raw.ok());
+  EXPECT_TRUE((*raw)->joint_positions.empty());
+}
+
+TEST(Predictor, BadInputIsRefused) {
+  const Trained& t = trained();
+  auto p = Predictor::load(t.model, t.body, t.hash, t.layout);
+  ASSERT_TRUE(p.ok());
+  PredictOptions o;
+  o.samples = 2;
+  auto h = history(t, 0);
+  auto short_history = std::vector<float>(h.begin(), h.begin() + 10 * 41 * 3);
+  auto e = (*p)->predict(short_history, o);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message().find("shorter than 15"), std::string::npos);
+  h[7] = NAN;
+  EXPECT_FALSE((*p)->predict(h, o).ok());
+  o.samples = 0;
+  EXPECT_FALSE((*p)->predict(history(t, 0), o).ok());
+  o.samples = 2;
+  std::atomic<bool> cancel{true};
+  auto c = (*p)->predict(history(t, 0), o, {}, &cancel);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message().find("cancelled"), std::string::npos);
+  EXPECT_FALSE(Predictor::load(t.model, t.body, "0123456789abcdef", t.layout).ok());
+  auto ssm = engine::loadMarkerLayout(std::string(MOJO_SOURCE_DIR) +
+                                      "/assets/markers/mojo_body_SSM2_67.json");
+  ASSERT_TRUE(ssm.ok());
+  EXPECT_FALSE(Predictor::load(t.model, t.body, t.hash, *ssm).ok());
+}
+
+}  // namespace
+}  // namespace mojo::model
