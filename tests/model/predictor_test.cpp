@@ -27,8 +27,10 @@ const Trained& trained() {
     auto* t = new Trained;
     const std::string assets = std::string(MOJO_SOURCE_DIR) + "/assets/";
     t->body = std::move(engine::loadBodyModel(assets + "body/mojo_body.npz")).value();
-    t->layout = std::move(engine::loadMarkerLayout(assets + "markers/mojo_body_CMU41.json")).value();
-    t->hash = engine::fnv1a64Hex(std::move(engine::readFile(assets + "body/mojo_body.npz")).value());
+    t->layout =
+        std::move(engine::loadMarkerLayout(assets + "markers/mojo_body_CMU41.json")).value();
+    t->hash =
+        engine::fnv1a64Hex(std::move(engine::readFile(assets + "body/mojo_body.npz")).value());
     engine::PrepareInputs in;
     in.model = &t->body;
     in.model_hash = t->hash;
@@ -43,11 +45,13 @@ const Trained& trained() {
     c.dataset = t->dir.file("demo.npz");
     c.cvae_overrides = R"({"hidden": 32, "encoder_mlp": [32], "decoder_mlp": [32]})";
     c.epochs = 3;
+    c.lr_fixed_epochs = 2;
     c.batch = 4;
     c.threads = 1;
     c.metrics_every = 0;
     c.out = t->dir.file("run");
-    EXPECT_TRUE(runTraining(c).ok());
+    auto run = runTraining(c);
+    EXPECT_TRUE(run.ok()) << run.error().message();
     t->model = c.out + "/model.pt";
     return t;
   }();
@@ -68,7 +72,10 @@ TEST(Predictor, ProjectedFuturesAreValidBodies) {
   o.samples = 3;
   o.threads = 2;
   int steps = 0;
-  auto r = (*p)->predict(history(t, 0), o, [&](int i, int n) { steps = i, EXPECT_EQ(n, 45); });
+  auto r = (*p)->predict(history(t, 0), o, [&](int i, int n) {
+    steps = i;
+    EXPECT_EQ(n, 45);
+  });
   ASSERT_TRUE(r.ok()) << r.error().message();
   EXPECT_EQ(steps, 45);
   const auto& res = **r;

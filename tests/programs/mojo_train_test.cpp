@@ -38,6 +38,31 @@ TEST(MojoTrain, TrainSampleAndInspectOnTheDemoClip) {
                   " --split train");
   ASSERT_EQ(info.exit_code, 0) << info.output;
   EXPECT_NE(info.output.find("latent spectrum"), std::string::npos);
+  // Prediction with recursive projection, from a dataset window and from the clip itself.
+  auto p = run("predict --model " + dir.file("run/model.pt") + " --dataset " +
+               dir.file("demo.npz") + " --window 0 --samples 4 --out " + dir.file("p.npz"));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_NE(p.output.find("projection on"), std::string::npos);
+  auto pred = mojo::engine::NpzFile::read(dir.file("p.npz"));
+  ASSERT_TRUE(pred.ok());
+  EXPECT_EQ(pred->find("markers")->shapeString(), "(4, 45, 41, 3)");
+  EXPECT_EQ(pred->find("joints")->shapeString(), "(4, 45, 22, 3)");
+  EXPECT_TRUE(pred->has("betas") && pred->has("residuals") && pred->has("meta"));
+  auto c = run("predict " + demo + " --frame 20 --model " + dir.file("run/model.pt") +
+               " --samples 2 --projection off --out " + dir.file("c.npz"));
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_EQ(run("predict " + demo + " --frame 5 --model " + dir.file("run/model.pt") + " --out " +
+                dir.file("c.npz"))
+                .exit_code,
+            2);
+  EXPECT_EQ(run("predict " + demo + " --frame 500 --model " + dir.file("run/model.pt") + " --out " +
+                dir.file("c.npz"))
+                .exit_code,
+            2);
+  EXPECT_EQ(run("predict --dataset " + dir.file("demo.npz") + " --model " +
+                dir.file("run/model.pt") + " --projection maybe --out " + dir.file("c.npz"))
+                .exit_code,
+            2);
   // Bad input.
   mojo::test::writeFile(dir.file("bad.json"), "{\"dataset\": \"x.npz\", \"epoks\": 3}");
   auto bad = run("train " + dir.file("bad.json"));
