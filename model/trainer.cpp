@@ -357,7 +357,15 @@ engine::Expected<TrainSummary> runTraining(
     m["batch_in_epoch"] = batch_in_epoch;
     m["step"] = step;
     m["log"] = log_rows;
-    return saveModelFile(ckpt, m.dump(), modules(), &optimizer);
+    MOJO_RETURN_IF_ERROR(saveModelFile(ckpt, m.dump(), modules(), &optimizer));
+    // The same weights without the optimizer state, usable for sampling before the run ends.
+    Json latest = meta;
+    latest.erase("resume_key");
+    latest["epoch"] = epoch;
+    latest["step"] = step;
+    latest["validation"] = summary.last_validation;
+    latest["complete"] = false;
+    return saveModelFile(config.out + "/latest_model.pt", latest.dump(), modules());
   };
 
   const long N = train.windows.size(0);
@@ -536,6 +544,7 @@ engine::Expected<TrainSummary> runTraining(
   final_meta["epoch"] = config.epochs;
   final_meta["step"] = step;
   final_meta["validation"] = summary.last_validation;
+  final_meta["complete"] = true;
   MOJO_RETURN_IF_ERROR(saveModelFile(config.out + "/model.pt", final_meta.dump(), modules()));
   summary.epochs_done = config.epochs;
   summary.steps = step;

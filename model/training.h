@@ -5,7 +5,8 @@
 // A run writes into its folder: config.json (the resolved config and a summary of the data),
 // log.csv (one row per epoch), loss.svg (the curves), checkpoint.pt + checkpoint.json (the latest
 // state: weights, Adam state, epoch and step; written atomically every checkpoint_every epochs, at
-// the end and on interruption) and model.pt + model.json (the final weights for sampling). A run
+// the end and on interruption), latest_model.pt (the checkpoint's weights without the optimizer,
+// for sampling during a run) and model.pt + model.json (the final weights for sampling). A run
 // started again on a folder with a checkpoint of the same config resumes exactly where it stopped
 // (the shuffle order and the noise of every step are functions of the seed and the step).
 #pragma once
