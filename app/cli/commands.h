@@ -24,5 +24,6 @@ int runTrainDlowCommand(const std::vector<std::string>& args);
 int runSampleCommand(const std::vector<std::string>& args);
 int runModelInfoCommand(const std::vector<std::string>& args);
 int runPredictCommand(const std::vector<std::string>& args);
+int runBenchCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

@@ -37,6 +37,8 @@ const std::vector<CliCommand>& cliCommands() {
       {"model-info", "a trained model's metadata and latent spectrum", runModelInfoCommand},
       {"predict", "K futures with recursive projection for a clip frame or a dataset window",
        runPredictCommand},
+      {"bench", "time the projection fit, predictions with and without projection, sampling",
+       runBenchCommand},
 #endif
   };
   return kCommands;

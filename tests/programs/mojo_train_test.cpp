@@ -82,4 +82,13 @@ TEST(MojoTrain, TrainSampleAndInspectOnTheDemoClip) {
             1);
 }
 
+TEST(MojoBench, RunsAndReportsEveryFigure) {
+  auto b = run("bench --samples 2 --repeats 1 --threads 1");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  for (const char* line :
+       {"training:", "projection fit", "projection off", "projection on", "sampling only"})
+    EXPECT_NE(b.output.find(line), std::string::npos) << line;
+  EXPECT_EQ(run("bench --samples 0").exit_code, 2);
+}
+
 }  // namespace
