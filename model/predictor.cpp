@@ -98,7 +98,7 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
   engine::BodyPose last_pose;
   if (o.projection) {
     engine::MarkerShapeFitOptions so;
-    so.pose = o.fit;
+    so.pose = o.fit;  // the same prior as the projection: one body space for history and future
     MOJO_ASSIGN_OR_RETURN(auto shape, engine::fitMarkerShape(body, layout, observed, so));
     result->betas = shape.betas;
     result->history_fit_rmse = shape.rmse;

@@ -30,7 +30,9 @@ struct PredictOptions {
   unsigned long seed = 0;
   int threads = 0;       // fitting threads (0 = all cores)
   int shape_frames = 8;  // observed frames used to estimate the shape (spread, the last included)
-  engine::MarkerFitOptions fit;  // the projection fit
+  // The projection fit (also used for the shape estimate on the observed frames). `mojo predict`
+  // sets the learned prior (assets/prior) with weight 1e-3 and limit weight 0.1.
+  engine::MarkerFitOptions fit;
   engine::Status validate(const ModelInfo& info) const;
 };
 

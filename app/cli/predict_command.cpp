@@ -11,6 +11,7 @@
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
 #include "engine/fit/dataset_builder.h"
+#include "engine/fit/pose_prior.h"
 #include "engine/io/file_io.h"
 #include "engine/io/npz.h"
 #include "engine/metrics/body_deformation.h"
@@ -54,6 +55,10 @@ int runPredictCommand(const std::vector<std::string>& args) {
        {"projection", "on|off", "recursive projection", "on"},
        {"seed", "S", "random seed", "0"},
        {"threads", "N", "fitting threads (0 = all cores)", "0"},
+       {"prior", "PRIOR.json", "the projection's learned pose prior ('none': isotropic)",
+        std::string(MOJO_ASSETS_DIR) + "/prior/mojo_body_pose_prior.json"},
+       {"prior-weight", "W", "weight of the learned prior (Mahalanobis^2 against m^2)", "1e-3"},
+       {"limit-weight", "W", "weight of the learned joint limits", "0.1"},
        {"out", "FILE", "the prediction (npz, atomically)", ""}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
@@ -73,6 +78,18 @@ int runPredictCommand(const std::vector<std::string>& args) {
   if (proj != "on" && proj != "off") return fail("--projection: expected on or off", 2);
   o.projection = proj == "on";
 
+  engine::PosePrior prior;
+  if (cl.get("prior") != "none") {
+    auto loaded = engine::loadPosePrior(cl.get("prior"));
+    if (!loaded.ok()) return fail(loaded.error().message(), 1);
+    prior = std::move(*loaded);
+    auto pw = cl.getDouble("prior-weight"), lw = cl.getDouble("limit-weight");
+    if (!pw.ok() || !lw.ok() || *pw < 0 || *lw < 0)
+      return fail("--prior-weight and --limit-weight take numbers >= 0", 2);
+    o.fit.pose_prior = &prior;
+    o.fit.learned_prior_weight = *pw;
+    o.fit.joint_limit_weight = *lw;
+  }
   auto body_bytes = engine::readFile(cl.get("body"));
   if (!body_bytes.ok()) return fail(body_bytes.error().message(), 1);
   const std::string body_hash = engine::fnv1a64Hex(*body_bytes);
@@ -88,6 +105,8 @@ int runPredictCommand(const std::vector<std::string>& args) {
   if (!predictor.ok()) return fail(predictor.error().message(), 1);
   const auto& info = (*predictor)->info();
   if (auto st = o.validate(info); !st.ok()) return fail(st.error().message(), 2);
+  if (o.fit.pose_prior && !prior.body_model.empty() && prior.body_model != body_hash)
+    return fail(cl.get("prior") + ": learned for another body model (" + prior.body_model + ")", 1);
 
   // The window: from the dataset, or the clip prepared in memory (every start frame).
   engine::MotionDataset d;
