@@ -25,5 +25,6 @@ int runSampleCommand(const std::vector<std::string>& args);
 int runModelInfoCommand(const std::vector<std::string>& args);
 int runPredictCommand(const std::vector<std::string>& args);
 int runBenchCommand(const std::vector<std::string>& args);
+int runEvalCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

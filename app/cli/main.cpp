@@ -39,6 +39,8 @@ const std::vector<CliCommand>& cliCommands() {
        runPredictCommand},
       {"bench", "time the projection fit, predictions with and without projection, sampling",
        runBenchCommand},
+      {"eval", "the paper's metrics for configured runs on a dataset split (markdown + JSON)",
+       runEvalCommand},
 #endif
   };
   return kCommands;
