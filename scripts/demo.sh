@@ -9,3 +9,9 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo > build.configure
 cmake --build build -j "$(nproc)" --target mojo
 if [ $# -eq 0 ]; then set -- assets/demo/demo_walk.bvh; fi
 ./build/app/cli/mojo info "$@"
+# MOJO end to end on the first clip: 10 futures of 3 s from frame 30 (2 s in), with recursive
+# projection onto the built-in body, using the shipped model (assets/models).
+if [ -f assets/models/dlow_cmu41.pt ] && ./build/app/cli/mojo --help | grep -q predict; then
+  mkdir -p build/demo
+  ./build/app/cli/mojo predict "$1" --frame 30 --samples 10 --out build/demo/prediction.npz
+fi
