@@ -380,6 +380,19 @@ engine::Expected<TrainSummary> runTraining(
     return std::make_pair(x, y);
   };
 
+  // The fields every progress report shares; the running means of this epoch's loss terms.
+  auto baseProgress = [&](int epoch, long batch_in_epoch, const std::map<std::string, double>& sums,
+                          long counted, double lr) {
+    TrainProgress p;
+    p.epoch = epoch + 1;
+    p.epochs = config.epochs;
+    p.step = step;
+    p.steps_per_epoch = steps_per_epoch;
+    p.batch_in_epoch = batch_in_epoch;
+    for (const auto& [k, v] : sums) p.terms[k] = v / std::max(1L, counted);
+    p.lr = lr;
+    return p;
+  };
   for (int epoch = start_epoch; epoch < config.epochs; ++epoch) {
     const double lr = lrAt(config, epoch);
     for (auto& group : optimizer.param_groups())
@@ -429,17 +442,10 @@ engine::Expected<TrainSummary> runTraining(
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
       if (progress) {
-        TrainProgress p;
-        p.epoch = epoch + 1;
-        p.epochs = config.epochs;
-        p.step = step;
-        p.steps_per_epoch = steps_per_epoch;
-        p.batch_in_epoch = b + 1;
-        for (const auto& [k, v] : sums) p.terms[k] = v / std::max(1L, counted);
+        TrainProgress p = baseProgress(epoch, b + 1, sums, counted, lr);
         p.windows_per_second = windows_done / std::max(elapsed, 1e-9);
         const long remaining = steps_total - step;
         p.eta_seconds = remaining * elapsed / std::max(1.0, windows_done / config.batch);
-        p.lr = lr;
         progress(p);
       }
       const bool stop =
@@ -523,14 +529,7 @@ engine::Expected<TrainSummary> runTraining(
     writeLog(config.out, log_rows);
     summary.last_validation = validation;
     if (progress) {
-      TrainProgress p;
-      p.epoch = epoch + 1;
-      p.epochs = config.epochs;
-      p.step = step;
-      p.steps_per_epoch = steps_per_epoch;
-      p.batch_in_epoch = steps_per_epoch;
-      for (const auto& [k, v] : sums) p.terms[k] = v / std::max(1L, counted);
-      p.lr = lr;
+      TrainProgress p = baseProgress(epoch, steps_per_epoch, sums, counted, lr);
       p.epoch_done = true;
       p.validation = validation;
       progress(p);

@@ -16,6 +16,7 @@
 #include "engine/body/body_model_file.h"
 #include "engine/fit/marker_fit.h"
 #include "engine/io/file_io.h"
+#include "engine/motion/canonical_frame.h"
 #include "engine/motion/motion_dataset.h"
 #include "model/predictor.h"
 #include "model/training.h"

@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "engine/fit/rigid_alignment.h"
+
 namespace mojo::engine {
 
 Status MarkerShapeFitOptions::validate() const {
@@ -18,21 +20,7 @@ BodyPose alignedRestPoseToMarkers(const BodyModel& model, const MarkerLayout& la
   for (std::size_t s = 0; s < betas.size() && s < pose.betas.size(); ++s) pose.betas[s] = betas[s];
   auto rest = model.evaluateSubset(pose, layout.vertex_ids);
   if (!rest.ok()) return pose;
-  const auto& a = rest->vertices;
-  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < a.size(); ++i) ca += a[i], cb += targets[i];
-  ca /= a.size(), cb /= a.size();
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < a.size(); ++i) h += (a[i] - ca) * (targets[i] - cb).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;
-  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
-  const Eigen::Vector3d p = rest->joints[0];  // the global orientation turns about the pelvis
-  pose.translation = cb - r * (ca - p) - p;
-  const Eigen::AngleAxisd aa(r);
-  const Eigen::Vector3d v = aa.angle() * aa.axis();
-  for (int k = 0; k < 3; ++k) pose.axis_angles[k] = v[k];
+  alignRigidly(rest->vertices, targets, rest->joints[0], &pose);
   return pose;
 }
 

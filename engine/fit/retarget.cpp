@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/fit/rigid_alignment.h"
 #include "engine/motion/forward_kinematics.h"
 
 namespace mojo::engine {
@@ -71,21 +72,7 @@ BodyPose alignedRestPose(const BodyModel& model, const std::vector<JointCorrespo
     for (std::size_t c = 0; c < pairs.size(); ++c)
       a.push_back(rest[pairs[c].body_joint]), b.push_back(targets[c]);
   }
-  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < a.size(); ++i) ca += a[i], cb += b[i];
-  ca /= a.size(), cb /= b.size();
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < a.size(); ++i) h += (a[i] - ca) * (b[i] - cb).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1;
-  const Eigen::Matrix3d r = svd.matrixV() * d * svd.matrixU().transpose();
-  // The global orientation turns about the pelvis joint: x = R (x_rest - p) + p + t.
-  const Eigen::Vector3d p = rest[0];
-  pose.translation = cb - r * (ca - p) - p;
-  const Eigen::AngleAxisd aa(r);
-  const Eigen::Vector3d v = aa.angle() * aa.axis();
-  for (int k = 0; k < 3; ++k) pose.axis_angles[k] = v[k];
+  alignRigidly(a, b, rest[0], &pose);
   return pose;
 }
 
