@@ -4,10 +4,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "engine/fit/marker_shape_fit.h"
 #include "engine/motion/canonical_frame.h"
 #include "engine/util/thread_pool.h"
+#include "model/checkpoint.h"
 #include "model/loaded_model.h"
 
 namespace mojo::model {
@@ -24,6 +26,14 @@ Predictor::Predictor() : impl_(std::make_unique<Impl>()) {}
 Predictor::~Predictor() = default;
 const ModelInfo& Predictor::info() const { return impl_->model.info; }
 
+engine::Expected<std::string> modelLayoutName(const std::string& model_path) {
+  MOJO_ASSIGN_OR_RETURN(auto text, readModelMeta(model_path));
+  auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.contains("layout") || !j["layout"].is_string())
+    return Error(model_path + ": the model's metadata names no marker layout");
+  return j["layout"].get<std::string>();
+}
+
 engine::Status PredictOptions::validate(const ModelInfo& info) const {
   SampleOptions s;
   s.samples = samples, s.bands = bands, s.dlow = dlow;
@@ -31,6 +41,7 @@ engine::Status PredictOptions::validate(const ModelInfo& info) const {
   if (threads < 0 || threads > 1024) return Error("predict: threads must be 0 to 1024");
   if (shape_frames < 1 || shape_frames > info.past_frames)
     return Error("predict: shape_frames must be 1 to " + std::to_string(info.past_frames));
+  if (partial_every < 0) return Error("predict: partial_every must be >= 0 (0: never)");
   return fit.validate();
 }
 
@@ -59,7 +70,8 @@ engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& 
 
 engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
     const std::vector<float>& history, const PredictOptions& o,
-    const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel) const {
+    const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel,
+    const PartialCallback& partial) const {
   const ModelInfo& info = impl_->model.info;
   MOJO_RETURN_IF_ERROR(o.validate(info));
   const int P = info.past_frames, F = info.future_frames, D = info.dims, M = D / 3, K = o.samples;
@@ -96,13 +108,33 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
     observed.push_back(frame);
   }
   engine::BodyPose last_pose;
-  if (o.projection) {
+  const bool fitting_on = o.projection || o.fit_unprojected;
+  if (fitting_on) {
     engine::MarkerShapeFitOptions so;
     so.pose = o.fit;  // the same prior as the projection: one body space for history and future
     MOJO_ASSIGN_OR_RETURN(auto shape, engine::fitMarkerShape(body, layout, observed, so));
     result->betas = shape.betas;
     result->history_fit_rmse = shape.rmse;
     last_pose = shape.poses.back();
+    // Every history frame with that shape, warm-started frame to frame (for display and export).
+    const int J = body.numJoints();
+    result->history_poses.assign(static_cast<std::size_t>(P) * 3 * J, 0.f);
+    result->history_translations.assign(static_cast<std::size_t>(P) * 3, 0.f);
+    engine::BodyPose warm = shape.poses.front();
+    warm.betas = shape.betas;
+    for (int f = 0; f < P; ++f) {
+      std::vector<Eigen::Vector3d> targets(M);
+      for (int m = 0; m < M; ++m) {
+        const float* v = history.data() + (static_cast<std::size_t>(f) * M + m) * 3;
+        targets[m] = to_model * Eigen::Vector3d(v[0], v[1], v[2]);
+      }
+      auto fit = engine::fitMarkers(body, layout, targets, warm, o.fit);
+      if (fit.ok() && std::isfinite(fit->rmse)) warm = fit->pose;
+      for (int q = 0; q < 3 * J; ++q)
+        result->history_poses[f * 3 * J + q] = float(warm.axis_angles[q]);
+      for (int a = 0; a < 3; ++a)
+        result->history_translations[f * 3 + a] = float(warm.translation[a]);
+    }
   }
   auto t1 = clock::now();
   result->seconds_shape = std::chrono::duration<double>(t1 - t0).count();
@@ -122,7 +154,7 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
   const std::size_t frame_values = static_cast<std::size_t>(M) * 3;
   result->marker_positions.assign(static_cast<std::size_t>(K) * F * frame_values, 0.f);
   result->sample_errors.assign(K, "");
-  if (o.projection) {
+  if (fitting_on) {
     result->raw_markers.assign(result->marker_positions.size(), 0.f);
     result->joint_positions.assign(static_cast<std::size_t>(K) * F * 22 * 3, 0.f);
     result->poses.assign(static_cast<std::size_t>(K) * F * 3 * body.numJoints(), 0.f);
@@ -131,7 +163,7 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
   }
   std::vector<engine::BodyPose> poses(K, last_pose);
   for (auto& p : poses) p.betas = result->betas;
-  std::vector<bool> projecting(K, o.projection);
+  std::vector<bool> projecting(K, fitting_on);
   engine::ThreadPool pool(o.threads);
   double network = 0, fitting = 0;
   for (int i = 0; i < F; ++i) {
@@ -144,7 +176,7 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
     auto out = [&](std::vector<float>& v, int k) {
       return v.data() + (static_cast<std::size_t>(k) * F + i) * frame_values;
     };
-    if (!o.projection) {
+    if (!fitting_on) {
       for (int k = 0; k < K; ++k)
         std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
       y_prev = y;
@@ -177,9 +209,13 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
         poses[k] = fit->pose;
         const Eigen::Matrix3d to_canonical = to_model.transpose();
         float* dst = out(result->marker_positions, k);
-        for (int m = 0; m < M; ++m) {
-          const Eigen::Vector3d c = to_canonical * evaluated->vertices[m];
-          for (int a = 0; a < 3; ++a) dst[3 * m + a] = fv[k * D + 3 * m + a] = float(c[a]);
+        if (o.projection) {
+          for (int m = 0; m < M; ++m) {
+            const Eigen::Vector3d c = to_canonical * evaluated->vertices[m];
+            for (int a = 0; a < 3; ++a) dst[3 * m + a] = fv[k * D + 3 * m + a] = float(c[a]);
+          }
+        } else {
+          std::copy(yv + k * D, yv + (k + 1) * D, dst);  // fitted for display, not fed back
         }
         float* jd = result->joint_positions.data() + (static_cast<std::size_t>(k) * F + i) * 66;
         for (int j = 0; j < 22; ++j) {
@@ -196,7 +232,12 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
       y_prev = fed;
       fitting += std::chrono::duration<double>(clock::now() - s1).count();
     }
+    result->frames_ready = i + 1;
     if (progress) progress(i + 1, F);
+    if (partial && i + 1 < F && o.partial_every > 0 && (i + 1) % o.partial_every == 0) {
+      result->seconds_network = network, result->seconds_fitting = fitting;
+      partial(std::make_shared<const PredictionResult>(*result));
+    }
   }
   result->seconds_network = network;
   result->seconds_fitting = fitting;

@@ -27,6 +27,11 @@ struct PredictOptions {
   int bands = -1;    // L for DLow (-1: the model's; 0: N(0, I) everywhere)
   bool dlow = true;
   bool projection = true;
+  // With projection off: still fit a body to every output frame (for display and export) without
+  // feeding it back; the markers stay the network's.
+  bool fit_unprojected = false;
+  // Call `partial` (predict's argument) with the result so far every this many decoder steps.
+  int partial_every = 5;
   unsigned long seed = 0;
   int threads = 0;       // fitting threads (0 = all cores)
   int shape_frames = 8;  // observed frames used to estimate the shape (spread, the last included)
@@ -48,11 +53,19 @@ struct PredictionResult {
   std::vector<float> translations;      // [K, F, 3]
   std::vector<double> betas;            // [S] estimated from the history
   std::vector<float> residuals;         // [K, F] marker RMSE of each fit, metres
+  std::vector<float> history_poses;     // [P, 3 J] the history fitted with `betas`
+  std::vector<float> history_translations;  // [P, 3]
+  int frames_ready = 0;  // frames computed so far (= frames when the result is complete)
+  bool hasBodies() const { return !poses.empty(); }
   std::vector<std::string> sample_errors;  // [K] "" or why the sample's projection stopped
   double history_fit_rmse = 0;             // metres, of the shape estimate on the history
   double seconds_shape = 0, seconds_network = 0, seconds_fitting = 0;
   PredictOptions options;
 };
+
+// The marker layout a model file was trained with ("CMU41", "SSM2_67"), read from its metadata
+// (torch-free callers pick the layout file before Predictor::load).
+engine::Expected<std::string> modelLayoutName(const std::string& model_path);
 
 class Predictor {
  public:
@@ -63,11 +76,13 @@ class Predictor {
                                                            const engine::MarkerLayout& layout);
   ~Predictor();
   const ModelInfo& info() const;
-  // history: [P * 3M] markers, canonical frame. progress(step, steps) after every decoder step.
+  // history: [P * 3M] markers, canonical frame. progress(step, steps) after every decoder step;
+  // partial(result so far, frames_ready < frames) every options.partial_every steps.
+  using PartialCallback = std::function<void(std::shared_ptr<const PredictionResult>)>;
   engine::Expected<std::shared_ptr<const PredictionResult>> predict(
       const std::vector<float>& history, const PredictOptions& options,
-      const std::function<void(int, int)>& progress = {},
-      const std::atomic<bool>* cancel = nullptr) const;
+      const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr,
+      const PartialCallback& partial = {}) const;
 
  private:
   Predictor();

@@ -40,3 +40,8 @@ endif()
 if(MOJO_BUILD_APP)
   add_subdirectory(programs)
 endif()
+
+if(MOJO_HAVE_GL)
+  file(GLOB APP_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/render/*_test.cpp)
+  mojo_test(app_render_tests LABEL unit SOURCES ${APP_RENDER_TESTS} LIBS mojo_render)
+endif()

@@ -26,5 +26,7 @@ int runModelInfoCommand(const std::vector<std::string>& args);
 int runPredictCommand(const std::vector<std::string>& args);
 int runBenchCommand(const std::vector<std::string>& args);
 int runEvalCommand(const std::vector<std::string>& args);
+int runRenderCommand(const std::vector<std::string>& args);
+int runExportCommand(const std::vector<std::string>& args);
 
 }  // namespace mojo::app

@@ -42,6 +42,11 @@ const std::vector<CliCommand>& cliCommands() {
       {"eval", "the paper's metrics for configured runs on a dataset split (markdown + JSON)",
        runEvalCommand},
 #endif
+#ifdef MOJO_HAVE_STUDIO
+      {"render",
+       "draw a Studio state headless: PNG, filmstrip of N poses per sample, frames, video",
+       runRenderCommand},
+#endif
   };
   return kCommands;
 }

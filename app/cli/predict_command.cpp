@@ -10,7 +10,7 @@
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
-#include "engine/fit/dataset_builder.h"
+#include "engine/fit/clip_windows.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/io/file_io.h"
 #include "engine/io/npz.h"
@@ -129,32 +129,19 @@ int runPredictCommand(const std::vector<std::string>& args) {
     auto frame = cl.getInt("frame");
     if (!frame.ok() || *frame < info.past_frames)
       return fail("--frame: expected a frame >= " + std::to_string(info.past_frames), 2);
-    engine::PrepareInputs in;
+    engine::ClipWindowsInputs in;
     in.model = &*body;
     in.model_path = cl.get("body");
     in.model_hash = body_hash;
     in.layouts = {&*layout};
-    auto clips = engine::discoverClips({cl.positional()[0]});
-    if (!clips.ok()) return fail(clips.error().message(), 2);
-    in.clips = *clips;
-    in.split.rules.clear();
-    in.split.unmatched = "train";
     engine::PrepareOptions po;
-    po.stride = 1;
     po.fps = info.fps;
     po.past_frames = info.past_frames;
     po.future_frames = info.future_frames;
-    auto prepared = engine::prepareDataset(in, po);
+    auto prepared = engine::prepareClipWindows(cl.positional()[0], in, po);
     if (!prepared.ok()) return fail(prepared.error().message(), 1);
-    if (prepared->numWindows() == 0)
-      return fail(cl.positional()[0] + ": " +
-                      (prepared->skipped.empty() ? "no window" : prepared->skipped[0].second),
-                  1);
     d = std::move(*prepared);
-    window = -1;
-    for (int w = 0; w < d.numWindows(); ++w) {
-      if (d.window_start[w] == *frame - info.past_frames) window = w;
-    }
+    window = engine::windowStartingPredictionAt(d, static_cast<int>(*frame));
     if (window < 0)
       return fail("--frame " + std::to_string(*frame) + ": the clip has " +
                       std::to_string(d.clips[0].frames) + " frames at " +
@@ -217,6 +204,8 @@ int runPredictCommand(const std::vector<std::string>& args) {
     npz.set("trans", engine::makeNpyArray(r.translations, {K, F, 3}));
     npz.set("betas", engine::makeNpyArray(r.betas, {static_cast<std::int64_t>(r.betas.size())}));
     npz.set("residuals", engine::makeNpyArray(r.residuals, {K, F}));
+    npz.set("history_poses", engine::makeNpyArray(r.history_poses, {P, 3L * r.body_joints}));
+    npz.set("history_trans", engine::makeNpyArray(r.history_translations, {P, 3}));
   }
   if (auto st = npz.write(cl.get("out"), true); !st.ok()) return fail(st.error().message(), 1);
 

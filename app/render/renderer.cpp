@@ -1,0 +1,496 @@
+#include "app/render/renderer.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "app/render/embedded_shaders.h"
+
+namespace mojo::app {
+namespace {
+
+constexpr int kMaxJoints = 64;
+constexpr int kMaxShadows = 64;
+
+struct Program {
+  GLuint id = 0;
+  std::map<std::string, GLint> uniforms;
+};
+
+struct MeshBuffers {
+  GLuint vao = 0, vbo_pos = 0, vbo_nrm = 0, vbo_jnt = 0, vbo_wgt = 0, ibo = 0;
+  GLsizei index_count = 0;
+  int joints = 0;
+};
+
+// A unit icosphere (subdivided twice: 320 triangles): positions = normals.
+void icosphere(std::vector<float>* pos, std::vector<std::uint32_t>* idx) {
+  const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
+  std::vector<std::array<float, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                         {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                         {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<std::uint32_t, 3>> f = {
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  auto normalise = [](std::array<float, 3> p) {
+    const float l = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    return std::array<float, 3>{p[0] / l, p[1] / l, p[2] / l};
+  };
+  for (auto& p : v) p = normalise(p);
+  for (int level = 0; level < 2; ++level) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
+    auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      v.push_back(normalise({v[a][0] + v[b][0], v[a][1] + v[b][1], v[a][2] + v[b][2]}));
+      return mid[key] = static_cast<std::uint32_t>(v.size() - 1);
+    };
+    std::vector<std::array<std::uint32_t, 3>> next;
+    for (auto& tri : f) {
+      const auto a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
+                 c = midpoint(tri[2], tri[0]);
+      next.push_back({tri[0], a, c});
+      next.push_back({tri[1], b, a});
+      next.push_back({tri[2], c, b});
+      next.push_back({a, b, c});
+    }
+    f = std::move(next);
+  }
+  for (auto& p : v) pos->insert(pos->end(), p.begin(), p.end());
+  for (auto& tri : f) idx->insert(idx->end(), tri.begin(), tri.end());
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  Program body, sphere, line, ground, overlay;
+  std::vector<MeshBuffers> meshes;
+  GLuint sphere_vao = 0, sphere_vbo = 0, sphere_ibo = 0, sphere_instances = 0;
+  GLsizei sphere_index_count = 0;
+  GLuint line_vao = 0, line_vbo = 0;
+  GLuint ground_vao = 0, ground_vbo = 0;
+  GLuint text_vao = 0, text_vbo = 0, font_texture = 0;
+  ImFontAtlas atlas;
+  ImFont* font = nullptr;
+};
+
+Renderer::Renderer(const GlFunctions& gl) : gl_(gl), impl_(std::make_unique<Impl>()) {}
+
+Renderer::~Renderer() {
+  removeBodyMeshes();
+  const GlFunctions& gl = gl_;
+  for (Program* p : {&impl_->body, &impl_->sphere, &impl_->line, &impl_->ground, &impl_->overlay})
+    if (p->id) gl.DeleteProgram(p->id);
+  GLuint vaos[] = {impl_->sphere_vao, impl_->line_vao, impl_->ground_vao, impl_->text_vao};
+  GLuint bufs[] = {impl_->sphere_vbo, impl_->sphere_ibo, impl_->sphere_instances,
+                   impl_->line_vbo,   impl_->ground_vbo, impl_->text_vbo};
+  gl.DeleteVertexArrays(4, vaos);
+  gl.DeleteBuffers(6, bufs);
+  if (impl_->font_texture) gl.DeleteTextures(1, &impl_->font_texture);
+}
+
+namespace {
+
+engine::Expected<GLuint> compile(const GlFunctions& gl, GLenum type, const char* name) {
+  const char* src = embeddedShader(name);
+  if (!src) return engine::Error(std::string("shader ") + name + " was not embedded");
+  GLuint s = gl.CreateShader(type);
+  gl.ShaderSource(s, 1, &src, nullptr);
+  gl.CompileShader(s);
+  GLint ok = 0;
+  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {0};
+    gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
+    gl.DeleteShader(s);
+    return engine::Error(std::string("shaders/") + name + ": " + log);
+  }
+  return s;
+}
+
+engine::Expected<Program> link(const GlFunctions& gl, const char* vs, const char* fs,
+                               std::initializer_list<const char*> uniforms) {
+  MOJO_ASSIGN_OR_RETURN(GLuint v, compile(gl, GL_VERTEX_SHADER, vs));
+  auto f = compile(gl, GL_FRAGMENT_SHADER, fs);
+  if (!f.ok()) {
+    gl.DeleteShader(v);
+    return f.error();
+  }
+  Program p;
+  p.id = gl.CreateProgram();
+  gl.AttachShader(p.id, v);
+  gl.AttachShader(p.id, *f);
+  gl.LinkProgram(p.id);
+  gl.DeleteShader(v);
+  gl.DeleteShader(*f);
+  GLint ok = 0;
+  gl.GetProgramiv(p.id, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {0};
+    gl.GetProgramInfoLog(p.id, sizeof log, nullptr, log);
+    gl.DeleteProgram(p.id);
+    return engine::Error(std::string("linking ") + vs + " + " + fs + ": " + log);
+  }
+  for (const char* u : uniforms) p.uniforms[u] = gl.GetUniformLocation(p.id, u);
+  return p;
+}
+
+}  // namespace
+
+engine::Expected<std::unique_ptr<Renderer>> Renderer::create(const GlFunctions& gl) {
+  std::unique_ptr<Renderer> r(new Renderer(gl));
+  Impl& m = *r->impl_;
+  MOJO_ASSIGN_OR_RETURN(
+      m.body, link(gl, "body.vert", "body.frag", {"uBones", "uViewProj", "uColor", "uEye"}));
+  MOJO_ASSIGN_OR_RETURN(m.sphere, link(gl, "sphere.vert", "sphere.frag", {"uViewProj", "uEye"}));
+  MOJO_ASSIGN_OR_RETURN(m.line, link(gl, "line.vert", "line.frag", {"uViewProj"}));
+  MOJO_ASSIGN_OR_RETURN(m.ground, link(gl, "ground.vert", "ground.frag",
+                                       {"uViewProj", "uCenter", "uExtent", "uSpacing",
+                                        "uFloorColor", "uLineColor", "uShadows", "uShadowCount"}));
+  MOJO_ASSIGN_OR_RETURN(m.overlay,
+                        link(gl, "overlay.vert", "overlay.frag", {"uProjection", "uTexture"}));
+  // Sphere: static unit mesh + per-instance (centre, radius) and colour.
+  std::vector<float> pos;
+  std::vector<std::uint32_t> idx;
+  icosphere(&pos, &idx);
+  m.sphere_index_count = static_cast<GLsizei>(idx.size());
+  gl.GenVertexArrays(1, &m.sphere_vao);
+  gl.BindVertexArray(m.sphere_vao);
+  gl.GenBuffers(1, &m.sphere_vbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, m.sphere_vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, pos.size() * sizeof(float), pos.data(), GL_STATIC_DRAW);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  gl.GenBuffers(1, &m.sphere_ibo);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.sphere_ibo);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, idx.size() * 4, idx.data(), GL_STATIC_DRAW);
+  gl.GenBuffers(1, &m.sphere_instances);
+  gl.BindBuffer(GL_ARRAY_BUFFER, m.sphere_instances);
+  gl.EnableVertexAttribArray(2);
+  gl.VertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float), nullptr);
+  gl.VertexAttribDivisor(2, 1);
+  gl.EnableVertexAttribArray(3);
+  gl.VertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float),
+                         reinterpret_cast<void*>(4 * sizeof(float)));
+  gl.VertexAttribDivisor(3, 1);
+  // Lines: interleaved position + colour.
+  gl.GenVertexArrays(1, &m.line_vao);
+  gl.BindVertexArray(m.line_vao);
+  gl.GenBuffers(1, &m.line_vbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, m.line_vbo);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), nullptr);
+  gl.EnableVertexAttribArray(1);
+  gl.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(LineVertex),
+                         reinterpret_cast<void*>(offsetof(LineVertex, color)));
+  // Ground: one quad as a triangle strip of corners in [-1, 1]^2.
+  const float corners[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+  gl.GenVertexArrays(1, &m.ground_vao);
+  gl.BindVertexArray(m.ground_vao);
+  gl.GenBuffers(1, &m.ground_vbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, m.ground_vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+  // Text: ImGui's default font atlas (ProggyClean 13 px), quads as (x, y, u, v, rgba8).
+  m.font = m.atlas.AddFontDefault();
+  unsigned char* pixels = nullptr;
+  int aw = 0, ah = 0;
+  m.atlas.GetTexDataAsRGBA32(&pixels, &aw, &ah);
+  gl.GenTextures(1, &m.font_texture);
+  gl.BindTexture(GL_TEXTURE_2D, m.font_texture);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, aw, ah, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  gl.GenVertexArrays(1, &m.text_vao);
+  gl.BindVertexArray(m.text_vao);
+  gl.GenBuffers(1, &m.text_vbo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, m.text_vbo);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), nullptr);
+  gl.EnableVertexAttribArray(1);
+  gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert),
+                         reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
+  gl.EnableVertexAttribArray(2);
+  gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ImDrawVert),
+                         reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+  gl.BindVertexArray(0);
+  if (GLenum e = gl.GetError(); e != GL_NO_ERROR)
+    return engine::Error("OpenGL error " + std::to_string(e) + " while creating the renderer");
+  return r;
+}
+
+std::string Renderer::glVersion() const {
+  const GLubyte* v = gl_.GetString(GL_VERSION);
+  const GLubyte* r = gl_.GetString(GL_RENDERER);
+  return std::string(v ? reinterpret_cast<const char*>(v) : "?") + " (" +
+         (r ? reinterpret_cast<const char*>(r) : "?") + ")";
+}
+
+engine::Expected<int> Renderer::addBodyMesh(const engine::SkinnedMesh& mesh) {
+  if (mesh.num_joints > kMaxJoints)
+    return engine::Error("body mesh: " + std::to_string(mesh.num_joints) +
+                         " joints; the renderer skins at most " + std::to_string(kMaxJoints));
+  if (mesh.positions.size() != 3u * mesh.num_vertices ||
+      mesh.joints.size() != 4u * mesh.num_vertices)
+    return engine::Error("body mesh: arrays do not match its vertex count");
+  const GlFunctions& gl = gl_;
+  MeshBuffers b;
+  b.joints = mesh.num_joints;
+  b.index_count = static_cast<GLsizei>(mesh.indices.size());
+  gl.GenVertexArrays(1, &b.vao);
+  gl.BindVertexArray(b.vao);
+  auto upload = [&](GLuint* vbo, const void* data, std::size_t bytes) {
+    gl.GenBuffers(1, vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, *vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes), data, GL_STATIC_DRAW);
+  };
+  upload(&b.vbo_pos, mesh.positions.data(), mesh.positions.size() * 4);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(&b.vbo_nrm, mesh.normals.data(), mesh.normals.size() * 4);
+  gl.EnableVertexAttribArray(1);
+  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(&b.vbo_jnt, mesh.joints.data(), mesh.joints.size() * 2);
+  gl.EnableVertexAttribArray(2);
+  gl.VertexAttribIPointer(2, 4, GL_UNSIGNED_SHORT, 0, nullptr);
+  upload(&b.vbo_wgt, mesh.weights.data(), mesh.weights.size() * 4);
+  gl.EnableVertexAttribArray(3);
+  gl.VertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+  gl.GenBuffers(1, &b.ibo);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ibo);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * 4, mesh.indices.data(),
+                GL_STATIC_DRAW);
+  gl.BindVertexArray(0);
+  impl_->meshes.push_back(b);
+  return static_cast<int>(impl_->meshes.size() - 1);
+}
+
+void Renderer::removeBodyMeshes() {
+  for (auto& b : impl_->meshes) {
+    GLuint bufs[] = {b.vbo_pos, b.vbo_nrm, b.vbo_jnt, b.vbo_wgt, b.ibo};
+    gl_.DeleteBuffers(5, bufs);
+    gl_.DeleteVertexArrays(1, &b.vao);
+  }
+  impl_->meshes.clear();
+}
+
+RenderStats Renderer::render(const Scene& scene, int width, int height) {
+  const GlFunctions& gl = gl_;
+  Impl& m = *impl_;
+  RenderStats stats;
+  const float aspect = static_cast<float>(width) / std::max(1, height);
+  const auto vp = scene.camera.viewProjection(aspect);
+  const auto eye = scene.camera.eye();
+  gl.Viewport(0, 0, width, height);
+  gl.ClearColor(scene.background[0], scene.background[1], scene.background[2], scene.background[3]);
+  gl.DepthMask(GL_TRUE);
+  gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LEQUAL);
+  gl.Disable(GL_CULL_FACE);
+  gl.Disable(GL_SCISSOR_TEST);
+  gl.Enable(GL_BLEND);
+  gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+
+  // Ground (its grid fades out at the edge; it writes depth so bodies below it are hidden).
+  if (scene.ground.visible) {
+    const auto& g = scene.ground;
+    gl.UseProgram(m.ground.id);
+    gl.UniformMatrix4fv(m.ground.uniforms["uViewProj"], 1, GL_FALSE, vp.data());
+    const float center[3] = {g.center[0], g.height, g.center[2]};
+    gl.Uniform3fv(m.ground.uniforms["uCenter"], 1, center);
+    gl.Uniform1f(m.ground.uniforms["uExtent"], g.extent);
+    gl.Uniform1f(m.ground.uniforms["uSpacing"], g.spacing);
+    gl.Uniform4fv(m.ground.uniforms["uFloorColor"], 1, g.floor.data());
+    gl.Uniform4fv(m.ground.uniforms["uLineColor"], 1, g.line.data());
+    std::vector<float> sh;
+    const int n = std::min<int>(kMaxShadows, static_cast<int>(scene.shadows.size()));
+    for (int i = 0; i < n; ++i) {
+      const auto& s = scene.shadows[i];
+      sh.insert(sh.end(), {s.x, s.z, std::max(1e-3f, s.radius), s.strength});
+    }
+    if (n > 0) gl.Uniform4fv(m.ground.uniforms["uShadows"], n, sh.data());
+    gl.Uniform1i(m.ground.uniforms["uShadowCount"], n);
+    gl.BindVertexArray(m.ground_vao);
+    gl.Enable(GL_POLYGON_OFFSET_FILL);
+    gl.PolygonOffset(1.0f, 1.0f);
+    gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    gl.Disable(GL_POLYGON_OFFSET_FILL);
+  }
+
+  // Bodies: opaque first, then transparent ones back to front, each with a depth pre-pass so a
+  // see-through body shows only its front surface.
+  std::vector<const BodyInstance*> opaque, transparent;
+  for (const auto& b : scene.bodies) {
+    if (b.mesh < 0 || b.mesh >= static_cast<int>(m.meshes.size())) continue;
+    if (b.bones.size() != 12u * m.meshes[b.mesh].joints) continue;
+    (b.color[3] >= 0.999f ? opaque : transparent).push_back(&b);
+  }
+  auto depthOf = [&](const BodyInstance* b) {
+    const float x = b->bones[3], y = b->bones[7], z = b->bones[11];  // root-ish: joint 0 offset
+    return (x - eye[0]) * (x - eye[0]) + (y - eye[1]) * (y - eye[1]) + (z - eye[2]) * (z - eye[2]);
+  };
+  std::sort(transparent.begin(), transparent.end(),
+            [&](auto* a, auto* b) { return depthOf(a) > depthOf(b); });
+  gl.UseProgram(m.body.id);
+  gl.UniformMatrix4fv(m.body.uniforms["uViewProj"], 1, GL_FALSE, vp.data());
+  gl.Uniform3fv(m.body.uniforms["uEye"], 1, eye.data());
+  auto drawBody = [&](const BodyInstance& b) {
+    const MeshBuffers& mb = m.meshes[b.mesh];
+    gl.Uniform4fv(m.body.uniforms["uBones"], 3 * mb.joints, b.bones.data());
+    gl.Uniform4fv(m.body.uniforms["uColor"], 1, b.color.data());
+    gl.BindVertexArray(mb.vao);
+    gl.DrawElements(GL_TRIANGLES, mb.index_count, GL_UNSIGNED_INT, nullptr);
+    stats.triangles += mb.index_count / 3;
+  };
+  for (const auto* b : opaque) drawBody(*b), ++stats.bodies;
+  for (const auto* b : transparent) {
+    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    drawBody(*b);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.DepthMask(GL_FALSE);
+    drawBody(*b);
+    gl.DepthMask(GL_TRUE);
+    ++stats.bodies;
+  }
+
+  // Marker spheres, instanced.
+  if (!scene.spheres.empty()) {
+    std::vector<float> inst;
+    inst.reserve(scene.spheres.size() * 8);
+    for (const auto& s : scene.spheres) {
+      inst.insert(inst.end(), {s.center[0], s.center[1], s.center[2], s.radius});
+      inst.insert(inst.end(), s.color.begin(), s.color.end());
+    }
+    gl.UseProgram(m.sphere.id);
+    gl.UniformMatrix4fv(m.sphere.uniforms["uViewProj"], 1, GL_FALSE, vp.data());
+    gl.Uniform3fv(m.sphere.uniforms["uEye"], 1, eye.data());
+    gl.BindVertexArray(m.sphere_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, m.sphere_instances);
+    gl.BufferData(GL_ARRAY_BUFFER, inst.size() * 4, inst.data(), GL_STREAM_DRAW);
+    gl.DrawElementsInstanced(GL_TRIANGLES, m.sphere_index_count, GL_UNSIGNED_INT, nullptr,
+                             static_cast<GLsizei>(scene.spheres.size()));
+    stats.spheres = static_cast<int>(scene.spheres.size());
+    stats.triangles += stats.spheres * m.sphere_index_count / 3;
+  }
+
+  // Lines (skeletons, trails) drawn on top of bodies' depth with a small bias.
+  if (scene.lines.size() >= 2) {
+    gl.UseProgram(m.line.id);
+    gl.UniformMatrix4fv(m.line.uniforms["uViewProj"], 1, GL_FALSE, vp.data());
+    gl.BindVertexArray(m.line_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, m.line_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, scene.lines.size() * sizeof(LineVertex), scene.lines.data(),
+                  GL_STREAM_DRAW);
+    gl.DrawArrays(GL_LINES, 0, static_cast<GLsizei>(scene.lines.size() / 2 * 2));
+    stats.line_segments = static_cast<int>(scene.lines.size() / 2);
+  }
+
+  // Text overlays in pixels from the top left.
+  if (!scene.texts.empty()) {
+    std::vector<ImDrawVert> verts;
+    for (const auto& t : scene.texts) {
+      const ImU32 col =
+          ImGui::ColorConvertFloat4ToU32(ImVec4(t.color[0], t.color[1], t.color[2], t.color[3]));
+      float x = t.x, y = t.y;
+      for (unsigned char c : t.text) {
+        if (c == '\n') {
+          x = t.x, y += m.font->FontSize * t.scale;
+          continue;
+        }
+        const ImFontGlyph* g = m.font->FindGlyph(static_cast<ImWchar>(c));
+        if (!g) continue;
+        const float x0 = x + g->X0 * t.scale, y0 = y + g->Y0 * t.scale;
+        const float x1 = x + g->X1 * t.scale, y1 = y + g->Y1 * t.scale;
+        const ImDrawVert q[6] = {{{x0, y0}, {g->U0, g->V0}, col}, {{x1, y0}, {g->U1, g->V0}, col},
+                                 {{x1, y1}, {g->U1, g->V1}, col}, {{x0, y0}, {g->U0, g->V0}, col},
+                                 {{x1, y1}, {g->U1, g->V1}, col}, {{x0, y1}, {g->U0, g->V1}, col}};
+        verts.insert(verts.end(), q, q + 6);
+        x += g->AdvanceX * t.scale;
+      }
+    }
+    const float proj[16] = {2.0f / width, 0, 0, 0, 0, -2.0f / height, 0, 0, 0, 0, -1, 0,
+                            -1,           1, 0, 1};
+    gl.Disable(GL_DEPTH_TEST);
+    gl.UseProgram(m.overlay.id);
+    gl.UniformMatrix4fv(m.overlay.uniforms["uProjection"], 1, GL_FALSE, proj);
+    gl.Uniform1i(m.overlay.uniforms["uTexture"], 0);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, m.font_texture);
+    gl.BindVertexArray(m.text_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, m.text_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, verts.size() * sizeof(ImDrawVert), verts.data(), GL_STREAM_DRAW);
+    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(verts.size()));
+    gl.Enable(GL_DEPTH_TEST);
+  }
+  gl.BindVertexArray(0);
+  gl.UseProgram(0);
+  return stats;
+}
+
+engine::Expected<RgbaImage> Renderer::renderToImage(const Scene& scene, int width, int height,
+                                                    int samples) {
+  if (width < 1 || height < 1 || width > 8192 || height > 8192)
+    return engine::Error("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                         ": expected 1 to 8192 pixels each way");
+  const GlFunctions& gl = gl_;
+  GLuint fbo[2] = {0, 0}, rb[3] = {0, 0, 0};
+  gl.GenFramebuffers(2, fbo);
+  gl.GenRenderbuffers(3, rb);
+  const int s = std::max(1, samples);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, rb[0]);
+  gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA8, width, height);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, rb[1]);
+  gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_DEPTH_COMPONENT24, width, height);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
+  const bool ok_ms = gl.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  gl.BindRenderbuffer(GL_RENDERBUFFER, rb[2]);
+  gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, 0, GL_RGBA8, width, height);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, fbo[1]);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[2]);
+  const bool ok_resolve = gl.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  RgbaImage img;
+  if (ok_ms && ok_resolve) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
+    render(scene, width, height);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
+    gl.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
+    img.width = width, img.height = height;
+    img.pixels.resize(static_cast<std::size_t>(width) * height * 4);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, img.pixels.data());
+    // GL rows run bottom-up; images top-down.
+    const std::size_t row = static_cast<std::size_t>(width) * 4;
+    std::vector<std::uint8_t> tmp(row);
+    for (int y = 0; y < height / 2; ++y) {
+      std::uint8_t* a = img.pixels.data() + y * row;
+      std::uint8_t* b = img.pixels.data() + (height - 1 - y) * row;
+      std::copy(a, a + row, tmp.data());
+      std::copy(b, b + row, a);
+      std::copy(tmp.data(), tmp.data() + row, b);
+    }
+  }
+  gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl.DeleteFramebuffers(2, fbo);
+  gl.DeleteRenderbuffers(3, rb);
+  if (!ok_ms || !ok_resolve)
+    return engine::Error("the OpenGL context cannot make a " + std::to_string(s) +
+                         "x multisampled " + std::to_string(width) + "x" + std::to_string(height) +
+                         " framebuffer");
+  if (GLenum e = gl.GetError(); e != GL_NO_ERROR)
+    return engine::Error("OpenGL error " + std::to_string(e) + " while rendering");
+  return img;
+}
+
+}  // namespace mojo::app

@@ -1,0 +1,9 @@
+# mojo_studio_core: the Studio's state, documents, scene building, render jobs, worker and command
+# registry (no window code; used by mojo-studio, `mojo render` and the tests). mojo-studio: the
+# GLFW + Dear ImGui application.
+add_library(mojo_studio_core STATIC studio_settings.cpp studio_model.cpp clip_document.cpp
+            scene_builder.cpp render_job.cpp)
+target_include_directories(mojo_studio_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mojo_studio_core PRIVATE MOJO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_link_libraries(mojo_studio_core PUBLIC mojo_render mojo_model PRIVATE nlohmann_json::nlohmann_json
+                      mojo_warnings)

@@ -1,0 +1,145 @@
+#include "app/studio/clip_document.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdio>
+
+#include "engine/fit/clip_windows.h"
+#include "engine/io/npz.h"
+#include "engine/motion/canonical_frame.h"
+
+namespace mojo::app {
+
+bool isDatasetFile(const std::string& path) {
+  if (path.size() < 4 || path.substr(path.size() - 4) != ".npz") return false;
+  auto npz = engine::NpzFile::read(path);
+  return npz.ok() && npz->has("meta") && npz->has("window_start");
+}
+
+int ClipDocument::markers() const {
+  return static_cast<int>(data.layouts[layout_index].markers.size());
+}
+
+int ClipDocument::windowForStart(int start) const {
+  if (numWindows() == 0) return -1;
+  if (from_dataset) return std::clamp(start, 0, numWindows() - 1);
+  if (start < 0) return numWindows() / 2;
+  int best = 0;
+  for (int w = 0; w < numWindows(); ++w) {
+    if (std::abs(predictionStart(w) - start) < std::abs(predictionStart(best) - start)) best = w;
+  }
+  return best;
+}
+
+const float* ClipDocument::markersAt(int window, int frame) const {
+  const std::size_t M = markers(), T = windowFrames();
+  return data.markers[layout_index].data() + (static_cast<std::size_t>(window) * T + frame) * M * 3;
+}
+
+std::vector<float> ClipDocument::history(int window) const {
+  const float* a = markersAt(window, 0);
+  return std::vector<float>(a, a + static_cast<std::size_t>(pastFrames()) * markers() * 3);
+}
+
+std::vector<float> ClipDocument::truth(int window) const {
+  const float* a = markersAt(window, pastFrames());
+  return std::vector<float>(
+      a, a + static_cast<std::size_t>(windowFrames() - pastFrames()) * markers() * 3);
+}
+
+engine::BodyPose ClipDocument::bodyAt(int window, int frame) const {
+  engine::BodyPose p;
+  const int S = data.num_shapes, J3 = 3 * data.num_joints, T = windowFrames();
+  p.betas.assign(data.betas.begin() + static_cast<std::size_t>(window) * S,
+                 data.betas.begin() + static_cast<std::size_t>(window + 1) * S);
+  const std::size_t wf = static_cast<std::size_t>(window) * T + frame;
+  p.axis_angles.assign(data.poses.begin() + wf * J3, data.poses.begin() + (wf + 1) * J3);
+  for (int a = 0; a < 3; ++a) {
+    p.translation[a] = canonical_trans[wf * 3 + a];
+    p.axis_angles[a] = canonical_root[wf * 3 + a];
+  }
+  return p;
+}
+
+engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
+    const std::string& path, const StudioModel& model, const engine::PrepareOptions& options,
+    const std::function<void(const engine::PrepareProgress&)>& progress,
+    const std::atomic<bool>* cancel) {
+  auto doc = std::make_shared<ClipDocument>();
+  doc->path = path;
+  const auto& info = model.info();
+  char line[512];
+  if (isDatasetFile(path)) {
+    MOJO_ASSIGN_OR_RETURN(doc->data, engine::readMotionDataset(path));
+    doc->from_dataset = true;
+    if (!doc->data.body_model_hash.empty() && doc->data.body_model_hash != model.body_hash)
+      return engine::Error(path + ": the dataset was made with another body model (" +
+                           doc->data.body_model_hash + ")");
+    std::snprintf(line, sizeof line, "%s: dataset, %d windows of %d frames at %g fps", path.c_str(),
+                  doc->numWindows(), doc->windowFrames(), doc->data.fps);
+  } else {
+    engine::ClipWindowsInputs in;
+    in.model = &model.body;
+    in.model_path = model.body_path;
+    in.model_hash = model.body_hash;
+    in.layouts = {&model.layout};
+    engine::PrepareOptions o = options;
+    o.fps = info.fps, o.past_frames = info.past_frames, o.future_frames = info.future_frames;
+    MOJO_ASSIGN_OR_RETURN(doc->data, engine::prepareClipWindows(path, in, o, progress, cancel));
+    const auto& c = doc->data.clips[0];
+    std::snprintf(line, sizeof line,
+                  "%s: %d frames at %g fps (%d source frames), retargeted with %.1f mm mean joint "
+                  "error, %d prediction start frames (%d to %d)",
+                  path.c_str(), c.frames, doc->data.fps, c.source_frames, 1e3 * c.mean_error,
+                  doc->numWindows(), doc->predictionStart(0),
+                  doc->predictionStart(doc->numWindows() - 1));
+  }
+  doc->summary = line;
+  if (doc->data.past_frames != info.past_frames || doc->data.future_frames != info.future_frames)
+    return engine::Error(path + ": windows of " + std::to_string(doc->data.past_frames) + " + " +
+                         std::to_string(doc->data.future_frames) + " frames; the model needs " +
+                         std::to_string(info.past_frames) + " + " +
+                         std::to_string(info.future_frames));
+  doc->layout_index = doc->data.layoutIndex(info.layout);
+  if (doc->layout_index < 0) return engine::Error(path + ": no " + info.layout + " markers");
+  if (doc->numWindows() == 0) return engine::Error(path + ": no windows");
+  // World (model frame, Y up) -> the window's canonical frame turned Y up: with Y = yUpToZUp and
+  // canonical = R (world_z_up - origin), a point moves by A = Y^T R Y, b = -Y^T R origin. The
+  // body's root turns about its pelvis J0: root' = A root, t' = A (J0 + t) + b - J0.
+  const auto& d = doc->data;
+  const int T = d.windowFrames(), J3 = 3 * d.num_joints, S = d.num_shapes;
+  const Eigen::Matrix3d Y = engine::yUpToZUp();
+  doc->canonical_trans.resize(static_cast<std::size_t>(d.numWindows()) * T * 3);
+  doc->canonical_root.resize(doc->canonical_trans.size());
+  for (int w = 0; w < d.numWindows(); ++w) {
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) R(r, c) = d.canonical_rotation[9 * w + 3 * r + c];
+    const Eigen::Vector3d o(d.canonical_origin[3 * w], d.canonical_origin[3 * w + 1],
+                            d.canonical_origin[3 * w + 2]);
+    const Eigen::Matrix3d A = Y.transpose() * R * Y;
+    const Eigen::Vector3d b = -(Y.transpose() * R * o);
+    std::vector<double> betas(d.betas.begin() + static_cast<std::size_t>(w) * S,
+                              d.betas.begin() + static_cast<std::size_t>(w + 1) * S);
+    const Eigen::Vector3d j0 = model.body.restJoints(betas)[0];
+    for (int f = 0; f < T; ++f) {
+      const std::size_t wf = static_cast<std::size_t>(w) * T + f;
+      const Eigen::Vector3d t(d.trans[wf * 3], d.trans[wf * 3 + 1], d.trans[wf * 3 + 2]);
+      const Eigen::Vector3d aa(d.poses[wf * J3], d.poses[wf * J3 + 1], d.poses[wf * J3 + 2]);
+      const double angle = aa.norm();
+      const Eigen::Matrix3d root = angle > 1e-12
+                                       ? Eigen::AngleAxisd(angle, aa / angle).toRotationMatrix()
+                                       : Eigen::Matrix3d::Identity();
+      const Eigen::AngleAxisd turned(A * root);
+      const Eigen::Vector3d ta = A * (j0 + t) + b - j0;
+      const Eigen::Vector3d ra = turned.angle() * turned.axis();
+      for (int a = 0; a < 3; ++a) {
+        doc->canonical_trans[wf * 3 + a] = float(ta[a]);
+        doc->canonical_root[wf * 3 + a] = float(ra[a]);
+      }
+    }
+  }
+  return std::shared_ptr<const ClipDocument>(std::move(doc));
+}
+
+}  // namespace mojo::app

@@ -1,0 +1,200 @@
+#include "app/studio/render_job.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/render/headless_context.h"
+#include "app/render/image_file.h"
+#include "app/studio/scene_builder.h"
+#include "engine/body/skinned_mesh.h"
+
+namespace mojo::app {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double since(clock_type::time_point t) {
+  return std::chrono::duration<double>(clock_type::now() - t).count();
+}
+
+}  // namespace
+
+engine::Status RenderJob::validate() const {
+  MOJO_RETURN_IF_ERROR(settings.validate());
+  if (settings.clip.empty()) return engine::Error("render: no clip (--clip FILE)");
+  if (out.empty()) return engine::Error("render: no output (--out FILE)");
+  if (filmstrip_poses < 1 || filmstrip_poses > 24)
+    return engine::Error("render: --poses expected 1 to 24");
+  if (tile_width < 32 || tile_height < 32 || tile_width > 2048 || tile_height > 2048)
+    return engine::Error("render: tile size expected 32 to 2048 pixels");
+  if (!(sequence_fps >= 1 && sequence_fps <= 120))
+    return engine::Error("render: --fps expected 1 to 120");
+  return engine::Status();
+}
+
+model::PredictOptions predictOptionsFor(const StudioSettings& s, const StudioModel& m) {
+  model::PredictOptions o = m.predictOptions();
+  o.samples = s.samples;
+  o.bands = s.bands;
+  o.dlow = s.dlow;
+  o.projection = s.projection;
+  o.fit_unprojected = true;  // bodies to show even without projection
+  o.seed = static_cast<unsigned long>(s.seed);
+  o.threads = s.threads;
+  return o;
+}
+
+engine::Expected<RgbaImage> renderStateImage(Renderer* renderer, const RenderState& st,
+                                             double frame, int width, int height) {
+  renderer->removeBodyMeshes();
+  SceneInputs in;
+  in.settings = st.settings;
+  in.body = &st.model->body;
+  in.document = st.document;
+  in.window = st.window;
+  in.prediction = st.prediction;
+  in.frame = frame;
+  in.width = width, in.height = height;
+  const int model_bands = st.model->info().dlow_bands;
+  in.bands_used = !st.settings->dlow       ? 0
+                  : st.settings->bands < 0 ? model_bands
+                                           : st.settings->bands;
+  if (st.document) {
+    MOJO_ASSIGN_OR_RETURN(in.truth_mesh,
+                          renderer->addBodyMesh(engine::makeSkinnedMesh(
+                              st.model->body, st.document->bodyAt(st.window, 0).betas)));
+  }
+  if (st.prediction && st.prediction->hasBodies()) {
+    MOJO_ASSIGN_OR_RETURN(in.prediction_mesh, renderer->addBodyMesh(engine::makeSkinnedMesh(
+                                                  st.model->body, st.prediction->betas)));
+  }
+  StudioSettings s = *st.settings;
+  if (s.auto_frame) s.camera = autoFrameCamera(in);
+  in.settings = &s;
+  const Scene scene = buildScene(in);
+  return renderer->renderToImage(scene, width, height);
+}
+
+engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
+                                            const std::function<void(const std::string&)>& log) {
+  MOJO_RETURN_IF_ERROR(job.validate());
+  auto say = [&](const std::string& m) {
+    if (log) log(m);
+  };
+  RenderReport report;
+  const StudioSettings& s = job.settings;
+  auto t0 = clock_type::now();
+  MOJO_ASSIGN_OR_RETURN(auto model, StudioModel::load({s.model, s.body, s.prior}));
+  MOJO_ASSIGN_OR_RETURN(auto doc, ClipDocument::load(s.clip, *model));
+  report.seconds_load = since(t0);
+  say(doc->summary);
+  const int window = doc->from_dataset ? s.window : doc->windowForStart(s.start_frame);
+  if (window < 0 || window >= doc->numWindows())
+    return engine::Error("window " + std::to_string(window) + ": the dataset has windows 0 to " +
+                         std::to_string(doc->numWindows() - 1));
+  const auto opts = predictOptionsFor(s, *model);
+  MOJO_RETURN_IF_ERROR(opts.validate(model->info()));
+  auto t1 = clock_type::now();
+  MOJO_ASSIGN_OR_RETURN(auto prediction, model->predictor->predict(doc->history(window), opts));
+  report.seconds_predict = since(t1);
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "window %d (prediction from frame %d): %d futures, L %d, seed %d, projection %s, "
+                "in %.2f s",
+                window, doc->from_dataset ? doc->pastFrames() : doc->predictionStart(window),
+                prediction->samples, opts.bands, s.seed, s.projection ? "on" : "off",
+                report.seconds_predict);
+  report.summary = doc->summary + "\n" + line;
+  say(line);
+
+  auto t2 = clock_type::now();
+  MOJO_ASSIGN_OR_RETURN(auto ctx, HeadlessContext::create());
+  MOJO_ASSIGN_OR_RETURN(auto renderer, Renderer::create(ctx->gl()));
+  report.gl_version = renderer->glVersion();
+  RenderState state{&s, model.get(), doc.get(), window, prediction};
+  const int T = doc->windowFrames(), P = doc->pastFrames();
+  switch (job.output) {
+    case RenderOutput::kImage: {
+      MOJO_ASSIGN_OR_RETURN(auto img,
+                            renderStateImage(renderer.get(), state, s.frame, s.width, s.height));
+      MOJO_RETURN_IF_ERROR(writeImage(job.out, img));
+      report.files.push_back(job.out);
+      break;
+    }
+    case RenderOutput::kFilmstrip: {
+      // Rows: the shown samples (solo respected); columns: poses from the last observed frame
+      // to the end of the prediction. Each tile is framed on its sample alone.
+      std::vector<int> rows;
+      for (int k = 0; k < prediction->samples; ++k)
+        if (s.solo == 0 || s.solo == k + 1) rows.push_back(k);
+      const int C = job.filmstrip_poses, W = job.tile_width, H = job.tile_height;
+      RgbaImage strip;
+      strip.width = C * W, strip.height = static_cast<int>(rows.size()) * H;
+      strip.pixels.assign(static_cast<std::size_t>(strip.width) * strip.height * 4, 255);
+      StudioSettings tile = s;
+      tile.layout = SampleLayout::kOverlay;
+      tile.show_text = false;
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        tile.solo = rows[r] + 1;
+        // One camera per row (framed on the whole sample), so poses compare within a row.
+        RenderState row_state = state;
+        row_state.settings = &tile;
+        for (int c = 0; c < C; ++c) {
+          const double f = C == 1 ? T - 1 : (P - 1) + c * double(T - P) / (C - 1);
+          MOJO_ASSIGN_OR_RETURN(auto img, renderStateImage(renderer.get(), row_state, f, W, H));
+          for (int y = 0; y < H; ++y) {
+            std::copy(img.pixels.begin() + static_cast<std::size_t>(y) * W * 4,
+                      img.pixels.begin() + static_cast<std::size_t>(y + 1) * W * 4,
+                      strip.pixels.begin() +
+                          ((static_cast<std::size_t>(r) * H + y) * strip.width + c * W) * 4);
+          }
+        }
+      }
+      MOJO_RETURN_IF_ERROR(writeImage(job.out, strip));
+      report.files.push_back(job.out);
+      break;
+    }
+    case RenderOutput::kSequence:
+    case RenderOutput::kVideo: {
+      namespace fs = std::filesystem;
+      std::string folder = job.out;
+      if (job.output == RenderOutput::kVideo) {
+        folder = job.out + ".frames";
+      }
+      std::error_code ec;
+      fs::create_directories(folder, ec);
+      if (ec) return engine::Error(folder + ": cannot create the folder");
+      const double step = 15.0 / job.sequence_fps / std::max(0.05f, s.speed);
+      int n = 0;
+      for (double f = 0; f <= T - 1 + 1e-9; f += step, ++n) {
+        MOJO_ASSIGN_OR_RETURN(auto img,
+                              renderStateImage(renderer.get(), state, f, s.width, s.height));
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%04d.png", n);
+        MOJO_RETURN_IF_ERROR(writeImage(folder + name, img));
+        if (job.output == RenderOutput::kSequence) report.files.push_back(folder + name);
+      }
+      if (job.output == RenderOutput::kVideo) {
+        if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0)
+          return engine::Error("video: ffmpeg is not installed (apt-get install ffmpeg); the " +
+                               std::to_string(n) + " frames are in " + folder);
+        const std::string tmp = job.out + ".tmp.mp4";
+        const std::string cmd =
+            "ffmpeg -y -loglevel error -framerate " + std::to_string(job.sequence_fps) + " -i '" +
+            folder + "/frame_%04d.png' -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" +
+            tmp + "'";
+        if (std::system(cmd.c_str()) != 0) return engine::Error("video: ffmpeg failed: " + cmd);
+        fs::rename(tmp, job.out, ec);
+        if (ec) return engine::Error(job.out + ": cannot move the video into place");
+        fs::remove_all(folder, ec);
+        report.files.push_back(job.out);
+      }
+      break;
+    }
+  }
+  report.seconds_render = since(t2);
+  return report;
+}
+
+}  // namespace mojo::app

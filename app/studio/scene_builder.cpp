@@ -1,0 +1,355 @@
+#include "app/studio/scene_builder.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/body/skinned_mesh.h"
+
+namespace mojo::app {
+namespace {
+
+constexpr Rgba kHistoryColor = {0.62f, 0.66f, 0.74f, 1.0f};
+constexpr Rgba kTruthColor = {0.30f, 0.72f, 0.36f, 0.35f};
+
+// Per-joint slerp between two axis-angle poses (t in [0, 1]); translation lerped.
+engine::BodyPose interpolate(const engine::BodyPose& a, const engine::BodyPose& b, double t) {
+  if (t <= 0) return a;
+  if (t >= 1) return b;
+  engine::BodyPose p = a;
+  const int J = static_cast<int>(a.axis_angles.size() / 3);
+  for (int j = 0; j < J; ++j) {
+    const Eigen::Quaterniond qa(engine::jointRotation(a, j)), qb(engine::jointRotation(b, j));
+    engine::setJointRotation(&p, j, qa.slerp(t, qb).toRotationMatrix());
+  }
+  p.translation = (1 - t) * a.translation + t * b.translation;
+  return p;
+}
+
+engine::BodyPose predictedPose(const model::PredictionResult& r, int k, int f) {
+  engine::BodyPose p;
+  const int J3 = 3 * r.body_joints;
+  const float* a = r.poses.data() + (static_cast<std::size_t>(k) * r.frames + f) * J3;
+  p.axis_angles.assign(a, a + J3);
+  const float* t = r.translations.data() + (static_cast<std::size_t>(k) * r.frames + f) * 3;
+  p.translation = {t[0], t[1], t[2]};
+  p.betas = r.betas;
+  return p;
+}
+
+const float* predictedMarkers(const model::PredictionResult& r, int k, int f) {
+  return r.marker_positions.data() + (static_cast<std::size_t>(k) * r.frames + f) * r.markers * 3;
+}
+
+struct Box {
+  Vec3 lo = {1e9f, 1e9f, 1e9f}, hi = {-1e9f, -1e9f, -1e9f};
+  void add(const Vec3& p, float pad = 0) {
+    for (int i = 0; i < 3; ++i)
+      lo[i] = std::min(lo[i], p[i] - pad), hi[i] = std::max(hi[i], p[i] + pad);
+  }
+  bool empty() const { return lo[0] > hi[0]; }
+};
+
+// Where each shown sample goes: offsets across the direction of travel (line-up) or on a grid.
+struct Placement {
+  Vec3 across = {1, 0, 0}, along = {0, 0, 1};
+};
+
+Placement placementFor(const SceneInputs& in) {
+  Placement p;
+  if (!in.document) return p;
+  const auto a = in.document->bodyAt(in.window, 0).translation;
+  const auto b = in.document->bodyAt(in.window, in.document->windowFrames() - 1).translation;
+  double dx = b[0] - a[0], dz = b[2] - a[2];
+  const double len = std::hypot(dx, dz);
+  if (len < 0.3)
+    dx = 0, dz = 1;  // standing still: line up along X
+  else
+    dx /= len, dz /= len;
+  p.along = {float(dx), 0, float(dz)};
+  p.across = {float(dz), 0, float(-dx)};
+  return p;
+}
+
+Vec3 offsetFor(const StudioSettings& s, const Placement& pl, int slot, int slots) {
+  if (s.layout == SampleLayout::kOverlay || slots <= 1) return {0, 0, 0};
+  float u = 0, v = 0;
+  if (s.layout == SampleLayout::kLineUp) {
+    u = (slot - 0.5f * (slots - 1)) * s.spacing;
+  } else {
+    const int cols = static_cast<int>(std::ceil(std::sqrt(double(slots))));
+    const int rows = (slots + cols - 1) / cols;
+    u = (slot % cols - 0.5f * (cols - 1)) * s.spacing;
+    v = -(slot / cols - 0.5f * (rows - 1)) * s.spacing * 1.6f;
+  }
+  return {u * pl.across[0] + v * pl.along[0], 0, u * pl.across[2] + v * pl.along[2]};
+}
+
+void addBody(Scene* scene, Box* box, const engine::BodyModel& body, int mesh,
+             const engine::BodyPose& pose, const Vec3& offset, Rgba color, bool shadow) {
+  engine::BodyPose p = pose;
+  p.translation += Eigen::Vector3d(offset[0], offset[1], offset[2]);
+  BodyInstance b;
+  b.mesh = mesh;
+  b.bones = engine::skinningTransforms(body, p);
+  b.color = color;
+  scene->bodies.push_back(std::move(b));
+  const auto g = engine::jointWorldTransforms(body, p);
+  for (const auto& t : g)
+    box->add({float(t.translation()[0]), float(t.translation()[1]), float(t.translation()[2])},
+             0.15f);
+  box->add({float(g[0].translation()[0]), 0.0f, float(g[0].translation()[2])});
+  if (shadow)
+    scene->shadows.push_back(
+        {float(g[0].translation()[0]), float(g[0].translation()[2]), 0.32f, 0.45f * color[3]});
+}
+
+void addSkeleton(Scene* scene, const engine::BodyModel& body, const engine::BodyPose& pose,
+                 const Vec3& offset, Rgba color) {
+  engine::BodyPose p = pose;
+  p.translation += Eigen::Vector3d(offset[0], offset[1], offset[2]);
+  const auto g = engine::jointWorldTransforms(body, p);
+  const int J = std::min(22, body.numJoints());  // the body joints (no fingers)
+  for (int j = 1; j < J; ++j) {
+    const int q = body.arrays().parents[j];
+    if (q < 0) continue;
+    auto v = [&](int i) {
+      return Vec3{float(g[i].translation()[0]), float(g[i].translation()[1]),
+                  float(g[i].translation()[2])};
+    };
+    scene->lines.push_back({v(q), color});
+    scene->lines.push_back({v(j), color});
+  }
+}
+
+void addMarkers(Scene* scene, Box* box, const float* markers, const float* truth, int M,
+                const Vec3& offset, Rgba color, bool error_colors) {
+  for (int m = 0; m < M; ++m) {
+    Vec3 c = canonicalToModel(markers + 3 * m);
+    for (int a = 0; a < 3; ++a) c[a] += offset[a];
+    Rgba col = color;
+    if (error_colors && truth) {
+      const float* t = truth + 3 * m;
+      const float* q = markers + 3 * m;
+      col = errorColor(std::sqrt((q[0] - t[0]) * (q[0] - t[0]) + (q[1] - t[1]) * (q[1] - t[1]) +
+                                 (q[2] - t[2]) * (q[2] - t[2])));
+    }
+    col[3] = 1.0f;
+    scene->spheres.push_back({c, 0.016f, col});
+    box->add(c, 0.05f);
+  }
+}
+
+}  // namespace
+
+Rgba sampleColor(int k) {
+  // Golden-angle hues at fixed saturation and value: neighbours differ, any K stays distinct.
+  const double h = std::fmod(0.07 + k * 0.618033988749895, 1.0) * 6.0;
+  const double s = 0.55, v = 0.92, c = v * s, x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1));
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h)) {
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
+  }
+  const double m = v - c;
+  return {float(r + m), float(g + m), float(b + m), 1.0f};
+}
+
+Rgba errorColor(double metres) {
+  // Blue (0) -> cyan -> green -> yellow -> red (>= 0.5 m).
+  const double t = std::clamp(metres / 0.5, 0.0, 1.0) * 4.0;
+  const double stops[5][3] = {
+      {0.15, 0.3, 0.95}, {0.1, 0.8, 0.9}, {0.2, 0.8, 0.2}, {0.95, 0.85, 0.1}, {0.9, 0.15, 0.1}};
+  const int i = std::min(3, static_cast<int>(t));
+  const double f = t - i;
+  Rgba c = {1, 1, 1, 1};
+  for (int a = 0; a < 3; ++a) c[a] = float(stops[i][a] * (1 - f) + stops[i + 1][a] * f);
+  return c;
+}
+
+Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
+  const StudioSettings& s = *in.settings;
+  Scene scene;
+  scene.camera = s.camera;
+  if (s.presentation) scene.background = {1, 1, 1, 1};
+  scene.ground.visible = s.show_ground;
+  Box box;
+  int shown = 0;
+  if (in.document && in.body) {
+    const ClipDocument& d = *in.document;
+    const engine::BodyModel& body = *in.body;
+    const int P = d.pastFrames(), T = d.windowFrames(), M = d.markers();
+    const double frame = std::clamp(in.frame, 0.0, double(T - 1));
+    const int f0 = static_cast<int>(std::floor(frame));
+    const int f1 = std::min(T - 1, f0 + 1);
+    const double t = frame - f0;
+    const Placement pl = placementFor(in);
+    const auto* r = in.prediction.get();
+    const bool in_future = frame >= P - 1;  // from the last observed frame on, futures show
+    // Samples shown.
+    std::vector<int> samples;
+    if (r && in_future) {
+      for (int k = 0; k < r->samples; ++k)
+        if (s.solo == 0 || s.solo == k + 1) samples.push_back(k);
+    }
+    shown = static_cast<int>(samples.size());
+    // Slot 0 holds the observed body and the recorded future; samples follow.
+    const int slots = 1 + shown;
+    const bool overlay = s.layout == SampleLayout::kOverlay;
+    const Vec3 origin = overlay ? Vec3{0, 0, 0} : offsetFor(s, pl, 0, slots);
+    auto truthPose = [&](double fr) {
+      const int a = static_cast<int>(std::floor(fr)), b = std::min(T - 1, a + 1);
+      return interpolate(d.bodyAt(in.window, a), d.bodyAt(in.window, b), fr - a);
+    };
+    const int truth_mesh = in.truth_mesh;
+    // The observed body: solid during the history; a faint ghost of its last frame afterwards.
+    if (!in_future || frame < P) {
+      if (s.show_body && truth_mesh >= 0)
+        addBody(&scene, &box, body, truth_mesh, truthPose(std::min(frame, double(P - 1))), origin,
+                kHistoryColor, true);
+      if (s.show_skeleton)
+        addSkeleton(&scene, body, truthPose(std::min(frame, double(P - 1))), origin,
+                    {0.2f, 0.2f, 0.25f, 1});
+      if (s.show_markers)
+        addMarkers(&scene, &box, d.markersAt(in.window, std::min(f0, P - 1)), nullptr, M, origin,
+                   {0.25f, 0.3f, 0.4f, 1}, false);
+    } else if (s.show_history && s.show_body && truth_mesh >= 0 && shown > 0) {
+      Rgba c = kHistoryColor;
+      c[3] = 0.25f;
+      addBody(&scene, &box, body, truth_mesh, d.bodyAt(in.window, P - 1), origin, c, false);
+    }
+    // The recorded future.
+    if (s.show_ground_truth && frame >= P) {
+      if (s.show_body && truth_mesh >= 0)
+        addBody(&scene, &box, body, truth_mesh, truthPose(frame), origin, kTruthColor, false);
+      if (s.show_markers)
+        addMarkers(&scene, &box, d.markersAt(in.window, f0), nullptr, M, origin,
+                   {0.2f, 0.6f, 0.25f, 1}, false);
+      if (s.show_skeleton)
+        addSkeleton(&scene, body, truthPose(frame), origin, {0.15f, 0.5f, 0.2f, 1});
+    }
+    // The futures: prediction frame i = window frame P + i; frames not computed yet hold.
+    if (r && shown > 0) {
+      const int ready = std::max(1, r->frames_ready);
+      auto clampF = [&](int wf) { return std::clamp(wf - P, 0, ready - 1); };
+      const int i0 = clampF(f0), i1 = clampF(f1);
+      const bool bodies = r->hasBodies() && in.prediction_mesh >= 0;
+      const float alpha = overlay && shown > 1 ? s.overlay_alpha : 1.0f;
+      for (int n = 0; n < shown; ++n) {
+        const int k = samples[n];
+        const Vec3 off = overlay ? Vec3{0, 0, 0} : offsetFor(s, pl, n + 1, slots);
+        Rgba col = sampleColor(k);
+        col[3] = alpha;
+        // Between the last observed frame and the first predicted one: blend from the history.
+        engine::BodyPose pose;
+        if (bodies) {
+          if (frame < P) {
+            pose =
+                interpolate(d.bodyAt(in.window, P - 1), predictedPose(*r, k, 0), frame - (P - 1));
+            pose.betas = r->betas;
+          } else {
+            pose =
+                interpolate(predictedPose(*r, k, i0), predictedPose(*r, k, i1), i1 > i0 ? t : 0.0);
+          }
+        }
+        if (s.show_body && bodies)
+          addBody(&scene, &box, body, in.prediction_mesh, pose, off, col, true);
+        if (s.show_skeleton && bodies) {
+          Rgba c = col;
+          c[0] *= 0.6f, c[1] *= 0.6f, c[2] *= 0.6f, c[3] = 1;
+          addSkeleton(&scene, body, pose, off, c);
+        }
+        if (s.show_markers || !bodies) {
+          const float* truth = frame >= P ? d.markersAt(in.window, P + i0) : nullptr;
+          addMarkers(&scene, &box, predictedMarkers(*r, k, i0), truth, r->markers, off, col,
+                     s.error_colors);
+        }
+        if (s.ghosts && bodies && s.show_body) {
+          for (int g = 1; g <= s.ghost_count; ++g) {
+            const int gi = i0 - g * s.ghost_step;
+            if (gi < 0) break;
+            Rgba c = col;
+            c[3] = alpha * 0.35f * (1.0f - float(g) / (s.ghost_count + 1));
+            addBody(&scene, &box, body, in.prediction_mesh, predictedPose(*r, k, gi), off, c,
+                    false);
+          }
+        }
+        if (s.trails && bodies) {
+          Rgba c = col;
+          c[3] = 1;
+          for (int i = 1; i <= i0; ++i) {
+            const auto a = predictedPose(*r, k, i - 1).translation,
+                       b = predictedPose(*r, k, i).translation;
+            const auto ja = body.restJoints(r->betas)[0];
+            scene.lines.push_back(
+                {{float(a[0] + ja[0] + off[0]), 0.01f, float(a[2] + ja[2] + off[2])}, c});
+            scene.lines.push_back(
+                {{float(b[0] + ja[0] + off[0]), 0.01f, float(b[2] + ja[2] + off[2])}, c});
+          }
+        }
+      }
+    }
+    if (s.show_text) {
+      char text[256];
+      const double sec = (frame - (P - 1)) / d.data.fps;
+      std::snprintf(text, sizeof text,
+                    "frame %.1f / %d   %s %+.2f s   K %d  L %d  seed %d  projection %s", frame,
+                    T - 1, frame < P ? "history" : "future", sec, r ? r->samples : s.samples,
+                    in.bands_used, s.seed, s.projection ? "on" : "off");
+      scene.texts.push_back({8, 8, text, {0.1f, 0.1f, 0.12f, 1}, 1.0f});
+    }
+  }
+  if (!box.empty()) {
+    scene.ground.center = {0.5f * (box.lo[0] + box.hi[0]), 0, 0.5f * (box.lo[2] + box.hi[2])};
+    scene.ground.extent =
+        std::max(4.0f, 0.8f * std::max(box.hi[0] - box.lo[0], box.hi[2] - box.lo[2]) + 2.0f);
+  }
+  if (summary) {
+    summary->shown_samples = shown;
+    if (!box.empty()) summary->lo = box.lo, summary->hi = box.hi;
+  }
+  return scene;
+}
+
+Camera autoFrameCamera(const SceneInputs& in) {
+  Camera c = in.settings->camera;
+  if (!in.document) return c;
+  // The scene's box at the shown frame (and the last observed one, so the start stays in view).
+  Box box;
+  SceneInputs probe = in;
+  for (double f : {in.frame, double(in.document->pastFrames() - 1)}) {
+    probe.frame = f;
+    SceneSummary s;
+    buildScene(probe, &s);
+    box.add(s.lo), box.add(s.hi);
+  }
+  if (box.empty()) return c;
+  const Placement pl = placementFor(in);
+  // Look across the direction of travel: the motion runs left to right on screen.
+  c.yaw_degrees = float(std::atan2(pl.across[0], pl.across[2]) * 180.0 / M_PI);
+  if (in.settings->layout == SampleLayout::kLineUp) c.yaw_degrees += 35.0f;
+  c.pitch_degrees = in.settings->layout == SampleLayout::kGrid ? 35.0f : 15.0f;
+  box.lo[1] = 0;
+  c.frame(box.lo, box.hi, float(in.width) / std::max(1, in.height));
+  c.target[1] = std::max(0.8f, c.target[1]);
+  return c;
+}
+
+}  // namespace mojo::app
