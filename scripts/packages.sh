@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages MOJO Studio needs, quietly and only when missing (idempotent).
-# Usage: scripts/packages.sh [build|test]   (test adds the fuzzing toolchain and python3-numpy)
+# Usage: scripts/packages.sh [build|test]   (test adds the fuzzing toolchain, python3-numpy and
+# chromium, and the npm packages of tools/gltf: the Khronos glTF validator and three.js)
 set -euo pipefail
 PACKAGES=(
   cmake ninja-build g++ pkg-config ccache git
@@ -10,7 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 if [ "${1:-build}" = "test" ]; then
-  PACKAGES+=(clang-14 libclang-rt-14-dev python3-numpy)
+  PACKAGES+=(clang-14 libclang-rt-14-dev python3-numpy chromium)
 fi
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -26,4 +27,14 @@ if [ ${#missing[@]} -gt 0 ]; then
     tail -30 /tmp/mojo-apt.log
     exit 1
   }
+fi
+if [ "${1:-build}" = "test" ] && command -v npm > /dev/null 2>&1; then
+  # tools/gltf/package-lock.json pins gltf-validator and three; npm ci is skipped when installed.
+  here="$(cd "$(dirname "$0")/.." && pwd)/tools/gltf"
+  if [ ! -d "$here/node_modules/gltf-validator" ] || [ ! -d "$here/node_modules/three" ]; then
+    (cd "$here" && npm ci --no-audit --no-fund --loglevel=error > /tmp/mojo-npm.log 2>&1) || {
+      tail -20 /tmp/mojo-npm.log
+      exit 1
+    }
+  fi
 fi

@@ -41,6 +41,9 @@ const std::vector<CliCommand>& cliCommands() {
        runBenchCommand},
       {"eval", "the paper's metrics for configured runs on a dataset split (markdown + JSON)",
        runEvalCommand},
+      {"export",
+       "a prediction as glTF 2.0 (skinned body, animation per sample or side by side) or BVH",
+       runExportCommand},
 #endif
 #ifdef MOJO_HAVE_STUDIO
       {"render",

@@ -175,7 +175,9 @@ int runPredictCommand(const std::vector<std::string>& args) {
                          {"layout", layout_name},
                          {"source", source},
                          {"samples", K},
-                         {"bands", o.bands},
+                         {"bands", !o.dlow       ? 0
+                                   : o.bands < 0 ? info.dlow_bands
+                                                 : o.bands},
                          {"dlow", o.dlow},
                          {"projection", o.projection},
                          {"seed", o.seed},

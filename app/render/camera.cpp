@@ -83,16 +83,17 @@ Camera Camera::top(const Camera& c) {
 }
 
 void Camera::frame(const std::array<float, 3>& lo, const std::array<float, 3>& hi, float aspect) {
-  float radius = 0;
+  float r2 = 0;
   for (int k = 0; k < 3; ++k) {
     target[k] = 0.5f * (lo[k] + hi[k]);
-    radius = std::max(radius, 0.5f * (hi[k] - lo[k]));
+    r2 += 0.25f * (hi[k] - lo[k]) * (hi[k] - lo[k]);
   }
+  // The box's bounding sphere (shrunk: boxes of bodies are mostly empty) fits the smaller view
+  // extent.
   const float half = glm::radians(fov_degrees) / 2.0f;
-  const float fit = std::min(std::tan(half), std::tan(half) * std::max(aspect, 1e-3f));
-  // The bounding sphere of the box (radius * sqrt 3 bounds it) fits the smaller view extent.
-  const float r = std::max(0.3f, radius * 1.15f);
-  distance = r / fit;
+  const float half_min = std::min(half, std::atan(std::tan(half) * std::max(aspect, 1e-3f)));
+  const float r = std::max(0.3f, std::sqrt(r2));
+  distance = 0.85f * r / std::sin(half_min);
 }
 
 std::string Camera::toJson() const {

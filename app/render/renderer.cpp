@@ -437,6 +437,11 @@ RenderStats Renderer::render(const Scene& scene, int width, int height) {
 
 engine::Expected<RgbaImage> Renderer::renderToImage(const Scene& scene, int width, int height,
                                                     int samples) {
+  return capture(width, height, samples, [&] { render(scene, width, height); });
+}
+
+engine::Expected<RgbaImage> Renderer::capture(int width, int height, int samples,
+                                              const std::function<void()>& draw) {
   if (width < 1 || height < 1 || width > 8192 || height > 8192)
     return engine::Error("image size " + std::to_string(width) + "x" + std::to_string(height) +
                          ": expected 1 to 8192 pixels each way");
@@ -461,7 +466,7 @@ engine::Expected<RgbaImage> Renderer::renderToImage(const Scene& scene, int widt
   RgbaImage img;
   if (ok_ms && ok_resolve) {
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
-    render(scene, width, height);
+    draw();
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
     gl.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);

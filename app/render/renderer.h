@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,10 @@ class Renderer {
   // Draws into an offscreen multisampled framebuffer and reads it back (screenshots, headless).
   engine::Expected<RgbaImage> renderToImage(const Scene& scene, int width, int height,
                                             int samples = 4);
+  // Runs `draw` with an offscreen multisampled framebuffer bound (width x height) and reads it
+  // back: anything drawn through this context (scene, Dear ImGui) ends up in the image.
+  engine::Expected<RgbaImage> capture(int width, int height, int samples,
+                                      const std::function<void()>& draw);
 
   const GlFunctions& gl() const { return gl_; }
   std::string glVersion() const;

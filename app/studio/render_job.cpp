@@ -46,7 +46,8 @@ model::PredictOptions predictOptionsFor(const StudioSettings& s, const StudioMod
 }
 
 engine::Expected<RgbaImage> renderStateImage(Renderer* renderer, const RenderState& st,
-                                             double frame, int width, int height) {
+                                             double frame, int width, int height,
+                                             Camera* camera_used) {
   renderer->removeBodyMeshes();
   SceneInputs in;
   in.settings = st.settings;
@@ -71,6 +72,7 @@ engine::Expected<RgbaImage> renderStateImage(Renderer* renderer, const RenderSta
   }
   StudioSettings s = *st.settings;
   if (s.auto_frame) s.camera = autoFrameCamera(in);
+  if (camera_used) *camera_used = s.camera;
   in.settings = &s;
   const Scene scene = buildScene(in);
   return renderer->renderToImage(scene, width, height);
@@ -103,8 +105,11 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
                 "window %d (prediction from frame %d): %d futures, L %d, seed %d, projection %s, "
                 "in %.2f s",
                 window, doc->from_dataset ? doc->pastFrames() : doc->predictionStart(window),
-                prediction->samples, opts.bands, s.seed, s.projection ? "on" : "off",
-                report.seconds_predict);
+                prediction->samples,
+                !opts.dlow       ? 0
+                : opts.bands < 0 ? model->info().dlow_bands
+                                 : opts.bands,
+                s.seed, s.projection ? "on" : "off", report.seconds_predict);
   report.summary = doc->summary + "\n" + line;
   say(line);
 
@@ -116,8 +121,10 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
   const int T = doc->windowFrames(), P = doc->pastFrames();
   switch (job.output) {
     case RenderOutput::kImage: {
-      MOJO_ASSIGN_OR_RETURN(auto img,
-                            renderStateImage(renderer.get(), state, s.frame, s.width, s.height));
+      Camera used;
+      MOJO_ASSIGN_OR_RETURN(
+          auto img, renderStateImage(renderer.get(), state, s.frame, s.width, s.height, &used));
+      say("camera " + used.toJson());
       MOJO_RETURN_IF_ERROR(writeImage(job.out, img));
       report.files.push_back(job.out);
       break;

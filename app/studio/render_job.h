@@ -50,6 +50,7 @@ struct RenderState {
   std::shared_ptr<const model::PredictionResult> prediction;
 };
 engine::Expected<RgbaImage> renderStateImage(Renderer* renderer, const RenderState& state,
-                                             double frame, int width, int height);
+                                             double frame, int width, int height,
+                                             Camera* camera_used = nullptr);
 
 }  // namespace mojo::app

@@ -214,9 +214,13 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
     const int slots = 1 + shown;
     const bool overlay = s.layout == SampleLayout::kOverlay;
     const Vec3 origin = overlay ? Vec3{0, 0, 0} : offsetFor(s, pl, 0, slots);
+    auto bodyAt = [&](int f) {
+      auto p = d.bodyAt(in.window, f);
+      return in.edits && f < P ? applyEdits(*in.edits, p) : p;
+    };
     auto truthPose = [&](double fr) {
       const int a = static_cast<int>(std::floor(fr)), b = std::min(T - 1, a + 1);
-      return interpolate(d.bodyAt(in.window, a), d.bodyAt(in.window, b), fr - a);
+      return interpolate(bodyAt(a), bodyAt(b), fr - a);
     };
     const int truth_mesh = in.truth_mesh;
     // The observed body: solid during the history; a faint ghost of its last frame afterwards.
@@ -228,12 +232,15 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
         addSkeleton(&scene, body, truthPose(std::min(frame, double(P - 1))), origin,
                     {0.2f, 0.2f, 0.25f, 1});
       if (s.show_markers)
-        addMarkers(&scene, &box, d.markersAt(in.window, std::min(f0, P - 1)), nullptr, M, origin,
-                   {0.25f, 0.3f, 0.4f, 1}, false);
+        addMarkers(&scene, &box,
+                   in.history_markers ? in.history_markers->data() +
+                                            static_cast<std::size_t>(std::min(f0, P - 1)) * M * 3
+                                      : d.markersAt(in.window, std::min(f0, P - 1)),
+                   nullptr, M, origin, {0.25f, 0.3f, 0.4f, 1}, false);
     } else if (s.show_history && s.show_body && truth_mesh >= 0 && shown > 0) {
       Rgba c = kHistoryColor;
       c[3] = 0.25f;
-      addBody(&scene, &box, body, truth_mesh, d.bodyAt(in.window, P - 1), origin, c, false);
+      addBody(&scene, &box, body, truth_mesh, bodyAt(P - 1), origin, c, false);
     }
     // The recorded future.
     if (s.show_ground_truth && frame >= P) {
@@ -261,8 +268,7 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
         engine::BodyPose pose;
         if (bodies) {
           if (frame < P) {
-            pose =
-                interpolate(d.bodyAt(in.window, P - 1), predictedPose(*r, k, 0), frame - (P - 1));
+            pose = interpolate(bodyAt(P - 1), predictedPose(*r, k, 0), frame - (P - 1));
             pose.betas = r->betas;
           } else {
             pose =

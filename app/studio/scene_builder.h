@@ -8,6 +8,7 @@
 
 #include "app/render/scene.h"
 #include "app/studio/clip_document.h"
+#include "app/studio/history_edit.h"
 #include "app/studio/studio_model.h"
 #include "app/studio/studio_settings.h"
 
@@ -23,6 +24,9 @@ struct SceneInputs {
   int prediction_mesh = -1;  // ... with the prediction's estimated shape
   double frame = 0;          // display frame of the window, 0 .. T - 1 (fractions interpolate)
   int width = 1280, height = 720;
+  const HistoryEdits* edits = nullptr;  // applied to the observed body
+  const std::vector<float>* history_markers =
+      nullptr;         // edited history [P * M * 3]; null: the clip's
   int bands_used = 0;  // L of the prediction (the model's when the settings say -1), for text
 };
 

@@ -284,7 +284,11 @@ Status applySettingsFlags(const std::vector<std::string>& args, StudioSettings* 
     if (!f) return Error("unknown option --" + key + " (see --help)");
     if (!inline_value) {
       if (f->value_name.empty()) {
-        value = "true";
+        value = "true";  // a bare boolean flag; "--projection off" (an explicit value) too
+        static const char* kWords[] = {"on", "off", "true", "false", "yes", "no"};
+        if (i + 1 < args.size())
+          for (const char* w : kWords)
+            if (args[i + 1] == w) value = args[++i];
       } else {
         if (i + 1 >= args.size())
           return Error("--" + key + " needs a value (" + f->value_name + ")");

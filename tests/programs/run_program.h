@@ -14,8 +14,9 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-inline Result run(const std::string& args) {
-  std::string cmd = std::string(MOJO_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line (the binary's full path first).
+inline Result runCommand(const std::string& command) {
+  std::string cmd = command + " 2>&1";
   Result r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
@@ -25,6 +26,10 @@ inline Result run(const std::string& args) {
   int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+inline Result run(const std::string& args) {
+  return runCommand(std::string(MOJO_BINARY) + " " + args);
 }
 
 }  // namespace mojo::test

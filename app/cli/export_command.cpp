@@ -1,0 +1,138 @@
+// `mojo export`: a prediction file (mojo predict) -> glTF 2.0 binary with a skinned body of the
+// fitted shape (one animation per sample, or all samples side by side), or one sample's body as
+// BVH. The prediction's settings go into the glTF asset's extras.
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "app/cli/command_line.h"
+#include "app/cli/commands.h"
+#include "engine/body/body_model_file.h"
+#include "engine/export/body_clip.h"
+#include "engine/export/gltf_writer.h"
+#include "engine/io/npz.h"
+#include "engine/motion/bvh_writer.h"
+
+#ifndef MOJO_ASSETS_DIR
+#define MOJO_ASSETS_DIR "assets"
+#endif
+
+namespace mojo::app {
+namespace {
+
+int fail(const std::string& m, int code) {
+  std::fprintf(stderr, "mojo export: %s\n", m.c_str());
+  return code;
+}
+
+// [rows, cols] float arrays of the prediction as poses.
+std::vector<engine::BodyPose> posesOf(const std::vector<float>& aa, const std::vector<float>& t,
+                                      std::size_t first, std::size_t frames, int J3,
+                                      const std::vector<double>& betas) {
+  std::vector<engine::BodyPose> out;
+  for (std::size_t f = 0; f < frames; ++f) {
+    engine::BodyPose p;
+    p.betas = betas;
+    p.axis_angles.assign(aa.begin() + (first + f) * J3, aa.begin() + (first + f + 1) * J3);
+    p.translation = {t[3 * (first + f)], t[3 * (first + f) + 1], t[3 * (first + f) + 2]};
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+int runExportCommand(const std::vector<std::string>& args) {
+  CommandLine cl(
+      "mojo export PRED.npz --out FILE.glb [--layout animations|side-by-side] | --bvh FILE",
+      "Exports a prediction (mojo predict, recursive projection on) as glTF 2.0 binary:\n"
+      "a skinned mesh of the fitted body shape with the body model's skeleton; either\n"
+      "one body with an animation per sample (the 15 observed frames, then the future)\n"
+      "plus the history alone, or all samples side by side in one animation. Frames at\n"
+      "k / fps seconds; the prediction's settings in the asset's extras. --bvh writes one\n"
+      "sample's body (--sample K) as BVH instead.",
+      {{"out", "FILE.glb", "the glTF binary (written atomically)", ""},
+       {"layout", "NAME", "animations | side-by-side", "animations"},
+       {"spacing", "M", "metres between samples side by side", "1.0"},
+       {"body", "BODY.npz", "the body model of the prediction",
+        std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
+       {"bvh", "FILE.bvh", "write one sample as BVH instead", ""},
+       {"sample", "K", "the sample for --bvh (1-based)", "1"},
+       {"force", "", "overwrite an existing output", ""}});
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1) return fail("expected one PRED.npz (see --help)", 2);
+  if (cl.has("out") == cl.has("bvh")) return fail("give --out FILE.glb or --bvh FILE.bvh", 2);
+  const std::string out = cl.has("out") ? cl.get("out") : cl.get("bvh");
+  if (std::filesystem::exists(out) && !cl.has("force"))
+    return fail(out + " exists (use --force to overwrite)", 2);
+  engine::GltfExportOptions o;
+  const std::string layout = cl.get("layout");
+  if (layout == "animations")
+    o.layout = engine::GltfLayout::kAnimationPerSample;
+  else if (layout == "side-by-side")
+    o.layout = engine::GltfLayout::kSideBySide;
+  else
+    return fail("--layout: expected animations or side-by-side, got \"" + layout + "\"", 2);
+  auto spacing = cl.getDouble("spacing");
+  if (!spacing.ok()) return fail("--spacing: expected metres", 2);
+  o.spacing = *spacing;
+
+  const std::string path = cl.positional()[0];
+  auto npz = engine::NpzFile::read(path);
+  if (!npz.ok()) return fail(npz.error().message(), 1);
+  for (const char* k : {"meta", "poses", "trans", "betas", "history_poses", "history_trans"}) {
+    if (!npz->has(k))
+      return fail(path + ": no \"" + k +
+                      "\" (a prediction with fitted bodies from mojo predict "
+                      "--projection on is needed)",
+                  1);
+  }
+  auto meta_arr = npz->get("meta");
+  const auto meta_text = meta_arr->toStrings();
+  auto meta = nlohmann::json::parse(meta_text.empty() ? "" : meta_text[0], nullptr, false);
+  auto body = engine::loadBodyModel(cl.get("body"));
+  if (!body.ok()) return fail(body.error().message(), 1);
+  const auto poses = npz->get("poses"), trans = npz->get("trans"), betas = npz->get("betas"),
+             hposes = npz->get("history_poses"), htrans = npz->get("history_trans");
+  if (poses->shape.size() != 3 || trans->shape.size() != 3 || hposes->shape.size() != 2)
+    return fail(path + ": poses must be [K, F, 3J], trans [K, F, 3], history_poses [P, 3J]", 1);
+  const int K = int(poses->shape[0]), F = int(poses->shape[1]), J3 = int(poses->shape[2]);
+  if (J3 != 3 * body->numJoints())
+    return fail(path + ": poses have " + std::to_string(J3 / 3) + " joints; the body model " +
+                    cl.get("body") + " has " + std::to_string(body->numJoints()),
+                1);
+  const int P = int(hposes->shape[0]);
+  const auto b = betas->toDoubles();
+  engine::GltfMotion motion;
+  motion.betas = b;
+  motion.history = posesOf(hposes->toFloats(), htrans->toFloats(), 0, P, J3, b);
+  const auto pa = poses->toFloats(), ta = trans->toFloats();
+  for (int k = 0; k < K; ++k) {
+    motion.samples.push_back(posesOf(pa, ta, std::size_t(k) * F, F, J3, b));
+    motion.sample_names.push_back("sample_" + std::to_string(k + 1));
+  }
+  o.fps = meta.is_object() && meta.contains("fps") ? meta["fps"].get<double>() : 15.0;
+  if (cl.has("bvh")) {
+    auto s = cl.getInt("sample");
+    if (!s.ok() || *s < 1 || *s > K) return fail("--sample: expected 1 to " + std::to_string(K), 2);
+    auto frames = motion.history;
+    frames.insert(frames.end(), motion.samples[*s - 1].begin(), motion.samples[*s - 1].end());
+    auto clip = engine::bodyPosesToClip(*body, b, frames, o.fps);
+    if (!clip.ok()) return fail(clip.error().message(), 1);
+    if (auto st = engine::writeBvh(*clip, out); !st.ok()) return fail(st.error().message(), 1);
+    std::printf("wrote %s: sample %ld, %zu frames at %g fps, %d joints\n", out.c_str(), *s,
+                frames.size(), o.fps, body->numJoints());
+    return 0;
+  }
+  nlohmann::json extras = {{"mojo", meta.is_object() ? meta : nlohmann::json::object()}};
+  extras["mojo"]["exported_from"] = path;
+  o.extras_json = extras.dump();
+  if (auto st = engine::writeGltf(out, *body, motion, o); !st.ok())
+    return fail(st.error().message(), 1);
+  std::printf("wrote %s: %s, %d samples of %d + %d frames at %g fps, %d joints, %d vertices\n",
+              out.c_str(), layout.c_str(), K, P, F, o.fps, body->numJoints(), body->numVertices());
+  return 0;
+}
+
+}  // namespace mojo::app

@@ -1,0 +1,116 @@
+// mojo-studio: the desktop application (GLFW window), or with --headless the same application in
+// an OSMesa context that writes a screenshot of the state and exits.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/studio/studio_app.h"
+#include "app/studio/studio_model.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: mojo-studio [CLIP] [--settings FILE] [settings flags]\n"
+    "       mojo-studio --headless [CLIP] [--screenshot OUT.png] [--ui] [--frames N] [flags]\n\n"
+    "MOJO Studio: K diverse futures of a mocap clip's body with MOJO and recursive projection.\n"
+    "Opens the clip (BVH, ASF/AMC, or a dataset .npz from mojo prepare) with the shipped model;\n"
+    "without a CLIP, the demo clip. Settings persist in ~/.config/mojo-studio/settings.json\n"
+    "(--settings picks another file, --no-save leaves it untouched); flags override them.\n\n"
+    "app options:\n"
+    "  --headless            no window: run the app in OSMesa, write --screenshot, exit\n"
+    "  --screenshot FILE     headless: the PNG to write [mojo-studio-headless.png]\n"
+    "  --ui                  headless: draw the UI into the screenshot too\n"
+    "  --frames N            headless: draw at least N frames (it always waits for the work)\n"
+    "  --timeout S           headless: give up waiting after S seconds [120]\n"
+    "  --log FILE            write the log panel's lines to FILE at exit\n"
+    "  --settings FILE       the settings file to read and save\n"
+    "  --no-save             do not save the settings at exit\n"
+    "  --defaults            ignore the saved settings (start from the defaults)\n\n"
+    "settings flags:\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mojo::app;
+  std::vector<std::string> args(argv + 1, argv + argc), rest;
+  StudioRunOptions run;
+  bool defaults = false;
+  const char* home = std::getenv("HOME");
+  run.settings_path = home ? std::string(home) + "/.config/mojo-studio/settings.json" : "";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto next = [&](std::string* out) {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "mojo-studio: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      *out = args[++i];
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") {
+      std::printf("%s%s", kUsage, settingsFlagsHelp().c_str());
+      return 0;
+    } else if (a == "--headless") {
+      run.headless = true;
+    } else if (a == "--screenshot") {
+      next(&run.screenshot);
+    } else if (a == "--ui") {
+      run.screenshot_ui = true;
+    } else if (a == "--frames") {
+      next(&v);
+      run.headless_frames = std::atoi(v.c_str());
+    } else if (a == "--timeout") {
+      next(&v);
+      run.headless_timeout = std::atof(v.c_str());
+    } else if (a == "--log") {
+      next(&run.log_path);
+    } else if (a == "--settings") {
+      next(&run.settings_path);
+    } else if (a == "--no-save") {
+      run.save_settings = false;
+    } else if (a == "--defaults") {
+      defaults = true;
+    } else {
+      rest.push_back(a);
+      for (const auto& f : settingsFields())
+        if (a == "--" + f.key && !f.value_name.empty() && i + 1 < args.size())
+          rest.push_back(args[++i]);
+    }
+  }
+  StudioSettings s;
+  // Headless runs are reproducible: they start from the defaults unless --settings is given.
+  const bool explicit_settings = std::find(args.begin(), args.end(), "--settings") != args.end();
+  if (!defaults && !run.settings_path.empty() && std::filesystem::exists(run.settings_path) &&
+      (!run.headless || explicit_settings)) {
+    auto loaded = loadSettingsFile(run.settings_path);
+    if (loaded.ok()) {
+      s = *loaded;
+    } else {
+      std::fprintf(stderr, "mojo-studio: %s (using the defaults)\n",
+                   loaded.error().message().c_str());
+    }
+  }
+  s.playing = false;
+  std::vector<std::string> positional;
+  if (auto st = applySettingsFlags(rest, &s, &positional); !st.ok()) {
+    std::fprintf(stderr, "mojo-studio: %s\n", st.error().message().c_str());
+    return 2;
+  }
+  if (positional.size() > 1) {
+    std::fprintf(stderr, "mojo-studio: expected at most one CLIP (see --help)\n");
+    return 2;
+  }
+  if (!positional.empty()) s.clip = positional[0];
+  if (s.clip.empty()) s.clip = assetsDir() + "/demo/demo_walk.bvh";
+  if (auto st = s.validate(); !st.ok()) {
+    std::fprintf(stderr, "mojo-studio: %s\n", st.error().message().c_str());
+    return 2;
+  }
+  if (run.headless && run.screenshot.empty()) run.screenshot = "mojo-studio-headless.png";
+  if (run.headless && run.headless_timeout <= 0) run.headless_timeout = 120;
+  if (run.headless) run.save_settings = false;
+  StudioApp app(s, run);
+  return app.run();
+}

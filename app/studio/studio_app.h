@@ -1,0 +1,123 @@
+// MOJO Studio: the interactive application. One StudioApp runs either in a GLFW window or
+// headless in an OSMesa context (the same UI loop, scene and drawing code; headless runs a fixed
+// number of frames or until the prediction is done and writes a screenshot). The UI thread never
+// blocks: models, clips and predictions go through the PredictionWorker.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/render/renderer.h"
+#include "app/studio/command_registry.h"
+#include "app/studio/history_edit.h"
+#include "app/studio/prediction_worker.h"
+#include "app/studio/studio_settings.h"
+
+struct GLFWwindow;
+
+namespace mojo::app {
+
+class HeadlessContext;
+class ImGuiRenderer;
+
+struct StudioRunOptions {
+  bool headless = false;
+  int headless_frames = 0;       // at least this many frames, and until the work is done
+  double headless_timeout = 60;  // seconds
+  std::string screenshot;        // headless: where the last frame goes (PNG)
+  bool screenshot_ui = false;    // headless: with the UI drawn
+  std::string settings_path;     // loaded at start (if it exists) and saved on exit ("" = none)
+  bool save_settings = true;
+  std::string log_path;  // headless: the log panel's lines are also written here
+};
+
+struct LogEntry {
+  enum Level { kInfo, kWarning, kError } level = kInfo;
+  std::string text;
+  int repeats = 1;  // identical consecutive messages are batched
+  double time = 0;  // seconds since start
+};
+
+class StudioApp {
+ public:
+  StudioApp(StudioSettings settings, StudioRunOptions options);
+  ~StudioApp();
+  int run();  // exit code
+
+  // For tests and the headless mode.
+  const std::vector<LogEntry>& log() const { return log_; }
+  const CommandRegistry& commands() const { return commands_; }
+  const StudioSettings& settings() const { return s_; }
+
+  void logMessage(LogEntry::Level level, const std::string& text);
+
+ private:
+  friend struct StudioCallbacks;
+  bool initGraphics(std::string* why);
+  void registerCommands();
+  void onKey(int key, int mods);
+  void pollWorker();
+  void openClip(const std::string& path);
+  void maybeRequestPrediction(bool force = false);
+  void advancePlayback(double dt);
+  void frameSubject();
+  void drawFrame(int width, int height);
+  void drawUi(int width, int height);
+  void handleViewportMouse();
+  void screenshot(const std::string& path);
+  void exportGltf(const std::string& path);
+  void saveEditedClip(const std::string& path);
+  std::string predictionKey() const;
+  std::vector<float> currentHistory() const;
+  void stepFrames(double n);
+  void jumpSample(int delta);
+
+  StudioSettings s_;
+  StudioRunOptions o_;
+  GLFWwindow* window_ = nullptr;
+  std::unique_ptr<HeadlessContext> headless_;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<ImGuiRenderer> imgui_renderer_;
+  PredictionWorker worker_;
+  CommandRegistry commands_;
+  std::vector<LogEntry> log_;
+  std::chrono::steady_clock::time_point start_;
+
+  std::shared_ptr<const StudioModel> model_;
+  std::shared_ptr<const ClipDocument> document_;
+  std::shared_ptr<const model::PredictionResult> prediction_;
+  int window_index_ = 0;
+  std::uint64_t model_gen_ = 0, clip_gen_ = 0, predict_gen_ = 0;
+  std::string requested_key_;
+  int progress_step_ = 0, progress_steps_ = 0;
+  std::string progress_what_;
+  double predict_seconds_ = 0, first_future_seconds_ = -1;
+  bool model_failed_ = false;
+
+  // Meshes uploaded for the current shapes.
+  int truth_mesh_ = -1, prediction_mesh_ = -1;
+  std::vector<double> truth_betas_, prediction_betas_;
+  bool meshes_dirty_ = true;
+
+  // Playback and view.
+  double fps_measured_ = 0;
+  int frames_drawn_ = 0;
+  bool hide_ui_ = false, show_help_ = false, show_log_ = true, show_controls_ = true;
+  bool follow_ = false, want_frame_ = true, quit_ = false;
+  bool open_popup_ = false, goto_popup_ = false, export_popup_ = false, save_popup_ = false;
+  char path_buffer_[1024] = {0};
+  int goto_frame_ = 0;
+  double last_mouse_x_ = 0, last_mouse_y_ = 0;
+  std::string hovered_marker_;
+  std::vector<SphereInstance> last_spheres_;
+  std::vector<std::string> sphere_labels_;
+
+  // Authoring: edits of the history poses with undo/redo.
+  HistoryEditor editor_;
+  int edit_joint_ = 18;  // left elbow
+};
+
+}  // namespace mojo::app

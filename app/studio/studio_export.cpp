@@ -1,0 +1,100 @@
+#include "app/studio/studio_export.h"
+
+#include <nlohmann/json.hpp>
+
+#include "engine/export/body_clip.h"
+#include "engine/motion/bvh_writer.h"
+
+namespace mojo::app {
+
+engine::Expected<engine::GltfLayout> parseExportLayout(const std::string& name) {
+  if (name == "animations") return engine::GltfLayout::kAnimationPerSample;
+  if (name == "side-by-side") return engine::GltfLayout::kSideBySide;
+  return engine::Error("layout: expected animations or side-by-side, got \"" + name + "\"");
+}
+
+engine::GltfLayout exportLayoutFromName(const std::string& name) {
+  auto l = parseExportLayout(name);
+  return l.ok() ? *l : engine::GltfLayout::kAnimationPerSample;
+}
+
+engine::GltfMotion predictionMotion(const model::PredictionResult& r, int solo) {
+  engine::GltfMotion m;
+  m.betas = r.betas;
+  const int J3 = 3 * r.body_joints;
+  const int P = J3 > 0 ? static_cast<int>(r.history_poses.size() / J3) : 0;
+  for (int f = 0; f < P; ++f) {
+    engine::BodyPose p;
+    p.betas = r.betas;
+    p.axis_angles.assign(r.history_poses.begin() + f * J3, r.history_poses.begin() + (f + 1) * J3);
+    p.translation = {r.history_translations[3 * f], r.history_translations[3 * f + 1],
+                     r.history_translations[3 * f + 2]};
+    m.history.push_back(p);
+  }
+  if (!r.hasBodies()) return m;
+  for (int k = 0; k < r.samples; ++k) {
+    if (solo > 0 && solo != k + 1) continue;
+    std::vector<engine::BodyPose> frames;
+    for (int f = 0; f < r.frames_ready; ++f) {
+      const std::size_t i = static_cast<std::size_t>(k) * r.frames + f;
+      engine::BodyPose p;
+      p.betas = r.betas;
+      p.axis_angles.assign(r.poses.begin() + i * J3, r.poses.begin() + (i + 1) * J3);
+      p.translation = {r.translations[3 * i], r.translations[3 * i + 1], r.translations[3 * i + 2]};
+      frames.push_back(p);
+    }
+    m.samples.push_back(frames);
+    m.sample_names.push_back("sample_" + std::to_string(k + 1));
+  }
+  return m;
+}
+
+std::string predictionExtras(const StudioModel& m, const model::PredictionResult& r,
+                             const std::string& source) {
+  const auto& o = r.options;
+  const int bands = !o.dlow ? 0 : o.bands < 0 ? m.info().dlow_bands : o.bands;
+  nlohmann::json j = {{"mojo",
+                       {{"model", m.model_path},
+                        {"body_model", m.body_path},
+                        {"body_model_hash", m.body_hash},
+                        {"layout", m.info().layout},
+                        {"samples", r.samples},
+                        {"bands", bands},
+                        {"dlow", o.dlow},
+                        {"seed", o.seed},
+                        {"projection", o.projection},
+                        {"fps", m.info().fps},
+                        {"history_frames", m.info().past_frames},
+                        {"future_frames", r.frames},
+                        {"source", source}}}};
+  return j.dump();
+}
+
+engine::Status exportPredictionGltf(const std::string& path, const StudioModel& m,
+                                    const model::PredictionResult& r, const StudioSettings& s,
+                                    engine::GltfLayout layout) {
+  if (!r.hasBodies())
+    return engine::Error("the prediction has no fitted bodies (predict with bodies first)");
+  if (r.frames_ready < r.frames) return engine::Error("the prediction is still running");
+  engine::GltfExportOptions o;
+  o.layout = layout;
+  o.fps = m.info().fps;
+  o.spacing = s.spacing;
+  o.extras_json = predictionExtras(m, r, s.clip);
+  return engine::writeGltf(path, m.body, predictionMotion(r, s.solo), o);
+}
+
+engine::Status saveWindowBvh(const std::string& path, const StudioModel& m, const ClipDocument& d,
+                             int window, const HistoryEdits& edits) {
+  std::vector<engine::BodyPose> poses;
+  for (int f = 0; f < d.windowFrames(); ++f) {
+    auto p = d.bodyAt(window, f);
+    poses.push_back(f < d.pastFrames() ? applyEdits(edits, p) : p);
+  }
+  MOJO_ASSIGN_OR_RETURN(auto clip,
+                        engine::bodyPosesToClip(m.body, poses[0].betas, poses, d.data.fps));
+  clip.source.path = path;
+  return engine::writeBvh(clip, path);
+}
+
+}  // namespace mojo::app

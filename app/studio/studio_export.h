@@ -1,0 +1,35 @@
+// The Studio's exports: the prediction as glTF (Ctrl+E, `mojo export`), the window with an edited
+// history as BVH (Ctrl+S), and the prediction result -> engine motion conversion they share.
+#pragma once
+
+#include <string>
+
+#include "app/studio/clip_document.h"
+#include "app/studio/history_edit.h"
+#include "app/studio/studio_model.h"
+#include "app/studio/studio_settings.h"
+#include "engine/export/gltf_writer.h"
+
+namespace mojo::app {
+
+engine::GltfLayout exportLayoutFromName(const std::string& name);  // "animations" | "side-by-side"
+engine::Expected<engine::GltfLayout> parseExportLayout(const std::string& name);
+
+// Bodies of a prediction (history fits and futures) as glTF motion; samples with solo respected
+// when `solo` >= 1.
+engine::GltfMotion predictionMotion(const model::PredictionResult& r, int solo = 0);
+
+// The settings recorded in the file's extras: model, K, L, seed, projection, fps, source.
+std::string predictionExtras(const StudioModel& m, const model::PredictionResult& r,
+                             const std::string& source);
+
+engine::Status exportPredictionGltf(const std::string& path, const StudioModel& m,
+                                    const model::PredictionResult& r, const StudioSettings& s,
+                                    engine::GltfLayout layout);
+
+// The window's body (history with the edits, then the recorded future) as a BVH of the body's
+// skeleton at the dataset fps.
+engine::Status saveWindowBvh(const std::string& path, const StudioModel& m, const ClipDocument& d,
+                             int window, const HistoryEdits& edits);
+
+}  // namespace mojo::app

@@ -1,0 +1,326 @@
+#include "engine/export/gltf_writer.h"
+
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#define TINYGLTF_USE_CPP14
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/body/skinned_mesh.h"
+#include "engine/io/file_io.h"
+
+namespace mojo::engine {
+namespace {
+
+// Appends raw bytes to buffer 0 (4-byte aligned) and returns a new buffer view's index.
+int addView(tinygltf::Model* m, const void* data, std::size_t bytes, int target = 0) {
+  auto& buf = m->buffers[0].data;
+  while (buf.size() % 4) buf.push_back(0);
+  tinygltf::BufferView v;
+  v.buffer = 0;
+  v.byteOffset = buf.size();
+  v.byteLength = bytes;
+  if (target) v.target = target;
+  const auto* p = static_cast<const unsigned char*>(data);
+  buf.insert(buf.end(), p, p + bytes);
+  m->bufferViews.push_back(v);
+  return static_cast<int>(m->bufferViews.size() - 1);
+}
+
+int addAccessor(tinygltf::Model* m, int view, int component, int type, std::size_t count,
+                std::vector<double> min = {}, std::vector<double> max = {}) {
+  tinygltf::Accessor a;
+  a.bufferView = view;
+  a.componentType = component;
+  a.type = type;
+  a.count = count;
+  a.minValues = std::move(min);
+  a.maxValues = std::move(max);
+  m->accessors.push_back(a);
+  return static_cast<int>(m->accessors.size() - 1);
+}
+
+tinygltf::Value toValue(const nlohmann::json& j) {
+  if (j.is_object()) {
+    tinygltf::Value::Object o;
+    for (auto it = j.begin(); it != j.end(); ++it) o[it.key()] = toValue(*it);
+    return tinygltf::Value(o);
+  }
+  if (j.is_array()) {
+    tinygltf::Value::Array a;
+    for (const auto& e : j) a.push_back(toValue(e));
+    return tinygltf::Value(a);
+  }
+  if (j.is_boolean()) return tinygltf::Value(j.get<bool>());
+  if (j.is_number_integer()) return tinygltf::Value(static_cast<int>(j.get<long long>()));
+  if (j.is_number()) return tinygltf::Value(j.get<double>());
+  if (j.is_string()) return tinygltf::Value(j.get<std::string>());
+  return tinygltf::Value();
+}
+
+struct Skeleton {
+  int root_node = 0;
+  std::vector<int> joint_nodes;
+  int skin = 0;
+};
+
+// Joint nodes (rest offsets as translations), the skin with inverse bind matrices, and the mesh
+// node that uses it. The skeleton root is placed at `offset` (metres, glTF frame).
+Skeleton addSkeleton(tinygltf::Model* m, const BodyModel& model, const SkinnedMesh& mesh,
+                     int mesh_index, const std::string& prefix, const Eigen::Vector3d& offset,
+                     int ibm_accessor, tinygltf::Scene* scene) {
+  Skeleton s;
+  const int J = model.numJoints();
+  const auto& names = model.arrays().joint_names;
+  const int first = static_cast<int>(m->nodes.size());
+  for (int j = 0; j < J; ++j) {
+    tinygltf::Node n;
+    n.name = prefix + (j < static_cast<int>(names.size()) ? names[j] : "joint" + std::to_string(j));
+    const int p = mesh.parents[j];
+    const Eigen::Vector3d t = p < 0 ? Eigen::Vector3d(mesh.rest_joints[j] + offset)
+                                    : Eigen::Vector3d(mesh.rest_joints[j] - mesh.rest_joints[p]);
+    n.translation = {t[0], t[1], t[2]};
+    m->nodes.push_back(n);
+    s.joint_nodes.push_back(first + j);
+  }
+  for (int j = 0; j < J; ++j) {
+    const int p = mesh.parents[j];
+    if (p >= 0)
+      m->nodes[first + p].children.push_back(first + j);
+    else
+      s.root_node = first + j;
+  }
+  tinygltf::Skin skin;
+  skin.name = prefix + "skin";
+  skin.joints = s.joint_nodes;
+  skin.skeleton = s.root_node;
+  skin.inverseBindMatrices = ibm_accessor;
+  m->skins.push_back(skin);
+  s.skin = static_cast<int>(m->skins.size() - 1);
+  tinygltf::Node body;
+  body.name = prefix + "body";
+  body.mesh = mesh_index;
+  body.skin = s.skin;
+  m->nodes.push_back(body);
+  scene->nodes.push_back(s.root_node);
+  scene->nodes.push_back(static_cast<int>(m->nodes.size() - 1));
+  // The inverse bind matrices depend on the offset: translate by -(J_j + root offset).
+  return s;
+}
+
+// One animation's channels for a skeleton: rotations of every joint, translation of the root.
+void addChannels(tinygltf::Model* m, tinygltf::Animation* anim, const BodyModel& model,
+                 const SkinnedMesh& mesh, const Skeleton& s, const std::vector<BodyPose>& frames,
+                 const Eigen::Vector3d& offset, int time_accessor) {
+  const int J = model.numJoints();
+  const std::size_t F = frames.size();
+  for (int j = 0; j < J; ++j) {
+    std::vector<float> q(4 * F);
+    for (std::size_t f = 0; f < F; ++f) {
+      Eigen::Quaterniond r(jointRotation(frames[f], j));
+      r.normalize();
+      q[4 * f] = float(r.x()), q[4 * f + 1] = float(r.y()), q[4 * f + 2] = float(r.z()),
+            q[4 * f + 3] = float(r.w());
+    }
+    const int view = addView(m, q.data(), q.size() * sizeof(float));
+    const int acc = addAccessor(m, view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, F);
+    tinygltf::AnimationSampler smp;
+    smp.input = time_accessor;
+    smp.output = acc;
+    smp.interpolation = "LINEAR";
+    anim->samplers.push_back(smp);
+    tinygltf::AnimationChannel ch;
+    ch.sampler = static_cast<int>(anim->samplers.size() - 1);
+    ch.target_node = s.joint_nodes[j];
+    ch.target_path = "rotation";
+    anim->channels.push_back(ch);
+  }
+  std::vector<float> t(3 * F);
+  const int root = 0;
+  for (std::size_t f = 0; f < F; ++f) {
+    const Eigen::Vector3d p = mesh.rest_joints[root] + frames[f].translation + offset;
+    t[3 * f] = float(p[0]), t[3 * f + 1] = float(p[1]), t[3 * f + 2] = float(p[2]);
+  }
+  const int view = addView(m, t.data(), t.size() * sizeof(float));
+  const int acc = addAccessor(m, view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, F);
+  tinygltf::AnimationSampler smp;
+  smp.input = time_accessor;
+  smp.output = acc;
+  smp.interpolation = "LINEAR";
+  anim->samplers.push_back(smp);
+  tinygltf::AnimationChannel ch;
+  ch.sampler = static_cast<int>(anim->samplers.size() - 1);
+  ch.target_node = s.joint_nodes[root];
+  ch.target_path = "translation";
+  anim->channels.push_back(ch);
+}
+
+int addTimes(tinygltf::Model* m, std::size_t frames, double fps) {
+  std::vector<float> t(frames);
+  for (std::size_t f = 0; f < frames; ++f) t[f] = float(f / fps);
+  const int view = addView(m, t.data(), t.size() * sizeof(float));
+  return addAccessor(m, view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, frames,
+                     {t.front()}, {t.back()});
+}
+
+}  // namespace
+
+Status GltfExportOptions::validate() const {
+  if (!(fps > 0 && fps <= 1000)) return Error("gltf: fps must be in (0, 1000]");
+  if (!(spacing >= 0 && spacing <= 100)) return Error("gltf: spacing must be 0 to 100 metres");
+  if (!extras_json.empty()) {
+    auto j = nlohmann::json::parse(extras_json, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return Error("gltf: extras must be a JSON object");
+  }
+  return Status();
+}
+
+Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
+                               const GltfExportOptions& o) {
+  MOJO_RETURN_IF_ERROR(o.validate());
+  if (motion.samples.empty() && motion.history.empty()) return Error("gltf: no frames to export");
+  if (model.numJoints() > 65535) return Error("gltf: too many joints");
+  const int J = model.numJoints();
+  auto check = [&](const std::vector<BodyPose>& frames, const std::string& what) -> Status {
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      if (static_cast<int>(frames[f].axis_angles.size()) != 3 * J)
+        return Error("gltf: " + what + " frame " + std::to_string(f) + " has " +
+                     std::to_string(frames[f].axis_angles.size()) + " pose values, expected " +
+                     std::to_string(3 * J));
+      for (double v : frames[f].axis_angles)
+        if (!std::isfinite(v))
+          return Error("gltf: " + what + " frame " + std::to_string(f) + " is not finite");
+    }
+    return Status();
+  };
+  MOJO_RETURN_IF_ERROR(check(motion.history, "history"));
+  for (std::size_t k = 0; k < motion.samples.size(); ++k) {
+    MOJO_RETURN_IF_ERROR(check(motion.samples[k], "sample " + std::to_string(k + 1)));
+    if (motion.samples[k].empty())
+      return Error("gltf: sample " + std::to_string(k + 1) + " has no frames");
+  }
+  const SkinnedMesh mesh = makeSkinnedMesh(model, motion.betas);
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  m.asset.generator = o.generator;
+  if (!o.extras_json.empty()) m.asset.extras = toValue(nlohmann::json::parse(o.extras_json));
+  m.buffers.resize(1);
+  tinygltf::Scene scene;
+  scene.name = "MOJO prediction";
+
+  // The mesh: positions (rest, shaped), normals, 4 joints + weights, triangles.
+  const std::size_t V = mesh.num_vertices;
+  std::vector<double> lo(3, 1e30), hi(3, -1e30);
+  for (std::size_t v = 0; v < V; ++v)
+    for (int k = 0; k < 3; ++k)
+      lo[k] = std::min(lo[k], double(mesh.positions[3 * v + k])),
+      hi[k] = std::max(hi[k], double(mesh.positions[3 * v + k]));
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = addAccessor(
+      &m,
+      addView(&m, mesh.positions.data(), mesh.positions.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V, lo, hi);
+  prim.attributes["NORMAL"] = addAccessor(
+      &m, addView(&m, mesh.normals.data(), mesh.normals.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V);
+  prim.attributes["JOINTS_0"] = addAccessor(
+      &m, addView(&m, mesh.joints.data(), mesh.joints.size() * 2, TINYGLTF_TARGET_ARRAY_BUFFER),
+      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, V);
+  // Weights: unused slots are 0 and their joint index 0 (allowed); sums are 1 in float.
+  prim.attributes["WEIGHTS_0"] = addAccessor(
+      &m, addView(&m, mesh.weights.data(), mesh.weights.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, V);
+  prim.indices =
+      addAccessor(&m,
+                  addView(&m, mesh.indices.data(), mesh.indices.size() * 4,
+                          TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.indices.size());
+  tinygltf::Material mat;
+  mat.name = "body";
+  mat.pbrMetallicRoughness.baseColorFactor = {0.72, 0.74, 0.8, 1.0};
+  mat.pbrMetallicRoughness.metallicFactor = 0.0;
+  mat.pbrMetallicRoughness.roughnessFactor = 0.7;
+  m.materials.push_back(mat);
+  prim.material = 0;
+  tinygltf::Mesh gm;
+  gm.name = "body";
+  gm.primitives.push_back(prim);
+  m.meshes.push_back(gm);
+
+  // Inverse bind matrices of a skeleton whose root is offset by `off`: translate by -(J_j + off).
+  auto inverseBinds = [&](const Eigen::Vector3d& off) {
+    std::vector<float> ibm(16 * J, 0.0f);
+    for (int j = 0; j < J; ++j) {
+      float* a = &ibm[16 * j];
+      a[0] = a[5] = a[10] = a[15] = 1.0f;
+      const Eigen::Vector3d p = mesh.rest_joints[j] + off;
+      a[12] = float(-p[0]), a[13] = float(-p[1]), a[14] = float(-p[2]);
+    }
+    return addAccessor(&m, addView(&m, ibm.data(), ibm.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                       TINYGLTF_TYPE_MAT4, J);
+  };
+  auto sampleName = [&](std::size_t k) {
+    return k < motion.sample_names.size() ? motion.sample_names[k]
+                                          : "sample_" + std::to_string(k + 1);
+  };
+
+  if (o.layout == GltfLayout::kAnimationPerSample) {
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    const Skeleton s = addSkeleton(&m, model, mesh, 0, "", zero, inverseBinds(zero), &scene);
+    if (!motion.history.empty()) {
+      tinygltf::Animation a;
+      a.name = "history";
+      addChannels(&m, &a, model, mesh, s, motion.history, zero,
+                  addTimes(&m, motion.history.size(), o.fps));
+      m.animations.push_back(a);
+    }
+    for (std::size_t k = 0; k < motion.samples.size(); ++k) {
+      std::vector<BodyPose> frames = motion.history;
+      frames.insert(frames.end(), motion.samples[k].begin(), motion.samples[k].end());
+      tinygltf::Animation a;
+      a.name = sampleName(k);
+      addChannels(&m, &a, model, mesh, s, frames, zero, addTimes(&m, frames.size(), o.fps));
+      m.animations.push_back(a);
+    }
+  } else {
+    tinygltf::Animation a;
+    a.name = "all samples";
+    const std::size_t K = motion.samples.size();
+    std::size_t longest = 0;
+    for (const auto& smp : motion.samples)
+      longest = std::max(longest, motion.history.size() + smp.size());
+    const int times = addTimes(&m, std::max<std::size_t>(1, longest), o.fps);
+    for (std::size_t k = 0; k < K; ++k) {
+      const Eigen::Vector3d off((double(k) - 0.5 * double(K - 1)) * o.spacing, 0, 0);
+      const Skeleton s =
+          addSkeleton(&m, model, mesh, 0, sampleName(k) + "/", off, inverseBinds(off), &scene);
+      std::vector<BodyPose> frames = motion.history;
+      frames.insert(frames.end(), motion.samples[k].begin(), motion.samples[k].end());
+      while (frames.size() < longest) frames.push_back(frames.back());  // hold the last pose
+      addChannels(&m, &a, model, mesh, s, frames, off, times);
+    }
+    if (K > 0) m.animations.push_back(a);
+  }
+  m.buffers[0].name = "data";
+  m.scenes.push_back(scene);
+  m.defaultScene = 0;
+  tinygltf::TinyGLTF writer;
+  std::ostringstream out;
+  if (!writer.WriteGltfSceneToStream(&m, out, false, true))
+    return Error("gltf: tinygltf could not serialise the document");
+  return out.str();
+}
+
+Status writeGltf(const std::string& path, const BodyModel& model, const GltfMotion& motion,
+                 const GltfExportOptions& options) {
+  MOJO_ASSIGN_OR_RETURN(auto bytes, makeGltf(model, motion, options));
+  return writeFileAtomic(path, bytes);
+}
+
+}  // namespace mojo::engine

@@ -1,0 +1,40 @@
+// glTF 2.0 binary (.glb) export of predicted bodies: one skinned mesh of the fitted shape with the
+// body model's skeleton, animated by per-frame poses (frames at k / fps seconds). Layouts: one
+// body with an animation per sample (each = the history followed by that future) plus one of the
+// history alone; or all samples side by side (one skeleton and mesh instance per sample, one
+// animation). glTF frame: metres, Y up, +Z forward (the body model frame). Written atomically.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/body/body_model.h"
+#include "engine/io/error.h"
+
+namespace mojo::engine {
+
+enum class GltfLayout { kAnimationPerSample, kSideBySide };
+
+struct GltfExportOptions {
+  GltfLayout layout = GltfLayout::kAnimationPerSample;
+  double fps = 15;       // frames per second of the poses
+  double spacing = 1.0;  // metres between samples side by side (along +X)
+  std::string generator = "MOJO Studio";
+  std::string extras_json;  // a JSON object stored as the asset's extras (settings)
+  Status validate() const;
+};
+
+struct GltfMotion {
+  std::vector<double> betas;                   // the shape (bone lengths and mesh)
+  std::vector<BodyPose> history;               // [P] observed frames
+  std::vector<std::vector<BodyPose>> samples;  // [K][F] futures
+  std::vector<std::string> sample_names;       // [K] optional ("sample_1" ...)
+};
+
+// The glTF document as bytes (GLB).
+Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
+                               const GltfExportOptions& options);
+Status writeGltf(const std::string& path, const BodyModel& model, const GltfMotion& motion,
+                 const GltfExportOptions& options);
+
+}  // namespace mojo::engine

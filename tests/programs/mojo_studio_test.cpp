@@ -1,0 +1,196 @@
+// mojo-studio --headless, `mojo render`, `mojo export` as users run them, the exported glTF
+// checked by the Khronos validator and by three.js in headless Chromium, and the golden images
+// of tests/golden/states.json (MOJO_UPDATE_GOLDEN=1 rewrites the references instead).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "app/render/image_file.h"
+#include "engine/io/file_io.h"
+#include "tests/programs/run_program.h"
+#include "tests/test_util.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using mojo::test::run;
+using mojo::test::runCommand;
+
+const std::string kDemo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+
+mojo::test::Result studio(const std::string& args) {
+  return runCommand(std::string(MOJO_STUDIO_BINARY) + " " + args);
+}
+
+TEST(MojoStudioHeadless, DemoPredictsRendersAndExits) {
+  mojo::test::TempDir dir;
+  auto r = studio("--headless --screenshot " + dir.file("shot.png") +
+                  " --ui --samples 5 --frame 40 --log " + dir.file("log.txt"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("5 futures in"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("first future on screen"), std::string::npos) << r.output;
+  auto img = mojo::app::readImage(dir.file("shot.png"));
+  ASSERT_TRUE(img.ok()) << img.error().message();
+  EXPECT_EQ(img->width, 1280);
+  EXPECT_EQ(img->height, 720);
+  auto log = mojo::engine::readFile(dir.file("log.txt"));
+  ASSERT_TRUE(log.ok());
+  EXPECT_NE(log->find("demo_walk.bvh: 121 frames"), std::string::npos) << *log;
+}
+
+TEST(MojoStudioHeadless, BadFileIsLoggedAndTheAppKeepsRunning) {
+  mojo::test::TempDir dir;
+  mojo::test::writeFile(dir.file("broken.bvh"), "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");
+  auto r = studio("--headless " + dir.file("broken.bvh") + " --frames 20 --ui --screenshot " +
+                  dir.file("shot.png") + " --log " + dir.file("log.txt"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;  // the error is in the log panel, not a crash
+  auto log = mojo::engine::readFile(dir.file("log.txt"));
+  ASSERT_TRUE(log.ok());
+  EXPECT_NE(log->find("error: "), std::string::npos) << *log;
+  EXPECT_NE(log->find("broken.bvh"), std::string::npos) << *log;
+  EXPECT_TRUE(fs::exists(dir.file("shot.png")));
+}
+
+TEST(MojoStudioHeadless, InvalidOptionsExitWithAMessage) {
+  auto r = studio("--headless --samples 99");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("samples: expected 1 to 50"), std::string::npos) << r.output;
+  r = studio("--headless --no-such-option");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown option --no-such-option"), std::string::npos) << r.output;
+  r = studio("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--layout overlay|lineup|grid"), std::string::npos) << r.output;
+}
+
+TEST(MojoRender, ImageFilmstripSequenceAndErrors) {
+  mojo::test::TempDir dir;
+  auto r =
+      run("render " + kDemo + " --samples 3 --frame 50 --width 320 --height 200 --text --out " +
+          dir.file("a.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto img = mojo::app::readImage(dir.file("a.png"));
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img->width, 320);
+  r = run("render " + kDemo + " --samples 2 --filmstrip --poses 4 --tile 80x100 --out " +
+          dir.file("f.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto strip = mojo::app::readImage(dir.file("f.png"));
+  ASSERT_TRUE(strip.ok());
+  EXPECT_EQ(strip->width, 4 * 80);
+  EXPECT_EQ(strip->height, 2 * 100);
+  r = run("render " + kDemo + " --samples 1 --sequence --fps 5 --width 64 --height 48 --out " +
+          dir.file("seq"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir.file("seq/frame_0000.png")));
+  EXPECT_TRUE(fs::exists(dir.file("seq/frame_0019.png")));  // 60 frames at 15 fps -> 4 s at 5 fps
+  r = run("render " + dir.file("missing.bvh") + " --out " + dir.file("m.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("missing.bvh"), std::string::npos) << r.output;
+  r = run("render " + kDemo + " --layout spiral --out " + dir.file("m.png"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("layout: expected overlay, lineup or grid"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir.file("m.png")));
+}
+
+std::string toolsDir() { return std::string(MOJO_SOURCE_DIR) + "/tools/gltf"; }
+
+bool haveNodeTools() {
+  return std::system("command -v node > /dev/null 2>&1") == 0 &&
+         fs::exists(toolsDir() + "/node_modules/gltf-validator") &&
+         fs::exists(toolsDir() + "/node_modules/three");
+}
+
+TEST(MojoExport, GltfPassesTheKhronosValidatorAndLoadsInThreeJs) {
+  mojo::test::TempDir dir;
+  auto p = run("predict " + kDemo + " --frame 46 --samples 4 --out " + dir.file("p.npz"));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  ASSERT_EQ(run("export " + dir.file("p.npz") + " --out " + dir.file("a.glb")).exit_code, 0);
+  ASSERT_EQ(run("export " + dir.file("p.npz") + " --layout side-by-side --out " + dir.file("s.glb"))
+                .exit_code,
+            0);
+  auto b = run("export " + dir.file("p.npz") + " --bvh " + dir.file("s2.bvh") + " --sample 2");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(run("info " + dir.file("s2.bvh")).exit_code, 0);
+  // Never overwrite without --force; bad layouts and files are refused.
+  auto again = run("export " + dir.file("p.npz") + " --out " + dir.file("a.glb"));
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.output.find("exists"), std::string::npos);
+  EXPECT_EQ(
+      run("export " + dir.file("p.npz") + " --layout fan --out " + dir.file("x.glb")).exit_code, 2);
+  mojo::test::writeFile(dir.file("junk.npz"), "not a zip");
+  EXPECT_EQ(run("export " + dir.file("junk.npz") + " --out " + dir.file("x.glb")).exit_code, 1);
+  if (!haveNodeTools())
+    GTEST_SKIP()
+        << "node or tools/gltf/node_modules missing (scripts/test.sh runs npm install there): "
+           "the validator and three.js checks did not run";
+  auto v = runCommand("node " + toolsDir() + "/validate.mjs " + dir.file("a.glb") + " " +
+                      dir.file("s.glb"));
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("\"errors\": 0"), std::string::npos) << v.output;
+  if (!fs::exists("/usr/bin/chromium"))
+    GTEST_SKIP() << "Debian chromium is not installed: three.js check skipped";
+  auto t = runCommand("node " + toolsDir() + "/three_check.mjs " + dir.file("a.glb") + " " +
+                      dir.file("s.glb"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  // One body: 1 + K animations (history, then history + each future: 60 frames = 59/15 s).
+  const auto lines = t.output.substr(0, t.output.find('\n'));
+  auto a = nlohmann::json::parse(lines, nullptr, false);
+  ASSERT_FALSE(a.is_discarded()) << t.output;
+  EXPECT_EQ(a["animations"].get<int>(), 5);
+  EXPECT_NEAR(a["durations"][1].get<double>(), 59.0 / 15.0, 1e-4);
+  EXPECT_NEAR(a["durations"][0].get<double>(), 14.0 / 15.0, 1e-4);
+  EXPECT_EQ(a["skinnedMeshes"].get<int>(), 1);
+  EXPECT_EQ(a["extras"]["mojo"]["samples"].get<int>(), 4);
+  auto s = nlohmann::json::parse(t.output.substr(t.output.find('\n') + 1), nullptr, false);
+  ASSERT_FALSE(s.is_discarded()) << t.output;
+  EXPECT_EQ(s["animations"].get<int>(), 1);
+  EXPECT_EQ(s["skinnedMeshes"].get<int>(), 4);
+}
+
+TEST(GoldenImages, StudioStatesMatchTheReferences) {
+  const std::string golden = std::string(MOJO_SOURCE_DIR) + "/tests/golden";
+  auto text = mojo::engine::readFile(golden + "/states.json");
+  ASSERT_TRUE(text.ok());
+  const auto cfg = nlohmann::json::parse(*text);
+  const bool update = std::getenv("MOJO_UPDATE_GOLDEN") != nullptr;
+  const fs::path out = fs::current_path() / "golden_out";
+  fs::create_directories(out);
+  const double max_mean = cfg["tolerance"]["mean_abs"],
+               max_fraction = cfg["tolerance"]["fraction_over"];
+  const int threshold = cfg["tolerance"]["threshold"];
+  for (const auto& st : cfg["states"]) {
+    const std::string name = st["name"];
+    const std::string actual = (out / (name + ".png")).string();
+    fs::remove(actual);
+    auto r = run("render " + std::string(MOJO_SOURCE_DIR) + "/" + cfg["clip"].get<std::string>() +
+                 " " + cfg["common_flags"].get<std::string>() + " " +
+                 st["flags"].get<std::string>() + " --out " + actual);
+    ASSERT_EQ(r.exit_code, 0) << name << ": " << r.output;
+    const std::string reference = golden + "/" + name + ".png";
+    if (update) {
+      fs::copy_file(actual, reference, fs::copy_options::overwrite_existing);
+      std::printf("updated %s\n", reference.c_str());
+      continue;
+    }
+    ASSERT_TRUE(fs::exists(reference))
+        << reference << " is missing: cmake --build build --target update_golden_images";
+    auto a = mojo::app::readImage(actual), b = mojo::app::readImage(reference);
+    ASSERT_TRUE(a.ok() && b.ok());
+    auto d = mojo::app::compareImages(*a, *b, threshold);
+    ASSERT_TRUE(d.ok()) << name << ": " << d.error().message();
+    const bool ok = d->mean_abs <= max_mean && d->fraction_over <= max_fraction;
+    if (!ok) (void)mojo::app::writeImage((out / (name + "_diff.png")).string(), d->diff);
+    EXPECT_TRUE(ok) << name << ": mean |difference| " << d->mean_abs << " (max " << max_mean
+                    << "), " << 100 * d->fraction_over << " % of pixels off by more than "
+                    << threshold << " (max " << 100 * max_fraction << " %); actual " << actual
+                    << ", diff " << (out / (name + "_diff.png")).string() << ", reference "
+                    << reference;
+  }
+}
+
+}  // namespace
