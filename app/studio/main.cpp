@@ -1,5 +1,6 @@
 // mojo-studio: the desktop application (GLFW window), or with --headless the same application in
 // an OSMesa context that writes a screenshot of the state and exits.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -107,6 +108,11 @@ int main(int argc, char** argv) {
   if (auto st = s.validate(); !st.ok()) {
     std::fprintf(stderr, "mojo-studio: %s\n", st.error().message().c_str());
     return 2;
+  }
+  if (!run.headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+    std::printf(
+        "mojo-studio: no display (DISPLAY is not set): rendering the same state headless\n");
+    run.headless = true;
   }
   if (run.headless && run.screenshot.empty()) run.screenshot = "mojo-studio-headless.png";
   if (run.headless && run.headless_timeout <= 0) run.headless_timeout = 120;

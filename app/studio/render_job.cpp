@@ -71,7 +71,8 @@ engine::Expected<RgbaImage> renderStateImage(Renderer* renderer, const RenderSta
                                                   st.model->body, st.prediction->betas)));
   }
   StudioSettings s = *st.settings;
-  if (s.auto_frame) s.camera = autoFrameCamera(in);
+  if (s.auto_frame)
+    s.camera = st.frame_shown_only ? autoFrameCamera(in, {frame}) : autoFrameCamera(in);
   if (camera_used) *camera_used = s.camera;
   in.settings = &s;
   const Scene scene = buildScene(in);
@@ -131,7 +132,7 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
     }
     case RenderOutput::kFilmstrip: {
       // Rows: the shown samples (solo respected); columns: poses from the last observed frame
-      // to the end of the prediction. Each tile is framed on its sample alone.
+      // to the end of the prediction.
       std::vector<int> rows;
       for (int k = 0; k < prediction->samples; ++k)
         if (s.solo == 0 || s.solo == k + 1) rows.push_back(k);
@@ -142,13 +143,19 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
       StudioSettings tile = s;
       tile.layout = SampleLayout::kOverlay;
       tile.show_text = false;
+      tile.show_history = false;
+      tile.show_ground_truth = false;
+      std::vector<double> columns;
+      for (int c = 0; c < C; ++c)
+        columns.push_back(C == 1 ? T - 1 : (P - 1) + c * double(T - P) / (C - 1));
       for (std::size_t r = 0; r < rows.size(); ++r) {
         tile.solo = rows[r] + 1;
-        // One camera per row (framed on the whole sample), so poses compare within a row.
+        // Each tile is framed on its body (poses are what a filmstrip compares).
         RenderState row_state = state;
         row_state.settings = &tile;
+        row_state.frame_shown_only = true;
         for (int c = 0; c < C; ++c) {
-          const double f = C == 1 ? T - 1 : (P - 1) + c * double(T - P) / (C - 1);
+          const double f = columns[c];
           MOJO_ASSIGN_OR_RETURN(auto img, renderStateImage(renderer.get(), row_state, f, W, H));
           for (int y = 0; y < H; ++y) {
             std::copy(img.pixels.begin() + static_cast<std::size_t>(y) * W * 4,
@@ -173,10 +180,26 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
       fs::create_directories(folder, ec);
       if (ec) return engine::Error(folder + ": cannot create the folder");
       const double step = 15.0 / job.sequence_fps / std::max(0.05f, s.speed);
+      // One camera for the whole sequence (framed on every frame), so the view does not jump.
+      StudioSettings seq = s;
+      if (s.auto_frame) {
+        SceneInputs probe;
+        probe.settings = &seq;
+        probe.body = &model->body;
+        probe.document = doc.get();
+        probe.window = window;
+        probe.prediction = prediction;
+        probe.truth_mesh = 0, probe.prediction_mesh = 1;
+        probe.width = s.width, probe.height = s.height;
+        seq.camera = autoFrameCamera(probe, {0.0, P - 1.0, (P + T) / 2.0, T - 1.0});
+        seq.auto_frame = false;
+      }
+      RenderState seq_state = state;
+      seq_state.settings = &seq;
       int n = 0;
       for (double f = 0; f <= T - 1 + 1e-9; f += step, ++n) {
         MOJO_ASSIGN_OR_RETURN(auto img,
-                              renderStateImage(renderer.get(), state, f, s.width, s.height));
+                              renderStateImage(renderer.get(), seq_state, f, s.width, s.height));
         char name[64];
         std::snprintf(name, sizeof name, "/frame_%04d.png", n);
         MOJO_RETURN_IF_ERROR(writeImage(folder + name, img));

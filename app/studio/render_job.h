@@ -48,6 +48,7 @@ struct RenderState {
   const ClipDocument* document = nullptr;
   int window = 0;
   std::shared_ptr<const model::PredictionResult> prediction;
+  bool frame_shown_only = false;  // auto-framing keeps only the drawn frame in view
 };
 engine::Expected<RgbaImage> renderStateImage(Renderer* renderer, const RenderState& state,
                                              double frame, int width, int height,

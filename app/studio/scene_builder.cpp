@@ -224,7 +224,7 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
     };
     const int truth_mesh = in.truth_mesh;
     // The observed body: solid during the history; a faint ghost of its last frame afterwards.
-    if (!in_future || frame < P) {
+    if (!in_future || (frame < P && shown == 0)) {
       if (s.show_body && truth_mesh >= 0)
         addBody(&scene, &box, body, truth_mesh, truthPose(std::min(frame, double(P - 1))), origin,
                 kHistoryColor, true);
@@ -334,13 +334,15 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
   return scene;
 }
 
-Camera autoFrameCamera(const SceneInputs& in) {
+Camera autoFrameCamera(const SceneInputs& in, const std::vector<double>& frames_in) {
   Camera c = in.settings->camera;
   if (!in.document) return c;
   // The scene's box at the shown frame (and the last observed one, so the start stays in view).
   Box box;
   SceneInputs probe = in;
-  for (double f : {in.frame, double(in.document->pastFrames() - 1)}) {
+  std::vector<double> frames = frames_in;
+  if (frames.empty()) frames = {in.frame, double(in.document->pastFrames() - 1)};
+  for (double f : frames) {
     probe.frame = f;
     SceneSummary s;
     buildScene(probe, &s);

@@ -39,7 +39,8 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary = nullptr);
 
 // A camera that frames the window (history, ground truth and the samples at every frame) from
 // the side of the motion's main direction.
-Camera autoFrameCamera(const SceneInputs& in);
+// frames: the display frames to keep in view (empty: the shown frame and the last observed one).
+Camera autoFrameCamera(const SceneInputs& in, const std::vector<double>& frames = {});
 
 // Colours: sample k of K (0-based) and a marker error in metres (0: blue .. >= 0.5 m: red).
 Rgba sampleColor(int k);
