@@ -6,6 +6,7 @@
 // DIR/results.json. The paper's tables are configs of this (docs/evaluation.md).
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -65,8 +66,9 @@ int runEvalCommand(const std::vector<std::string>& args) {
   if (cfg.is_discarded() || !cfg.is_object())
     return fail(cl.positional()[0] + ": not a JSON object", 2);
   for (auto it = cfg.begin(); it != cfg.end(); ++it) {
-    static const std::set<std::string> known = {"dataset", "split", "samples", "seed", "windows",
-                                                "threads", "runs",  "comment", "title"};
+    static const std::set<std::string> known = {"dataset", "split",   "samples", "seed",
+                                                "windows", "threads", "runs",    "comment",
+                                                "title",   "paper",   "claims"};
     if (!known.count(it.key()))
       return fail(cl.positional()[0] + ": unknown field '" + it.key() + "'", 2);
   }
@@ -224,12 +226,69 @@ int runEvalCommand(const std::vector<std::string>& args) {
       md += line;
     }
   }
-  md +=
-      "\nThe paper (AMASS, SMPL-X CMU-41 markers, ACCAD, K = 50, no projection): MOJO Div 28.89, "
-      "ADE 1.993, "
-      "FDE 3.141, MMADE 2.042, MMFDE 3.202; MOJO-DCT Div 25.35, ADE 1.991, FDE 3.216. Ground-truth "
-      "deformation 2.2 / 36 / 10 mm; without projection 70-100 mm. Not directly comparable (other "
-      "data and body).\n";
+  md += "\n" +
+        cfg.value("paper",
+                  std::string("The paper (AMASS, SMPL-X CMU-41 markers, ACCAD, K = 50, no "
+                              "projection): MOJO Div 28.89, ADE 1.993, FDE 3.141, MMADE 2.042, "
+                              "MMFDE 3.202; MOJO-DCT Div 25.35, ADE 1.991, FDE 3.216. Ground-truth "
+                              "deformation 2.2 / 36 / 10 mm; without projection 70-100 mm. Not "
+                              "directly comparable (other data and body).")) +
+        "\n";
+  // The paper's claims, checked on these numbers: each compares a metric of run a with run b
+  // (or with the ground truth: b = "ground truth").
+  if (cfg.contains("claims")) {
+    if (!cfg["claims"].is_array()) return fail("claims: expected a list", 2);
+    md += "\n## The paper's claims on our data\n\n| claim | ours | holds |\n|---|---|---|\n";
+    results["claims"] = Json::array();
+    auto value = [&](const std::string& run, const std::string& metric, double* out) {
+      if (run == "ground truth") {
+        if (!results.contains("ground_truth") || !results["ground_truth"].contains(metric))
+          return false;
+        *out = results["ground_truth"][metric].get<double>();
+        return true;
+      }
+      for (const auto& r : results["runs"])
+        if (r["name"] == run && r.contains(metric)) return *out = r[metric].get<double>(), true;
+      return false;
+    };
+    for (const auto& c : cfg["claims"]) {
+      const std::string text = c.value("claim", std::string("?")),
+                        kind = c.value("kind", std::string());
+      const std::string metric = c.value("metric", std::string()), a = c.value("a", std::string()),
+                        b = c.value("b", std::string());
+      double va = 0, vb = 0;
+      if (!value(a, metric, &va) || !value(b, metric, &vb))
+        return fail(
+            "claim \"" + text + "\": no " + metric + " for run \"" + a + "\" or \"" + b + "\"", 2);
+      const double tol = c.value("tolerance", 0.1), factor = c.value("factor", 1.0);
+      bool holds = false;
+      std::string rel;
+      if (kind == "greater")
+        holds = va > vb, rel = ">";
+      else if (kind == "less")
+        holds = va < vb, rel = "<";
+      else if (kind == "within")
+        holds = std::fabs(va - vb) <= tol * std::fabs(vb),
+        rel = "within " + std::to_string(int(std::lround(100 * tol))) + " % of";
+      else if (kind == "at_most")
+        holds = va <= factor * vb, rel = "<= " + std::to_string(factor).substr(0, 4) + " x";
+      else
+        return fail("claim \"" + text + "\": kind must be greater, less, within or at_most", 2);
+      char line[512];
+      std::snprintf(line, sizeof line, "| %s | %s %s: %.4g %s %s %.4g | %s |\n", text.c_str(),
+                    metric.c_str(), a.c_str(), va, rel.c_str(), b.c_str(), vb,
+                    holds ? "yes" : "**no**");
+      md += line;
+      results["claims"].push_back({{"claim", text},
+                                   {"metric", metric},
+                                   {"a", a},
+                                   {"b", b},
+                                   {"value_a", va},
+                                   {"value_b", vb},
+                                   {"kind", kind},
+                                   {"holds", holds}});
+    }
+  }
   if (auto st = engine::writeFileAtomic(cl.get("out") + "/report.md", md); !st.ok())
     return fail(st.error().message(), 1);
   if (auto st = engine::writeFileAtomic(cl.get("out") + "/results.json", results.dump(1) + "\n");

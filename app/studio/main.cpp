@@ -26,6 +26,7 @@ const char* kUsage =
     "  --frames N            headless: draw at least N frames (it always waits for the work)\n"
     "  --timeout S           headless: give up waiting after S seconds [120]\n"
     "  --log FILE            write the log panel's lines to FILE at exit\n"
+    "  --quit-after S        window: quit S seconds after launch (with --screenshot: write it)\n"
     "  --settings FILE       the settings file to read and save\n"
     "  --no-save             do not save the settings at exit\n"
     "  --defaults            ignore the saved settings (start from the defaults)\n\n"
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
     } else if (a == "--timeout") {
       next(&v);
       run.headless_timeout = std::atof(v.c_str());
+    } else if (a == "--quit-after") {
+      next(&v);
+      run.quit_after = std::atof(v.c_str());
     } else if (a == "--log") {
       next(&run.log_path);
     } else if (a == "--settings") {

@@ -120,13 +120,15 @@ std::uint64_t PredictionWorker::loadModel(const StudioModelPaths& paths) {
 }
 
 std::uint64_t PredictionWorker::loadClip(std::shared_ptr<const StudioModel> model,
-                                         const std::string& path) {
-  return post(JobKind::kLoadClip, [this, model, path](Job& job) {
+                                         const std::string& path, const std::string& amass_model) {
+  return post(JobKind::kLoadClip, [this, model, path, amass_model](Job& job) {
+    engine::PrepareOptions po;
+    po.amass_model = amass_model;
     const auto t0 = std::chrono::steady_clock::now();
     WorkerEvent ev;
     ev.kind = job.kind, ev.generation = job.generation, ev.done = true;
     auto d = ClipDocument::load(
-        path, *model, {},
+        path, *model, po,
         [&](const engine::PrepareProgress& p) {
           WorkerEvent pe;
           pe.kind = job.kind, pe.generation = job.generation, pe.step = p.done, pe.steps = p.total;

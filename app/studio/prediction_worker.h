@@ -41,7 +41,9 @@ class PredictionWorker {
   PredictionWorker& operator=(const PredictionWorker&) = delete;
 
   std::uint64_t loadModel(const StudioModelPaths& paths);
-  std::uint64_t loadClip(std::shared_ptr<const StudioModel> model, const std::string& path);
+  // amass_model: the body model file AMASS .npz clips need ("" otherwise).
+  std::uint64_t loadClip(std::shared_ptr<const StudioModel> model, const std::string& path,
+                         const std::string& amass_model = "");
   // history: [P * M * 3] canonical frame (the clip's, or an edited one).
   std::uint64_t predict(std::shared_ptr<const StudioModel> model, std::vector<float> history,
                         const model::PredictOptions& options);

@@ -89,7 +89,9 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
   const StudioSettings& s = job.settings;
   auto t0 = clock_type::now();
   MOJO_ASSIGN_OR_RETURN(auto model, StudioModel::load({s.model, s.body, s.prior}));
-  MOJO_ASSIGN_OR_RETURN(auto doc, ClipDocument::load(s.clip, *model));
+  engine::PrepareOptions po;
+  po.amass_model = s.amass_model;
+  MOJO_ASSIGN_OR_RETURN(auto doc, ClipDocument::load(s.clip, *model, po));
   report.seconds_load = since(t0);
   say(doc->summary);
   const int window = doc->from_dataset ? s.window : doc->windowForStart(s.start_frame);

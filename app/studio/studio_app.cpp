@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -89,13 +90,26 @@ bool StudioApp::initGraphics(std::string* why) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    glfwWindowHint(GLFW_SAMPLES, 4);
-    window_ = glfwCreateWindow(s_.width, s_.height, "MOJO Studio", nullptr, nullptr);
-    if (!window_) {
-      glfwTerminate();
-      return *why = "GLFW could not open an OpenGL 3.3 core window (use --headless)", false;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      const int samples = s_.msaa >= 0 ? s_.msaa : attempt == 0 ? 4 : 0;
+      glfwWindowHint(GLFW_SAMPLES, samples);
+      window_ = glfwCreateWindow(s_.width, s_.height, "MOJO Studio", nullptr, nullptr);
+      if (!window_) {
+        glfwTerminate();
+        return *why = "GLFW could not open an OpenGL 3.3 core window (use --headless)", false;
+      }
+      glfwMakeContextCurrent(window_);
+      // Auto: a software renderer gets no multisampling (it would cost most of the frame).
+      auto getString =
+          reinterpret_cast<const GLubyte*(APIENTRY*)(GLenum)>(glfwGetProcAddress("glGetString"));
+      const char* renderer =
+          getString ? reinterpret_cast<const char*>(getString(GL_RENDERER)) : nullptr;
+      const bool software =
+          renderer && (std::strstr(renderer, "llvmpipe") || std::strstr(renderer, "softpipe"));
+      if (s_.msaa >= 0 || attempt == 1 || !software) break;
+      glfwDestroyWindow(window_);
+      window_ = nullptr;
     }
-    glfwMakeContextCurrent(window_);
     glfwSwapInterval(1);
     glfwSetWindowUserPointer(window_, this);
     glfwSetKeyCallback(window_, StudioCallbacks::key);  // before ImGui, which chains to it
@@ -348,7 +362,7 @@ void StudioApp::openClip(const std::string& path) {
   s_.clip = path;
   progress_what_ = "opening " + std::filesystem::path(path).filename().string();
   progress_step_ = 0, progress_steps_ = 0;
-  clip_gen_ = worker_.loadClip(model_, path);
+  clip_gen_ = worker_.loadClip(model_, path, s_.amass_model);
 }
 
 void StudioApp::pollWorker() {
@@ -630,6 +644,11 @@ int StudioApp::run() {
       drawFrame(fw, fh);
       imgui_renderer_->render(ImGui::GetDrawData());
       glfwSwapBuffers(window_);
+      const double elapsed = std::chrono::duration<double>(now - headless_start).count();
+      if (o_.quit_after > 0 && elapsed >= o_.quit_after) {
+        if (!o_.screenshot.empty()) screenshot(o_.screenshot), screenshot_done = true;
+        quit_ = true;
+      }
     } else {
       // Headless: run until the prediction is complete (or failed), then write the screenshot.
       const double elapsed = std::chrono::duration<double>(now - headless_start).count();
@@ -658,6 +677,14 @@ int StudioApp::run() {
     }
     ++frames_drawn_;
   }
+  const double run_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - headless_start).count();
+  if (window_ && run_seconds > 0)
+    logMessage(LogEntry::kInfo, "drew " + std::to_string(frames_drawn_) + " frames in " +
+                                    std::to_string(run_seconds).substr(0, 5) + " s (" +
+                                    std::to_string(frames_drawn_ / run_seconds).substr(0, 5) +
+                                    " fps on average, last " +
+                                    std::to_string(fps_measured_).substr(0, 5) + " fps)");
   if (first_future_seconds_ >= 0)
     logMessage(LogEntry::kInfo, "first future on screen " +
                                     std::to_string(first_future_seconds_).substr(0, 4) +
@@ -676,7 +703,7 @@ int StudioApp::run() {
                                               : "")
           << e.text << (e.repeats > 1 ? " (x" + std::to_string(e.repeats) + ")" : "") << "\n";
   }
-  return o_.headless && !o_.screenshot.empty() && !screenshot_done ? 1 : 0;
+  return !o_.screenshot.empty() && !screenshot_done && (o_.headless || o_.quit_after > 0) ? 1 : 0;
 }
 
 }  // namespace mojo::app

@@ -31,7 +31,8 @@ struct StudioRunOptions {
   bool screenshot_ui = false;    // headless: with the UI drawn
   std::string settings_path;     // loaded at start (if it exists) and saved on exit ("" = none)
   bool save_settings = true;
-  std::string log_path;  // headless: the log panel's lines are also written here
+  std::string log_path;   // the log panel's lines are also written here at exit
+  double quit_after = 0;  // window: quit this many seconds after launch (0: never)
 };
 
 struct LogEntry {

@@ -76,8 +76,10 @@ SettingsField cameraFloat(const char* key, const char* help, float Camera::*m) {
 std::vector<SettingsField> makeFields() {
   using S = StudioSettings;
   std::vector<SettingsField> f = {
-      stringField("clip", "FILE", "mocap clip (BVH, ASF) or dataset .npz to open", &S::clip),
-      stringField("amc", "FILE", "motion (.amc) for an ASF skeleton", &S::amc),
+      stringField("clip", "FILE", "mocap clip (BVH, ASF/AMC: the .amc, AMASS .npz) or dataset .npz",
+                  &S::clip),
+      stringField("amass-model", "FILE", "your SMPL-H/SMPL-X model file for AMASS .npz clips",
+                  &S::amass_model),
       intField("window", "I", "dataset window (when the clip is a dataset)", &S::window),
       intField("start-frame", "N", "first predicted frame of the clip at 15 fps (-1: middle)",
                &S::start_frame),
@@ -161,6 +163,8 @@ std::vector<SettingsField> makeFields() {
       boolField("presentation", "presentation preset: clean background, larger fonts",
                 &S::presentation),
       floatField("ui-scale", "X", "UI font scale", &S::ui_scale),
+      intField("msaa", "N", "window multisampling: 0, 2, 4, 8 (-1: 4 on a GPU, 0 on llvmpipe)",
+               &S::msaa),
   };
   return f;
 }
@@ -202,7 +206,8 @@ Status StudioSettings::validate() const {
   if (width < 16 || width > 8192 || height < 16 || height > 8192)
     return Error("width, height: expected 16 to 8192 pixels");
   if (!(ui_scale >= 0.5f && ui_scale <= 4.0f)) return Error("ui-scale: expected 0.5 to 4");
-  if (!amc.empty() && clip.empty()) return Error("amc: needs an ASF skeleton as the clip");
+  if (msaa != -1 && msaa != 0 && msaa != 2 && msaa != 4 && msaa != 8)
+    return Error("msaa: expected -1 (auto), 0, 2, 4 or 8");
   return camera.validate();
 }
 

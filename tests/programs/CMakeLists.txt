@@ -1,7 +1,7 @@
 # The real programs run as tests: exit codes, output and error messages.
 add_executable(program_tests mojo_cli_test.cpp mojo_prepare_test.cpp)
 target_include_directories(program_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(program_tests PRIVATE mojo_engine GTest::gtest GTest::gtest_main)
+target_link_libraries(program_tests PRIVATE mojo_engine nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(program_tests PRIVATE
   MOJO_BINARY="$<TARGET_FILE:mojo>"
   MOJO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "tests/programs/run_program.h"
 #include "tests/test_util.h"
@@ -32,7 +33,15 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
                             model +
                             "\"}, "
                             "{\"name\": \"projected\", \"model\": \"" +
-                            model + "\", \"projection\": true}]}");
+                            model +
+                            "\", \"projection\": true}], \"claims\": ["
+                            "{\"claim\": \"same\", \"kind\": \"within\", \"metric\": \"ade\", "
+                            "\"a\": \"plain\", \"b\": \"plain\"}, "
+                            "{\"claim\": \"strictly more\", \"kind\": \"greater\", \"metric\": "
+                            "\"diversity\", \"a\": \"plain\", \"b\": \"plain\"}, "
+                            "{\"claim\": \"vs truth\", \"kind\": \"at_most\", \"metric\": "
+                            "\"def_upper\", \"a\": \"projected\", \"b\": \"ground truth\", "
+                            "\"factor\": 1000}]}");
   auto e = run("eval " + dir.file("eval.json") + " --windows 2 --out " + dir.file("report"));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   EXPECT_TRUE(std::filesystem::exists(dir.file("report/report.md")));
@@ -41,6 +50,27 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
   for (const char* key : {"\"ade\"", "\"mmade\"", "\"fse\"", "\"def_upper\"", "\"skating\"",
                           "\"bdf\"", "\"ground_truth\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
+  // The claims: checked on the numbers, "no" where they do not hold.
+  auto claims = nlohmann::json::parse(json)["claims"];
+  ASSERT_EQ(claims.size(), 3u);
+  EXPECT_TRUE(claims[0]["holds"].get<bool>());
+  EXPECT_FALSE(claims[1]["holds"].get<bool>());  // x > x never holds
+  EXPECT_TRUE(claims[2]["holds"].get<bool>());
+  std::ifstream md_in(dir.file("report/report.md"));
+  std::string md((std::istreambuf_iterator<char>(md_in)), {});
+  EXPECT_NE(md.find("The paper's claims on our data"), std::string::npos) << md;
+  EXPECT_NE(md.find("| strictly more | diversity plain:"), std::string::npos) << md;
+  EXPECT_NE(md.find("**no**"), std::string::npos) << md;
+  mojo::test::writeFile(dir.file("badclaim.json"),
+                        "{\"dataset\": \"" + dir.file("demo.npz") +
+                            "\", \"split\": \"train\", \"samples\": 2, \"runs\": [{\"name\": "
+                            "\"plain\", \"model\": \"" +
+                            model +
+                            "\"}], \"claims\": [{\"claim\": \"c\", \"kind\": \"less\", "
+                            "\"metric\": \"nonsense\", \"a\": \"plain\", \"b\": \"plain\"}]}");
+  auto bc = run("eval " + dir.file("badclaim.json") + " --windows 1 --out " + dir.file("r3"));
+  EXPECT_EQ(bc.exit_code, 2);
+  EXPECT_NE(bc.output.find("no nonsense"), std::string::npos) << bc.output;
   mojo::test::writeFile(dir.file("bad.json"), "{\"dataset\": \"x\", \"runz\": []}");
   auto bad = run("eval " + dir.file("bad.json") + " --out " + dir.file("r2"));
   EXPECT_EQ(bad.exit_code, 2);

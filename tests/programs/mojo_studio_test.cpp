@@ -54,6 +54,24 @@ TEST(MojoStudioHeadless, BadFileIsLoggedAndTheAppKeepsRunning) {
   EXPECT_TRUE(fs::exists(dir.file("shot.png")));
 }
 
+TEST(MojoStudioWindow, OpensAGlfwWindowUnderXvfbPredictsAndQuits) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "xvfb-run is not installed (Debian xvfb): the window test did not run";
+  mojo::test::TempDir dir;
+  auto r = runCommand("xvfb-run -a -s '-screen 0 1280x800x24' " + std::string(MOJO_STUDIO_BINARY) +
+                      " --quit-after 6 --samples 5 --frame 40 --play --no-save --settings " +
+                      dir.file("s.json") + " --log " + dir.file("log.txt") + " --screenshot " +
+                      dir.file("w.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto log = mojo::engine::readFile(dir.file("log.txt"));
+  ASSERT_TRUE(log.ok()) << r.output;
+  EXPECT_NE(log->find("5 futures in"), std::string::npos) << *log;
+  EXPECT_NE(log->find("first future on screen"), std::string::npos) << *log;
+  EXPECT_NE(log->find("fps on average"), std::string::npos) << *log;
+  EXPECT_EQ(log->find("error: "), std::string::npos) << *log;
+  EXPECT_TRUE(fs::exists(dir.file("w.png")));
+}
+
 TEST(MojoStudioHeadless, InvalidOptionsExitWithAMessage) {
   auto r = studio("--headless --samples 99");
   EXPECT_EQ(r.exit_code, 2);
