@@ -18,7 +18,7 @@ string(APPEND _embedded "const char* embeddedShader(const char* name) {\n  for (
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp CONTENT "${_embedded}")
 
 add_library(mojo_render STATIC gl_functions.cpp camera.cpp renderer.cpp headless_context.cpp
-            image_file.cpp imgui_renderer.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+            image_file.cpp imgui_renderer.cpp shader_program.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 target_include_directories(mojo_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mojo_render PUBLIC mojo_engine PkgConfig::IMGUI
                       PRIVATE PkgConfig::OSMESA PkgConfig::OIIO glm::glm nlohmann_json::nlohmann_json

@@ -4,40 +4,17 @@
 
 #include <cstddef>
 
-#include "app/render/embedded_shaders.h"
+#include "app/render/shader_program.h"
 
 namespace mojo::app {
 
 engine::Expected<std::unique_ptr<ImGuiRenderer>> ImGuiRenderer::create(const GlFunctions& gl) {
   std::unique_ptr<ImGuiRenderer> r(new ImGuiRenderer(gl));
-  auto compile = [&](GLenum type, const char* name) -> engine::Expected<GLuint> {
-    const char* src = embeddedShader(name);
-    if (!src) return engine::Error(std::string("shader ") + name + " was not embedded");
-    GLuint s = gl.CreateShader(type);
-    gl.ShaderSource(s, 1, &src, nullptr);
-    gl.CompileShader(s);
-    GLint ok = 0;
-    gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-      char log[2048] = {0};
-      gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
-      return engine::Error(std::string("shaders/") + name + ": " + log);
-    }
-    return s;
-  };
-  MOJO_ASSIGN_OR_RETURN(GLuint vs, compile(GL_VERTEX_SHADER, "overlay.vert"));
-  MOJO_ASSIGN_OR_RETURN(GLuint fs, compile(GL_FRAGMENT_SHADER, "overlay.frag"));
-  r->program_ = gl.CreateProgram();
-  gl.AttachShader(r->program_, vs);
-  gl.AttachShader(r->program_, fs);
-  gl.LinkProgram(r->program_);
-  gl.DeleteShader(vs);
-  gl.DeleteShader(fs);
-  GLint ok = 0;
-  gl.GetProgramiv(r->program_, GL_LINK_STATUS, &ok);
-  if (!ok) return engine::Error("linking the overlay shaders failed");
-  r->u_projection_ = gl.GetUniformLocation(r->program_, "uProjection");
-  r->u_texture_ = gl.GetUniformLocation(r->program_, "uTexture");
+  MOJO_ASSIGN_OR_RETURN(auto program, linkShaderProgram(gl, "overlay.vert", "overlay.frag",
+                                                        {"uProjection", "uTexture"}));
+  r->program_ = program.id;
+  r->u_projection_ = program.uniforms["uProjection"];
+  r->u_texture_ = program.uniforms["uTexture"];
   gl.GenVertexArrays(1, &r->vao_);
   gl.BindVertexArray(r->vao_);
   gl.GenBuffers(1, &r->vbo_);

@@ -6,18 +6,13 @@
 #include <cmath>
 #include <map>
 
-#include "app/render/embedded_shaders.h"
+#include "app/render/shader_program.h"
 
 namespace mojo::app {
 namespace {
 
 constexpr int kMaxJoints = 64;
 constexpr int kMaxShadows = 64;
-
-struct Program {
-  GLuint id = 0;
-  std::map<std::string, GLint> uniforms;
-};
 
 struct MeshBuffers {
   GLuint vao = 0, vbo_pos = 0, vbo_nrm = 0, vbo_jnt = 0, vbo_wgt = 0, ibo = 0;
@@ -67,7 +62,7 @@ void icosphere(std::vector<float>* pos, std::vector<std::uint32_t>* idx) {
 }  // namespace
 
 struct Renderer::Impl {
-  Program body, sphere, line, ground, overlay;
+  ShaderProgram body, sphere, line, ground, overlay;
   std::vector<MeshBuffers> meshes;
   GLuint sphere_vao = 0, sphere_vbo = 0, sphere_ibo = 0, sphere_instances = 0;
   GLsizei sphere_index_count = 0;
@@ -83,7 +78,8 @@ Renderer::Renderer(const GlFunctions& gl) : gl_(gl), impl_(std::make_unique<Impl
 Renderer::~Renderer() {
   removeBodyMeshes();
   const GlFunctions& gl = gl_;
-  for (Program* p : {&impl_->body, &impl_->sphere, &impl_->line, &impl_->ground, &impl_->overlay})
+  for (ShaderProgram* p :
+       {&impl_->body, &impl_->sphere, &impl_->line, &impl_->ground, &impl_->overlay})
     if (p->id) gl.DeleteProgram(p->id);
   GLuint vaos[] = {impl_->sphere_vao, impl_->line_vao, impl_->ground_vao, impl_->text_vao};
   GLuint bufs[] = {impl_->sphere_vbo, impl_->sphere_ibo, impl_->sphere_instances,
@@ -93,66 +89,20 @@ Renderer::~Renderer() {
   if (impl_->font_texture) gl.DeleteTextures(1, &impl_->font_texture);
 }
 
-namespace {
-
-engine::Expected<GLuint> compile(const GlFunctions& gl, GLenum type, const char* name) {
-  const char* src = embeddedShader(name);
-  if (!src) return engine::Error(std::string("shader ") + name + " was not embedded");
-  GLuint s = gl.CreateShader(type);
-  gl.ShaderSource(s, 1, &src, nullptr);
-  gl.CompileShader(s);
-  GLint ok = 0;
-  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {0};
-    gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
-    gl.DeleteShader(s);
-    return engine::Error(std::string("shaders/") + name + ": " + log);
-  }
-  return s;
-}
-
-engine::Expected<Program> link(const GlFunctions& gl, const char* vs, const char* fs,
-                               std::initializer_list<const char*> uniforms) {
-  MOJO_ASSIGN_OR_RETURN(GLuint v, compile(gl, GL_VERTEX_SHADER, vs));
-  auto f = compile(gl, GL_FRAGMENT_SHADER, fs);
-  if (!f.ok()) {
-    gl.DeleteShader(v);
-    return f.error();
-  }
-  Program p;
-  p.id = gl.CreateProgram();
-  gl.AttachShader(p.id, v);
-  gl.AttachShader(p.id, *f);
-  gl.LinkProgram(p.id);
-  gl.DeleteShader(v);
-  gl.DeleteShader(*f);
-  GLint ok = 0;
-  gl.GetProgramiv(p.id, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {0};
-    gl.GetProgramInfoLog(p.id, sizeof log, nullptr, log);
-    gl.DeleteProgram(p.id);
-    return engine::Error(std::string("linking ") + vs + " + " + fs + ": " + log);
-  }
-  for (const char* u : uniforms) p.uniforms[u] = gl.GetUniformLocation(p.id, u);
-  return p;
-}
-
-}  // namespace
-
 engine::Expected<std::unique_ptr<Renderer>> Renderer::create(const GlFunctions& gl) {
   std::unique_ptr<Renderer> r(new Renderer(gl));
   Impl& m = *r->impl_;
+  MOJO_ASSIGN_OR_RETURN(m.body, linkShaderProgram(gl, "body.vert", "body.frag",
+                                                  {"uBones", "uViewProj", "uColor", "uEye"}));
+  MOJO_ASSIGN_OR_RETURN(m.sphere,
+                        linkShaderProgram(gl, "sphere.vert", "sphere.frag", {"uViewProj", "uEye"}));
+  MOJO_ASSIGN_OR_RETURN(m.line, linkShaderProgram(gl, "line.vert", "line.frag", {"uViewProj"}));
   MOJO_ASSIGN_OR_RETURN(
-      m.body, link(gl, "body.vert", "body.frag", {"uBones", "uViewProj", "uColor", "uEye"}));
-  MOJO_ASSIGN_OR_RETURN(m.sphere, link(gl, "sphere.vert", "sphere.frag", {"uViewProj", "uEye"}));
-  MOJO_ASSIGN_OR_RETURN(m.line, link(gl, "line.vert", "line.frag", {"uViewProj"}));
-  MOJO_ASSIGN_OR_RETURN(m.ground, link(gl, "ground.vert", "ground.frag",
-                                       {"uViewProj", "uCenter", "uExtent", "uSpacing",
-                                        "uFloorColor", "uLineColor", "uShadows", "uShadowCount"}));
-  MOJO_ASSIGN_OR_RETURN(m.overlay,
-                        link(gl, "overlay.vert", "overlay.frag", {"uProjection", "uTexture"}));
+      m.ground, linkShaderProgram(gl, "ground.vert", "ground.frag",
+                                  {"uViewProj", "uCenter", "uExtent", "uSpacing", "uFloorColor",
+                                   "uLineColor", "uShadows", "uShadowCount"}));
+  MOJO_ASSIGN_OR_RETURN(m.overlay, linkShaderProgram(gl, "overlay.vert", "overlay.frag",
+                                                     {"uProjection", "uTexture"}));
   // Sphere: static unit mesh + per-instance (centre, radius) and colour.
   std::vector<float> pos;
   std::vector<std::uint32_t> idx;

@@ -113,6 +113,23 @@ Skeleton addSkeleton(tinygltf::Model* m, const BodyModel& model, const SkinnedMe
   return s;
 }
 
+// One sampled channel: `values` ([frames * width] floats) at the times of `time_accessor`.
+void addSampledChannel(tinygltf::Model* m, tinygltf::Animation* anim, int time_accessor,
+                       const std::vector<float>& values, int type, std::size_t frames, int node,
+                       const char* path) {
+  const int view = addView(m, values.data(), values.size() * sizeof(float));
+  tinygltf::AnimationSampler smp;
+  smp.input = time_accessor;
+  smp.output = addAccessor(m, view, TINYGLTF_COMPONENT_TYPE_FLOAT, type, frames);
+  smp.interpolation = "LINEAR";
+  anim->samplers.push_back(smp);
+  tinygltf::AnimationChannel ch;
+  ch.sampler = static_cast<int>(anim->samplers.size() - 1);
+  ch.target_node = node;
+  ch.target_path = path;
+  anim->channels.push_back(ch);
+}
+
 // One animation's channels for a skeleton: rotations of every joint, translation of the root.
 void addChannels(tinygltf::Model* m, tinygltf::Animation* anim, const BodyModel& model,
                  const SkinnedMesh& mesh, const Skeleton& s, const std::vector<BodyPose>& frames,
@@ -127,37 +144,16 @@ void addChannels(tinygltf::Model* m, tinygltf::Animation* anim, const BodyModel&
       q[4 * f] = float(r.x()), q[4 * f + 1] = float(r.y()), q[4 * f + 2] = float(r.z()),
             q[4 * f + 3] = float(r.w());
     }
-    const int view = addView(m, q.data(), q.size() * sizeof(float));
-    const int acc = addAccessor(m, view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, F);
-    tinygltf::AnimationSampler smp;
-    smp.input = time_accessor;
-    smp.output = acc;
-    smp.interpolation = "LINEAR";
-    anim->samplers.push_back(smp);
-    tinygltf::AnimationChannel ch;
-    ch.sampler = static_cast<int>(anim->samplers.size() - 1);
-    ch.target_node = s.joint_nodes[j];
-    ch.target_path = "rotation";
-    anim->channels.push_back(ch);
+    addSampledChannel(m, anim, time_accessor, q, TINYGLTF_TYPE_VEC4, F, s.joint_nodes[j],
+                      "rotation");
   }
   std::vector<float> t(3 * F);
-  const int root = 0;
   for (std::size_t f = 0; f < F; ++f) {
-    const Eigen::Vector3d p = mesh.rest_joints[root] + frames[f].translation + offset;
+    const Eigen::Vector3d p = mesh.rest_joints[0] + frames[f].translation + offset;
     t[3 * f] = float(p[0]), t[3 * f + 1] = float(p[1]), t[3 * f + 2] = float(p[2]);
   }
-  const int view = addView(m, t.data(), t.size() * sizeof(float));
-  const int acc = addAccessor(m, view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, F);
-  tinygltf::AnimationSampler smp;
-  smp.input = time_accessor;
-  smp.output = acc;
-  smp.interpolation = "LINEAR";
-  anim->samplers.push_back(smp);
-  tinygltf::AnimationChannel ch;
-  ch.sampler = static_cast<int>(anim->samplers.size() - 1);
-  ch.target_node = s.joint_nodes[root];
-  ch.target_path = "translation";
-  anim->channels.push_back(ch);
+  addSampledChannel(m, anim, time_accessor, t, TINYGLTF_TYPE_VEC3, F, s.joint_nodes[0],
+                    "translation");
 }
 
 int addTimes(tinygltf::Model* m, std::size_t frames, double fps) {
