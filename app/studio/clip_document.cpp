@@ -5,16 +5,9 @@
 #include <cstdio>
 
 #include "engine/fit/clip_windows.h"
-#include "engine/io/npz.h"
 #include "engine/motion/canonical_frame.h"
 
 namespace mojo::app {
-
-bool isDatasetFile(const std::string& path) {
-  if (path.size() < 4 || path.substr(path.size() - 4) != ".npz") return false;
-  auto npz = engine::NpzFile::read(path);
-  return npz.ok() && npz->has("meta") && npz->has("window_start");
-}
 
 int ClipDocument::markers() const {
   return static_cast<int>(data.layouts[layout_index].markers.size());
@@ -69,8 +62,17 @@ engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
   doc->path = path;
   const auto& info = model.info();
   char line[512];
-  if (isDatasetFile(path)) {
-    MOJO_ASSIGN_OR_RETURN(doc->data, engine::readMotionDataset(path));
+  // A .npz is a prepared dataset when it reads as one (read once); otherwise an AMASS clip.
+  std::string dataset_error;
+  bool is_dataset = false;
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".npz") {
+    auto read = engine::readMotionDataset(path);
+    if (read.ok())
+      doc->data = std::move(*read), is_dataset = true;
+    else
+      dataset_error = read.error().message();
+  }
+  if (is_dataset) {
     doc->from_dataset = true;
     if (!doc->data.body_model_hash.empty() && doc->data.body_model_hash != model.body_hash)
       return engine::Error(path + ": the dataset was made with another body model (" +
@@ -85,7 +87,11 @@ engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
     in.layouts = {&model.layout};
     engine::PrepareOptions o = options;
     o.fps = info.fps, o.past_frames = info.past_frames, o.future_frames = info.future_frames;
-    MOJO_ASSIGN_OR_RETURN(doc->data, engine::prepareClipWindows(path, in, o, progress, cancel));
+    auto windows = engine::prepareClipWindows(path, in, o, progress, cancel);
+    if (!windows.ok() && !dataset_error.empty())
+      return engine::Error(windows.error().message() + " (as a dataset: " + dataset_error + ")");
+    if (!windows.ok()) return windows.error();
+    doc->data = std::move(*windows);
     const auto& c = doc->data.clips[0];
     std::snprintf(line, sizeof line,
                   "%s: %d frames at %g fps (%d source frames), retargeted with %.1f mm mean joint "

@@ -46,7 +46,4 @@ struct ClipDocument {
       const std::atomic<bool>* cancel = nullptr);
 };
 
-// True for a file that holds a prepared dataset (mojo prepare's npz with a "meta" member).
-bool isDatasetFile(const std::string& path);
-
 }  // namespace mojo::app

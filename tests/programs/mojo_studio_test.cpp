@@ -105,6 +105,18 @@ TEST(MojoRender, ImageFilmstripSequenceAndErrors) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir.file("seq/frame_0000.png")));
   EXPECT_TRUE(fs::exists(dir.file("seq/frame_0019.png")));  // 60 frames at 15 fps -> 4 s at 5 fps
+  // Video: an .mp4 with ffmpeg; without it a clear message and the frames are kept.
+  r = run("render " + kDemo + " --samples 1 --video --fps 5 --width 64 --height 48 --out " +
+          dir.file("v.mp4"));
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir.file("v.mp4")));
+  } else {
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("ffmpeg is not installed"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir.file("v.mp4.frames/frame_0000.png")));
+    EXPECT_FALSE(fs::exists(dir.file("v.mp4")));
+  }
   r = run("render " + dir.file("missing.bvh") + " --out " + dir.file("m.png"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("missing.bvh"), std::string::npos) << r.output;
