@@ -6,6 +6,7 @@
 
 #include "engine/fit/clip_windows.h"
 #include "engine/motion/canonical_frame.h"
+#include "engine/motion/clip_loader.h"
 
 namespace mojo::app {
 
@@ -93,10 +94,17 @@ engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
     if (!windows.ok()) return windows.error();
     doc->data = std::move(*windows);
     const auto& c = doc->data.clips[0];
+    // The source's skeleton and units (skeleton formats; AMASS clips have a body instead).
+    std::string source = std::to_string(c.source_frames) + " source frames at " +
+                         std::to_string(c.source_fps).substr(0, 5) + " fps";
+    if (auto loaded = engine::loadClip(path); loaded.ok()) {
+      source += ", " + std::to_string(loaded->clip.skeleton.numArticulated()) + " joints, " +
+                loaded->clip.source.units;
+    }
     std::snprintf(line, sizeof line,
-                  "%s: %d frames at %g fps (%d source frames), retargeted with %.1f mm mean joint "
-                  "error, %d prediction start frames (%d to %d)",
-                  path.c_str(), c.frames, doc->data.fps, c.source_frames, 1e3 * c.mean_error,
+                  "%s: %d frames at %g fps (%s), retargeted with %.1f mm mean joint error, %d "
+                  "prediction start frames (%d to %d)",
+                  path.c_str(), c.frames, doc->data.fps, source.c_str(), 1e3 * c.mean_error,
                   doc->numWindows(), doc->predictionStart(0),
                   doc->predictionStart(doc->numWindows() - 1));
   }

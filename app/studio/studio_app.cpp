@@ -255,6 +255,20 @@ void StudioApp::registerCommands() {
   add(
       "samples.all", "Samples", "Show all samples", "", {{GLFW_KEY_0, 0}}, [this] { s_.solo = 0; },
       [this] { return s_.solo == 0; });
+  add(
+      "samples.predict_here", "Samples", "Predict from the cursor",
+      "the frame at the play head becomes the last observed frame", {{GLFW_KEY_ENTER, 0}},
+      [this] {
+        if (!document_ || document_->from_dataset) return;
+        const int P = document_->pastFrames();
+        s_.start_frame = document_->predictionStart(window_index_) +
+                         static_cast<int>(std::lround(s_.frame)) - (P - 1);
+        window_index_ = document_->windowForStart(s_.start_frame);
+        s_.start_frame = document_->predictionStart(window_index_);
+        s_.frame = P - 1;
+        meshes_dirty_ = true;
+      },
+      {}, [this] { return document_ && !document_->from_dataset; });
   add("samples.reseed", "Samples", "New seed", "predict again with the next seed",
       {{GLFW_KEY_N, 0}}, [this] { ++s_.seed; });
   add(
