@@ -30,7 +30,10 @@ const char* kUsage =
     "  --tile WxH                      filmstrip tile size in pixels [240x320]\n"
     "  --sequence                      PNG frames frame_0000.png ... into the --out folder\n"
     "  --video                         an .mp4 (ffmpeg)\n"
-    "  --fps F                         frames per second of sequences and videos [30]\n\n"
+    "  --fps F                         frames per second of sequences and videos [30]\n"
+    "  --turntable S                   with --sequence/--video: orbit the camera once in S "
+    "seconds\n"
+    "                                  around the shown frame (--frame)\n\n"
     "settings flags (the Studio's):\n";
 
 }  // namespace
@@ -71,6 +74,9 @@ int runRenderCommand(const std::vector<std::string>& args) {
       if (!value(&v) || std::sscanf(v.c_str(), "%dx%d", &w, &h) != 2)
         return fail("--tile: expected WxH in pixels, e.g. 240x320", 2);
       job.tile_width = w, job.tile_height = h;
+    } else if (a == "--turntable") {
+      if (!value(&v)) return fail("--turntable needs seconds", 2);
+      job.turntable_seconds = std::atof(v.c_str());
     } else if (a == "--fps") {
       if (!value(&v)) return fail("--fps needs a number", 2);
       job.sequence_fps = std::atof(v.c_str());

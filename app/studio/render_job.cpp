@@ -22,14 +22,16 @@ double since(clock_type::time_point t) {
 
 engine::Status RenderJob::validate() const {
   MOJO_RETURN_IF_ERROR(settings.validate());
-  if (settings.clip.empty()) return engine::Error("render: no clip (--clip FILE)");
-  if (out.empty()) return engine::Error("render: no output (--out FILE)");
-  if (filmstrip_poses < 1 || filmstrip_poses > 24)
-    return engine::Error("render: --poses expected 1 to 24");
+  if (settings.clip.empty()) return engine::Error("no clip (--clip FILE)");
+  if (out.empty()) return engine::Error("no output (--out FILE)");
+  if (filmstrip_poses < 1 || filmstrip_poses > 24) return engine::Error("--poses expected 1 to 24");
   if (tile_width < 32 || tile_height < 32 || tile_width > 2048 || tile_height > 2048)
-    return engine::Error("render: tile size expected 32 to 2048 pixels");
-  if (!(sequence_fps >= 1 && sequence_fps <= 120))
-    return engine::Error("render: --fps expected 1 to 120");
+    return engine::Error("tile size expected 32 to 2048 pixels");
+  if (!(sequence_fps >= 1 && sequence_fps <= 120)) return engine::Error("--fps expected 1 to 120");
+  if (!(turntable_seconds >= 0 && turntable_seconds <= 120))
+    return engine::Error("--turntable expected 0 to 120 seconds");
+  if (turntable_seconds > 0 && output != RenderOutput::kSequence && output != RenderOutput::kVideo)
+    return engine::Error("--turntable needs --sequence or --video");
   return engine::Status();
 }
 
@@ -198,8 +200,17 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
       }
       RenderState seq_state = state;
       seq_state.settings = &seq;
+      // A turntable holds the shown frame and turns the camera once about its target.
+      const bool turntable = job.turntable_seconds > 0;
+      const int turn_frames =
+          static_cast<int>(std::lround(job.turntable_seconds * job.sequence_fps));
+      const float yaw0 = seq.camera.yaw_degrees;
       int n = 0;
-      for (double f = 0; f <= T - 1 + 1e-9; f += step, ++n) {
+      for (double f = 0; turntable ? n < turn_frames : f <= T - 1 + 1e-9; f += step, ++n) {
+        if (turntable) {
+          f = s.frame;
+          seq.camera.yaw_degrees = yaw0 + 360.0f * float(n) / float(turn_frames);
+        }
         MOJO_ASSIGN_OR_RETURN(auto img,
                               renderStateImage(renderer.get(), seq_state, f, s.width, s.height));
         char name[64];

@@ -24,6 +24,7 @@ struct RenderJob {
   int filmstrip_poses = 6;  // columns of a filmstrip, spread over the prediction
   int tile_width = 240, tile_height = 320;  // filmstrip tile size, pixels
   double sequence_fps = 30;                 // display frames per second of sequences and videos
+  double turntable_seconds = 0;  // > 0: sequences and videos orbit the camera once at --frame
   engine::Status validate() const;
 };
 

@@ -105,6 +105,15 @@ TEST(MojoRender, ImageFilmstripSequenceAndErrors) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir.file("seq/frame_0000.png")));
   EXPECT_TRUE(fs::exists(dir.file("seq/frame_0019.png")));  // 60 frames at 15 fps -> 4 s at 5 fps
+  // A turntable: 2 s at 5 fps = 10 frames around the shown frame.
+  r = run("render " + kDemo +
+          " --samples 1 --sequence --turntable 2 --fps 5 --frame 50 --width 64 "
+          "--height 48 --out " +
+          dir.file("tt"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir.file("tt/frame_0009.png")));
+  EXPECT_FALSE(fs::exists(dir.file("tt/frame_0010.png")));
+  EXPECT_EQ(run("render " + kDemo + " --turntable 2 --out " + dir.file("t.png")).exit_code, 2);
   // Video: an .mp4 with ffmpeg; without it a clear message and the frames are kept.
   r = run("render " + kDemo + " --samples 1 --video --fps 5 --width 64 --height 48 --out " +
           dir.file("v.mp4"));
