@@ -93,7 +93,8 @@ engine::Expected<std::unique_ptr<Renderer>> Renderer::create(const GlFunctions& 
   std::unique_ptr<Renderer> r(new Renderer(gl));
   Impl& m = *r->impl_;
   MOJO_ASSIGN_OR_RETURN(m.body, linkShaderProgram(gl, "body.vert", "body.frag",
-                                                  {"uBones", "uViewProj", "uColor", "uEye"}));
+                                                  {"uBones", "uTruthBones", "uErrorMap",
+                                                   "uViewProj", "uColor", "uEye"}));
   MOJO_ASSIGN_OR_RETURN(m.sphere,
                         linkShaderProgram(gl, "sphere.vert", "sphere.frag", {"uViewProj", "uEye"}));
   MOJO_ASSIGN_OR_RETURN(m.line, linkShaderProgram(gl, "line.vert", "line.frag", {"uViewProj"}));
@@ -295,6 +296,10 @@ RenderStats Renderer::render(const Scene& scene, int width, int height) {
   auto drawBody = [&](const BodyInstance& b) {
     const MeshBuffers& mb = m.meshes[b.mesh];
     gl.Uniform4fv(m.body.uniforms["uBones"], 3 * mb.joints, b.bones.data());
+    const bool error_map = b.truth_bones.size() == b.bones.size();
+    gl.Uniform1i(m.body.uniforms["uErrorMap"], error_map ? 1 : 0);
+    if (error_map)
+      gl.Uniform4fv(m.body.uniforms["uTruthBones"], 3 * mb.joints, b.truth_bones.data());
     gl.Uniform4fv(m.body.uniforms["uColor"], 1, b.color.data());
     gl.BindVertexArray(mb.vao);
     gl.DrawElements(GL_TRIANGLES, mb.index_count, GL_UNSIGNED_INT, nullptr);

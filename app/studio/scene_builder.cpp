@@ -87,13 +87,23 @@ Vec3 offsetFor(const StudioSettings& s, const Placement& pl, int slot, int slots
 }
 
 void addBody(Scene* scene, Box* box, const engine::BodyModel& body, int mesh,
-             const engine::BodyPose& pose, const Vec3& offset, Rgba color, bool shadow) {
+             const engine::BodyPose& pose, const Vec3& offset, Rgba color, bool shadow,
+             const engine::BodyPose* truth = nullptr) {
+  const Eigen::Vector3d shift(offset[0], offset[1], offset[2]);
   engine::BodyPose p = pose;
-  p.translation += Eigen::Vector3d(offset[0], offset[1], offset[2]);
+  p.translation += shift;
   BodyInstance b;
   b.mesh = mesh;
   b.bones = engine::skinningTransforms(body, p);
   b.color = color;
+  if (truth) {
+    // The error colour map of a body: each vertex's distance to the same vertex in the ground
+    // truth's pose placed at this body's pelvis (pose error; the markers show the global error).
+    engine::BodyPose t = *truth;
+    t.translation = p.translation;
+    t.betas = pose.betas;
+    b.truth_bones = engine::skinningTransforms(body, t);
+  }
   scene->bodies.push_back(std::move(b));
   const auto g = engine::jointWorldTransforms(body, p);
   for (const auto& t : g)
@@ -275,8 +285,12 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
                 interpolate(predictedPose(*r, k, i0), predictedPose(*r, k, i1), i1 > i0 ? t : 0.0);
           }
         }
-        if (s.show_body && bodies)
-          addBody(&scene, &box, body, in.prediction_mesh, pose, off, col, true);
+        if (s.show_body && bodies) {
+          const bool error_map = s.error_colors && frame >= P;
+          const engine::BodyPose truth = error_map ? truthPose(frame) : engine::BodyPose();
+          addBody(&scene, &box, body, in.prediction_mesh, pose, off, col, true,
+                  error_map ? &truth : nullptr);
+        }
         if (s.show_skeleton && bodies) {
           Rgba c = col;
           c[0] *= 0.6f, c[1] *= 0.6f, c[2] *= 0.6f, c[3] = 1;
