@@ -82,6 +82,8 @@ std::string CommandRegistry::shortcutText(const Shortcut& s) {
     default:
       break;
   }
+  if (s.key >= GLFW_KEY_KP_0 && s.key <= GLFW_KEY_KP_9)
+    return t + "Keypad " + std::to_string(s.key - GLFW_KEY_KP_0);
   if (s.key >= GLFW_KEY_F1 && s.key <= GLFW_KEY_F12)
     return t + "F" + std::to_string(s.key - GLFW_KEY_F1 + 1);
   if ((s.key >= GLFW_KEY_A && s.key <= GLFW_KEY_Z) || (s.key >= GLFW_KEY_0 && s.key <= GLFW_KEY_9))

@@ -77,6 +77,7 @@ TEST(StudioCommands, NoShortcutIsBoundTwiceAndTheKeyboardMapIsComplete) {
   EXPECT_EQ(bound(GLFW_KEY_E, kModCtrl), "file.export");
   EXPECT_EQ(bound(GLFW_KEY_Q, kModCtrl), "file.quit");
   const std::string help = reg.helpText();
+  EXPECT_EQ(help.find("key "), std::string::npos) << help;  // every key has a name
   EXPECT_NE(help.find("Ctrl+E"), std::string::npos);
   EXPECT_NE(help.find("PageDown"), std::string::npos);
   // Dispatch runs the bound command; toggles report their state.
@@ -99,6 +100,7 @@ TEST(CommandRegistry, ConflictsAreFound) {
   EXPECT_EQ(r.conflicts()[0].first, "a");
   EXPECT_EQ(CommandRegistry::shortcutText(Shortcut{GLFW_KEY_E, kModCtrl | kModShift}),
             "Ctrl+Shift+E");
+  EXPECT_EQ(CommandRegistry::shortcutText(Shortcut{GLFW_KEY_KP_3, 0}), "Keypad 3");
 }
 
 TEST(HistoryEditor, UndoRedoMergesSliderDrags) {
