@@ -77,6 +77,10 @@ std::string CommandRegistry::shortcutText(const Shortcut& s) {
       return t + "-";
     case GLFW_KEY_EQUAL:
       return t + "=";
+    case GLFW_KEY_ENTER:
+      return t + "Enter";
+    case GLFW_KEY_TAB:
+      return t + "Tab";
     case GLFW_KEY_ESCAPE:
       return t + "Esc";
     default:
