@@ -272,8 +272,12 @@ int runEvalCommand(const std::vector<std::string>& args) {
         rel = "within " + std::to_string(int(std::lround(100 * tol))) + " % of";
       else if (kind == "at_most")
         holds = va <= factor * vb, rel = "<= " + std::to_string(factor).substr(0, 4) + " x";
+      else if (kind == "within_abs")
+        holds = std::fabs(va - vb) <= tol,
+        rel = "within " + std::to_string(tol).substr(0, 6) + " of";
       else
-        return fail("claim \"" + text + "\": kind must be greater, less, within or at_most", 2);
+        return fail(
+            "claim \"" + text + "\": kind must be greater, less, within, within_abs or at_most", 2);
       char line[512];
       std::snprintf(line, sizeof line, "| %s | %s %s: %.4g %s %s %.4g | %s |\n", text.c_str(),
                     metric.c_str(), a.c_str(), va, rel.c_str(), b.c_str(), vb,
