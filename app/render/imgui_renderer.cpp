@@ -8,6 +8,17 @@
 
 namespace mojo::app {
 
+void setImDrawVertAttributes(const GlFunctions& gl) {
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), nullptr);
+  gl.EnableVertexAttribArray(1);
+  gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert),
+                         reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
+  gl.EnableVertexAttribArray(2);
+  gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ImDrawVert),
+                         reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+}
+
 engine::Expected<std::unique_ptr<ImGuiRenderer>> ImGuiRenderer::create(const GlFunctions& gl) {
   std::unique_ptr<ImGuiRenderer> r(new ImGuiRenderer(gl));
   MOJO_ASSIGN_OR_RETURN(auto program, linkShaderProgram(gl, "overlay.vert", "overlay.frag",
@@ -21,14 +32,7 @@ engine::Expected<std::unique_ptr<ImGuiRenderer>> ImGuiRenderer::create(const GlF
   gl.GenBuffers(1, &r->ibo_);
   gl.BindBuffer(GL_ARRAY_BUFFER, r->vbo_);
   gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo_);
-  gl.EnableVertexAttribArray(0);
-  gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), nullptr);
-  gl.EnableVertexAttribArray(1);
-  gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert),
-                         reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
-  gl.EnableVertexAttribArray(2);
-  gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ImDrawVert),
-                         reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+  setImDrawVertAttributes(gl);
   gl.BindVertexArray(0);
   r->rebuildFonts();
   ImGui::GetIO().BackendRendererName = "mojo_render (GlFunctions)";

@@ -12,6 +12,10 @@ struct ImDrawData;
 
 namespace mojo::app {
 
+// The overlay shader's vertex layout (position, uv, 8-bit colour) on the bound VAO and
+// GL_ARRAY_BUFFER: Dear ImGui's ImDrawVert, used by the UI and by the renderer's text overlays.
+void setImDrawVertAttributes(const GlFunctions& gl);
+
 class ImGuiRenderer {
  public:
   // Needs a current ImGui context; uploads its font atlas and sets io.Fonts->TexID.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "app/render/imgui_renderer.h"
 #include "app/render/shader_program.h"
 
 namespace mojo::app {
@@ -162,14 +163,7 @@ engine::Expected<std::unique_ptr<Renderer>> Renderer::create(const GlFunctions& 
   gl.BindVertexArray(m.text_vao);
   gl.GenBuffers(1, &m.text_vbo);
   gl.BindBuffer(GL_ARRAY_BUFFER, m.text_vbo);
-  gl.EnableVertexAttribArray(0);
-  gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), nullptr);
-  gl.EnableVertexAttribArray(1);
-  gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert),
-                         reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
-  gl.EnableVertexAttribArray(2);
-  gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ImDrawVert),
-                         reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+  setImDrawVertAttributes(gl);
   gl.BindVertexArray(0);
   if (GLenum e = gl.GetError(); e != GL_NO_ERROR)
     return engine::Error("OpenGL error " + std::to_string(e) + " while creating the renderer");

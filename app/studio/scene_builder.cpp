@@ -94,7 +94,8 @@ void addBody(Scene* scene, Box* box, const engine::BodyModel& body, int mesh,
   p.translation += shift;
   BodyInstance b;
   b.mesh = mesh;
-  b.bones = engine::skinningTransforms(body, p);
+  const auto g = engine::jointWorldTransforms(body, p);  // once: bones, box and shadow
+  b.bones = engine::skinningTransforms(g, body.restJoints(p.betas));
   b.color = color;
   if (truth) {
     // The error colour map of a body: each vertex's distance to the same vertex in the ground
@@ -105,7 +106,6 @@ void addBody(Scene* scene, Box* box, const engine::BodyModel& body, int mesh,
     b.truth_bones = engine::skinningTransforms(body, t);
   }
   scene->bodies.push_back(std::move(b));
-  const auto g = engine::jointWorldTransforms(body, p);
   for (const auto& t : g)
     box->add({float(t.translation()[0]), float(t.translation()[1]), float(t.translation()[2])},
              0.15f);
@@ -269,6 +269,8 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
       const int i0 = clampF(f0), i1 = clampF(f1);
       const bool bodies = r->hasBodies() && in.prediction_mesh >= 0;
       const float alpha = overlay && shown > 1 ? s.overlay_alpha : 1.0f;
+      const Eigen::Vector3d pelvis_rest =
+          s.trails && bodies ? body.restJoints(r->betas)[0] : Eigen::Vector3d::Zero();
       for (int n = 0; n < shown; ++n) {
         const int k = samples[n];
         const Vec3 off = overlay ? Vec3{0, 0, 0} : offsetFor(s, pl, n + 1, slots);
@@ -314,14 +316,16 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
         if (s.trails && bodies) {
           Rgba c = col;
           c[3] = 1;
+          // The pelvis on the floor: J_0(beta) + translation of each predicted frame.
+          auto pelvis = [&](int i) {
+            const float* t =
+                r->translations.data() + (static_cast<std::size_t>(k) * r->frames + i) * 3;
+            return Vec3{float(t[0] + pelvis_rest[0] + off[0]), 0.01f,
+                        float(t[2] + pelvis_rest[2] + off[2])};
+          };
           for (int i = 1; i <= i0; ++i) {
-            const auto a = predictedPose(*r, k, i - 1).translation,
-                       b = predictedPose(*r, k, i).translation;
-            const auto ja = body.restJoints(r->betas)[0];
-            scene.lines.push_back(
-                {{float(a[0] + ja[0] + off[0]), 0.01f, float(a[2] + ja[2] + off[2])}, c});
-            scene.lines.push_back(
-                {{float(b[0] + ja[0] + off[0]), 0.01f, float(b[2] + ja[2] + off[2])}, c});
+            scene.lines.push_back({pelvis(i - 1), c});
+            scene.lines.push_back({pelvis(i), c});
           }
         }
       }

@@ -15,6 +15,7 @@
 #include "app/studio/history_edit.h"
 #include "app/studio/prediction_worker.h"
 #include "app/studio/studio_settings.h"
+#include "engine/metrics/prediction_metrics.h"
 
 struct GLFWwindow;
 
@@ -115,6 +116,13 @@ class StudioApp {
   std::string hovered_marker_;
   std::vector<SphereInstance> last_spheres_;
   std::vector<std::string> sphere_labels_;
+
+  // The metrics readout, cached per prediction and window.
+  const model::PredictionResult* metrics_for_ = nullptr;
+  int metrics_window_ = -1;
+  bool metrics_valid_ = false;
+  engine::SampleSetMetrics metrics_;
+  std::vector<double> metrics_ade_, metrics_fde_;
 
   // Authoring: edits of the history poses with undo/redo.
   HistoryEditor editor_;

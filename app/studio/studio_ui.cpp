@@ -191,18 +191,27 @@ void StudioApp::drawUi(int width, int height) {
     }
     if (ImGui::CollapsingHeader("Metrics", ImGuiTreeNodeFlags_DefaultOpen) && prediction_ &&
         document_ && prediction_->frames_ready == prediction_->frames) {
-      const auto truth = document_->truth(window_index_);
+      // Computed once per prediction (K = 50: 1,225 sequence pairs), not every frame.
       const int K = prediction_->samples, F = prediction_->frames, D = prediction_->markers * 3;
-      if (static_cast<int>(truth.size()) == F * D) {
-        auto m =
-            engine::sampleSetMetrics(prediction_->marker_positions.data(), truth.data(), K, F, D);
+      if (metrics_for_ != prediction_.get() || metrics_window_ != window_index_) {
+        const auto truth = document_->truth(window_index_);
+        metrics_valid_ = static_cast<int>(truth.size()) == F * D;
+        if (metrics_valid_) {
+          metrics_ =
+              engine::sampleSetMetrics(prediction_->marker_positions.data(), truth.data(), K, F, D);
+          engine::perSampleErrors(prediction_->marker_positions.data(), truth.data(), K, F, D,
+                                  &metrics_ade_, &metrics_fde_);
+        }
+        metrics_for_ = prediction_.get(), metrics_window_ = window_index_;
+      }
+      if (metrics_valid_) {
+        const auto& m = metrics_;
+        const auto& ade = metrics_ade_;
+        const auto& fde = metrics_fde_;
         ImGui::Text("diversity %.3f   ADE %.3f   FDE %.3f", m.diversity, m.ade, m.fde);
         if (ImGui::IsItemHovered())
           ImGui::SetTooltip(
               "metres over all markers (mojo-method.md section 7); against the recorded future");
-        std::vector<double> ade, fde;
-        engine::perSampleErrors(prediction_->marker_positions.data(), truth.data(), K, F, D, &ade,
-                                &fde);
         if (ImGui::BeginTable("per sample", 4, ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg,
                               ImVec2(0, 140 * io.FontGlobalScale))) {
           ImGui::TableSetupColumn("sample");

@@ -75,9 +75,8 @@ std::vector<Eigen::Affine3d> jointWorldTransforms(const BodyModel& model, const 
   return g;
 }
 
-std::vector<float> skinningTransforms(const BodyModel& model, const BodyPose& pose) {
-  const auto g = jointWorldTransforms(model, pose);
-  const auto rest = model.restJoints(pose.betas);
+std::vector<float> skinningTransforms(const std::vector<Eigen::Affine3d>& g,
+                                      const std::vector<Eigen::Vector3d>& rest) {
   std::vector<float> out(12 * g.size());
   for (std::size_t j = 0; j < g.size(); ++j) {
     const Eigen::Matrix3d r = g[j].linear();
@@ -88,6 +87,10 @@ std::vector<float> skinningTransforms(const BodyModel& model, const BodyPose& po
     }
   }
   return out;
+}
+
+std::vector<float> skinningTransforms(const BodyModel& model, const BodyPose& pose) {
+  return skinningTransforms(jointWorldTransforms(model, pose), model.restJoints(pose.betas));
 }
 
 }  // namespace mojo::engine

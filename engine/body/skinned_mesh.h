@@ -32,4 +32,9 @@ std::vector<float> skinningTransforms(const BodyModel& model, const BodyPose& po
 // World transforms G_j (rotation and joint position, translation included) of a pose, [J].
 std::vector<Eigen::Affine3d> jointWorldTransforms(const BodyModel& model, const BodyPose& pose);
 
+// The same skinning transforms from world transforms already computed and the rest joints J(beta)
+// they were computed with (callers that need both avoid a second forward kinematics).
+std::vector<float> skinningTransforms(const std::vector<Eigen::Affine3d>& world,
+                                      const std::vector<Eigen::Vector3d>& rest_joints);
+
 }  // namespace mojo::engine
