@@ -2,11 +2,14 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "engine/fit/joint_fit.h"
 #include "engine/fit/marker_shape_fit.h"
+#include "engine/fit/rigid_alignment.h"
 #include "engine/motion/canonical_frame.h"
 #include "engine/util/thread_pool.h"
 #include "model/checkpoint.h"
@@ -20,7 +23,29 @@ struct Predictor::Impl {
   LoadedModel model;
   const engine::BodyModel* body = nullptr;
   engine::MarkerLayout layout;
+  // A joints model (representation "joints"): the projection fits the body to the 22 predicted
+  // joints (identity correspondence to the body's joints 0..21) instead of markers.
+  bool joints = false;
+  std::vector<engine::JointCorrespondence> pairs;
 };
+
+namespace {
+
+// One frame's projection: the fitted pose, the fitted body's points in the model's
+// representation (markers, or the 22 joints), its 22 joints, and the RMSE to the targets.
+struct FrameFit {
+  engine::BodyPose pose;
+  std::vector<Eigen::Vector3d> points, joints;  // model frame (Y up), metres
+  double rmse = 0;
+};
+
+double rmseOf(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]).squaredNorm();
+  return a.empty() ? 0.0 : std::sqrt(s / a.size());
+}
+
+}  // namespace
 
 Predictor::Predictor() : impl_(std::make_unique<Impl>()) {}
 Predictor::~Predictor() = default;
@@ -29,7 +54,13 @@ const ModelInfo& Predictor::info() const { return impl_->model.info; }
 engine::Expected<std::string> modelLayoutName(const std::string& model_path) {
   MOJO_ASSIGN_OR_RETURN(auto text, readModelMeta(model_path));
   auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.contains("layout") || !j["layout"].is_string())
+  if (!j.is_discarded() && j.value("representation", std::string()) == "joints")
+    return Error(model_path +
+                 ": a joints model (representation 'joints', for the Table 5 comparison); this "
+                 "needs a marker model (joints models are measured by mojo eval with "
+                 "\"measure\": \"joints\")");
+  if (j.is_discarded() || !j.contains("layout") || !j["layout"].is_string() ||
+      j["layout"].get<std::string>().empty())
     return Error(model_path + ": the model's metadata names no marker layout");
   return j["layout"].get<std::string>();
 }
@@ -51,17 +82,30 @@ engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& 
                                                              const engine::MarkerLayout& layout) {
   MOJO_ASSIGN_OR_RETURN(LoadedModel lm, loadTrainedModel(path));
   const ModelInfo& info = lm.info;
-  if (info.layout.empty() || info.representation != info.layout)
-    return Error(path + ": recursive projection needs a marker model; this one predicts '" +
+  const bool joints = info.representation == "joints";
+  if (!joints && (info.layout.empty() || info.representation != info.layout))
+    return Error(path +
+                 ": recursive projection needs a marker or a joints model; this one "
+                 "predicts '" +
                  info.representation + "'");
   if (!body_hash.empty() && !info.body_model_hash.empty() && body_hash != info.body_model_hash)
     return Error(path + ": trained on another body model (hash " + info.body_model_hash +
                  ", the given one is " + body_hash + ")");
-  if (layout.names != info.marker_names)
-    return Error(path + ": trained on the '" + info.layout + "' layout; the given layout '" +
-                 layout.name + "' has other markers");
-  MOJO_RETURN_IF_ERROR(layout.validateFor(body));
+  if (joints && info.dims != 66)
+    return Error(path + ": a joints model must predict 22 joints x 3, this one has " +
+                 std::to_string(info.dims) + " values per frame");
+  if (joints && body.numJoints() < 22)
+    return Error(path + ": a joints model needs a body model with the 22 SMPL body joints");
+  if (!joints) {
+    if (layout.names != info.marker_names)
+      return Error(path + ": trained on the '" + info.layout + "' layout; the given layout '" +
+                   layout.name + "' has other markers");
+    MOJO_RETURN_IF_ERROR(layout.validateFor(body));
+  }
   std::unique_ptr<Predictor> p(new Predictor());
+  p->impl_->joints = joints;
+  if (joints)
+    for (int j = 0; j < 22; ++j) p->impl_->pairs.push_back({j, j, 1.0});
   p->impl_->model = std::move(lm);
   p->impl_->body = &body;
   p->impl_->layout = layout;
@@ -107,29 +151,79 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
     }
     observed.push_back(frame);
   }
-  engine::BodyPose last_pose;
   const bool fitting_on = o.projection || o.fit_unprojected;
+  const bool joints_model = impl_->joints;
+  engine::JointFitOptions joint_fit;  // joints models: per-frame fits with the shape fixed
+  joint_fit.fit_shape = false;
+  // One frame's fit to `targets` (model frame) from `init` (which carries the shape).
+  auto fitFrame = [&](const std::vector<Eigen::Vector3d>& targets,
+                      const engine::BodyPose& init) -> engine::Expected<FrameFit> {
+    FrameFit ff;
+    if (joints_model) {
+      MOJO_ASSIGN_OR_RETURN(auto fit,
+                            engine::fitJointsFrame(body, impl_->pairs, targets, init, joint_fit));
+      ff.pose = std::move(fit.poses.front());
+    } else {
+      MOJO_ASSIGN_OR_RETURN(auto fit, engine::fitMarkers(body, layout, targets, init, o.fit));
+      ff.pose = std::move(fit.pose);
+    }
+    MOJO_ASSIGN_OR_RETURN(auto out, body.evaluateSubset(ff.pose, joints_model ? std::vector<int>{}
+                                                                              : layout.vertex_ids));
+    ff.joints.assign(out.joints.begin(), out.joints.begin() + 22);
+    ff.points = joints_model ? ff.joints : std::move(out.vertices);
+    ff.rmse = rmseOf(ff.points, targets);
+    if (!std::isfinite(ff.rmse)) return Error("the fitted body is not finite");
+    return ff;
+  };
+  engine::BodyPose last_pose, first_pose;
   if (fitting_on) {
-    engine::MarkerShapeFitOptions so;
-    so.pose = o.fit;  // the same prior as the projection: one body space for history and future
-    MOJO_ASSIGN_OR_RETURN(auto shape, engine::fitMarkerShape(body, layout, observed, so));
-    result->betas = shape.betas;
-    result->history_fit_rmse = shape.rmse;
-    last_pose = shape.poses.back();
+    if (joints_model) {
+      // Per-frame fits with the mean shape (the first from a rigid alignment of the rest body's
+      // joints), then the shape and the poses of the observed frames together.
+      engine::BodyPose warm = body.restPose();
+      MOJO_ASSIGN_OR_RETURN(auto rest, body.evaluateSubset(warm, {}));
+      engine::alignRigidly(
+          std::vector<Eigen::Vector3d>(rest.joints.begin(), rest.joints.begin() + 22), observed[0],
+          rest.joints[0], &warm);
+      std::vector<engine::BodyPose> inits;
+      for (const auto& frame : observed) {
+        MOJO_ASSIGN_OR_RETURN(auto fit,
+                              engine::fitJointsFrame(body, impl_->pairs, frame, warm, joint_fit));
+        warm = fit.poses.front();
+        inits.push_back(warm);
+      }
+      engine::JointFitOptions window;
+      window.fit_shape = true;
+      MOJO_ASSIGN_OR_RETURN(auto shape,
+                            engine::fitJointsWindow(body, impl_->pairs, observed, inits, window));
+      result->betas = shape.betas;
+      double sq = 0;
+      for (double e : shape.joint_errors) sq += e * e;
+      result->history_fit_rmse =
+          std::sqrt(sq / std::max<std::size_t>(1, shape.joint_errors.size()));
+      first_pose = shape.poses.front(), last_pose = shape.poses.back();
+    } else {
+      engine::MarkerShapeFitOptions so;
+      so.pose = o.fit;  // the same prior as the projection: one body space for history and future
+      MOJO_ASSIGN_OR_RETURN(auto shape, engine::fitMarkerShape(body, layout, observed, so));
+      result->betas = shape.betas;
+      result->history_fit_rmse = shape.rmse;
+      first_pose = shape.poses.front(), last_pose = shape.poses.back();
+    }
+    first_pose.betas = last_pose.betas = result->betas;
     // Every history frame with that shape, warm-started frame to frame (for display and export).
     const int J = body.numJoints();
     result->history_poses.assign(static_cast<std::size_t>(P) * 3 * J, 0.f);
     result->history_translations.assign(static_cast<std::size_t>(P) * 3, 0.f);
-    engine::BodyPose warm = shape.poses.front();
-    warm.betas = shape.betas;
+    engine::BodyPose warm = first_pose;
     for (int f = 0; f < P; ++f) {
       std::vector<Eigen::Vector3d> targets(M);
       for (int m = 0; m < M; ++m) {
         const float* v = history.data() + (static_cast<std::size_t>(f) * M + m) * 3;
         targets[m] = to_model * Eigen::Vector3d(v[0], v[1], v[2]);
       }
-      auto fit = engine::fitMarkers(body, layout, targets, warm, o.fit);
-      if (fit.ok() && std::isfinite(fit->rmse)) warm = fit->pose;
+      auto fit = fitFrame(targets, warm);
+      if (fit.ok()) warm = fit->pose;
       for (int q = 0; q < 3 * J; ++q)
         result->history_poses[f * 3 * J + q] = float(warm.axis_angles[q]);
       for (int a = 0; a < 3; ++a)
@@ -195,14 +289,10 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
           const float* v = yv + k * D + 3 * m;
           targets[m] = to_model * Eigen::Vector3d(v[0], v[1], v[2]);
         }
-        auto fit = engine::fitMarkers(body, layout, targets, poses[k], o.fit);
-        engine::Expected<engine::BodyModel::Output> evaluated = Error("not fitted");
-        if (fit.ok()) evaluated = body.evaluateSubset(fit->pose, layout.vertex_ids);
-        if (!fit.ok() || !evaluated.ok() || !std::isfinite(fit->rmse)) {
+        auto fit = fitFrame(targets, poses[k]);
+        if (!fit.ok()) {
           projecting[k] = false;  // reported; the sample goes on unprojected
-          result->sample_errors[k] =
-              "frame " + std::to_string(i) + ": " +
-              (fit.ok() ? std::string("the fitted body is not finite") : fit.error().message());
+          result->sample_errors[k] = "frame " + std::to_string(i) + ": " + fit.error().message();
           std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
           return;
         }
@@ -211,7 +301,7 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
         float* dst = out(result->marker_positions, k);
         if (o.projection) {
           for (int m = 0; m < M; ++m) {
-            const Eigen::Vector3d c = to_canonical * evaluated->vertices[m];
+            const Eigen::Vector3d c = to_canonical * fit->points[m];
             for (int a = 0; a < 3; ++a) dst[3 * m + a] = fv[k * D + 3 * m + a] = float(c[a]);
           }
         } else {
@@ -219,7 +309,7 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
         }
         float* jd = result->joint_positions.data() + (static_cast<std::size_t>(k) * F + i) * 66;
         for (int j = 0; j < 22; ++j) {
-          const Eigen::Vector3d c = to_canonical * evaluated->joints[j];
+          const Eigen::Vector3d c = to_canonical * fit->joints[j];
           for (int a = 0; a < 3; ++a) jd[3 * j + a] = float(c[a]);
         }
         float* pd =

@@ -5,7 +5,9 @@
 // started from the sample's previous fit) and the fitted body's markers are fed back as the next
 // step's input. Deterministic for a seed; a progress callback per step; cooperative cancellation;
 // a fit that fails for one sample is reported for that sample (it continues unprojected).
-// Torch-free interface.
+// Joints models (representation "joints", mojo-method.md Table 5) are projected the same way:
+// the body is fitted to the 22 predicted joints (the body's joints 0..21) and its joints are fed
+// back; their "markers" below are then the 22 joints. Torch-free interface.
 #pragma once
 
 #include <atomic>
@@ -52,7 +54,7 @@ struct PredictionResult {
   std::vector<float> poses;             // [K, F, 3 J] axis-angles of the fitted bodies
   std::vector<float> translations;      // [K, F, 3]
   std::vector<double> betas;            // [S] estimated from the history
-  std::vector<float> residuals;         // [K, F] marker RMSE of each fit, metres
+  std::vector<float> residuals;         // [K, F] marker (joints models: joint) RMSE of each fit, m
   std::vector<float> history_poses;     // [P, 3 J] the history fitted with `betas`
   std::vector<float> history_translations;  // [P, 3]
   int frames_ready = 0;  // frames computed so far (= frames when the result is complete)
@@ -69,7 +71,8 @@ engine::Expected<std::string> modelLayoutName(const std::string& model_path);
 
 class Predictor {
  public:
-  // The body model and layout must be the ones the model was trained with (hash and name).
+  // The body model and layout must be the ones the model was trained with (hash and name); a
+  // joints model needs no layout (`layout` is not used).
   static engine::Expected<std::unique_ptr<Predictor>> load(const std::string& model_path,
                                                            const engine::BodyModel& body,
                                                            const std::string& body_hash,

@@ -55,11 +55,12 @@ int runEvalCommand(const std::vector<std::string>& args) {
                  "Runs the configured predictions on every window of a dataset split and writes\n"
                  "DIR/report.md and DIR/results.json (docs/evaluation.md).",
                  {{"out", "DIR", "the report folder", ""},
-                  {"windows", "N", "evaluate the first N windows only (0 = all)", ""}});
+                  {"windows", "N", "evaluate the first N windows only (0 = all)", ""},
+                  {"check", "", "check the config, its models and dataset, then stop", ""}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
-  if (cl.positional().size() != 1 || !cl.has("out"))
-    return fail("expected CONFIG.json and --out DIR", 2);
+  if (cl.positional().size() != 1 || (!cl.has("out") && !cl.has("check")))
+    return fail("expected CONFIG.json and --out DIR (or --check)", 2);
   auto text = engine::readFile(cl.positional()[0]);
   if (!text.ok()) return fail(text.error().message(), 2);
   Json cfg = Json::parse(*text, nullptr, false);
@@ -68,7 +69,7 @@ int runEvalCommand(const std::vector<std::string>& args) {
   for (auto it = cfg.begin(); it != cfg.end(); ++it) {
     static const std::set<std::string> known = {"dataset", "split",   "samples", "seed",
                                                 "windows", "threads", "runs",    "comment",
-                                                "title",   "paper",   "claims"};
+                                                "title",   "paper",   "claims",  "measure"};
     if (!known.count(it.key()))
       return fail(cl.positional()[0] + ": unknown field '" + it.key() + "'", 2);
   }
@@ -83,8 +84,64 @@ int runEvalCommand(const std::vector<std::string>& args) {
     if (!w.ok() || *w < 0) return fail("--windows: expected a number >= 0", 2);
     windows = static_cast<int>(*w);
   }
+  const std::string measure = cfg.value("measure", std::string("markers"));
+  if (measure != "markers" && measure != "joints")
+    return fail(cl.positional()[0] + ": measure must be \"markers\" or \"joints\", found \"" +
+                    measure + "\"",
+                2);
+  const bool measure_joints = measure == "joints";
   if (K < 1 || K > 1000 || threads < 0 || windows < 0)
     return fail(cl.positional()[0] + ": samples 1-1000, threads >= 0, windows >= 0 expected", 2);
+  // Runs and claims are checked before anything is predicted (a mistake in the last claim must
+  // not cost the minutes of the runs before it).
+  std::set<std::string> run_names;
+  for (const auto& run : cfg["runs"]) {
+    if (!run.is_object() || !run.contains("model") || !run["model"].is_string())
+      return fail(cl.positional()[0] + ": every run needs a \"model\" path", 2);
+    for (auto it = run.begin(); it != run.end(); ++it) {
+      static const std::set<std::string> known = {"name",  "model", "projection",  "dlow",
+                                                  "bands", "prior", "prior_weight"};
+      if (!known.count(it.key()))
+        return fail(cl.positional()[0] + ": run \"" + run.value("name", std::string("?")) +
+                        "\": unknown field '" + it.key() + "'",
+                    2);
+    }
+    const std::string name = run.value("name", run["model"].get<std::string>());
+    if (!run_names.insert(name).second)
+      return fail(cl.positional()[0] + ": two runs are named \"" + name + "\"", 2);
+  }
+  if (cfg.contains("claims")) {
+    if (!cfg["claims"].is_array()) return fail(cl.positional()[0] + ": claims: expected a list", 2);
+    static const std::set<std::string> kinds = {"greater", "less", "within", "within_abs",
+                                                "at_most"};
+    static const std::set<std::string> metrics = {"diversity", "ade",     "fde",      "mmade",
+                                                  "mmfde",     "fse",     "def_head", "def_upper",
+                                                  "def_lower", "skating", "bdf"};
+    for (const auto& c : cfg["claims"]) {
+      const std::string text = c.value("claim", std::string("?"));
+      if (!kinds.count(c.value("kind", std::string())))
+        return fail("claim \"" + text +
+                        "\": kind must be greater, less, within, within_abs or "
+                        "at_most",
+                    2);
+      if (!metrics.count(c.value("metric", std::string())))
+        return fail("claim \"" + text + "\": no " + c.value("metric", std::string()) +
+                        " metric (diversity, ade, fde, mmade, mmfde, fse, def_head, def_upper, "
+                        "def_lower, skating, bdf)",
+                    2);
+      for (const char* side : {"a", "b"}) {
+        const std::string r = c.value(side, std::string());
+        if (r != "ground truth" && !run_names.count(r))
+          return fail("claim \"" + text + "\": " + side + " = \"" + r +
+                          "\" is neither a run's name nor \"ground truth\"",
+                      2);
+      }
+    }
+  }
+  for (const auto& run : cfg["runs"]) {
+    auto probe = model::Sampler::load(run["model"].get<std::string>());
+    if (!probe.ok()) return fail(probe.error().message(), 1);
+  }
   auto d = engine::readMotionDataset(cfg["dataset"].get<std::string>());
   if (!d.ok()) return fail(d.error().message(), 1);
   const int split = d->splitIndex(cfg.value("split", std::string("validation")));
@@ -96,6 +153,12 @@ int runEvalCommand(const std::vector<std::string>& args) {
     if (d->window_split[w] == split && !d->window_mirrored[w]) ws.push_back(w);
   if (windows > 0 && static_cast<int>(ws.size()) > windows) ws.resize(windows);
   if (ws.empty()) return fail("the split holds no windows", 1);
+  if (cl.has("check")) {
+    std::printf("%s: %zu runs, %zu claims, %zu windows of %s: ok\n", cl.positional()[0].c_str(),
+                cfg["runs"].size(), cfg.contains("claims") ? cfg["claims"].size() : 0, ws.size(),
+                cfg["dataset"].get<std::string>().c_str());
+    return 0;
+  }
 
   const std::string body_path = std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz";
   auto body = engine::loadBodyModel(body_path);
@@ -105,31 +168,61 @@ int runEvalCommand(const std::vector<std::string>& args) {
       engine::loadPosePrior(std::string(MOJO_ASSETS_DIR) + "/prior/mojo_body_pose_prior.json");
   const int T = d->windowFrames(), P = d->past_frames, F = d->future_frames;
   std::filesystem::create_directories(cl.get("out"));
-  Json results = {{"config", cfg}, {"windows", ws.size()}, {"runs", Json::array()}};
-  std::string md = "# " + cfg.value("title", std::string("MOJO evaluation")) + "\n\nDataset " +
-                   cfg["dataset"].get<std::string>() + ", split " +
-                   cfg.value("split", std::string("validation")) + ", " +
-                   std::to_string(ws.size()) + " windows, K = " + std::to_string(K) + ", seed " +
-                   std::to_string(seed) +
-                   ". Metres unless marked; deformation in mm.\n\n"
-                   "| run | Diversity | ADE | FDE | MMADE | MMFDE | FSE (1e-3) | deformation head "
-                   "/ upper / lower | foot skating | BDF | seconds per window |\n"
-                   "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  Json results = {
+      {"config", cfg}, {"windows", ws.size()}, {"measure", measure}, {"runs", Json::array()}};
+  std::string md =
+      "# " + cfg.value("title", std::string("MOJO evaluation")) + "\n\nDataset " +
+      cfg["dataset"].get<std::string>() + ", split " +
+      cfg.value("split", std::string("validation")) + ", " + std::to_string(ws.size()) +
+      " windows, K = " + std::to_string(K) + ", seed " + std::to_string(seed) +
+      ". Metres unless marked; deformation in mm. " +
+      (measure_joints ? "Diversity to FSE are measured on the 22 joints (of the fitted "
+                        "bodies for marker models; BDF likewise).\n\n"
+                      : "Diversity to FSE are measured on the markers.\n\n") +
+      "| run | Diversity | ADE | FDE | MMADE | MMFDE | FSE (1e-3) | deformation head "
+      "/ upper / lower | foot skating | BDF | seconds per window |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // Ground-truth deformation and skating (from the first marker run's layout) and bone
+  // deformation (dataset joints); reported once, after the runs.
+  std::map<std::string, double> gt_sum;
+  bool gt_markers = false;
+  for (int w : ws) {
+    const float* j = d->joints.data() + (static_cast<std::size_t>(w) * T + P) * 66;
+    gt_sum["bdf"] += engine::boneDeformation(framesOf(j, F, 22));
+  }
   for (const auto& run : cfg["runs"]) {
     const std::string name = run.value("name", run.value("model", std::string("?")));
     auto layout_probe = model::Sampler::load(run.value("model", std::string()));
     if (!layout_probe.ok()) return fail(layout_probe.error().message(), 1);
-    const std::string layout_name = (*layout_probe)->info().layout;
-    const int li = d->layoutIndex(layout_name);
-    if (li < 0) return fail(name + ": the dataset has no " + layout_name + " markers", 1);
-    auto layout = engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_" +
-                                           layout_name + ".json");
-    if (!layout.ok()) return fail(layout.error().message(), 1);
+    const model::ModelInfo& info = (*layout_probe)->info();
+    const bool joints_model = info.representation == "joints";
+    if (!joints_model && info.representation != info.layout)
+      return fail(name + ": representation '" + info.representation +
+                      "': mojo eval measures marker models and joints models",
+                  2);
+    if (joints_model && !measure_joints)
+      return fail(name +
+                      ": a joints model predicts no markers; measure it on joints (\"measure\": "
+                      "\"joints\")",
+                  2);
+    int li = -1;
+    engine::MarkerLayout layout_value;
+    if (!joints_model) {
+      li = d->layoutIndex(info.layout);
+      if (li < 0) return fail(name + ": the dataset has no " + info.layout + " markers", 1);
+      auto layout = engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_" +
+                                             info.layout + ".json");
+      if (!layout.ok()) return fail(layout.error().message(), 1);
+      layout_value = std::move(*layout);
+    }
+    const engine::MarkerLayout* layout = &layout_value;
     auto predictor = model::Predictor::load(run["model"].get<std::string>(), *body, hash, *layout);
     if (!predictor.ok()) return fail(predictor.error().message(), 1);
     model::PredictOptions o;
     o.samples = K, o.seed = seed, o.threads = threads;
     o.projection = run.value("projection", false);
+    // Joints of marker models are the fitted bodies' (fitted without feeding back when off).
+    o.fit_unprojected = measure_joints && !joints_model && !o.projection;
     o.dlow = run.value("dlow", true);
     o.bands = run.value("bands", -1);
     if (prior.ok() && run.value("prior", true)) {
@@ -138,39 +231,51 @@ int runEvalCommand(const std::vector<std::string>& args) {
     }
     if (auto st = o.validate((*predictor)->info()); !st.ok())
       return fail(name + ": " + st.error().message(), 2);
-    const int M = layout->size(), D = 3 * M;
+    const int M = info.dims / 3, D = info.dims;  // the model's points (markers or 22 joints)
+    // The input windows (the model's representation) and the measured ones (Dm values a frame).
+    const std::vector<float>& input = joints_model ? d->joints : d->markers[li];
+    const std::vector<float>& measured = measure_joints ? d->joints : d->markers[li];
+    const int Dm = measure_joints ? 66 : D;
     auto groups = engine::deformationGroups(layout->names);
-    const int lhee = layout->find("LHEE"), rhee = layout->find("RHEE");
+    const int lhee = joints_model ? -1 : layout->find("LHEE"),
+              rhee = joints_model ? -1 : layout->find("RHEE");
+    const bool deformation = !joints_model && groups.ok();
     // Multimodal ground truth from the last observed frames.
     std::vector<float> last;
     for (int w : ws) {
-      const float* v = d->markers[li].data() + (static_cast<std::size_t>(w) * T + P - 1) * D;
-      last.insert(last.end(), v, v + D);
+      const float* v = measured.data() + (static_cast<std::size_t>(w) * T + P - 1) * Dm;
+      last.insert(last.end(), v, v + Dm);
     }
-    auto mm = engine::multimodalGroups(last, static_cast<int>(ws.size()), D, 0.5);
+    auto mm = engine::multimodalGroups(last, static_cast<int>(ws.size()), Dm, 0.5);
     std::map<std::string, double> sum;
     const auto start = std::chrono::steady_clock::now();
+    bool has_bdf = false;
     for (std::size_t i = 0; i < ws.size(); ++i) {
-      const float* v = d->markers[li].data() + static_cast<std::size_t>(ws[i]) * T * D;
+      const float* v = input.data() + static_cast<std::size_t>(ws[i]) * T * D;
       std::vector<float> history(v, v + P * D);
       auto r = (*predictor)->predict(history, o);
       if (!r.ok())
         return fail(name + ", window " + std::to_string(ws[i]) + ": " + r.error().message(), 1);
-      const float* pred = (*r)->marker_positions.data();
-      const float* gt = v + P * D;
-      auto m = engine::sampleSetMetrics(pred, gt, K, F, D);
+      const std::vector<float>& out = (*r)->marker_positions;
+      // The joints to measure bone deformation on: a joints model's output, or the fitted bodies'.
+      const float* joints =
+          joints_model ? out.data()
+                       : ((*r)->joint_positions.empty() ? nullptr : (*r)->joint_positions.data());
+      const float* pred = measure_joints ? joints : out.data();
+      const float* gt = measured.data() + (static_cast<std::size_t>(ws[i]) * T + P) * Dm;
+      auto m = engine::sampleSetMetrics(pred, gt, K, F, Dm);
       sum["diversity"] += m.diversity, sum["ade"] += m.ade, sum["fde"] += m.fde;
       std::vector<const float*> futures;
       for (int j : mm[i])
-        futures.push_back(d->markers[li].data() + (static_cast<std::size_t>(ws[j]) * T + P) * D);
+        futures.push_back(measured.data() + (static_cast<std::size_t>(ws[j]) * T + P) * Dm);
       double mmade = 0, mmfde = 0;
-      engine::multimodalErrors(pred, K, F, D, futures, &mmade, &mmfde);
+      engine::multimodalErrors(pred, K, F, Dm, futures, &mmade, &mmfde);
       sum["mmade"] += mmade, sum["mmfde"] += mmfde;
-      sum["fse"] += engine::frequencySpectraEntropy(pred, K, gt, F, D);
+      sum["fse"] += engine::frequencySpectraEntropy(pred, K, gt, F, Dm);
       const auto gt_frames = framesOf(v + (P - 1) * D, F + 1, M);  // last observed + future
       for (int k = 0; k < K; ++k) {
-        auto frames = framesOf(pred + static_cast<std::size_t>(k) * F * D, F, M);
-        if (groups.ok()) {
+        auto frames = framesOf(out.data() + static_cast<std::size_t>(k) * F * D, F, M);
+        if (deformation) {
           auto b = engine::bodyDeformation(frames, *groups);
           sum["def_head"] += b.head / K, sum["def_upper"] += b.upper_torso / K,
               sum["def_lower"] += b.lower_torso / K;
@@ -179,20 +284,21 @@ int runEvalCommand(const std::vector<std::string>& args) {
           frames.insert(frames.begin(), gt_frames[0]);
           sum["skating"] += engine::footSkatingRatio(frames, lhee, rhee) / K;
         }
-        if (o.projection) {
-          auto joints =
-              framesOf((*r)->joint_positions.data() + static_cast<std::size_t>(k) * F * 66, F, 22);
-          sum["bdf"] += engine::boneDeformation(joints) / K;
+        if (joints) {
+          has_bdf = true;
+          sum["bdf"] += engine::boneDeformation(
+                            framesOf(joints + static_cast<std::size_t>(k) * F * 66, F, 22)) /
+                        K;
         }
       }
-      if (groups.ok()) {
+      if (deformation && !gt_markers) {
         auto g = engine::bodyDeformation(
             std::vector<std::vector<Eigen::Vector3d>>(gt_frames.begin() + 1, gt_frames.end()),
             *groups);
         sum["gt_def_head"] += g.head, sum["gt_def_upper"] += g.upper_torso,
             sum["gt_def_lower"] += g.lower_torso;
       }
-      if (lhee >= 0 && rhee >= 0)
+      if (lhee >= 0 && rhee >= 0 && !gt_markers)
         sum["gt_skating"] += engine::footSkatingRatio(gt_frames, lhee, rhee);
       std::fprintf(stderr, "\r  %s: window %zu/%zu ", name.c_str(), i + 1, ws.size());
     }
@@ -200,31 +306,49 @@ int runEvalCommand(const std::vector<std::string>& args) {
     const double n = static_cast<double>(ws.size());
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    Json row = {{"name", name},   {"model", run["model"]}, {"projection", o.projection},
-                {"dlow", o.dlow}, {"bands", o.bands},      {"seconds_per_window", secs / n}};
-    for (const auto& [k, v] : sum) row[k] = v / n;
-    results["runs"].push_back(row);
-    char line[512];
-    std::snprintf(
-        line, sizeof line,
-        "| %s | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f | %.1f / %.1f / %.1f | %.3f | %s | %.2f "
-        "|\n",
-        name.c_str(), sum["diversity"] / n, sum["ade"] / n, sum["fde"] / n, sum["mmade"] / n,
-        sum["mmfde"] / n, 1e3 * sum["fse"] / n, 1e3 * sum["def_head"] / n,
-        1e3 * sum["def_upper"] / n, 1e3 * sum["def_lower"] / n, sum["skating"] / n,
-        o.projection ? std::to_string(sum["bdf"] / n).substr(0, 6).c_str() : "-", secs / n);
-    md += line;
-    if (results["runs"].size() == 1) {
-      std::snprintf(line, sizeof line,
-                    "| ground truth | | | | | | | %.1f / %.1f / %.1f | %.3f | | |\n",
-                    1e3 * sum["gt_def_head"] / n, 1e3 * sum["gt_def_upper"] / n,
-                    1e3 * sum["gt_def_lower"] / n, sum["gt_skating"] / n);
-      results["ground_truth"] = {{"def_head", sum["gt_def_head"] / n},
-                                 {"def_upper", sum["gt_def_upper"] / n},
-                                 {"def_lower", sum["gt_def_lower"] / n},
-                                 {"skating", sum["gt_skating"] / n}};
-      md += line;
+    Json row = {{"name", name},
+                {"model", run["model"]},
+                {"representation", info.representation},
+                {"projection", o.projection},
+                {"dlow", o.dlow},
+                {"bands", o.bands},
+                {"seconds_per_window", secs / n}};
+    for (const auto& [k, v] : sum) {
+      if (k.rfind("gt_", 0) == 0) {
+        gt_sum[k.substr(3)] = v;
+      } else {
+        row[k] = v / n;
+      }
     }
+    if (deformation) gt_markers = true;
+    results["runs"].push_back(row);
+    char line[512], def[96] = "-", skate[32] = "-", bdf[32] = "-";
+    if (deformation)
+      std::snprintf(def, sizeof def, "%.1f / %.1f / %.1f", 1e3 * sum["def_head"] / n,
+                    1e3 * sum["def_upper"] / n, 1e3 * sum["def_lower"] / n);
+    if (lhee >= 0 && rhee >= 0) std::snprintf(skate, sizeof skate, "%.3f", sum["skating"] / n);
+    if (has_bdf) std::snprintf(bdf, sizeof bdf, "%.4f", sum["bdf"] / n);
+    std::snprintf(line, sizeof line,
+                  "| %s | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f | %s | %s | %s | %.2f |\n",
+                  name.c_str(), sum["diversity"] / n, sum["ade"] / n, sum["fde"] / n,
+                  sum["mmade"] / n, sum["mmfde"] / n, 1e3 * sum["fse"] / n, def, skate, bdf,
+                  secs / n);
+    md += line;
+  }
+  {
+    const double n = static_cast<double>(ws.size());
+    Json g = {{"bdf", gt_sum["bdf"] / n}};
+    char line[512], def[96] = "", skate[32] = "";
+    if (gt_markers) {
+      for (const char* k : {"def_head", "def_upper", "def_lower", "skating"}) g[k] = gt_sum[k] / n;
+      std::snprintf(def, sizeof def, "%.1f / %.1f / %.1f", 1e3 * gt_sum["def_head"] / n,
+                    1e3 * gt_sum["def_upper"] / n, 1e3 * gt_sum["def_lower"] / n);
+      std::snprintf(skate, sizeof skate, "%.3f", gt_sum["skating"] / n);
+    }
+    results["ground_truth"] = g;
+    std::snprintf(line, sizeof line, "| ground truth | | | | | | | %s | %s | %.4f | |\n", def,
+                  skate, gt_sum["bdf"] / n);
+    md += line;
   }
   md += "\n" +
         cfg.value("paper",

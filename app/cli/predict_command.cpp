@@ -97,7 +97,9 @@ int runPredictCommand(const std::vector<std::string>& args) {
   if (!body.ok()) return fail(body.error().message(), 1);
   auto meta_probe = model::Sampler::load(cl.get("model"));
   if (!meta_probe.ok()) return fail(meta_probe.error().message(), 1);
-  const std::string layout_name = (*meta_probe)->info().layout;
+  auto layout_found = model::modelLayoutName(cl.get("model"));
+  if (!layout_found.ok()) return fail(layout_found.error().message(), 2);
+  const std::string layout_name = *layout_found;
   auto layout = engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_" +
                                          layout_name + ".json");
   if (!layout.ok()) return fail(layout.error().message(), 1);

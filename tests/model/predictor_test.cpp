@@ -8,6 +8,7 @@
 #include "engine/fit/dataset_builder.h"
 #include "engine/io/file_io.h"
 #include "engine/metrics/body_deformation.h"
+#include "engine/metrics/motion_metrics.h"
 #include "model/training.h"
 #include "tests/test_util.h"
 
@@ -18,7 +19,7 @@ struct Trained {
   test::TempDir dir;
   engine::BodyModel body;
   engine::MarkerLayout layout;
-  std::string hash, model;
+  std::string hash, model, joints_model;
   engine::MotionDataset data;
 };
 
@@ -53,6 +54,11 @@ const Trained& trained() {
     auto run = runTraining(c);
     EXPECT_TRUE(run.ok()) << run.error().message();
     t->model = c.out + "/model.pt";
+    c.representation = "joints";
+    c.out = t->dir.file("run_joints");
+    auto joints_run = runTraining(c);
+    EXPECT_TRUE(joints_run.ok()) << joints_run.error().message();
+    t->joints_model = c.out + "/model.pt";
     return t;
   }();
   return *t;
@@ -103,6 +109,43 @@ TEST(Predictor, ProjectedFuturesAreValidBodies) {
   auto raw = (*p)->predict(history(t, 0), o);
   ASSERT_TRUE(raw.ok());
   EXPECT_TRUE((*raw)->joint_positions.empty());
+}
+
+std::vector<std::vector<Eigen::Vector3d>> framesOf(const std::vector<float>& v, int k, int F) {
+  std::vector<std::vector<Eigen::Vector3d>> frames(F);
+  for (int f = 0; f < F; ++f)
+    for (int j = 0; j < 22; ++j) {
+      const float* p = v.data() + ((static_cast<std::size_t>(k) * F + f) * 22 + j) * 3;
+      frames[f].emplace_back(p[0], p[1], p[2]);
+    }
+  return frames;
+}
+
+TEST(Predictor, JointsModelIsProjectedOntoBodies) {
+  const Trained& t = trained();
+  auto p = Predictor::load(t.joints_model, t.body, t.hash, engine::MarkerLayout{});
+  ASSERT_TRUE(p.ok()) << p.error().message();
+  std::vector<float> h(t.data.joints.begin(), t.data.joints.begin() + 15 * 66);
+  PredictOptions o;
+  o.samples = 3;
+  o.threads = 2;
+  auto r = (*p)->predict(h, o);
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  const auto& res = **r;
+  EXPECT_EQ(res.markers, 22);
+  ASSERT_EQ(res.marker_positions.size(), 3u * 45 * 22 * 3);
+  EXPECT_EQ(res.joint_positions, res.marker_positions);  // the output is the fitted body's joints
+  EXPECT_LT(res.history_fit_rmse, 0.03);
+  for (const auto& e : res.sample_errors) EXPECT_EQ(e, "");
+  // Without projection the network's joints change bone lengths; the fitted bodies' do not.
+  o.projection = false;
+  auto raw = (*p)->predict(h, o);
+  ASSERT_TRUE(raw.ok());
+  for (int k = 0; k < 3; ++k) {
+    const double fitted = engine::boneDeformation(framesOf(res.joint_positions, k, 45));
+    EXPECT_LT(fitted, 1e-5) << k;
+    EXPECT_GT(engine::boneDeformation(framesOf((*raw)->marker_positions, k, 45)), 10 * fitted);
+  }
 }
 
 TEST(Predictor, BadInputIsRefused) {

@@ -71,6 +71,72 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
   auto bc = run("eval " + dir.file("badclaim.json") + " --windows 1 --out " + dir.file("r3"));
   EXPECT_EQ(bc.exit_code, 2);
   EXPECT_NE(bc.output.find("no nonsense"), std::string::npos) << bc.output;
+  // Table 5's protocol: measured on joints, a joints model beside the marker model.
+  mojo::test::writeFile(
+      dir.file("cfg_joints.json"),
+      "{\"dataset\": \"" + dir.file("demo.npz") +
+          "\", \"representation\": \"joints\", \"epochs\": 2, \"lr_fixed_epochs\": 1, "
+          "\"batch\": 2, \"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
+          "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
+          dir.file("run_joints") + "\"}");
+  ASSERT_EQ(run("train " + dir.file("cfg_joints.json")).exit_code, 0);
+  const std::string joints_model = dir.file("run_joints/model.pt");
+  const std::string joints_runs =
+      "\"runs\": [{\"name\": \"joints\", \"model\": \"" + joints_model +
+      "\"}, {\"name\": \"joints, projection\", \"model\": \"" + joints_model +
+      "\", \"projection\": true}, {\"name\": \"markers\", \"model\": \"" + model + "\"}]";
+  mojo::test::writeFile(dir.file("eval_joints.json"),
+                        "{\"dataset\": \"" + dir.file("demo.npz") +
+                            "\", \"split\": \"train\", \"samples\": 3, \"threads\": 1, "
+                            "\"measure\": \"joints\", " +
+                            joints_runs + "}");
+  auto ej = run("eval " + dir.file("eval_joints.json") + " --windows 2 --out " + dir.file("rj"));
+  ASSERT_EQ(ej.exit_code, 0) << ej.output;
+  std::ifstream jin(dir.file("rj/results.json"));
+  auto rj = nlohmann::json::parse(std::string((std::istreambuf_iterator<char>(jin)), {}));
+  ASSERT_EQ(rj["runs"].size(), 3u);
+  EXPECT_EQ(rj["measure"], "joints");
+  // Bone lengths change in the network's joints, not in fitted bodies' (nor the ground truth's).
+  EXPECT_GT(rj["runs"][0]["bdf"].get<double>(), 1e-3);
+  EXPECT_LT(rj["runs"][1]["bdf"].get<double>(), 1e-4);
+  EXPECT_LT(rj["runs"][2]["bdf"].get<double>(), 1e-4);  // marker model: its fitted bodies
+  EXPECT_LT(rj["ground_truth"]["bdf"].get<double>(), 1e-4);
+  EXPECT_FALSE(rj["runs"][0].contains("def_upper"));  // a joints model has no markers
+  EXPECT_TRUE(rj["runs"][2].contains("def_upper"));
+  EXPECT_GT(rj["runs"][0]["ade"].get<double>(), 0.0);
+  // A joints model cannot be measured on markers.
+  mojo::test::writeFile(dir.file("eval_joints_bad.json"),
+                        "{\"dataset\": \"" + dir.file("demo.npz") +
+                            "\", \"split\": \"train\", \"samples\": 2, " + joints_runs + "}");
+  auto jb =
+      run("eval " + dir.file("eval_joints_bad.json") + " --windows 1 --out " + dir.file("rb"));
+  EXPECT_EQ(jb.exit_code, 2);
+  EXPECT_NE(jb.output.find("measure it on joints"), std::string::npos) << jb.output;
+  // mojo predict (and the Studio) need a marker model: a clear refusal.
+  auto pj = run("predict --model " + joints_model + " --dataset " + dir.file("demo.npz") +
+                " --window 0 --out " + dir.file("p.npz"));
+  EXPECT_EQ(pj.exit_code, 2);
+  EXPECT_NE(pj.output.find("a joints model"), std::string::npos) << pj.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("p.npz")));
+  mojo::test::writeFile(dir.file("bad_measure.json"), "{\"dataset\": \"" + dir.file("demo.npz") +
+                                                          "\", \"measure\": \"bones\", " +
+                                                          joints_runs + "}");
+  auto bm = run("eval " + dir.file("bad_measure.json") + " --out " + dir.file("rm"));
+  EXPECT_EQ(bm.exit_code, 2);
+  EXPECT_NE(bm.output.find("measure must be"), std::string::npos) << bm.output;
+  // --check validates without predicting; a claim naming no run is refused before any run.
+  auto check = run("eval " + dir.file("eval.json") + " --check");
+  EXPECT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_NE(check.output.find("2 runs, 3 claims"), std::string::npos) << check.output;
+  mojo::test::writeFile(dir.file("badname.json"),
+                        "{\"dataset\": \"" + dir.file("demo.npz") +
+                            "\", \"runs\": [{\"name\": \"plain\", \"model\": \"" + model +
+                            "\"}], \"claims\": [{\"claim\": \"c\", \"kind\": \"less\", "
+                            "\"metric\": \"ade\", \"a\": \"plain\", \"b\": \"plian\"}]}");
+  auto bn = run("eval " + dir.file("badname.json") + " --out " + dir.file("r4"));
+  EXPECT_EQ(bn.exit_code, 2);
+  EXPECT_NE(bn.output.find("\"plian\" is neither a run's name"), std::string::npos) << bn.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("r4")));
   mojo::test::writeFile(dir.file("bad.json"), "{\"dataset\": \"x\", \"runz\": []}");
   auto bad = run("eval " + dir.file("bad.json") + " --out " + dir.file("r2"));
   EXPECT_EQ(bad.exit_code, 2);
