@@ -15,6 +15,7 @@
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
+#include "app/cli/eval_claims.h"
 #include "engine/body/body_model_file.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/io/file_io.h"
@@ -111,32 +112,8 @@ int runEvalCommand(const std::vector<std::string>& args) {
       return fail(cl.positional()[0] + ": two runs are named \"" + name + "\"", 2);
   }
   if (cfg.contains("claims")) {
-    if (!cfg["claims"].is_array()) return fail(cl.positional()[0] + ": claims: expected a list", 2);
-    static const std::set<std::string> kinds = {"greater", "less", "within", "within_abs",
-                                                "at_most"};
-    static const std::set<std::string> metrics = {"diversity", "ade",     "fde",      "mmade",
-                                                  "mmfde",     "fse",     "def_head", "def_upper",
-                                                  "def_lower", "skating", "bdf"};
-    for (const auto& c : cfg["claims"]) {
-      const std::string text = c.value("claim", std::string("?"));
-      if (!kinds.count(c.value("kind", std::string())))
-        return fail("claim \"" + text +
-                        "\": kind must be greater, less, within, within_abs or "
-                        "at_most",
-                    2);
-      if (!metrics.count(c.value("metric", std::string())))
-        return fail("claim \"" + text + "\": no " + c.value("metric", std::string()) +
-                        " metric (diversity, ade, fde, mmade, mmfde, fse, def_head, def_upper, "
-                        "def_lower, skating, bdf)",
-                    2);
-      for (const char* side : {"a", "b"}) {
-        const std::string r = c.value(side, std::string());
-        if (r != "ground truth" && !run_names.count(r))
-          return fail("claim \"" + text + "\": " + side + " = \"" + r +
-                          "\" is neither a run's name nor \"ground truth\"",
-                      2);
-      }
-    }
+    if (auto st = checkClaims(cfg["claims"], run_names); !st.ok())
+      return fail(cl.positional()[0] + ": " + st.error().message(), 2);
   }
   for (const auto& run : cfg["runs"]) {
     auto probe = model::Sampler::load(run["model"].get<std::string>());
@@ -358,64 +335,10 @@ int runEvalCommand(const std::vector<std::string>& args) {
                               "deformation 2.2 / 36 / 10 mm; without projection 70-100 mm. Not "
                               "directly comparable (other data and body).")) +
         "\n";
-  // The paper's claims, checked on these numbers: each compares a metric of run a with run b
-  // (or with the ground truth: b = "ground truth").
   if (cfg.contains("claims")) {
-    if (!cfg["claims"].is_array()) return fail("claims: expected a list", 2);
-    md += "\n## The paper's claims on our data\n\n| claim | ours | holds |\n|---|---|---|\n";
-    results["claims"] = Json::array();
-    auto value = [&](const std::string& run, const std::string& metric, double* out) {
-      if (run == "ground truth") {
-        if (!results.contains("ground_truth") || !results["ground_truth"].contains(metric))
-          return false;
-        *out = results["ground_truth"][metric].get<double>();
-        return true;
-      }
-      for (const auto& r : results["runs"])
-        if (r["name"] == run && r.contains(metric)) return *out = r[metric].get<double>(), true;
-      return false;
-    };
-    for (const auto& c : cfg["claims"]) {
-      const std::string text = c.value("claim", std::string("?")),
-                        kind = c.value("kind", std::string());
-      const std::string metric = c.value("metric", std::string()), a = c.value("a", std::string()),
-                        b = c.value("b", std::string());
-      double va = 0, vb = 0;
-      if (!value(a, metric, &va) || !value(b, metric, &vb))
-        return fail(
-            "claim \"" + text + "\": no " + metric + " for run \"" + a + "\" or \"" + b + "\"", 2);
-      const double tol = c.value("tolerance", 0.1), factor = c.value("factor", 1.0);
-      bool holds = false;
-      std::string rel;
-      if (kind == "greater")
-        holds = va > vb, rel = ">";
-      else if (kind == "less")
-        holds = va < vb, rel = "<";
-      else if (kind == "within")
-        holds = std::fabs(va - vb) <= tol * std::fabs(vb),
-        rel = "within " + std::to_string(int(std::lround(100 * tol))) + " % of";
-      else if (kind == "at_most")
-        holds = va <= factor * vb, rel = "<= " + std::to_string(factor).substr(0, 4) + " x";
-      else if (kind == "within_abs")
-        holds = std::fabs(va - vb) <= tol,
-        rel = "within " + std::to_string(tol).substr(0, 6) + " of";
-      else
-        return fail(
-            "claim \"" + text + "\": kind must be greater, less, within, within_abs or at_most", 2);
-      char line[512];
-      std::snprintf(line, sizeof line, "| %s | %s %s: %.4g %s %s %.4g | %s |\n", text.c_str(),
-                    metric.c_str(), a.c_str(), va, rel.c_str(), b.c_str(), vb,
-                    holds ? "yes" : "**no**");
-      md += line;
-      results["claims"].push_back({{"claim", text},
-                                   {"metric", metric},
-                                   {"a", a},
-                                   {"b", b},
-                                   {"value_a", va},
-                                   {"value_b", vb},
-                                   {"kind", kind},
-                                   {"holds", holds}});
-    }
+    auto table = evaluateClaims(cfg["claims"], &results);
+    if (!table.ok()) return fail(table.error().message(), 2);
+    md += *table;
   }
   if (auto st = engine::writeFileAtomic(cl.get("out") + "/report.md", md); !st.ok())
     return fail(st.error().message(), 1);
