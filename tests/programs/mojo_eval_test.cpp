@@ -13,19 +13,25 @@ namespace {
 
 using mojo::test::run;
 
+// Trains a tiny CVAE of `representation` on `dataset` into `out` (2 epochs); returns the model.
+std::string trainTiny(const mojo::test::TempDir& dir, const std::string& dataset,
+                      const std::string& representation, const std::string& out) {
+  const std::string cfg = dir.file(out + ".json");
+  mojo::test::writeFile(
+      cfg, "{\"dataset\": \"" + dataset + "\", \"representation\": \"" + representation +
+               "\", \"epochs\": 2, \"lr_fixed_epochs\": 1, \"batch\": 2, \"threads\": 1, "
+               "\"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], \"decoder_mlp\": [16]}, "
+               "\"metrics_every\": 0, \"out\": \"" +
+               dir.file(out) + "\"}");
+  EXPECT_EQ(run("train " + cfg).exit_code, 0);
+  return dir.file(out + "/model.pt");
+}
+
 TEST(MojoEval, ReportWithAndWithoutProjection) {
   mojo::test::TempDir dir;
   const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
   ASSERT_EQ(run("prepare " + demo + " --stride 20 --out " + dir.file("demo.npz")).exit_code, 0);
-  mojo::test::writeFile(
-      dir.file("cfg.json"),
-      "{\"dataset\": \"" + dir.file("demo.npz") +
-          "\", \"epochs\": 2, \"lr_fixed_epochs\": 1, "
-          "\"batch\": 2, \"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
-          "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
-          dir.file("run") + "\"}");
-  ASSERT_EQ(run("train " + dir.file("cfg.json")).exit_code, 0);
-  const std::string model = dir.file("run/model.pt");
+  const std::string model = trainTiny(dir, dir.file("demo.npz"), "CMU41", "run");
   mojo::test::writeFile(dir.file("eval.json"),
                         "{\"dataset\": \"" + dir.file("demo.npz") +
                             "\", \"split\": \"train\", \"samples\": 3, "
@@ -72,15 +78,7 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
   EXPECT_EQ(bc.exit_code, 2);
   EXPECT_NE(bc.output.find("no nonsense"), std::string::npos) << bc.output;
   // Table 5's protocol: measured on joints, a joints model beside the marker model.
-  mojo::test::writeFile(
-      dir.file("cfg_joints.json"),
-      "{\"dataset\": \"" + dir.file("demo.npz") +
-          "\", \"representation\": \"joints\", \"epochs\": 2, \"lr_fixed_epochs\": 1, "
-          "\"batch\": 2, \"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
-          "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
-          dir.file("run_joints") + "\"}");
-  ASSERT_EQ(run("train " + dir.file("cfg_joints.json")).exit_code, 0);
-  const std::string joints_model = dir.file("run_joints/model.pt");
+  const std::string joints_model = trainTiny(dir, dir.file("demo.npz"), "joints", "run_joints");
   const std::string joints_runs =
       "\"runs\": [{\"name\": \"joints\", \"model\": \"" + joints_model +
       "\"}, {\"name\": \"joints, projection\", \"model\": \"" + joints_model +
