@@ -115,9 +115,11 @@ int runEvalCommand(const std::vector<std::string>& args) {
     if (auto st = checkClaims(cfg["claims"], run_names); !st.ok())
       return fail(cl.positional()[0] + ": " + st.error().message(), 2);
   }
+  std::vector<model::ModelInfo> infos;  // each run's model, loaded once here
   for (const auto& run : cfg["runs"]) {
     auto probe = model::Sampler::load(run["model"].get<std::string>());
     if (!probe.ok()) return fail(probe.error().message(), 1);
+    infos.push_back((*probe)->info());
   }
   auto d = engine::readMotionDataset(cfg["dataset"].get<std::string>());
   if (!d.ok()) return fail(d.error().message(), 1);
@@ -167,11 +169,10 @@ int runEvalCommand(const std::vector<std::string>& args) {
     const float* j = d->joints.data() + (static_cast<std::size_t>(w) * T + P) * 66;
     gt_sum["bdf"] += engine::boneDeformation(framesOf(j, F, 22));
   }
-  for (const auto& run : cfg["runs"]) {
+  for (std::size_t ri = 0; ri < cfg["runs"].size(); ++ri) {
+    const Json& run = cfg["runs"][ri];
     const std::string name = run.value("name", run.value("model", std::string("?")));
-    auto layout_probe = model::Sampler::load(run.value("model", std::string()));
-    if (!layout_probe.ok()) return fail(layout_probe.error().message(), 1);
-    const model::ModelInfo& info = (*layout_probe)->info();
+    const model::ModelInfo& info = infos[ri];
     const bool joints_model = info.representation == "joints";
     if (!joints_model && info.representation != info.layout)
       return fail(name + ": representation '" + info.representation +
