@@ -102,4 +102,103 @@ engine::Expected<std::vector<double>> Sampler::latentSpectrum(const std::vector<
   return out;
 }
 
+namespace {
+
+// Horizontal centroid of every frame: [T, B, D] -> [T, B, 2].
+torch::Tensor horizontalCentroid(const torch::Tensor& y) {
+  const auto pts = y.view({y.size(0), y.size(1), -1, 3});
+  return pts.mean(2).slice(2, 0, 2);
+}
+
+// Mean centroid speed (m/s) per future second: y [F, B, D], y_last [B, D] the last observed.
+std::vector<double> speedPerSecond(const torch::Tensor& y, const torch::Tensor& y_last,
+                                   double fps) {
+  const auto c = horizontalCentroid(torch::cat({y_last.unsqueeze(0), y}, 0));  // [F + 1, B, 2]
+  const auto step = (c.slice(0, 1) - c.slice(0, 0, -1)).norm(2, 2) * fps;      // [F, B]
+  std::vector<double> out;
+  const int per = std::max(1, static_cast<int>(std::lround(fps)));
+  for (int64_t lo = 0; lo < step.size(0); lo += per)
+    out.push_back(
+        step.slice(0, lo, std::min<int64_t>(step.size(0), lo + per)).mean().item<double>());
+  return out;
+}
+
+// ADE and FDE (whole-frame norms) of each of K candidates against the truth: pred [F, B, K, D],
+// gt [F, B, D] -> best-of-K ADE and FDE summed over B.
+std::pair<double, double> bestOfK(const torch::Tensor& pred, const torch::Tensor& gt) {
+  const auto err = (pred - gt.unsqueeze(2)).norm(2, 3);  // [F, B, K]
+  const auto ade = std::get<0>(err.mean(0).min(1));      // [B]
+  const auto fde = std::get<0>(err[err.size(0) - 1].min(1));
+  return {ade.sum().item<double>(), fde.sum().item<double>()};
+}
+
+}  // namespace
+
+engine::Expected<ModelDiagnosis> Sampler::diagnose(const std::vector<float>& windows, int n,
+                                                   int samples, unsigned long seed) const {
+  const ModelInfo& info = impl_->info;
+  const int P = info.past_frames, F = info.future_frames, T = P + F, D = info.dims, K = samples;
+  if (n < 1 || static_cast<long>(windows.size()) != static_cast<long>(n) * T * D)
+    return Error("diagnose: windows must be [n, past + future, D]");
+  if (K < 1 || K > 1000) return Error("diagnose: samples must be 1 to 1000");
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(seed);
+  auto& cvae = impl_->cvae;
+  auto all = torch::from_blob(const_cast<float*>(windows.data()), {n, T, D}, torch::kFloat32);
+  ModelDiagnosis d;
+  d.windows = n, d.samples = K;
+  std::vector<double> kl, rs, ps, qs;
+  double hist_speed = 0;
+  for (int lo = 0; lo < n; lo += 16) {
+    const int B = std::min(n, lo + 16) - lo;
+    auto w = all.slice(0, lo, lo + B);
+    auto x = w.slice(1, 0, P).permute({1, 0, 2}).contiguous();  // [P, B, D]
+    auto y = w.slice(1, P, T).permute({1, 0, 2}).contiguous();  // [F, B, D]
+    const auto h = cvae->encodePast(x);
+    auto [mu, logvar] = cvae->encodeFuture(h, y);  // [S, B, L]
+    const auto band_kl = (0.5 * (-1 - logvar + mu.pow(2) + logvar.exp())).mean(2).sum(1);  // [S]
+    if (kl.empty()) kl.assign(band_kl.size(0), 0.0);
+    for (int64_t b = 0; b < band_kl.size(0); ++b) kl[b] += band_kl[b].item<double>();
+    const auto rec = cvae->decodeFast(x, h, mu);  // [F, B, D]
+    auto [pa, pf] = bestOfK(rec.unsqueeze(2), y);
+    d.posterior_ade += pa, d.posterior_fde += pf;
+    const auto last = x[P - 1];
+    auto [za, zf] = bestOfK(last.unsqueeze(0).expand({F, -1, -1}).unsqueeze(2), y);
+    d.zero_velocity_ade += za, d.zero_velocity_fde += zf;
+    // K prior samples of each history.
+    const auto xk = x.unsqueeze(2).expand({-1, -1, K, -1}).reshape({P, B * K, D});
+    const auto hk = h.unsqueeze(1).expand({-1, K, -1}).reshape({B * K, -1});
+    const auto z = torch::randn({info.latent_steps, B * K, info.latent_dims});
+    const auto pred = cvae->decodeFast(xk, hk, z);  // [F, B K, D]
+    const auto pk = pred.view({F, B, K, D});
+    auto [qa, qf] = bestOfK(pk, y);
+    d.prior_ade += qa, d.prior_fde += qf;
+    const auto flat = pk.permute({1, 2, 0, 3}).reshape({B, K, F * D});
+    if (K > 1) {
+      const auto dist = torch::cdist(flat, flat);  // [B, K, K]
+      d.prior_diversity += dist.sum().item<double>() / (K * (K - 1.0));
+    }
+    auto add = [](std::vector<double>* acc, const std::vector<double>& v, double weight) {
+      if (acc->empty()) acc->assign(v.size(), 0.0);
+      for (std::size_t i = 0; i < v.size(); ++i) (*acc)[i] += weight * v[i];
+    };
+    add(&rs, speedPerSecond(y, last, info.fps), B);
+    add(&ps, speedPerSecond(rec, last, info.fps), B);
+    add(&qs, speedPerSecond(pred, xk[P - 1], info.fps), B);
+    const auto hc = horizontalCentroid(x.slice(0, P - 6));
+    hist_speed +=
+        ((hc.slice(0, 1) - hc.slice(0, 0, -1)).norm(2, 2).mean(0) * info.fps).sum().item<double>();
+  }
+  for (double& v : kl) v /= n;
+  d.kl_per_band = kl;
+  for (double* v : {&d.posterior_ade, &d.posterior_fde, &d.prior_ade, &d.prior_fde,
+                    &d.prior_diversity, &d.zero_velocity_ade, &d.zero_velocity_fde})
+    *v /= n;
+  for (auto* v : {&rs, &ps, &qs})
+    for (double& x : *v) x /= n;
+  d.recorded_speed = rs, d.posterior_speed = ps, d.prior_speed = qs;
+  d.history_speed = hist_speed / n;
+  return d;
+}
+
 }  // namespace mojo::model

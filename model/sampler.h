@@ -36,6 +36,22 @@ struct SampleSet {
   std::vector<float> futures;  // [K, F, D] canonical frame, metres
 };
 
+// What a CVAE does with a set of windows (`mojo model-info --diagnose`, docs/training.md): does
+// it reconstruct them from its encoder's latents, what its prior samples do, and whether its
+// futures keep moving. Errors are the method's whole-frame norms (metres); speeds are of the
+// horizontal centroid of the frame's points (markers or joints), metres per second.
+struct ModelDiagnosis {
+  int windows = 0, samples = 0;
+  std::vector<double> kl_per_band;  // [latent steps] mean KL of each band (per latent dim)
+  double posterior_ade = 0, posterior_fde = 0;               // z = the encoder's mean
+  double prior_ade = 0, prior_fde = 0, prior_diversity = 0;  // best of K, z ~ N(0, I)
+  double zero_velocity_ade = 0, zero_velocity_fde = 0;       // the last observed frame held
+  double history_speed = 0;                                  // over the last 5 observed frames
+  // Per future second (frames [0, fps), [fps, 2 fps), ...): mean speed of the recording, of the
+  // posterior reconstruction and of the prior samples.
+  std::vector<double> recorded_speed, posterior_speed, prior_speed;
+};
+
 class Sampler {
  public:
   static engine::Expected<std::unique_ptr<Sampler>> load(const std::string& path);
@@ -52,6 +68,9 @@ class Sampler {
   // spectrum of the paper's appendix).
   engine::Expected<std::vector<double>> latentSpectrum(const std::vector<float>& windows,
                                                        int n) const;
+  // The CVAE's diagnosis over windows [N, P + F, D] with K prior samples each.
+  engine::Expected<ModelDiagnosis> diagnose(const std::vector<float>& windows, int n, int samples,
+                                            unsigned long seed) const;
 
  private:
   Sampler();

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "engine/export/svg_plot.h"
@@ -45,6 +46,13 @@ engine::Status TrainConfig::validate() const {
     return Error("train config: metrics_every >= 0 and metrics_samples 1 to 1000 expected");
   if (max_steps < 0) return Error("train config: max_steps must be >= 0");
   if (out.empty()) return Error("train config: 'out' (the run folder) is required");
+  if (windows != "auto" && windows != "random" && windows != "fixed")
+    return Error("train config: windows must be 'auto', 'random' or 'fixed', not '" + windows +
+                 "'");
+  if (windows_per_epoch < 0 || windows_per_epoch > 10000000)
+    return Error("train config: windows_per_epoch must be 0 to 10000000");
+  if (!(time_scale_min >= 0.25 && time_scale_max <= 4 && time_scale_min <= time_scale_max))
+    return Error("train config: time_scale must be [min, max] with 0.25 <= min <= max <= 4");
   auto o = Json::parse(cvae_overrides, nullptr, false);
   if (o.is_discarded() || !o.is_object())
     return Error("train config: 'cvae' must be a JSON object");
@@ -58,6 +66,9 @@ std::string TrainConfig::toJson() const {
             {"train_split", train_split},
             {"validation_split", validation_split},
             {"use_mirrored", use_mirrored},
+            {"windows", windows},
+            {"windows_per_epoch", windows_per_epoch},
+            {"time_scale", {time_scale_min, time_scale_max}},
             {"variant", variant},
             {"cvae", Json::parse(cvae_overrides, nullptr, false)},
             {"dlow", Json::parse(dlow.toJson())},
@@ -88,6 +99,9 @@ engine::Expected<TrainConfig> TrainConfig::fromJson(const std::string& text,
                                  "train_split",
                                  "validation_split",
                                  "use_mirrored",
+                                 "windows",
+                                 "windows_per_epoch",
+                                 "time_scale",
                                  "variant",
                                  "cvae",
                                  "dlow",
@@ -118,6 +132,15 @@ engine::Expected<TrainConfig> TrainConfig::fromJson(const std::string& text,
     c.train_split = j.value("train_split", c.train_split);
     c.validation_split = j.value("validation_split", c.validation_split);
     c.use_mirrored = j.value("use_mirrored", c.use_mirrored);
+    c.windows = j.value("windows", c.windows);
+    c.windows_per_epoch = j.value("windows_per_epoch", c.windows_per_epoch);
+    if (j.contains("time_scale")) {
+      const auto& ts = j["time_scale"];
+      if (!ts.is_array() || ts.size() != 2 || !ts[0].is_number() || !ts[1].is_number())
+        return Error(name + ": field 'time_scale' must be [min, max], e.g. [0.8, 1.25]");
+      c.time_scale_min = ts[0].get<double>();
+      c.time_scale_max = ts[1].get<double>();
+    }
     c.variant = j.value("variant", c.variant);
     if (j.contains("cvae")) c.cvae_overrides = j["cvae"].dump();
     if (j.contains("dlow")) {
@@ -236,8 +259,25 @@ engine::Expected<TrainSummary> runTraining(
                                                      config.train_split, config.use_mirrored));
   auto val_or = windowData(dataset, config.representation, config.validation_split, false);
   WindowData val = val_or.ok() ? *val_or : WindowData{};
-  if (train.windows.size(0) == 0)
+  const bool random_windows =
+      config.windows == "random" || (config.windows == "auto" && dataset.hasSequences());
+  std::optional<WindowSampler> sampler;
+  WindowDrawOptions draw;
+  if (random_windows) {
+    MOJO_ASSIGN_OR_RETURN(WindowSampler s,
+                          WindowSampler::create(dataset, config.representation, config.train_split,
+                                                config.use_mirrored));
+    sampler = std::move(s);
+    draw.count = config.windows_per_epoch > 0 ? config.windows_per_epoch
+                                              : static_cast<int>(train.windows.size(0));
+    if (draw.count == 0)
+      draw.count = static_cast<int>(sampler->validStarts(1.0) / sampler->windowFrames()) + 1;
+    draw.min_scale = config.time_scale_min;
+    draw.max_scale = config.time_scale_max;
+    MOJO_RETURN_IF_ERROR(draw.validate());
+  } else if (train.windows.size(0) == 0) {
     return Error(config.dataset + ": split '" + config.train_split + "' holds no windows");
+  }
   const int D = train.dims, P = dataset.past_frames, F = dataset.future_frames;
 
   // The networks.
@@ -300,7 +340,10 @@ engine::Expected<TrainSummary> runTraining(
                {"resume_key", resumeKey(config)},
                {"data",
                 {{"dataset", config.dataset},
-                 {"train_windows", train.windows.size(0)},
+                 {"windows", random_windows ? "random" : "fixed"},
+                 {"train_windows", random_windows ? draw.count : train.windows.size(0)},
+                 {"train_sequences", sampler ? sampler->sequences() : 0},
+                 {"train_valid_starts", sampler ? sampler->validStarts(1.0) : 0},
                  {"validation_windows", val.windows.defined() ? val.windows.size(0) : 0},
                  {"clips", train.clips}}}};
   if (config.kind == "dlow") meta["dlow"] = Json::parse(config.dlow.toJson());
@@ -326,7 +369,7 @@ engine::Expected<TrainSummary> runTraining(
 
   // Resume.
   TrainSummary summary;
-  summary.train_windows = static_cast<int>(train.windows.size(0));
+  summary.train_windows = random_windows ? draw.count : static_cast<int>(train.windows.size(0));
   summary.validation_windows = val.windows.defined() ? static_cast<int>(val.windows.size(0)) : 0;
   const std::string ckpt = config.out + "/checkpoint.pt";
   int start_epoch = 0;
@@ -368,7 +411,7 @@ engine::Expected<TrainSummary> runTraining(
     return saveModelFile(config.out + "/latest_model.pt", latest.dump(), modules());
   };
 
-  const long N = train.windows.size(0);
+  const long N = summary.train_windows;
   const long steps_per_epoch = (N + config.batch - 1) / config.batch;
   double windows_done = 0;
   const auto loop_start = std::chrono::steady_clock::now();
@@ -397,6 +440,11 @@ engine::Expected<TrainSummary> runTraining(
     const double lr = lrAt(config, epoch);
     for (auto& group : optimizer.param_groups())
       static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    if (sampler) {
+      // This epoch's windows: a function of the seed and the epoch (so a resume draws the same).
+      MOJO_ASSIGN_OR_RETURN(train.windows,
+                            sampler->draw(draw, config.seed * 2654435761ull + 104729ull * epoch));
+    }
     std::vector<int64_t> order(N);
     std::iota(order.begin(), order.end(), 0);
     std::mt19937_64 rng(config.seed * 1000003ull + static_cast<unsigned long>(epoch));

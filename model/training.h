@@ -29,7 +29,13 @@ struct TrainConfig {
   std::string representation =
       "CMU41";  // a marker layout of the dataset, "joints", or "joints+LAYOUT"
   std::string train_split = "train", validation_split = "validation";
-  bool use_mirrored = true;           // mirrored windows of the dataset, if any
+  bool use_mirrored = true;  // mirrored windows of the dataset, if any
+  // Training windows: "random" = drawn anew every epoch at random start frames (and time
+  // scales) from the dataset's sequences; "fixed" = the dataset's windows; "auto" = random when
+  // the dataset holds sequences. Validation always uses the dataset's fixed windows.
+  std::string windows = "auto";
+  int windows_per_epoch = 0;  // random: windows per epoch (0 = as many as the fixed ones)
+  double time_scale_min = 1, time_scale_max = 1;  // random: time-scale augmentation range
   std::string variant = "mojo";       // CVAE preset (cvae_options.h); `cvae` overrides fields
   std::string cvae_overrides = "{}";  // JSON object of CvaeOptions fields
   DlowOptions dlow;                   // kind "dlow"

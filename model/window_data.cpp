@@ -1,5 +1,8 @@
 #include "model/window_data.h"
 
+#include <algorithm>
+#include <cmath>
+#include <random>
 #include <set>
 
 namespace mojo::model {
@@ -73,6 +76,142 @@ engine::Expected<WindowData> windowData(const engine::MotionDataset& d, const st
   const long N = static_cast<long>(out.window_index.size());
   out.windows = torch::from_blob(values.data(), {N, T, out.dims}, torch::kFloat32).clone();
   for (int c : clips) out.clips.push_back(d.clips[c].path);
+  return out;
+}
+
+engine::Status WindowDrawOptions::validate() const {
+  if (count < 1 || count > 10000000)
+    return Error("window draw: count must be 1 to 10000000, not " + std::to_string(count));
+  if (!(min_scale >= 0.25 && max_scale <= 4 && min_scale <= max_scale))
+    return Error("window draw: time scales must satisfy 0.25 <= min <= max <= 4");
+  return engine::Status::Ok();
+}
+
+engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDataset& d,
+                                                      const std::string& rep,
+                                                      const std::string& split, bool use_mirrored) {
+  MOJO_ASSIGN_OR_RETURN(Parts p, parse(d, rep));
+  const int s = d.splitIndex(split);
+  if (s < 0) return Error("the dataset has no split '" + split + "'");
+  if (!d.hasSequences())
+    return Error(
+        "the dataset holds no sequences (made with --no-sequences or by an older mojo "
+        "prepare): run mojo prepare again, or train on its fixed windows "
+        "(\"windows\": \"fixed\")");
+  if (d.joint_names.size() < 3) return Error("the dataset needs the pelvis and hip joints");
+  WindowSampler w;
+  w.joints_ = p.joints;
+  w.markers_ = p.layout >= 0 ? static_cast<int>(d.layouts[p.layout].markers.size()) : 0;
+  w.dims_ = (p.joints ? 66 : 0) + 3 * w.markers_;
+  w.frames_ = d.windowFrames();
+  const std::size_t J = d.joint_names.size();
+  int at = 0;
+  w.cumulative_.push_back(0);
+  for (const auto& q : d.sequences) {
+    if (q.split != s || (!use_mirrored && q.mirrored)) continue;
+    w.first_.push_back(at);
+    w.length_.push_back(q.frames);
+    w.glitch_base_.push_back(static_cast<int>(w.glitches_before_.size()));
+    int count = 0;
+    w.glitches_before_.push_back(0);
+    for (int f = 0; f < q.frames; ++f) {
+      const std::size_t g = static_cast<std::size_t>(q.first) + f;
+      if (p.joints) {
+        const float* j = d.sequence_joints.data() + g * J * 3;
+        w.values_.insert(w.values_.end(), j, j + 66);
+      }
+      if (p.layout >= 0) {
+        const float* m = d.sequence_markers[p.layout].data() + g * w.markers_ * 3;
+        w.values_.insert(w.values_.end(), m, m + 3 * w.markers_);
+      }
+      const float* h = d.sequence_joints.data() + g * J * 3;
+      w.hips_.insert(w.hips_.end(), h, h + 9);
+      count += d.sequence_glitch[g] != 0;
+      w.glitches_before_.push_back(count);
+    }
+    at += q.frames;
+    w.cumulative_.push_back(at);
+  }
+  if (w.first_.empty()) return Error("the dataset has no sequences in split '" + split + "'");
+  if (w.validStarts(1.0) == 0)
+    return Error("no window of " + std::to_string(w.frames_) +
+                 " frames fits in the sequences of split '" + split + "' without a glitch");
+  return w;
+}
+
+bool WindowSampler::fits(int q, int start, double scale) const {
+  const double last = start + scale * (frames_ - 1);
+  const int end = static_cast<int>(std::ceil(last - 1e-9));
+  if (start < 0 || end >= length_[q]) return false;
+  // No glitch on frames start + 1 .. end (a glitch frame jumps from its predecessor).
+  const int* g = glitches_before_.data() + glitch_base_[q];
+  return g[end + 1] - g[start + 1] == 0;
+}
+
+long WindowSampler::validStarts(double scale) const {
+  long n = 0;
+  for (int q = 0; q < sequences(); ++q)
+    for (int f = 0; f < length_[q]; ++f) n += fits(q, f, scale);
+  return n;
+}
+
+engine::Expected<torch::Tensor> WindowSampler::draw(const WindowDrawOptions& o,
+                                                    std::uint64_t seed) const {
+  MOJO_RETURN_IF_ERROR(o.validate());
+  if (validStarts(o.max_scale) == 0)
+    return Error("window draw: no window at time scale " + std::to_string(o.max_scale) +
+                 " fits in the sequences");
+  std::mt19937_64 rng(seed);
+  auto uniform = [&]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };  // [0, 1)
+  const int T = frames_, D = dims_;
+  auto out = torch::empty({o.count, T, D}, torch::kFloat32);
+  float* dst = out.data_ptr<float>();
+  const long total = cumulative_.back();
+  const double log_lo = std::log(o.min_scale), log_hi = std::log(o.max_scale);
+  for (int i = 0; i < o.count; ++i) {
+    double scale = 1;
+    int q = 0, start = 0;
+    for (int tries = 0;; ++tries) {
+      scale = std::exp(log_lo + (log_hi - log_lo) * uniform());
+      const long frame = std::min<long>(total - 1, static_cast<long>(uniform() * total));
+      q = static_cast<int>(std::upper_bound(cumulative_.begin(), cumulative_.end(), frame) -
+                           cumulative_.begin()) -
+          1;
+      start = static_cast<int>(frame - cumulative_[q]);
+      if (fits(q, start, scale)) break;
+      if (tries > 100000) return Error("window draw: too few windows fit in the sequences");
+    }
+    // Frame t at sequence position start + scale t, linearly interpolated.
+    auto sampleAt = [&](const std::vector<float>& v, int width, double pos, float* to) {
+      const int a = std::min(static_cast<int>(std::floor(pos)), length_[q] - 1);
+      const int b = std::min(a + 1, length_[q] - 1);
+      const float w = static_cast<float>(pos - a);
+      const float* va = v.data() + static_cast<std::size_t>(first_[q] + a) * width;
+      const float* vb = v.data() + static_cast<std::size_t>(first_[q] + b) * width;
+      for (int k = 0; k < width; ++k) to[k] = va[k] + w * (vb[k] - va[k]);
+    };
+    // The canonical frame of the window's first frame (canonical_frame.h): x = horizontal
+    // (right hip - left hip), z up, y = z x x, origin = the pelvis on the ground (z = 0 here).
+    float hips[9];
+    sampleAt(hips_, 9, start, hips);
+    double xx = hips[6] - hips[3], xy = hips[7] - hips[4];
+    const double norm = std::hypot(xx, xy);
+    if (norm < 1e-4)
+      xx = 1, xy = 0;
+    else
+      xx /= norm, xy /= norm;
+    const double yx = -xy, yy = xx;  // (0, 0, 1) x (xx, xy, 0)
+    const double ox = hips[0], oy = hips[1];
+    for (int t = 0; t < T; ++t) {
+      float* row = dst + (static_cast<std::size_t>(i) * T + t) * D;
+      sampleAt(values_, D, start + scale * t, row);
+      for (int k = 0; k < D; k += 3) {
+        const double px = row[k] - ox, py = row[k + 1] - oy;
+        row[k] = static_cast<float>(xx * px + xy * py);
+        row[k + 1] = static_cast<float>(yx * px + yy * py);
+      }
+    }
+  }
   return out;
 }
 

@@ -5,6 +5,7 @@
 
 #include <torch/torch.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,45 @@ struct WindowData {
 engine::Expected<WindowData> windowData(const engine::MotionDataset& dataset,
                                         const std::string& representation, const std::string& split,
                                         bool use_mirrored);
+
+// Windows drawn at random start frames (and time scales) from a dataset's sequences
+// (motion_dataset.h), put in the canonical frame of their first frame exactly as `mojo prepare`
+// puts its fixed windows (canonical_frame.h): the training data of `"windows": "random"`.
+struct WindowDrawOptions {
+  int count = 0;  // windows per draw
+  // Time scale s, drawn log-uniformly from [min_scale, max_scale] per window: frame t of the
+  // window is the sequence at frame start + s t, linearly interpolated (s > 1: faster motion).
+  double min_scale = 1, max_scale = 1;
+  engine::Status validate() const;
+};
+
+class WindowSampler {
+ public:
+  // The sequences of `split` (mirrored copies when use_mirrored); an error when the dataset has
+  // none (a dataset made with --no-sequences or by an older mojo prepare).
+  static engine::Expected<WindowSampler> create(const engine::MotionDataset& dataset,
+                                                const std::string& representation,
+                                                const std::string& split, bool use_mirrored);
+  int dims() const { return dims_; }
+  int windowFrames() const { return frames_; }
+  int sequences() const { return static_cast<int>(first_.size()); }
+  // Start frames at which a window of time scale `scale` fits without covering a glitch.
+  long validStarts(double scale) const;
+  // [count, T, D] float32 windows, a function of the seed alone.
+  engine::Expected<torch::Tensor> draw(const WindowDrawOptions& options, std::uint64_t seed) const;
+
+ private:
+  bool fits(int sequence, int start, double scale) const;
+  int dims_ = 0, frames_ = 0;
+  bool joints_ = false;
+  int markers_ = 0;
+  std::vector<float> values_;         // [S, D] world frame minus ground (joints first)
+  std::vector<float> hips_;           // [S, 3, 3] pelvis, left hip, right hip
+  std::vector<int> first_, length_;   // per sequence, into the frames above
+  std::vector<int> glitches_before_;  // [S + Q] per sequence prefix counts of glitches
+  std::vector<int> glitch_base_;      // per sequence, into glitches_before_
+  std::vector<long> cumulative_;      // [Q + 1] frames before each sequence
+};
 
 // The D values of one frame of a representation from the dataset's arrays.
 engine::Expected<int> representationDims(const engine::MotionDataset& dataset,

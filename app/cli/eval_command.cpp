@@ -19,6 +19,7 @@
 #include "engine/body/body_model_file.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/io/file_io.h"
+#include "engine/metrics/baselines.h"
 #include "engine/metrics/body_deformation.h"
 #include "engine/metrics/motion_metrics.h"
 #include "engine/metrics/prediction_metrics.h"
@@ -97,8 +98,28 @@ int runEvalCommand(const std::vector<std::string>& args) {
   // not cost the minutes of the runs before it).
   std::set<std::string> run_names;
   for (const auto& run : cfg["runs"]) {
+    if (run.is_object() && run.contains("baseline")) {
+      if (!run["baseline"].is_string())
+        return fail(cl.positional()[0] + ": a run's \"baseline\" must be a string", 2);
+      for (auto it = run.begin(); it != run.end(); ++it) {
+        static const std::set<std::string> known = {"name", "baseline", "layout"};
+        if (!known.count(it.key()))
+          return fail(cl.positional()[0] + ": baseline run \"" +
+                          run.value("name", run["baseline"].get<std::string>()) +
+                          "\": unknown field '" + it.key() + "' (baselines take name, layout)",
+                      2);
+      }
+      if (auto b = engine::predictBaseline(run["baseline"].get<std::string>(),
+                                           std::vector<float>(6 * 3, 0.f), 6, 3, 1, 15);
+          !b.ok())
+        return fail(cl.positional()[0] + ": " + b.error().message(), 2);
+      const std::string name = run.value("name", run["baseline"].get<std::string>());
+      if (!run_names.insert(name).second)
+        return fail(cl.positional()[0] + ": two runs are named \"" + name + "\"", 2);
+      continue;
+    }
     if (!run.is_object() || !run.contains("model") || !run["model"].is_string())
-      return fail(cl.positional()[0] + ": every run needs a \"model\" path", 2);
+      return fail(cl.positional()[0] + ": every run needs a \"model\" path (or a \"baseline\")", 2);
     for (auto it = run.begin(); it != run.end(); ++it) {
       static const std::set<std::string> known = {"name",  "model", "projection",  "dlow",
                                                   "bands", "prior", "prior_weight"};
@@ -116,10 +137,16 @@ int runEvalCommand(const std::vector<std::string>& args) {
       return fail(cl.positional()[0] + ": " + st.error().message(), 2);
   }
   std::vector<model::ModelInfo> infos;  // each run's model, loaded once here
+  std::string first_layout;
   for (const auto& run : cfg["runs"]) {
+    if (run.contains("baseline")) {
+      infos.emplace_back();
+      continue;
+    }
     auto probe = model::Sampler::load(run["model"].get<std::string>());
     if (!probe.ok()) return fail(probe.error().message(), 1);
     infos.push_back((*probe)->info());
+    if (first_layout.empty()) first_layout = infos.back().layout;
   }
   auto d = engine::readMotionDataset(cfg["dataset"].get<std::string>());
   if (!d.ok()) return fail(d.error().message(), 1);
@@ -132,6 +159,25 @@ int runEvalCommand(const std::vector<std::string>& args) {
     if (d->window_split[w] == split && !d->window_mirrored[w]) ws.push_back(w);
   if (windows > 0 && static_cast<int>(ws.size()) > windows) ws.resize(windows);
   if (ws.empty()) return fail("the split holds no windows", 1);
+  // A baseline predicts the measured points themselves: the 22 joints, or a layout's markers
+  // (its "layout", else the first model run's, else the dataset's first).
+  for (std::size_t ri = 0; ri < cfg["runs"].size(); ++ri) {
+    const Json& run = cfg["runs"][ri];
+    if (!run.contains("baseline")) continue;
+    model::ModelInfo& info = infos[ri];
+    info.kind = "baseline";
+    info.fps = d->fps, info.past_frames = d->past_frames, info.future_frames = d->future_frames;
+    if (measure_joints) {
+      info.representation = "joints", info.dims = 66;
+      continue;
+    }
+    std::string layout = run.value("layout", first_layout);
+    if (layout.empty()) layout = d->layouts.empty() ? "" : d->layouts[0].name;
+    const int li = d->layoutIndex(layout);
+    if (li < 0) return fail("baseline run: the dataset has no '" + layout + "' markers", 2);
+    info.representation = info.layout = layout;
+    info.dims = 3 * static_cast<int>(d->layouts[li].markers.size());
+  }
   if (cl.has("check")) {
     std::printf("%s: %zu runs, %zu claims, %zu windows of %s: ok\n", cl.positional()[0].c_str(),
                 cfg["runs"].size(), cfg.contains("claims") ? cfg["claims"].size() : 0, ws.size(),
@@ -159,8 +205,9 @@ int runEvalCommand(const std::vector<std::string>& args) {
                         "bodies for marker models; BDF likewise).\n\n"
                       : "Diversity to FSE are measured on the markers.\n\n") +
       "| run | Diversity | ADE | FDE | MMADE | MMFDE | FSE (1e-3) | deformation head "
-      "/ upper / lower | foot skating | BDF | seconds per window |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "/ upper / lower | foot skating | BDF | ADE / FDE vs zero velocity | travel recorded / "
+      "median sample (moving windows) | seconds per window |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   // Ground-truth deformation and skating (from the first marker run's layout) and bone
   // deformation (dataset joints); reported once, after the runs.
   std::map<std::string, double> gt_sum;
@@ -171,7 +218,8 @@ int runEvalCommand(const std::vector<std::string>& args) {
   }
   for (std::size_t ri = 0; ri < cfg["runs"].size(); ++ri) {
     const Json& run = cfg["runs"][ri];
-    const std::string name = run.value("name", run.value("model", std::string("?")));
+    const std::string name =
+        run.value("name", run.value("baseline", run.value("model", std::string("?"))));
     const model::ModelInfo& info = infos[ri];
     const bool joints_model = info.representation == "joints";
     if (!joints_model && info.representation != info.layout)
@@ -194,8 +242,13 @@ int runEvalCommand(const std::vector<std::string>& args) {
       layout_value = std::move(*layout);
     }
     const engine::MarkerLayout* layout = &layout_value;
-    auto predictor = model::Predictor::load(run["model"].get<std::string>(), *body, hash, *layout);
-    if (!predictor.ok()) return fail(predictor.error().message(), 1);
+    const bool baseline = run.contains("baseline");
+    std::unique_ptr<model::Predictor> predictor;
+    if (!baseline) {
+      auto loaded = model::Predictor::load(run["model"].get<std::string>(), *body, hash, *layout);
+      if (!loaded.ok()) return fail(loaded.error().message(), 1);
+      predictor = std::move(*loaded);
+    }
     model::PredictOptions o;
     o.samples = K, o.seed = seed, o.threads = threads;
     o.projection = run.value("projection", false);
@@ -207,8 +260,12 @@ int runEvalCommand(const std::vector<std::string>& args) {
       o.fit.pose_prior = &*prior;
       o.fit.learned_prior_weight = run.value("prior_weight", 1e-3);
     }
-    if (auto st = o.validate((*predictor)->info()); !st.ok())
-      return fail(name + ": " + st.error().message(), 2);
+    if (predictor) {
+      if (auto st = o.validate(predictor->info()); !st.ok())
+        return fail(name + ": " + st.error().message(), 2);
+    } else {
+      o.projection = false, o.dlow = false;
+    }
     const int M = info.dims / 3, D = info.dims;  // the model's points (markers or 22 joints)
     // The input windows (the model's representation) and the measured ones (Dm values a frame).
     const std::vector<float>& input = joints_model ? d->joints : d->markers[li];
@@ -226,47 +283,77 @@ int runEvalCommand(const std::vector<std::string>& args) {
     }
     auto mm = engine::multimodalGroups(last, static_cast<int>(ws.size()), Dm, 0.5);
     std::map<std::string, double> sum;
+    Json travel = Json::array();  // per window: the recording's and the samples' travel (m)
     const auto start = std::chrono::steady_clock::now();
     bool has_bdf = false;
     for (std::size_t i = 0; i < ws.size(); ++i) {
       const float* v = input.data() + static_cast<std::size_t>(ws[i]) * T * D;
       std::vector<float> history(v, v + P * D);
-      auto r = (*predictor)->predict(history, o);
-      if (!r.ok())
-        return fail(name + ", window " + std::to_string(ws[i]) + ": " + r.error().message(), 1);
-      const std::vector<float>& out = (*r)->marker_positions;
-      // The joints to measure bone deformation on: a joints model's output, or the fitted bodies'.
-      const float* joints =
-          joints_model ? out.data()
-                       : ((*r)->joint_positions.empty() ? nullptr : (*r)->joint_positions.data());
+      std::vector<float> out;
+      const float* joints = nullptr;  // to measure bone deformation on
+      int Kr = K;                     // this run's samples
+      std::shared_ptr<const model::PredictionResult> r;
+      if (baseline) {
+        auto b =
+            engine::predictBaseline(run["baseline"].get<std::string>(), history, P, D, F, d->fps);
+        if (!b.ok())
+          return fail(name + ", window " + std::to_string(ws[i]) + ": " + b.error().message(), 1);
+        out = std::move(b->futures);
+        Kr = b->samples;
+        if (measure_joints) joints = out.data();
+      } else {
+        auto p = predictor->predict(history, o);
+        if (!p.ok())
+          return fail(name + ", window " + std::to_string(ws[i]) + ": " + p.error().message(), 1);
+        r = *p;
+        out = r->marker_positions;
+        // A joints model's output, or the fitted bodies' joints.
+        joints = joints_model ? out.data()
+                              : (r->joint_positions.empty() ? nullptr : r->joint_positions.data());
+      }
       const float* pred = measure_joints ? joints : out.data();
       const float* gt = measured.data() + (static_cast<std::size_t>(ws[i]) * T + P) * Dm;
-      auto m = engine::sampleSetMetrics(pred, gt, K, F, Dm);
+      auto m = engine::sampleSetMetrics(pred, gt, Kr, F, Dm);
       sum["diversity"] += m.diversity, sum["ade"] += m.ade, sum["fde"] += m.fde;
       std::vector<const float*> futures;
       for (int j : mm[i])
         futures.push_back(measured.data() + (static_cast<std::size_t>(ws[j]) * T + P) * Dm);
       double mmade = 0, mmfde = 0;
-      engine::multimodalErrors(pred, K, F, Dm, futures, &mmade, &mmfde);
+      engine::multimodalErrors(pred, Kr, F, Dm, futures, &mmade, &mmfde);
       sum["mmade"] += mmade, sum["mmfde"] += mmfde;
-      sum["fse"] += engine::frequencySpectraEntropy(pred, K, gt, F, Dm);
+      sum["fse"] += engine::frequencySpectraEntropy(pred, Kr, gt, F, Dm);
+      {
+        // Against zero velocity (the last observed frame held), and the travel of the futures.
+        const float* last_obs = gt - Dm;
+        std::vector<float> held(static_cast<std::size_t>(F) * Dm);
+        for (int t = 0; t < F; ++t) std::copy(last_obs, last_obs + Dm, held.begin() + t * Dm);
+        auto z = engine::sampleSetMetrics(held.data(), gt, 1, F, Dm);
+        sum["zero_velocity_ade"] += z.ade, sum["zero_velocity_fde"] += z.fde;
+        const auto tr = engine::futureTravel(last_obs, gt, pred, Kr, F, Dm);
+        travel.push_back({{"window", ws[i]},
+                          {"clip", d->clips[d->window_clip[ws[i]]].path},
+                          {"recorded", tr.recorded},
+                          {"median", tr.median},
+                          {"p25", tr.p25},
+                          {"p75", tr.p75}});
+      }
       const auto gt_frames = framesOf(v + (P - 1) * D, F + 1, M);  // last observed + future
-      for (int k = 0; k < K; ++k) {
+      for (int k = 0; k < Kr; ++k) {
         auto frames = framesOf(out.data() + static_cast<std::size_t>(k) * F * D, F, M);
         if (deformation) {
           auto b = engine::bodyDeformation(frames, *groups);
-          sum["def_head"] += b.head / K, sum["def_upper"] += b.upper_torso / K,
-              sum["def_lower"] += b.lower_torso / K;
+          sum["def_head"] += b.head / Kr, sum["def_upper"] += b.upper_torso / Kr,
+              sum["def_lower"] += b.lower_torso / Kr;
         }
         if (lhee >= 0 && rhee >= 0) {
           frames.insert(frames.begin(), gt_frames[0]);
-          sum["skating"] += engine::footSkatingRatio(frames, lhee, rhee) / K;
+          sum["skating"] += engine::footSkatingRatio(frames, lhee, rhee) / Kr;
         }
         if (joints) {
           has_bdf = true;
           sum["bdf"] += engine::boneDeformation(
                             framesOf(joints + static_cast<std::size_t>(k) * F * 66, F, 22)) /
-                        K;
+                        Kr;
         }
       }
       if (deformation && !gt_markers) {
@@ -285,12 +372,37 @@ int runEvalCommand(const std::vector<std::string>& args) {
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     Json row = {{"name", name},
-                {"model", run["model"]},
+                {"model", baseline ? Json(nullptr) : run["model"]},
+                {"baseline", baseline ? run["baseline"] : Json(nullptr)},
                 {"representation", info.representation},
                 {"projection", o.projection},
                 {"dlow", o.dlow},
                 {"bands", o.bands},
                 {"seconds_per_window", secs / n}};
+    row["ade_vs_zero_velocity"] = sum["ade"] / std::max(1e-12, sum["zero_velocity_ade"]);
+    row["fde_vs_zero_velocity"] = sum["fde"] / std::max(1e-12, sum["zero_velocity_fde"]);
+    {
+      // Travel over the future (3 s): all windows, and the moving ones (recorded >= 1 m).
+      double rec = 0, med = 0, mrec = 0, mmed = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+      int moving = 0;
+      for (const auto& t : travel) {
+        const double a = t["recorded"], b = t["median"];
+        rec += a, med += b, sx += a, sy += b, sxx += a * a, syy += b * b, sxy += a * b;
+        if (a >= 1.0) ++moving, mrec += a, mmed += b;
+      }
+      const double cov = sxy / n - sx * sy / (n * n), va = sxx / n - sx * sx / (n * n),
+                   vb = syy / n - sy * sy / (n * n);
+      row["travel_recorded"] = rec / n;
+      row["travel_median"] = med / n;
+      row["travel_correlation"] = va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
+      row["moving_windows"] = moving;
+      if (moving > 0) {
+        row["moving_travel_recorded"] = mrec / moving;
+        row["moving_travel_median"] = mmed / moving;
+        row["moving_travel_ratio"] = mmed / mrec;
+      }
+      row["travel"] = travel;
+    }
     for (const auto& [k, v] : sum) {
       if (k.rfind("gt_", 0) == 0) {
         gt_sum[k.substr(3)] = v;
@@ -306,11 +418,18 @@ int runEvalCommand(const std::vector<std::string>& args) {
                     1e3 * sum["def_upper"] / n, 1e3 * sum["def_lower"] / n);
     if (lhee >= 0 && rhee >= 0) std::snprintf(skate, sizeof skate, "%.3f", sum["skating"] / n);
     if (has_bdf) std::snprintf(bdf, sizeof bdf, "%.4f", sum["bdf"] / n);
+    char travel_cell[96] = "-";
+    if (row.contains("moving_travel_recorded"))
+      std::snprintf(travel_cell, sizeof travel_cell, "%.2f / %.2f (%d)",
+                    row["moving_travel_recorded"].get<double>(),
+                    row["moving_travel_median"].get<double>(), row["moving_windows"].get<int>());
     std::snprintf(line, sizeof line,
-                  "| %s | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f | %s | %s | %s | %.2f |\n",
+                  "| %s | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f | %s | %s | %s | %.3f / %.3f | "
+                  "%s | %.2f |\n",
                   name.c_str(), sum["diversity"] / n, sum["ade"] / n, sum["fde"] / n,
                   sum["mmade"] / n, sum["mmfde"] / n, 1e3 * sum["fse"] / n, def, skate, bdf,
-                  secs / n);
+                  row["ade_vs_zero_velocity"].get<double>(),
+                  row["fde_vs_zero_velocity"].get<double>(), travel_cell, secs / n);
     md += line;
   }
   {
@@ -324,7 +443,7 @@ int runEvalCommand(const std::vector<std::string>& args) {
       std::snprintf(skate, sizeof skate, "%.3f", gt_sum["skating"] / n);
     }
     results["ground_truth"] = g;
-    std::snprintf(line, sizeof line, "| ground truth | | | | | | | %s | %s | %.4f | |\n", def,
+    std::snprintf(line, sizeof line, "| ground truth | | | | | | | %s | %s | %.4f | | | |\n", def,
                   skate, gt_sum["bdf"] / n);
     md += line;
   }

@@ -97,8 +97,13 @@ void printSummary(const engine::MotionDataset& d, double seconds, const std::str
     }
     for (const auto& c : d.clips) clips += c.split == d.splits[s];
     if (clips == 0) continue;
-    std::printf("  %-10s %4d clips, %5d windows (%d mirrored), %.1f minutes of windows\n",
+    long frames = 0;
+    for (const auto& q : d.sequences) frames += q.split == static_cast<int>(s) ? q.frames : 0;
+    std::printf("  %-10s %4d clips, %5d windows (%d mirrored), %.1f minutes of windows",
                 d.splits[s].c_str(), clips, windows, mirrored, windows * T / d.fps / 60.0);
+    if (d.hasSequences())
+      std::printf(", %.1f minutes of sequences (mirrored copies included)", frames / d.fps / 60);
+    std::printf("\n");
   }
   // Per source folder: retargeting accuracy, statures, ground, smoothness, deformation.
   const int l0 = 0;
@@ -211,6 +216,8 @@ int runPrepareCommand(const std::vector<std::string>& args) {
        {"future", "N", "predicted frames per window", "45"},
        {"stride", "N", "frames between window starts (0 = window length: no overlap)", "0"},
        {"mirror", "", "also store a left/right mirrored copy of every window", ""},
+       {"no-sequences", "",
+        "do not store the clips whole (training then uses the fixed windows only)", ""},
        {"threads", "N", "worker threads (0 = all cores)", "0"},
        {"split-rules", "FILE.json", "split rules (see docs/dataset.md); default: by performer", ""},
        {"unmatched", "SPLIT", "split of clips no rule matches: train, validation, test, exclude",
@@ -263,6 +270,7 @@ int runPrepareCommand(const std::vector<std::string>& args) {
   options.max_mean_error = max_error_mm / 1e3;
   options.retarget.shape_frames = static_cast<int>(shape_frames);
   options.mirror = cl.has("mirror");
+  options.sequences = !cl.has("no-sequences");
   options.units = cl.get("units");
   options.amass_model = cl.get("amass-model");
   if (auto st = options.validate(); !st.ok()) return fail(st.error().message(), 2);

@@ -139,6 +139,71 @@ int runSampleCommand(const std::vector<std::string>& args) {
   return 0;
 }
 
+namespace {
+
+int diagnoseModel(const model::Sampler& sampler, const CommandLine& cl) {
+  auto fail = [](const std::string& m, int code) {
+    std::fprintf(stderr, "mojo model-info: %s\n", m.c_str());
+    return code;
+  };
+  const auto& info = sampler.info();
+  auto samples = cl.getDouble("samples"), max_windows = cl.getDouble("max-windows"),
+       seed = cl.getDouble("seed");
+  if (!samples.ok() || *samples < 1 || *samples > 1000 || *samples != std::floor(*samples))
+    return fail("--samples: expected a whole number 1 to 1000", 2);
+  if (!max_windows.ok() || *max_windows < 0 || *max_windows != std::floor(*max_windows))
+    return fail("--max-windows: expected a whole number >= 0", 2);
+  if (!seed.ok() || *seed < 0 || *seed > 1e15 || *seed != std::floor(*seed))
+    return fail("--seed: expected a whole number >= 0", 2);
+  auto d = engine::readMotionDataset(cl.get("diagnose"));
+  if (!d.ok()) return fail(d.error().message(), 1);
+  const int split = d->splitIndex(cl.get("split"));
+  if (split < 0) return fail("--split: no split '" + cl.get("split") + "'", 2);
+  std::vector<int> ids;
+  for (int w = 0; w < d->numWindows(); ++w)
+    if (d->window_split[w] == split && !d->window_mirrored[w]) ids.push_back(w);
+  if (ids.empty()) return fail("the split holds no windows", 1);
+  const std::size_t keep = *max_windows > 0 ? static_cast<std::size_t>(*max_windows) : ids.size();
+  if (keep < ids.size()) {
+    std::vector<int> spread;
+    for (std::size_t i = 0; i < keep; ++i) spread.push_back(ids[i * ids.size() / keep]);
+    ids = spread;
+  }
+  std::vector<float> all;
+  for (int w : ids) {
+    auto v = windowValues(*d, w, info);
+    if (!v.ok()) return fail(v.error().message(), 1);
+    all.insert(all.end(), v->begin(), v->end());
+  }
+  auto r = sampler.diagnose(all, static_cast<int>(ids.size()), static_cast<int>(*samples),
+                            static_cast<unsigned long>(*seed));
+  if (!r.ok()) return fail(r.error().message(), 1);
+  std::printf("  diagnosis over %d %s windows (K = %d prior samples, whole-frame norms, m):\n",
+              r->windows, cl.get("split").c_str(), r->samples);
+  std::printf("    reconstruction from the encoder's mean latents  ADE %.3f  FDE %.3f\n",
+              r->posterior_ade, r->posterior_fde);
+  std::printf("    best of K prior samples  ADE %.3f  FDE %.3f  diversity %.2f\n", r->prior_ade,
+              r->prior_fde, r->prior_diversity);
+  std::printf("    zero velocity            ADE %.3f  FDE %.3f\n", r->zero_velocity_ade,
+              r->zero_velocity_fde);
+  std::printf("    KL per band (mean per latent dim):");
+  for (std::size_t b = 0; b < r->kl_per_band.size(); ++b)
+    std::printf("%s %.3f", b % 15 == 0 ? "\n     " : "", r->kl_per_band[b]);
+  std::printf("\n    centroid speed, m/s: last observed 1/3 s %.3f; per future second:\n",
+              r->history_speed);
+  auto row = [](const char* name, const std::vector<double>& v) {
+    std::printf("      %-26s", name);
+    for (double x : v) std::printf(" %.3f", x);
+    std::printf("\n");
+  };
+  row("recording", r->recorded_speed);
+  row("reconstruction (mean z)", r->posterior_speed);
+  row("prior samples", r->prior_speed);
+  return 0;
+}
+
+}  // namespace
+
 int runModelInfoCommand(const std::vector<std::string>& args) {
   auto fail = [](const std::string& m, int code) {
     std::fprintf(stderr, "mojo model-info: %s\n", m.c_str());
@@ -150,7 +215,14 @@ int runModelInfoCommand(const std::vector<std::string>& args) {
       "of its CVAE encoder over a dataset split (the paper's appendix: information\n"
       "concentrates in the low bands).",
       {{"spectrum", "D.npz", "dataset for the latent spectrum", ""},
-       {"split", "SPLIT", "its split", "validation"}});
+       {"diagnose", "D.npz",
+        "dataset to diagnose the CVAE on: KL per band, reconstruction from the encoder's\n"
+        "latents vs best of K prior samples vs zero velocity, and the futures' speeds",
+        ""},
+       {"split", "SPLIT", "the dataset's split", "validation"},
+       {"samples", "K", "prior samples per window (--diagnose)", "50"},
+       {"max-windows", "N", "at most this many windows, spread evenly (--diagnose; 0 = all)", "0"},
+       {"seed", "S", "seed of the prior samples (--diagnose)", "0"}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().size() != 1) return fail("expected MODEL.pt (see --help)", 2);
@@ -168,6 +240,7 @@ int runModelInfoCommand(const std::vector<std::string>& args) {
               meta.value("step", 0L), meta["data"].value("dataset", "").c_str());
   if (meta.contains("validation"))
     std::printf("  validation: %s\n", meta["validation"].dump().c_str());
+  if (cl.has("diagnose")) return diagnoseModel(**sampler, cl);
   if (!cl.has("spectrum")) return 0;
   auto d = engine::readMotionDataset(cl.get("spectrum"));
   if (!d.ok()) return fail(d.error().message(), 1);

@@ -29,6 +29,14 @@ struct WindowData {
   float max_jump = 0, max_accel = 0;
 };
 
+// One copy (original or mirrored) of a clip's frames for the dataset's sequences.
+struct SequenceWork {
+  std::vector<std::vector<float>> markers;  // per layout [F * M * 3], world minus ground
+  std::vector<float> joints;                // [F * 22 * 3]
+  std::vector<std::int32_t> glitch;         // [F]
+  bool mirrored = false;
+};
+
 struct ClipWork {
   DiscoveredClip source;
   std::string split;
@@ -41,6 +49,7 @@ struct ClipWork {
   int group = -1;
   RetargetResult fit;
   std::vector<WindowData> windows;
+  std::vector<SequenceWork> sequences;
   int dropped_windows = 0;
   float largest_dropped_jump = 0;
   double ground = 0;
@@ -157,6 +166,36 @@ Status makeWindows(const PrepareOptions& options, const PrepareInputs& in,
         w->ground = 0;
       }
     }
+    if (options.sequences) {
+      // The whole copy at the dataset rate, ground at z = 0, and its glitch frames (the same
+      // limits as the windows below).
+      SequenceWork q;
+      q.mirrored = copy == 1;
+      q.markers.resize(in.layouts.size());
+      q.glitch.assign(F, 0);
+      const Eigen::Vector3d up_ground(0, 0, w->ground);
+      for (int f = 0; f < F; ++f) {
+        std::size_t offset = 0;
+        for (std::size_t l = 0; l < in.layouts.size(); ++l) {
+          for (int m = 0; m < in.layouts[l]->size(); ++m) {
+            const Eigen::Vector3d c = points[f][offset + m] - up_ground;
+            q.markers[l].insert(q.markers[l].end(), {float(c.x()), float(c.y()), float(c.z())});
+          }
+          offset += in.layouts[l]->size();
+        }
+        for (int j = 0; j < 22; ++j) {
+          const Eigen::Vector3d c = joints[f][j] - up_ground;
+          q.joints.insert(q.joints.end(), {float(c.x()), float(c.y()), float(c.z())});
+        }
+        for (std::size_t k = 0; k < points[f].size(); ++k) {
+          const auto& p = points;
+          if (f > 0 && (p[f][k] - p[f - 1][k]).norm() > options.max_marker_jump) q.glitch[f] = 1;
+          if (f > 1 && (p[f][k] - 2 * p[f - 1][k] + p[f - 2][k]).norm() > options.max_marker_accel)
+            q.glitch[f] = 1;
+        }
+      }
+      w->sequences.push_back(std::move(q));
+    }
     for (int start = 0; start + T <= F; start += options.windowStride()) {
       WindowData win;
       win.start = start;
@@ -228,6 +267,7 @@ std::string PrepareOptions::toJson() const {
   j["future_frames"] = future_frames;
   j["stride"] = windowStride();
   j["mirror"] = mirror;
+  j["sequences"] = sequences;
   j["units"] = units;
   j["amass_model"] = amass_model;
   j["max_mean_error_m"] = max_mean_error;
@@ -417,6 +457,7 @@ Expected<MotionDataset> prepareDataset(const PrepareInputs& in, const PrepareOpt
                        in.model->arrays().joint_names.begin() + 22);
   d.options_json = options.toJson();
   d.markers.resize(in.layouts.size());
+  if (options.sequences) d.sequence_markers.resize(in.layouts.size());
   for (auto& w : work) {
     if (!w.skip.empty()) {
       d.skipped.emplace_back(w.source.path, w.skip);
@@ -465,6 +506,21 @@ Expected<MotionDataset> prepareDataset(const PrepareInputs& in, const PrepareOpt
       d.window_max_jump.push_back(win.max_jump);
       d.window_max_accel.push_back(win.max_accel);
     }
+    for (auto& q : w.sequences) {
+      MotionDataset::Sequence seq;
+      seq.first = d.sequenceFrames();
+      seq.frames = static_cast<int>(q.glitch.size());
+      seq.clip = clip_index;
+      seq.split = d.splitIndex(w.split);
+      seq.mirrored = q.mirrored;
+      for (std::size_t l = 0; l < q.markers.size(); ++l)
+        d.sequence_markers[l].insert(d.sequence_markers[l].end(), q.markers[l].begin(),
+                                     q.markers[l].end());
+      d.sequence_joints.insert(d.sequence_joints.end(), q.joints.begin(), q.joints.end());
+      d.sequence_glitch.insert(d.sequence_glitch.end(), q.glitch.begin(), q.glitch.end());
+      d.sequences.push_back(seq);
+    }
+    w.sequences.clear();
     d.clips.push_back(std::move(c));
   }
   MOJO_RETURN_IF_ERROR(d.validate());

@@ -22,11 +22,14 @@
 namespace mojo::engine {
 
 struct PrepareOptions {
-  double fps = 15;               // dataset frame rate (frames per second)
-  int past_frames = 15;          // observed frames per window
-  int future_frames = 45;        // predicted frames per window
-  int stride = 0;                // frames between window starts; 0 = the window length (no overlap)
-  bool mirror = false;           // add a left/right mirrored copy of every window
+  double fps = 15;         // dataset frame rate (frames per second)
+  int past_frames = 15;    // observed frames per window
+  int future_frames = 45;  // predicted frames per window
+  int stride = 0;          // frames between window starts; 0 = the window length (no overlap)
+  bool mirror = false;     // add a left/right mirrored copy of every window
+  // Also store every clip (and mirrored copy) whole as a sequence, for windows drawn at random
+  // start frames and time scales during training (motion_dataset.h).
+  bool sequences = true;
   int threads = 0;               // 0 = all cores
   std::string units = "auto";    // length unit of the clips (see mojo info)
   std::string amass_model;       // body model file that AMASS .npz clips are evaluated with

@@ -15,12 +15,19 @@ SplitRules SplitRules::sharedMocapDefault() {
   r.name = "shared/data/mocap/README.md (by performer)";
   const std::string dup_mb = "cmu_daz subjects 02-09 are the takes of cmu_mb (not in the split)";
   r.rules = {
-      {"*/cmu_mb/0[125679]/*", "train", ""},     {"*/cmu_mb/0[38]/*", "validation", ""},
-      {"*/cmu_daz/1[02346]/*", "train", ""},     {"*/cmu_daz/*", "", dup_mb},
-      {"*/cmu_daz_dance/*", "train", ""},        {"*/cmu_li2018/train/*", "train", ""},
-      {"*/cmu_li2018/test/*", "validation", ""}, {"*/hdm05_*/*HDM_b[dk]_*", "train", ""},
-      {"*/hdm05_*/*HDM_dg_*", "train", ""},      {"*/hdm05_*/*HDM_mm_*", "validation", ""},
+      {"*/cmu_mb/0[125679]/*", "train", ""},
+      {"*/cmu_mb/0[38]/*", "validation", ""},
+      {"*/cmu_daz/1[02346]/*", "train", ""},
+      {"*/cmu_daz/*", "", dup_mb},
+      {"*/cmu_daz_dance/*", "train", ""},
+      {"*/cmu_li2018/train/*", "train", ""},
+      {"*/cmu_li2018/test/*", "validation", ""},
+      {"*/hdm05_*/*HDM_b[dk]_*", "train", ""},
+      {"*/hdm05_*/*HDM_dg_*", "train", ""},
+      {"*/hdm05_*/*HDM_mm_*", "validation", ""},
       {"*/hdm05_*/*HDM_tr_*", "validation", ""},
+      // The paper's test lab: never train or tune on it.
+      {"*/accad/*", "test", ""},
   };
   r.unmatched = "train";
   return r;

@@ -68,6 +68,33 @@ Status MotionDataset::validate() const {
     if (window_split[w] < 0 || window_split[w] >= static_cast<int>(splits.size()))
       return Error("dataset: window " + std::to_string(w) + " has an unknown split");
   }
+  if (!sequences.empty()) {
+    const std::size_t S = sequence_glitch.size();
+    if (sequence_markers.size() != layouts.size())
+      return Error("dataset: one sequence marker array per layout expected");
+    for (std::size_t l = 0; l < layouts.size(); ++l) {
+      const std::size_t want = S * layouts[l].markers.size() * 3;
+      if (sequence_markers[l].size() != want)
+        return Error(
+            sizeMismatch("sequence_markers_" + layouts[l].name, sequence_markers[l].size(), want));
+    }
+    if (sequence_joints.size() != S * nj * 3)
+      return Error(sizeMismatch("sequence_joints", sequence_joints.size(), S * nj * 3));
+    for (std::size_t q = 0; q < sequences.size(); ++q) {
+      const auto& s = sequences[q];
+      if (s.first < 0 || s.frames < 1 || static_cast<std::size_t>(s.first) + s.frames > S)
+        return Error("dataset: sequence " + std::to_string(q) + " covers frames " +
+                     std::to_string(s.first) + " + " + std::to_string(s.frames) + " of " +
+                     std::to_string(S));
+      if (s.clip < 0 || s.clip >= static_cast<int>(clips.size()))
+        return Error("dataset: sequence " + std::to_string(q) + " names clip " +
+                     std::to_string(s.clip) + " of " + std::to_string(clips.size()));
+      if (s.split < 0 || s.split >= static_cast<int>(splits.size()))
+        return Error("dataset: sequence " + std::to_string(q) + " has an unknown split");
+    }
+  } else if (!sequence_glitch.empty() || !sequence_joints.empty()) {
+    return Error("dataset: sequence frames without sequences");
+  }
   return Status::Ok();
 }
 
@@ -145,6 +172,21 @@ Status writeMotionDataset(const MotionDataset& d, const std::string& path) {
   npz.set("window_mirrored", makeNpyArray(d.window_mirrored, dims({n})));
   npz.set("window_max_jump", makeNpyArray(d.window_max_jump, dims({n})));
   npz.set("window_max_accel", makeNpyArray(d.window_max_accel, dims({n})));
+  if (d.hasSequences()) {
+    const long S = d.sequenceFrames(), Q = static_cast<long>(d.sequences.size());
+    for (std::size_t l = 0; l < d.layouts.size(); ++l) {
+      npz.set("sequence_markers_" + d.layouts[l].name,
+              makeNpyArray(d.sequence_markers[l],
+                           dims({S, static_cast<long>(d.layouts[l].markers.size()), 3})));
+    }
+    npz.set("sequence_joints",
+            makeNpyArray(d.sequence_joints, dims({S, static_cast<long>(d.joint_names.size()), 3})));
+    npz.set("sequence_glitch", makeNpyArray(d.sequence_glitch, dims({S})));
+    std::vector<std::int32_t> info;
+    for (const auto& q : d.sequences)
+      info.insert(info.end(), {q.first, q.frames, q.clip, q.split, q.mirrored ? 1 : 0});
+    npz.set("sequence_info", makeNpyArray(info, dims({Q, 5})));
+  }
   return npz.write(path, true);
 }
 
@@ -238,7 +280,28 @@ Expected<MotionDataset> readMotionDataset(const std::string& path) {
   MOJO_RETURN_IF_ERROR(ints("window_mirrored", &d.window_mirrored));
   MOJO_RETURN_IF_ERROR(floats("window_max_jump", &d.window_max_jump));
   MOJO_RETURN_IF_ERROR(floats("window_max_accel", &d.window_max_accel));
+  if (npz.has("sequence_info")) {
+    std::vector<std::int32_t> info;
+    MOJO_RETURN_IF_ERROR(ints("sequence_info", &info));
+    if (info.size() % 5 != 0)
+      return Error(path + ": member 'sequence_info' must have shape [Q, 5]");
+    for (std::size_t i = 0; i < info.size(); i += 5)
+      d.sequences.push_back({info[i], info[i + 1], info[i + 2], info[i + 3], info[i + 4] != 0});
+    d.sequence_markers.resize(d.layouts.size());
+    for (std::size_t l = 0; l < d.layouts.size(); ++l)
+      MOJO_RETURN_IF_ERROR(floats("sequence_markers_" + d.layouts[l].name, &d.sequence_markers[l]));
+    MOJO_RETURN_IF_ERROR(floats("sequence_joints", &d.sequence_joints));
+    MOJO_RETURN_IF_ERROR(ints("sequence_glitch", &d.sequence_glitch));
+    if (d.sequences.empty()) d.sequence_joints.clear(), d.sequence_glitch.clear();
+  }
   if (auto st = d.validate(); !st.ok()) return Error(path + ": " + st.error().message());
+  for (const auto& a : d.sequence_markers)
+    for (float v : a)
+      if (!std::isfinite(v))
+        return Error(path + ": a sequence_markers member holds a non-finite value");
+  for (float v : d.sequence_joints)
+    if (!std::isfinite(v))
+      return Error(path + ": member 'sequence_joints' holds a non-finite value");
   for (float v : d.joints) {
     if (!std::isfinite(v)) return Error(path + ": member 'joints' holds a non-finite value");
   }

@@ -12,6 +12,15 @@
 //   window_split [N] int32 (index into meta splits), window_mirrored [N] int32 (0/1)
 //   window_max_jump [N] float32: largest frame-to-frame marker displacement, metres
 //   window_max_accel [N] float32: largest marker second difference, metres per frame^2
+// Optional (written by `mojo prepare` unless --no-sequences; the trainer draws windows at random
+// start frames and time scales from them): Q sequences, one per clip and copy (mirrored copies
+// are their own sequence), S frames in all, at the dataset fps:
+//   sequence_markers_<LAYOUT> [S, M, 3] float32  world (Z up) minus the clip's ground height,
+//                     metres: canonical frames are made per drawn window (canonical_frame.h)
+//   sequence_joints   [S, 22, 3] float32  the same frame
+//   sequence_glitch   [S] int32: 1 where the frame's marker jump from the previous frame or its
+//                     second difference exceeds the prepare limits (no window may cover it)
+//   sequence_info     [Q, 5] int32: first frame (into S), frames, clip, split, mirrored (0/1)
 // numpy reads it: d = np.load(f); json.loads(str(d["meta"])).
 #pragma once
 
@@ -69,9 +78,20 @@ struct MotionDataset {
   std::vector<std::int32_t> window_clip, window_start, window_source_frames, window_split,
       window_mirrored;
   std::vector<float> window_max_jump, window_max_accel;
+  // Sequences (optional: empty when the file has none).
+  struct Sequence {
+    int first = 0, frames = 0, clip = 0, split = 0;
+    bool mirrored = false;
+  };
+  std::vector<Sequence> sequences;
+  std::vector<std::vector<float>> sequence_markers;  // per layout [S * M * 3]
+  std::vector<float> sequence_joints;                // [S * 22 * 3]
+  std::vector<std::int32_t> sequence_glitch;         // [S]
 
   int windowFrames() const { return past_frames + future_frames; }
   int numWindows() const { return static_cast<int>(window_clip.size()); }
+  bool hasSequences() const { return !sequences.empty(); }
+  int sequenceFrames() const { return static_cast<int>(sequence_glitch.size()); }
   int layoutIndex(const std::string& name) const;  // -1 when absent
   int splitIndex(const std::string& name) const;   // -1 when absent
   // Checks that every array has the size the metadata implies.

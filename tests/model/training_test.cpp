@@ -18,7 +18,7 @@ namespace mojo::model {
 namespace {
 
 // 24 training and 6 validation windows of 8 frames (3 + 5) of two markers moving on circles.
-void writeTinyDataset(const std::string& path) {
+void writeTinyDataset(const std::string& path, bool sequences = false) {
   engine::MotionDataset d;
   d.body_model = "tiny";
   d.body_model_hash = "00";
@@ -57,6 +57,27 @@ void writeTinyDataset(const std::string& path) {
     d.window_mirrored.push_back(0);
     d.window_max_jump.push_back(0.1f);
     d.window_max_accel.push_back(0.01f);
+  }
+  if (sequences) {
+    // One training sequence of 120 frames (markers on circles, hips across x) and its mirror.
+    d.sequence_markers.resize(1);
+    for (int copy = 0; copy < 2; ++copy) {
+      engine::MotionDataset::Sequence q;
+      q.first = d.sequenceFrames(), q.frames = 120, q.clip = 0, q.split = 0;
+      q.mirrored = copy == 1;
+      for (int f = 0; f < 120; ++f) {
+        const double a = 0.3 * f * (copy ? -1 : 1);
+        const float v[6] = {float(std::cos(a)),           float(std::sin(a)),       0.5f,
+                            float(0.5 * std::cos(2 * a)), float(0.5 * std::sin(a)), 1.0f};
+        d.sequence_markers[0].insert(d.sequence_markers[0].end(), v, v + 6);
+        for (int j = 0; j < 22; ++j) {
+          const float x = j == 1 ? -0.1f : j == 2 ? 0.1f : 0.f;
+          d.sequence_joints.insert(d.sequence_joints.end(), {x, 0.01f * f, 0.9f});
+        }
+        d.sequence_glitch.push_back(0);
+      }
+      d.sequences.push_back(q);
+    }
   }
   ASSERT_TRUE(engine::writeMotionDataset(d, path).ok());
 }
@@ -136,6 +157,53 @@ TEST(Training, InterruptedAndResumedEqualsUninterrupted) {
   auto refused = runTraining(c);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message().find("different configuration"), std::string::npos);
+}
+
+TEST(Training, RandomWindowsFromSequencesResumeExactly) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"), true);
+  TrainConfig a = tinyConfig(dir, "a");
+  a.windows = "random";
+  a.windows_per_epoch = 20;
+  a.time_scale_min = 0.8, a.time_scale_max = 1.25;
+  auto sa = runTraining(a);
+  ASSERT_TRUE(sa.ok()) << sa.error().message();
+  EXPECT_EQ(sa->train_windows, 20);
+  auto meta = nlohmann::json::parse(*readModelMeta(a.out + "/model.pt"));
+  EXPECT_EQ(meta["data"]["windows"], "random");
+  EXPECT_EQ(meta["data"]["train_sequences"], 2);
+  TrainConfig b = a;
+  b.out = dir.file("b");
+  b.max_steps = 4;  // 3 steps per epoch: stops inside epoch 2
+  ASSERT_TRUE(runTraining(b).ok());
+  b.max_steps = 0;
+  auto sb = runTraining(b);
+  ASSERT_TRUE(sb.ok()) << sb.error().message();
+  EXPECT_TRUE(sb->resumed);
+  auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+  // "auto" draws random windows when the dataset has sequences, and fixed ones otherwise.
+  TrainConfig c = tinyConfig(dir, "c");
+  ASSERT_TRUE(runTraining(c).ok());
+  EXPECT_EQ(nlohmann::json::parse(*readModelMeta(c.out + "/model.pt"))["data"]["windows"],
+            "random");
+  writeTinyDataset(dir.file("fixed.npz"), false);
+  TrainConfig f = tinyConfig(dir, "f");
+  f.dataset = dir.file("fixed.npz");
+  ASSERT_TRUE(runTraining(f).ok());
+  EXPECT_EQ(nlohmann::json::parse(*readModelMeta(f.out + "/model.pt"))["data"]["windows"], "fixed");
+  f.windows = "random";
+  f.out = dir.file("f2");
+  auto refused = runTraining(f);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message().find("no sequences"), std::string::npos);
+  auto bad = TrainConfig::fromJson(R"({"dataset": "x.npz", "out": "r", "time_scale": [2]})", "c");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message().find("time_scale"), std::string::npos);
+  auto backwards =
+      TrainConfig::fromJson(R"({"dataset": "x.npz", "out": "r", "time_scale": [1.2, 0.9]})", "c");
+  ASSERT_TRUE(backwards.ok());
+  EXPECT_FALSE(backwards->validate().ok());
 }
 
 TEST(Training, DlowOnTheTrainedCvae) {

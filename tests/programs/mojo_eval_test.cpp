@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "tests/programs/run_program.h"
@@ -25,6 +26,56 @@ std::string trainTiny(const mojo::test::TempDir& dir, const std::string& dataset
                dir.file(out) + "\"}");
   EXPECT_EQ(run("train " + cfg).exit_code, 0);
   return dir.file(out + "/model.pt");
+}
+
+TEST(MojoEval, BaselinesAndTravel) {
+  mojo::test::TempDir dir;
+  const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+  ASSERT_EQ(run("prepare " + demo + " --stride 20 --out " + dir.file("demo.npz")).exit_code, 0);
+  std::string runs;
+  for (const char* b :
+       {"zero_velocity", "constant_velocity", "rigid_velocity", "rigid_translations"})
+    runs += std::string(runs.empty() ? "" : ", ") + "{\"baseline\": \"" + b + "\"}";
+  mojo::test::writeFile(dir.file("eval.json"), "{\"dataset\": \"" + dir.file("demo.npz") +
+                                                   "\", \"split\": \"train\", \"runs\": [" + runs +
+                                                   "]}");
+  auto e = run("eval " + dir.file("eval.json") + " --out " + dir.file("report"));
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  std::ifstream in(dir.file("report/results.json"));
+  auto r = nlohmann::json::parse(in)["runs"];
+  ASSERT_EQ(r.size(), 4u);
+  std::map<std::string, nlohmann::json> by;
+  for (const auto& x : r) by[x["name"].get<std::string>()] = x;
+  const auto& zero = by["zero_velocity"];
+  EXPECT_NEAR(zero["ade_vs_zero_velocity"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(zero["travel_median"].get<double>(), 0.0, 1e-6);
+  EXPECT_EQ(zero["diversity"].get<double>(), 0.0);  // one sample
+  // The demo walks at about 1.3 m/s: about 3.9 m in the 3 s future, every window moving.
+  EXPECT_NEAR(zero["travel_recorded"].get<double>(), 3.9, 0.6);
+  EXPECT_EQ(zero["moving_windows"].get<int>(), static_cast<int>(zero["travel"].size()));
+  // Walking on at the history's velocity travels about as far as the recording.
+  EXPECT_NEAR(by["rigid_velocity"]["moving_travel_ratio"].get<double>(), 1.0, 0.25);
+  EXPECT_LT(by["rigid_velocity"]["ade"].get<double>(), 0.7 * zero["ade"].get<double>());
+  // Standing still is one of the 50 translations: never worse than zero velocity.
+  EXPECT_LE(by["rigid_translations"]["ade"].get<double>(), zero["ade"].get<double>() + 1e-9);
+  EXPECT_GT(by["rigid_translations"]["diversity"].get<double>(), 1.0);
+  std::ifstream md_in(dir.file("report/report.md"));
+  std::string md((std::istreambuf_iterator<char>(md_in)), {});
+  EXPECT_NE(md.find("| zero_velocity |"), std::string::npos) << md;
+  EXPECT_NE(md.find("vs zero velocity"), std::string::npos) << md;
+  // An unknown baseline, or a model field on a baseline run, is refused before anything runs.
+  mojo::test::writeFile(dir.file("bad.json"), "{\"dataset\": \"" + dir.file("demo.npz") +
+                                                  "\", \"runs\": [{\"baseline\": \"oracle\"}]}");
+  auto bad = run("eval " + dir.file("bad.json") + " --out " + dir.file("r2"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("oracle"), std::string::npos) << bad.output;
+  mojo::test::writeFile(
+      dir.file("bad2.json"),
+      "{\"dataset\": \"" + dir.file("demo.npz") +
+          "\", \"runs\": [{\"baseline\": \"zero_velocity\", \"model\": \"m.pt\"}]}");
+  auto bad2 = run("eval " + dir.file("bad2.json") + " --out " + dir.file("r3"));
+  EXPECT_EQ(bad2.exit_code, 2);
+  EXPECT_NE(bad2.output.find("'model'"), std::string::npos) << bad2.output;
 }
 
 TEST(MojoEval, ReportWithAndWithoutProjection) {

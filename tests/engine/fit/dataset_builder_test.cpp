@@ -111,6 +111,55 @@ TEST_F(DatasetBuilder, WindowsInTheCanonicalFrameWithBadClipsSkipped) {
   }
 }
 
+TEST_F(DatasetBuilder, SequencesHoldEveryFrameOfEveryCopy) {
+  options_.mirror = true;
+  auto d = prepareDataset(in_, options_);
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  ASSERT_EQ(d->sequences.size(), 2u);  // the clip and its mirrored copy
+  EXPECT_FALSE(d->sequences[0].mirrored);
+  EXPECT_TRUE(d->sequences[1].mirrored);
+  EXPECT_EQ(d->sequences[0].frames, d->clips[0].frames);
+  EXPECT_EQ(d->sequences[1].first, d->clips[0].frames);
+  EXPECT_EQ(d->sequenceFrames(), 2 * d->clips[0].frames);
+  // Every fixed window is its sequence's frames in the window's canonical frame (the sequence
+  // stores the world minus the clip's ground).
+  const int T = d->windowFrames();
+  for (int w = 0; w < d->numWindows(); ++w) {
+    const auto& q = d->sequences[d->window_mirrored[w]];
+    CanonicalFrame frame;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) frame.rotation(r, c) = d->canonical_rotation[9 * w + 3 * r + c];
+    frame.origin = Eigen::Vector3d(d->canonical_origin[3 * w], d->canonical_origin[3 * w + 1],
+                                   d->canonical_origin[3 * w + 2]);
+    const int M = static_cast<int>(d->layouts[1].markers.size());
+    double worst = 0;
+    for (int t = 0; t < T; ++t)
+      for (int m = 0; m < M; ++m) {
+        const std::size_t s = (static_cast<std::size_t>(q.first + d->window_start[w] + t) * M + m);
+        const float* p = d->sequence_markers[1].data() + 3 * s;
+        const Eigen::Vector3d c =
+            frame.toCanonical(Eigen::Vector3d(p[0], p[1], p[2] + d->clips[0].ground));
+        const float* want =
+            d->markers[1].data() + (static_cast<std::size_t>(w) * T + t) * M * 3 + 3 * m;
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(c[k] - want[k]));
+      }
+    EXPECT_LT(worst, 1e-5) << "window " << w;
+  }
+  for (int g : d->sequence_glitch) EXPECT_EQ(g, 0);  // a smooth walk
+  // Written and read back unchanged; without sequences none are written.
+  ASSERT_TRUE(writeMotionDataset(*d, dir_.file("seq.npz")).ok());
+  auto back = readMotionDataset(dir_.file("seq.npz"));
+  ASSERT_TRUE(back.ok()) << back.error().message();
+  ASSERT_EQ(back->sequences.size(), 2u);
+  EXPECT_EQ(back->sequences[1].first, d->sequences[1].first);
+  EXPECT_EQ(back->sequence_markers[0], d->sequence_markers[0]);
+  EXPECT_EQ(back->sequence_joints, d->sequence_joints);
+  options_.sequences = false;
+  auto plain = prepareDataset(in_, options_);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(plain->hasSequences());
+}
+
 TEST_F(DatasetBuilder, MirroredCopiesSwapSidesAndStrideOverlaps) {
   options_.mirror = true;
   options_.stride = 30;

@@ -25,6 +25,8 @@ TEST(DatasetSplit, DefaultRulesFollowTheSharedReadme) {
   EXPECT_EQ(split("/d/mocap/hdm05_amc/test/1/HDM_mm_depositFloorR_019_120.amc.gz"), "validation");
   EXPECT_EQ(split("/d/mocap/hdm05_bvh/tr/HDM_tr_grabHighR_023_120.bvh.gz"), "validation");
   EXPECT_EQ(split("/d/mocap/hdm05_bvh/dg/HDM_dg_grabHighR_013_120.bvh.gz"), "train");
+  EXPECT_EQ(split("/d/mocap/accad/Male2/Walking/B9_-_Walk_turn_left_90.bvh.gz"), "test");
+  EXPECT_EQ(split("/d/mocap/accad/Female1/General/A1_-_Stand.bvh.gz"), "test");
   EXPECT_EQ(split("/home/me/my_clip.bvh"), "train");  // unmatched -> train
 }
 

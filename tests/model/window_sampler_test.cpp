@@ -1,0 +1,177 @@
+// Windows drawn at random start frames from a dataset's sequences: each one equals the
+// sequence's frames at some start, put in the canonical frame by engine/motion/canonical_frame
+// (the function `mojo prepare` uses for its fixed windows); time scales take every s-th frame;
+// glitch frames are never covered; draws are a function of the seed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "engine/motion/canonical_frame.h"
+#include "engine/motion/motion_dataset.h"
+#include "model/window_data.h"
+
+namespace mojo::model {
+namespace {
+
+constexpr int kFrames = 200;
+
+// One training sequence of 22 joints (pelvis, hips turning and walking) and a 2-marker layout,
+// plus its mirrored copy and a validation sequence. A glitch at frame 120 of the first.
+engine::MotionDataset sequenceDataset() {
+  engine::MotionDataset d;
+  d.past_frames = 3, d.future_frames = 5;
+  d.layouts = {{"L", {"A", "B"}}};
+  for (int j = 0; j < 22; ++j) d.joint_names.push_back("j" + std::to_string(j));
+  d.clips.resize(2);
+  d.clips[0].split = "train", d.clips[1].split = "validation";
+  d.markers.resize(1);  // no fixed windows
+  d.sequence_markers.resize(1);
+  auto add = [&](int clip, int split, bool mirrored, double turn) {
+    engine::MotionDataset::Sequence q;
+    q.first = d.sequenceFrames(), q.frames = kFrames, q.clip = clip, q.split = split;
+    q.mirrored = mirrored;
+    for (int f = 0; f < kFrames; ++f) {
+      const double a = turn * f, px = 0.03 * f, py = 0.5 + 0.02 * f;
+      const double hx = 0.1 * std::cos(a), hy = 0.1 * std::sin(a);
+      for (int j = 0; j < 22; ++j) {
+        double x = px + 0.01 * j, y = py, z = 0.9 + 0.01 * j;
+        if (j == 0) x = px, y = py;
+        if (j == 1) x = px - hx, y = py - hy;  // left hip
+        if (j == 2) x = px + hx, y = py + hy;  // right hip
+        d.sequence_joints.insert(d.sequence_joints.end(), {float(x), float(y), float(z)});
+      }
+      d.sequence_markers[0].insert(d.sequence_markers[0].end(),
+                                   {float(px + hx), float(py + hy), 1.5f, float(px),
+                                    float(py - 0.2), float(0.1 + 0.001 * f)});
+      d.sequence_glitch.push_back(clip == 0 && !mirrored && f == 120 ? 1 : 0);
+    }
+    d.sequences.push_back(q);
+  };
+  add(0, 0, false, 0.01);
+  add(0, 0, true, -0.02);
+  add(1, 1, false, 0.0);
+  EXPECT_TRUE(d.validate().ok()) << d.validate().error().message();
+  return d;
+}
+
+// The sequence's frames from `start` every `step` frames in the canonical frame of the first.
+std::vector<float> expectedWindow(const engine::MotionDataset& d, int q, double start, double step,
+                                  int T) {
+  const auto& s = d.sequences[q];
+  auto joint = [&](int f, int j) {
+    const float* p =
+        d.sequence_joints.data() + (static_cast<std::size_t>(s.first + f) * 22 + j) * 3;
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  };
+  const int f0 = static_cast<int>(start);
+  auto frame = *engine::canonicalFrameFromHips(joint(f0, 0), joint(f0, 1), joint(f0, 2), 0.0);
+  std::vector<float> out;
+  for (int t = 0; t < T; ++t) {
+    const int f = static_cast<int>(std::lround(start + step * t));
+    for (int m = 0; m < 2; ++m) {
+      const float* p =
+          d.sequence_markers[0].data() + (static_cast<std::size_t>(s.first + f) * 2 + m) * 3;
+      const Eigen::Vector3d c = frame.toCanonical(Eigen::Vector3d(p[0], p[1], p[2]));
+      out.insert(out.end(), {float(c.x()), float(c.y()), float(c.z())});
+    }
+  }
+  return out;
+}
+
+// The (sequence, start) whose expected window matches w best, and the max difference.
+double bestMatch(const engine::MotionDataset& d, const float* w, int T, double step, int* q_out,
+                 int* start_out) {
+  double best = 1e9;
+  for (int q = 0; q < 2; ++q)
+    for (int s = 0; s + step * (T - 1) < kFrames; ++s) {
+      auto e = expectedWindow(d, q, s, step, T);
+      double worst = 0;
+      for (std::size_t k = 0; k < e.size(); ++k)
+        worst = std::max(worst, double(std::abs(e[k] - w[k])));
+      if (worst < best) best = worst, *q_out = q, *start_out = s;
+    }
+  return best;
+}
+
+TEST(WindowSampler, WindowsAreCanonicalSequenceFrames) {
+  const auto d = sequenceDataset();
+  auto s = WindowSampler::create(d, "L", "train", true);
+  ASSERT_TRUE(s.ok()) << s.error().message();
+  EXPECT_EQ(s->sequences(), 2);
+  EXPECT_EQ(s->dims(), 6);
+  const int T = 8;
+  // Every start of both sequences fits except those whose window covers frame 120 of the first.
+  EXPECT_EQ(s->validStarts(1.0), 2L * (kFrames - T + 1) - (T - 1));
+  WindowDrawOptions o;
+  o.count = 40;
+  auto w = s->draw(o, 7);
+  ASSERT_TRUE(w.ok()) << w.error().message();
+  ASSERT_EQ(w->sizes(), (std::vector<int64_t>{40, T, 6}));
+  std::set<int> sequences_seen;
+  for (int i = 0; i < 40; ++i) {
+    int q = -1, start = -1;
+    const double err = bestMatch(d, w->data_ptr<float>() + i * T * 6, T, 1.0, &q, &start);
+    EXPECT_LT(err, 1e-5) << "window " << i;
+    sequences_seen.insert(q);
+    if (q == 0) EXPECT_FALSE(start < 120 && start + T - 1 >= 120) << "covers the glitch";
+  }
+  EXPECT_EQ(sequences_seen.size(), 2u);  // the mirrored copy is drawn too
+  // Deterministic in the seed.
+  EXPECT_TRUE(torch::equal(*w, *s->draw(o, 7)));
+  EXPECT_FALSE(torch::equal(*w, *s->draw(o, 8)));
+  // Without mirrored copies only the first sequence.
+  auto plain = WindowSampler::create(d, "L", "train", false);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->sequences(), 1);
+}
+
+TEST(WindowSampler, TimeScaleTakesEverySthFrame) {
+  const auto d = sequenceDataset();
+  auto s = WindowSampler::create(d, "L", "train", true);
+  ASSERT_TRUE(s.ok());
+  WindowDrawOptions o;
+  o.count = 10;
+  o.min_scale = o.max_scale = 2.0;
+  auto w = s->draw(o, 3);
+  ASSERT_TRUE(w.ok()) << w.error().message();
+  for (int i = 0; i < 10; ++i) {
+    int q = -1, start = -1;
+    EXPECT_LT(bestMatch(d, w->data_ptr<float>() + i * 8 * 6, 8, 2.0, &q, &start), 1e-5) << i;
+  }
+  // A range of scales: the windows span between 0.8 and 1.25 times as many frames.
+  o.min_scale = 0.8, o.max_scale = 1.25, o.count = 200;
+  auto r = s->draw(o, 5);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE((WindowDrawOptions{0, 1, 1}.validate().ok()));
+  EXPECT_FALSE((WindowDrawOptions{5, 1.5, 1.2}.validate().ok()));
+}
+
+TEST(WindowSampler, JointsAndRefusals) {
+  auto d = sequenceDataset();
+  auto j = WindowSampler::create(d, "joints", "validation", true);
+  ASSERT_TRUE(j.ok()) << j.error().message();
+  EXPECT_EQ(j->dims(), 66);
+  WindowDrawOptions o;
+  o.count = 3;
+  auto w = j->draw(o, 1);
+  ASSERT_TRUE(w.ok());
+  // The pelvis of the first frame sits at the origin; the right hip on +x.
+  for (int i = 0; i < 3; ++i) {
+    const float* p = w->data_ptr<float>() + i * 8 * 66;
+    EXPECT_NEAR(p[0], 0, 1e-5);
+    EXPECT_NEAR(p[1], 0, 1e-5);
+    EXPECT_GT(p[6], 0.05);
+    EXPECT_NEAR(p[7], 0, 1e-5);
+  }
+  EXPECT_FALSE(WindowSampler::create(d, "L", "test", true).ok());
+  EXPECT_FALSE(WindowSampler::create(d, "SSM2_67", "train", true).ok());
+  d.sequences.clear(), d.sequence_joints.clear(), d.sequence_glitch.clear();
+  d.sequence_markers.clear();
+  auto none = WindowSampler::create(d, "L", "train", true);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message().find("no sequences"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mojo::model
