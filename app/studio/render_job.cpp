@@ -1,5 +1,7 @@
 #include "app/studio/render_job.h"
 
+#include <stdlib.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +11,7 @@
 #include "app/render/image_file.h"
 #include "app/studio/scene_builder.h"
 #include "engine/body/skinned_mesh.h"
+#include "engine/util/process.h"
 
 namespace mojo::app {
 namespace {
@@ -177,12 +180,17 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
     case RenderOutput::kVideo: {
       namespace fs = std::filesystem;
       std::string folder = job.out;
-      if (job.output == RenderOutput::kVideo) {
-        folder = job.out + ".frames";
-      }
       std::error_code ec;
-      fs::create_directories(folder, ec);
-      if (ec) return engine::Error(folder + ": cannot create the folder");
+      if (job.output == RenderOutput::kVideo) {
+        // The frames go to a fresh folder of our own beside the video (never an existing one).
+        std::string pattern = job.out + ".frames-XXXXXX";
+        if (!::mkdtemp(pattern.data()))
+          return engine::Error(job.out + ": cannot create a folder for the video's frames");
+        folder = pattern;
+      } else {
+        fs::create_directories(folder, ec);
+        if (ec) return engine::Error(folder + ": cannot create the folder");
+      }
       const double step = 15.0 / job.sequence_fps / std::max(0.05f, s.speed);
       // One camera for the whole sequence (framed on every frame), so the view does not jump.
       StudioSettings seq = s;
@@ -219,17 +227,39 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
         if (job.output == RenderOutput::kSequence) report.files.push_back(folder + name);
       }
       if (job.output == RenderOutput::kVideo) {
-        if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0)
+        if (engine::findProgram("ffmpeg").empty()) {
+          // Keep the frames under the plain name when it is free.
+          const std::string keep = job.out + ".frames";
+          if (!fs::exists(keep, ec)) {
+            fs::rename(folder, keep, ec);
+            if (!ec) folder = keep;
+          }
           return engine::Error("video: ffmpeg is not installed (apt-get install ffmpeg); the " +
                                std::to_string(n) + " frames are in " + folder);
-        const std::string tmp = job.out + ".tmp.mp4";
-        const std::string cmd =
-            "ffmpeg -y -loglevel error -framerate " + std::to_string(job.sequence_fps) + " -i '" +
-            folder + "/frame_%04d.png' -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" +
-            tmp + "'";
-        if (std::system(cmd.c_str()) != 0) return engine::Error("video: ffmpeg failed: " + cmd);
+        }
+        // ffmpeg writes a temporary file beside the video (the suffix names the format), moved
+        // into place only when complete; arguments go to ffmpeg as they are, through no shell.
+        const std::string tmp = folder + ".mp4";
+        std::string log;
+        auto rc =
+            engine::runProgram({"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate",
+                                std::to_string(job.sequence_fps), "-i", folder + "/frame_%04d.png",
+                                "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", tmp},
+                               &log);
+        if (!rc.ok() || *rc != 0) {
+          fs::remove(tmp, ec);
+          fs::remove_all(folder, ec);
+          return engine::Error(
+              "video: ffmpeg failed" +
+              (rc.ok() ? " (exit " + std::to_string(*rc) + ")" : ": " + rc.error().message()) +
+              (log.empty() ? "" : ": " + log));
+        }
         fs::rename(tmp, job.out, ec);
-        if (ec) return engine::Error(job.out + ": cannot move the video into place");
+        if (ec) {
+          fs::remove(tmp, ec);
+          fs::remove_all(folder, ec);
+          return engine::Error(job.out + ": cannot move the video into place");
+        }
         fs::remove_all(folder, ec);
         report.files.push_back(job.out);
       }

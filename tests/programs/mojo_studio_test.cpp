@@ -10,6 +10,7 @@
 
 #include "app/render/image_file.h"
 #include "engine/io/file_io.h"
+#include "engine/util/process.h"
 #include "tests/programs/run_program.h"
 #include "tests/test_util.h"
 
@@ -126,6 +127,27 @@ TEST(MojoRender, ImageFilmstripSequenceAndErrors) {
     EXPECT_TRUE(fs::exists(dir.file("v.mp4.frames/frame_0000.png")));
     EXPECT_FALSE(fs::exists(dir.file("v.mp4")));
   }
+  // A path with quotes, semicolons and spaces reaches ffmpeg as one argument (no shell), and an
+  // existing OUT.frames folder of the user's is left alone.
+  std::filesystem::create_directories(dir.file("x y';touch INJECTED;'.mp4.frames"));
+  mojo::test::writeFile(dir.file("x y';touch INJECTED;'.mp4.frames/keep.txt"), "mine");
+  const std::string hostile = dir.file("x y';touch INJECTED;'.mp4");
+  std::string quoted = "\"";
+  for (char c : hostile)
+    quoted +=
+        (c == '"' || c == '\\' || c == '$' || c == '`') ? std::string("\\") + c : std::string(1, c);
+  quoted += "\"";
+  r = mojo::test::runCommand("cd " + dir.path().string() + " && " + std::string(MOJO_BINARY) +
+                             " render " + kDemo +
+                             " --samples 1 --video --fps 5 --width 64 --height 48 --out " + quoted);
+  EXPECT_FALSE(fs::exists(dir.file("INJECTED")));
+  EXPECT_TRUE(fs::exists(dir.file("x y';touch INJECTED;'.mp4.frames/keep.txt")));
+  if (!mojo::engine::findProgram("ffmpeg").empty()) {
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(hostile));
+  }
+  for (const auto& e : fs::directory_iterator(dir.path()))  // no temporary frames left behind
+    EXPECT_EQ(e.path().filename().string().find(".frames-"), std::string::npos) << e.path();
   r = run("render " + dir.file("missing.bvh") + " --out " + dir.file("m.png"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("missing.bvh"), std::string::npos) << r.output;
