@@ -24,7 +24,8 @@ file(GLOB ENGINE_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/engine/util/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/engine/metrics/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/engine/export/*_test.cpp)
-mojo_test(engine_unit_tests LABEL unit SOURCES ${ENGINE_UNIT_TESTS} LIBS mojo_engine Ceres::ceres)
+mojo_test(engine_unit_tests LABEL unit SOURCES ${ENGINE_UNIT_TESTS} LIBS mojo_engine Ceres::ceres
+  TinyGLTF::TinyGLTF)
 
 file(GLOB ENGINE_SHARED_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/shared_data/*_test.cpp)
 mojo_test(engine_shared_data_tests LABEL shared SOURCES ${ENGINE_SHARED_TESTS} LIBS mojo_engine)

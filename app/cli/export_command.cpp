@@ -51,13 +51,14 @@ int runExportCommand(const std::vector<std::string>& args) {
       "plus the history alone, or all samples side by side in one animation. Frames at\n"
       "k / fps seconds; the prediction's settings in the asset's extras. --bvh writes one\n"
       "sample's body (--sample K) as BVH instead.",
-      {{"out", "FILE.glb", "the glTF binary (written atomically)", ""},
+      {{"out", "FILE.glb", "the glTF file: .glb binary, or .gltf JSON (written atomically)", ""},
        {"layout", "NAME", "animations | side-by-side", "animations"},
        {"spacing", "M", "metres between samples side by side", "1.0"},
        {"body", "BODY.npz", "the body model of the prediction",
         std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
        {"bvh", "FILE.bvh", "write one sample as BVH instead", ""},
        {"sample", "K", "the sample for --bvh (1-based)", "1"},
+       {"units", "UNIT", "length unit of --bvh: m, or cm (MotionBuilder, Maya)", "m"},
        {"force", "", "overwrite an existing output", ""}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
@@ -120,7 +121,14 @@ int runExportCommand(const std::vector<std::string>& args) {
     frames.insert(frames.end(), motion.samples[*s - 1].begin(), motion.samples[*s - 1].end());
     auto clip = engine::bodyPosesToClip(*body, b, frames, o.fps);
     if (!clip.ok()) return fail(clip.error().message(), 1);
-    if (auto st = engine::writeBvh(*clip, out); !st.ok()) return fail(st.error().message(), 1);
+    engine::BvhWriteOptions bo;
+    if (cl.get("units") == "cm")
+      bo.metres_per_unit = 0.01;
+    else if (cl.get("units") == "m")
+      bo.metres_per_unit = 1.0;
+    else
+      return fail("--units: expected m or cm, not '" + cl.get("units") + "'", 2);
+    if (auto st = engine::writeBvh(*clip, out, bo); !st.ok()) return fail(st.error().message(), 1);
     std::printf("wrote %s: sample %ld, %zu frames at %g fps, %d joints\n", out.c_str(), *s,
                 frames.size(), o.fps, body->numJoints());
     return 0;

@@ -1,6 +1,7 @@
 // A body model's skeleton animated by fitted poses, as a Clip (for BVH export and the Studio's
 // "save edited clip"): joints = the model's joints with rest offsets J(beta)_j - J(beta)_parent;
-// the root carries position channels at J_0 + translation. Metres, Y up (the body model frame).
+// the root carries position channels at J_0 + translation, and every leaf joint an End Site
+// (joints J.. of the clip, named LEAF_end). Metres, Y up (the body model frame).
 #pragma once
 
 #include <vector>

@@ -59,7 +59,14 @@ tinygltf::Value toValue(const nlohmann::json& j) {
   if (j.is_boolean()) return tinygltf::Value(j.get<bool>());
   if (j.is_number_integer()) return tinygltf::Value(static_cast<int>(j.get<long long>()));
   if (j.is_number()) return tinygltf::Value(j.get<double>());
-  if (j.is_string()) return tinygltf::Value(j.get<std::string>());
+  if (j.is_string()) {
+    // Absolute paths name the user's folders: a shared file keeps only the file name.
+    std::string v = j.get<std::string>();
+    const bool absolute = (!v.empty() && (v[0] == '/' || v[0] == '~')) ||
+                          (v.size() > 2 && v[1] == ':' && (v[2] == '\\' || v[2] == '/'));
+    if (absolute) v = v.substr(v.find_last_of("/\\") + 1);
+    return tinygltf::Value(v);
+  }
   return tinygltf::Value();
 }
 
@@ -249,7 +256,7 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
   gm.primitives.push_back(prim);
   m.meshes.push_back(gm);
 
-  // Inverse bind matrices of a skeleton whose root is offset by `off`: translate by -(J_j + off).
+  // Inverse bind matrices of the mesh bound at `off`: translate by -(J_j + off).
   auto inverseBinds = [&](const Eigen::Vector3d& off) {
     std::vector<float> ibm(16 * J, 0.0f);
     for (int j = 0; j < J; ++j) {
@@ -292,10 +299,13 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
     for (const auto& smp : motion.samples)
       longest = std::max(longest, motion.history.size() + smp.size());
     const int times = addTimes(&m, std::max<std::size_t>(1, longest), o.fps);
+    // Every skeleton binds the one mesh at the origin: the inverse bind matrices are those of
+    // the rest joints, and the offset is only in the root's translation (an offset inside them
+    // would be turned by every joint's rotation and tear the body apart).
+    const int binds = inverseBinds(Eigen::Vector3d::Zero());
     for (std::size_t k = 0; k < K; ++k) {
       const Eigen::Vector3d off((double(k) - 0.5 * double(K - 1)) * o.spacing, 0, 0);
-      const Skeleton s =
-          addSkeleton(&m, model, mesh, 0, sampleName(k) + "/", off, inverseBinds(off), &scene);
+      const Skeleton s = addSkeleton(&m, model, mesh, 0, sampleName(k) + "/", off, binds, &scene);
       std::vector<BodyPose> frames = motion.history;
       frames.insert(frames.end(), motion.samples[k].begin(), motion.samples[k].end());
       while (frames.size() < longest) frames.push_back(frames.back());  // hold the last pose
@@ -308,14 +318,18 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
   m.defaultScene = 0;
   tinygltf::TinyGLTF writer;
   std::ostringstream out;
-  if (!writer.WriteGltfSceneToStream(&m, out, false, true))
+  if (!writer.WriteGltfSceneToStream(&m, out, !o.binary, o.binary))
     return Error("gltf: tinygltf could not serialise the document");
   return out.str();
 }
 
 Status writeGltf(const std::string& path, const BodyModel& model, const GltfMotion& motion,
                  const GltfExportOptions& options) {
-  MOJO_ASSIGN_OR_RETURN(auto bytes, makeGltf(model, motion, options));
+  GltfExportOptions o = options;
+  // The file name says the container: .gltf = JSON with the buffer embedded, else GLB.
+  const std::string ext = path.size() >= 5 ? path.substr(path.size() - 5) : "";
+  o.binary = !(ext == ".gltf" || ext == ".GLTF");
+  MOJO_ASSIGN_OR_RETURN(auto bytes, makeGltf(model, motion, o));
   return writeFileAtomic(path, bytes);
 }
 

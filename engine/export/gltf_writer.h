@@ -20,7 +20,12 @@ struct GltfExportOptions {
   double fps = 15;       // frames per second of the poses
   double spacing = 1.0;  // metres between samples side by side (along +X)
   std::string generator = "MOJO Studio";
-  std::string extras_json;  // a JSON object stored as the asset's extras (settings)
+  // A JSON object stored as the asset's extras (settings); absolute paths in its strings are
+  // cut to the file name (a shared file does not name the user's folders).
+  std::string extras_json;
+  // GLB (binary container) or .gltf JSON with the buffer embedded as a data URI. writeGltf
+  // chooses by the file name (.gltf: JSON), makeGltf follows this.
+  bool binary = true;
   Status validate() const;
 };
 
@@ -31,7 +36,7 @@ struct GltfMotion {
   std::vector<std::string> sample_names;       // [K] optional ("sample_1" ...)
 };
 
-// The glTF document as bytes (GLB).
+// The glTF document as bytes (GLB, or JSON text when !options.binary).
 Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
                                const GltfExportOptions& options);
 Status writeGltf(const std::string& path, const BodyModel& model, const GltfMotion& motion,

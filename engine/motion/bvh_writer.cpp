@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "engine/io/file_io.h"
 #include "engine/motion/rotation.h"
@@ -16,13 +17,16 @@ class Writer {
 
   std::string run() {
     out_ = "HIERARCHY\n";
+    order_.clear();
     writeJoint(0, 0);
     out_ += "MOTION\nFrames: " + std::to_string(clip_.numFrames()) + "\n";
     out_ += "Frame Time: " + number(1.0 / clip_.fps) + "\n";
     const Skeleton& s = clip_.skeleton;
     for (int f = 0; f < clip_.numFrames(); ++f) {
       bool first = true;
-      for (int j = 0; j < s.numJoints(); ++j) {
+      // The motion columns follow the hierarchy as written (depth first), whatever the
+      // skeleton's own joint order.
+      for (int j : order_) {
         const Joint& joint = s.joint(j);
         if (joint.channels.empty()) continue;
         AxisOrder order;
@@ -59,6 +63,7 @@ class Writer {
   void writeJoint(int j, int depth) {
     const Skeleton& s = clip_.skeleton;
     const Joint& joint = s.joint(j);
+    order_.push_back(j);
     std::string indent(depth, '\t');
     if (joint.end_site) {
       out_ += indent + "End Site\n";
@@ -82,6 +87,7 @@ class Writer {
   double inv_scale_;
   int precision_;
   std::string out_;
+  std::vector<int> order_;  // joints in the order the hierarchy lists them
 };
 
 }  // namespace

@@ -177,6 +177,24 @@ TEST(MojoExport, GltfPassesTheKhronosValidatorAndLoadsInThreeJs) {
   auto b = run("export " + dir.file("p.npz") + " --bvh " + dir.file("s2.bvh") + " --sample 2");
   ASSERT_EQ(b.exit_code, 0) << b.output;
   EXPECT_EQ(run("info " + dir.file("s2.bvh")).exit_code, 0);
+  // Centimetres for MotionBuilder and Maya: the same skeleton 100 times larger in the file, the
+  // same body when read as cm.
+  ASSERT_EQ(
+      run("export " + dir.file("p.npz") + " --bvh " + dir.file("cm.bvh") + " --sample 2 --units cm")
+          .exit_code,
+      0);
+  auto m_info = run("info --json " + dir.file("s2.bvh"));
+  auto cm_info = run("info --json --units cm " + dir.file("cm.bvh"));
+  auto mj = nlohmann::json::parse(m_info.output, nullptr, false),
+       cj = nlohmann::json::parse(cm_info.output, nullptr, false);
+  ASSERT_FALSE(mj.is_discarded() || cj.is_discarded()) << m_info.output << cm_info.output;
+  EXPECT_NEAR(mj["height_m"].get<double>(), cj["height_m"].get<double>(), 1e-3);
+  EXPECT_EQ(
+      run("export " + dir.file("p.npz") + " --bvh " + dir.file("x.bvh") + " --units ft").exit_code,
+      2);
+  // A .gltf file is glTF JSON (the buffer embedded), not GLB bytes.
+  ASSERT_EQ(run("export " + dir.file("p.npz") + " --out " + dir.file("a.gltf")).exit_code, 0);
+  EXPECT_EQ(mojo::engine::readFile(dir.file("a.gltf"))->substr(0, 1), "{");
   // Never overwrite without --force; bad layouts and files are refused.
   auto again = run("export " + dir.file("p.npz") + " --out " + dir.file("a.glb"));
   EXPECT_EQ(again.exit_code, 2);
@@ -190,7 +208,7 @@ TEST(MojoExport, GltfPassesTheKhronosValidatorAndLoadsInThreeJs) {
         << "node or tools/gltf/node_modules missing (scripts/test.sh runs npm install there): "
            "the validator and three.js checks did not run";
   auto v = runCommand("node " + toolsDir() + "/validate.mjs " + dir.file("a.glb") + " " +
-                      dir.file("s.glb"));
+                      dir.file("s.glb") + " " + dir.file("a.gltf"));
   EXPECT_EQ(v.exit_code, 0) << v.output;
   EXPECT_NE(v.output.find("\"errors\": 0"), std::string::npos) << v.output;
   if (!fs::exists("/usr/bin/chromium"))

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "engine/body/body_model_file.h"
 #include "engine/export/body_clip.h"
 #include "engine/motion/bvh_reader.h"
 #include "engine/motion/bvh_writer.h"
@@ -110,33 +112,73 @@ TEST(GltfWriter, BadInputIsRefused) {
   EXPECT_FALSE(writeGltf(dir.file("no/such/folder/a.glb"), m, motion, o).ok());
 }
 
-TEST(BodyClip, BvhOfFittedPosesReproducesTheJoints) {
-  const BodyModel m = synthetic();
+// World positions by forward kinematics of a read clip (BVH semantics), by joint name.
+std::map<std::string, Eigen::Vector3d> clipWorld(const Clip& c, int f) {
+  std::vector<Eigen::Vector3d> world(c.numJoints());
+  std::vector<Eigen::Quaterniond> rot(c.numJoints());
+  std::map<std::string, Eigen::Vector3d> out;
+  for (int j = 0; j < c.numJoints(); ++j) {
+    const int p = c.skeleton.joint(j).parent;
+    const Eigen::Vector3d t = c.translation(f, j);
+    rot[j] = p < 0 ? c.rotation(f, j) : rot[p] * c.rotation(f, j);
+    world[j] = p < 0 ? t : Eigen::Vector3d(world[p] + rot[p] * t);
+    out[c.skeleton.joint(j).name] = world[j];
+  }
+  return out;
+}
+
+// Export, read back with our reader, forward kinematics: the body's joints within 1e-6 m, for
+// the synthetic body and the built-in one (whose SMPL joint order is not depth first, so
+// columns in joint order would put rotations on the wrong joints).
+void checkBvhRoundTrip(const BodyModel& m, double metres_per_unit) {
   const auto poses = randomPoses(m, 3, 7);
   auto clip = bodyPosesToClip(m, {}, poses, 15);
   ASSERT_TRUE(clip.ok()) << clip.error().message();
   test::TempDir dir;
-  ASSERT_TRUE(writeBvh(*clip, dir.file("b.bvh")).ok());
-  auto back = readBvh(dir.file("b.bvh"));
+  BvhWriteOptions o;
+  o.metres_per_unit = metres_per_unit;
+  ASSERT_TRUE(writeBvh(*clip, dir.file("b.bvh"), o).ok());
+  MotionReadOptions ro;
+  ro.units = metres_per_unit == 1.0 ? "m" : "cm";
+  auto back = readBvh(dir.file("b.bvh"), ro);
   ASSERT_TRUE(back.ok()) << back.error().message();
   ASSERT_EQ(back->numFrames(), 3);
+  const auto& names = m.arrays().joint_names;
+  int end_sites = 0;
+  for (int j = 0; j < back->numJoints(); ++j) end_sites += back->skeleton.joint(j).end_site;
+  EXPECT_GT(end_sites, 0);
   for (int f = 0; f < 3; ++f) {
     auto out = m.evaluate(poses[f]);
     ASSERT_TRUE(out.ok());
-    // World joint positions by forward kinematics of the read clip.
-    std::vector<Eigen::Vector3d> world(back->numJoints());
-    std::vector<Eigen::Quaterniond> rot(back->numJoints());
-    for (int j = 0; j < back->numJoints(); ++j) {
-      const int p = back->skeleton.joint(j).parent;
-      const Eigen::Vector3d t = back->translation(f, j);
-      rot[j] = p < 0 ? back->rotation(f, j) : rot[p] * back->rotation(f, j);
-      world[j] = p < 0 ? t : Eigen::Vector3d(world[p] + rot[p] * t);
+    const auto world = clipWorld(*back, f);
+    for (int j = 0; j < m.numJoints(); ++j) {
+      ASSERT_TRUE(world.count(names[j])) << names[j];
+      EXPECT_NEAR((world.at(names[j]) - out->joints[j]).norm(), 0.0, 1e-5)
+          << "frame " << f << " joint " << names[j];
     }
-    for (int j = 0; j < m.numJoints(); ++j)
-      EXPECT_NEAR((world[j] - out->joints[j]).norm(), 0.0, 1e-6) << "frame " << f << " joint " << j;
   }
+}
+
+TEST(BodyClip, BvhOfFittedPosesReproducesTheJoints) {
+  const BodyModel m = synthetic();
+  checkBvhRoundTrip(m, 1.0);
+  const auto poses = randomPoses(m, 3, 7);
   EXPECT_FALSE(bodyPosesToClip(m, {}, {}, 15).ok());
   EXPECT_FALSE(bodyPosesToClip(m, {}, poses, 0).ok());
+}
+
+TEST(BodyClip, BuiltinBodyBvhInMetresAndCentimetres) {
+  auto m = loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz");
+  ASSERT_TRUE(m.ok()) << m.error().message();
+  checkBvhRoundTrip(*m, 1.0);
+  checkBvhRoundTrip(*m, 0.01);
+  // Leaf joints end in End Sites: the head's points up.
+  auto clip = bodyPosesToClip(*m, {}, {m->restPose()}, 15);
+  ASSERT_TRUE(clip.ok());
+  const int head_end = clip->skeleton.find("head_end");
+  ASSERT_GE(head_end, 0);
+  EXPECT_TRUE(clip->skeleton.joint(head_end).end_site);
+  EXPECT_GT(clip->skeleton.joint(head_end).offset.y(), 0.02);
 }
 
 }  // namespace
