@@ -16,6 +16,7 @@
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "app/cli/eval_claims.h"
+#include "app/cli/json_fields.h"
 #include "engine/body/body_model_file.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/io/file_io.h"
@@ -68,12 +69,48 @@ int runEvalCommand(const std::vector<std::string>& args) {
   Json cfg = Json::parse(*text, nullptr, false);
   if (cfg.is_discarded() || !cfg.is_object())
     return fail(cl.positional()[0] + ": not a JSON object", 2);
-  for (auto it = cfg.begin(); it != cfg.end(); ++it) {
-    static const std::set<std::string> known = {"dataset", "split",   "samples", "seed",
-                                                "windows", "threads", "runs",    "comment",
-                                                "title",   "paper",   "claims",  "measure"};
-    if (!known.count(it.key()))
-      return fail(cl.positional()[0] + ": unknown field '" + it.key() + "'", 2);
+  {
+    using K = FieldKind;
+    const std::string& file = cl.positional()[0];
+    if (auto st = checkFields(cfg,
+                              {{"dataset", K::kString},
+                               {"split", K::kString},
+                               {"samples", K::kCount},
+                               {"seed", K::kCount},
+                               {"windows", K::kCount},
+                               {"threads", K::kCount},
+                               {"runs", K::kArray},
+                               {"comment", K::kAny},
+                               {"title", K::kString},
+                               {"paper", K::kString},
+                               {"claims", K::kArray},
+                               {"measure", K::kString}},
+                              file);
+        !st.ok())
+      return fail(st.error().message(), 2);
+    if (cfg.contains("runs")) {
+      for (std::size_t i = 0; i < cfg["runs"].size(); ++i) {
+        const auto& run = cfg["runs"][i];
+        const std::string where = file + ": runs[" + std::to_string(i) + "]";
+        auto st =
+            run.is_object() && run.contains("baseline")
+                ? checkFields(
+                      run, {{"name", K::kString}, {"baseline", K::kString}, {"layout", K::kString}},
+                      where + " (a baseline takes name, baseline, layout)")
+                : checkFields(run,
+                              {{"name", K::kString},
+                               {"model", K::kString},
+                               {"projection", K::kBool},
+                               {"dlow", K::kBool},
+                               {"bands", K::kNumber},
+                               {"prior", K::kBool},
+                               {"prior_weight", K::kNumber}},
+                              where);
+        if (!st.ok()) return fail(st.error().message(), 2);
+        if (run.contains("bands") && (!run["bands"].is_number_integer() || run["bands"] < -1))
+          return fail(where + ": field 'bands' must be a whole number >= -1 (-1 = the model's)", 2);
+      }
+    }
   }
   if (!cfg.contains("dataset") || !cfg.contains("runs") || !cfg["runs"].is_array() ||
       cfg["runs"].empty())

@@ -1,6 +1,7 @@
 // `mojo`: the command-line tool of MOJO Studio. Dispatches to subcommands (see commands.h).
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -86,7 +87,16 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> args(argv + 2, argv + argc);
   for (const auto& c : mojo::app::cliCommands()) {
-    if (name == c.name) return c.run(args);
+    if (name != c.name) continue;
+    // No input may abort the program: anything a command did not catch becomes a message.
+    try {
+      return c.run(args);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "mojo %s: error: %s\n", c.name, e.what());
+    } catch (...) {
+      std::fprintf(stderr, "mojo %s: error: an unexpected failure\n", c.name);
+    }
+    return 1;
   }
   std::fprintf(stderr, "mojo: unknown command '%s'\n\n", name.c_str());
   printUsage(stderr);

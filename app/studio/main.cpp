@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -34,7 +35,9 @@ const char* kUsage =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int studioMain(int argc, char** argv) {
   using namespace mojo::app;
   std::vector<std::string> args(argv + 1, argv + argc), rest;
   StudioRunOptions run;
@@ -123,4 +126,18 @@ int main(int argc, char** argv) {
   if (run.headless) run.save_settings = false;
   StudioApp app(s, run);
   return app.run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // No input may abort the app: anything not caught below becomes a message and exit 1.
+  try {
+    return studioMain(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mojo-studio: error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "mojo-studio: error: an unexpected failure\n");
+  }
+  return 1;
 }

@@ -63,6 +63,26 @@ TEST(MojoEval, BaselinesAndTravel) {
   std::string md((std::istreambuf_iterator<char>(md_in)), {});
   EXPECT_NE(md.find("| zero_velocity |"), std::string::npos) << md;
   EXPECT_NE(md.find("vs zero velocity"), std::string::npos) << md;
+  // Fields of the wrong type are refused with the field named, never a crash.
+  for (const auto& [field, config] :
+       std::vector<std::pair<std::string, std::string>>{{"samples", "\"samples\": \"many\", "},
+                                                        {"windows", "\"windows\": -3, "},
+                                                        {"title", "\"title\": 7, "},
+                                                        {"split", "\"split\": [1], "}}) {
+    mojo::test::writeFile(
+        dir.file("typed.json"),
+        "{" + config + "\"dataset\": \"" + dir.file("demo.npz") + "\", \"runs\": [" + runs + "]}");
+    auto t = run("eval " + dir.file("typed.json") + " --out " + dir.file("rt"));
+    EXPECT_EQ(t.exit_code, 2) << field << ": " << t.output;
+    EXPECT_NE(t.output.find("'" + field + "'"), std::string::npos) << t.output;
+  }
+  mojo::test::writeFile(dir.file("typed.json"),
+                        "{\"dataset\": \"" + dir.file("demo.npz") +
+                            "\", \"runs\": [{\"model\": \"m.pt\", \"projection\": \"yes\"}]}");
+  auto tp = run("eval " + dir.file("typed.json") + " --out " + dir.file("rt"));
+  EXPECT_EQ(tp.exit_code, 2) << tp.output;
+  EXPECT_NE(tp.output.find("runs[0]: field 'projection' is \"yes\""), std::string::npos)
+      << tp.output;
   // An unknown baseline, or a model field on a baseline run, is refused before anything runs.
   mojo::test::writeFile(dir.file("bad.json"), "{\"dataset\": \"" + dir.file("demo.npz") +
                                                   "\", \"runs\": [{\"baseline\": \"oracle\"}]}");
