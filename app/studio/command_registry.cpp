@@ -21,10 +21,15 @@ bool CommandRegistry::run(const std::string& id) const {
   return true;
 }
 
-bool CommandRegistry::dispatch(int key, int mods) const {
+void CommandRegistry::setRepeats(const std::string& id, bool repeats) {
+  for (auto& c : commands_)
+    if (c.id == id) c.repeats = repeats;
+}
+
+bool CommandRegistry::dispatch(int key, int mods, bool auto_repeat) const {
   for (const auto& c : commands_) {
     for (const auto& s : c.shortcuts) {
-      if (s.key == key && s.mods == mods) return run(c.id);
+      if (s.key == key && s.mods == mods) return (!auto_repeat || c.repeats) && run(c.id);
     }
   }
   return false;

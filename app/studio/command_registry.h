@@ -26,6 +26,7 @@ struct StudioCommand {
   std::function<void()> run;
   std::function<bool()> checked;  // toggles: current state (menus show a check mark)
   std::function<bool()> enabled;  // empty: always
+  bool repeats = false;           // runs again on key auto-repeat while held (frame stepping only)
 };
 
 class CommandRegistry {
@@ -33,9 +34,11 @@ class CommandRegistry {
   void add(StudioCommand c);
   const std::vector<StudioCommand>& commands() const { return commands_; }
   const StudioCommand* find(const std::string& id) const;
-  bool run(const std::string& id) const;  // false when unknown or disabled
-  // Runs the command bound to (key, mods); true when one ran.
-  bool dispatch(int key, int mods) const;
+  void setRepeats(const std::string& id, bool repeats);  // see StudioCommand::repeats
+  bool run(const std::string& id) const;                 // false when unknown or disabled
+  // Runs the command bound to (key, mods); true when one ran. An auto-repeat event (the key
+  // held down) runs only commands marked `repeats`.
+  bool dispatch(int key, int mods, bool auto_repeat = false) const;
   // Pairs of command ids that share a shortcut (must be empty; a test checks it).
   std::vector<std::pair<std::string, std::string>> conflicts() const;
   // "Ctrl+E", "Space", "Shift+Left"...

@@ -96,8 +96,12 @@ int studioMain(int argc, char** argv) {
     if (loaded.ok()) {
       s = *loaded;
     } else {
-      std::fprintf(stderr, "mojo-studio: %s (using the defaults)\n",
+      // The file is the user's: never overwrite what could not be read.
+      std::fprintf(stderr,
+                   "mojo-studio: %s (using the defaults; the file is left as it is and this "
+                   "session's settings are not saved)\n",
                    loaded.error().message().c_str());
+      run.save_settings = false;
     }
   }
   s.playing = false;

@@ -35,7 +35,8 @@ void* glfwLoader(const char* name) { return reinterpret_cast<void*>(glfwGetProcA
 // GLFW callbacks need a plain function; they forward to the app.
 struct StudioCallbacks {
   static void key(GLFWwindow* w, int key, int, int action, int mods) {
-    if (action == GLFW_PRESS || action == GLFW_REPEAT) appOf(w)->onKey(key, mods & 7);
+    if (action == GLFW_PRESS || action == GLFW_REPEAT)
+      appOf(w)->onKey(key, mods & 7, action == GLFW_REPEAT);
   }
   static void drop(GLFWwindow* w, int count, const char** paths) {
     if (count > 0) appOf(w)->openClip(paths[0]);
@@ -141,10 +142,10 @@ bool StudioApp::initGraphics(std::string* why) {
   return true;
 }
 
-void StudioApp::onKey(int key, int mods) {
+void StudioApp::onKey(int key, int mods, bool auto_repeat) {
   // Viewport keys are ignored while a text field has focus.
   if (ImGui::GetCurrentContext() && ImGui::GetIO().WantTextInput) return;
-  commands_.dispatch(key, mods);
+  commands_.dispatch(key, mods, auto_repeat);
 }
 
 void StudioApp::registerCommands() {
@@ -199,6 +200,9 @@ void StudioApp::registerCommands() {
       [this] { stepFrames(-10); });
   add("play.fwd10", "Playback", "Forward 10 frames", "", {{GLFW_KEY_RIGHT, C}},
       [this] { stepFrames(10); });
+  // Holding a frame-stepping key steps on; every other shortcut fires once per press.
+  for (const char* id : {"play.prev", "play.next", "play.back10", "play.fwd10"})
+    commands_.setRepeats(id, true);
   add("play.start", "Playback", "Go to start", "", {{GLFW_KEY_LEFT, S}, {GLFW_KEY_HOME, 0}},
       [this] { s_.frame = 0, s_.playing = false; });
   add("play.end", "Playback", "Go to end", "", {{GLFW_KEY_RIGHT, S}, {GLFW_KEY_END, 0}},
@@ -409,8 +413,10 @@ void StudioApp::pollWorker() {
         progress_what_.clear();
         if (!e.error.empty()) {
           logMessage(LogEntry::kError, e.error);  // the app keeps running with what it had
+          s_.clip = opened_clip_;
           break;
         }
+        opened_clip_ = s_.clip;
         document_ = e.document;
         window_index_ = document_->from_dataset
                             ? std::clamp(s_.window, 0, document_->numWindows() - 1)

@@ -60,7 +60,7 @@ class StudioApp {
   friend struct StudioCallbacks;
   bool initGraphics(std::string* why);
   void registerCommands();
-  void onKey(int key, int mods);
+  void onKey(int key, int mods, bool auto_repeat = false);
   void pollWorker();
   void openClip(const std::string& path);
   void maybeRequestPrediction(bool force = false);
@@ -98,6 +98,9 @@ class StudioApp {
   std::string progress_what_;
   double predict_seconds_ = 0, first_future_seconds_ = -1;
   bool model_failed_ = false;
+  // The last clip that opened, restored into the settings when an Open fails (so a failed Open
+  // is never remembered as the clip of the next launch).
+  std::string opened_clip_;
 
   // Meshes uploaded for the current shapes.
   int truth_mesh_ = -1, prediction_mesh_ = -1;

@@ -88,6 +88,14 @@ TEST(StudioCommands, NoShortcutIsBoundTwiceAndTheKeyboardMapIsComplete) {
   EXPECT_TRUE(reg.dispatch(GLFW_KEY_3, 0));
   EXPECT_EQ(app.settings().solo, 3);
   EXPECT_FALSE(reg.dispatch(GLFW_KEY_F12, kModAlt));
+  // Holding a key: auto-repeat events toggle nothing (a held M leaves the markers as the press
+  // set them, a held P writes one screenshot) but frame stepping steps on.
+  EXPECT_FALSE(reg.dispatch(GLFW_KEY_M, 0, true));
+  EXPECT_TRUE(app.settings().show_markers);
+  EXPECT_FALSE(reg.dispatch(GLFW_KEY_SPACE, 0, true));
+  EXPECT_FALSE(reg.dispatch(GLFW_KEY_P, 0, true));
+  EXPECT_TRUE(reg.dispatch(GLFW_KEY_RIGHT, 0, true));
+  EXPECT_TRUE(reg.dispatch(GLFW_KEY_LEFT, kModCtrl, true));
 }
 
 TEST(CommandRegistry, ConflictsAreFound) {
