@@ -1,5 +1,6 @@
 #include "engine/io/file_io.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -33,13 +34,15 @@ Expected<std::string> gunzip(const std::string& bytes, const std::string& name,
       zs.next_out = reinterpret_cast<Bytef*>(buffer);
       zs.avail_out = sizeof(buffer);
       int rc = inflate(&zs, Z_NO_FLUSH);
-      out.append(buffer, sizeof(buffer) - zs.avail_out);
-      if (out.size() > options.max_bytes) {
+      const std::size_t produced = sizeof(buffer) - zs.avail_out;
+      if (out.size() + produced > options.max_decompressed_bytes) {  // before growing
         inflateEnd(&zs);
         return fileError(name, 0,
-                         "decompressed size exceeds the limit of " +
-                             std::to_string(options.max_bytes) + " bytes");
+                         "decompresses to more than " +
+                             std::to_string(options.max_decompressed_bytes >> 20) +
+                             " MiB (the limit for this kind of input; a gzip bomb?)");
       }
+      out.append(buffer, produced);
       if (rc == Z_STREAM_END) break;
       bool input_left = member_start + zs.total_in < bytes.size();
       if ((rc == Z_OK || rc == Z_BUF_ERROR) && (zs.avail_in > 0 || input_left)) continue;
@@ -92,23 +95,39 @@ Expected<std::string> readFile(const std::string& path, const ReadOptions& optio
 }
 
 Status writeFileAtomic(const std::string& path, const std::string& bytes) {
-  std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      return fileError(tmp, 0, std::string("cannot create: ") + std::strerror(errno));
+  // The temporary file is created exclusively under an unpredictable name beside the
+  // destination (mkstemp: O_CREAT | O_EXCL, so a planted file or symlink is never followed),
+  // and removed on every failure.
+  std::string tmp = path + ".tmp-XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0)
+    return fileError(path, 0,
+                     std::string("cannot create a temporary file: ") + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n =
+        ::write(fd, bytes.data() + done, std::min<std::size_t>(bytes.size() - done, 1 << 30));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      return fileError(tmp, 0, "write error: " + why);
     }
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      return fileError(tmp, 0, "write error (disk full?)");
-    }
+    done += static_cast<std::size_t>(n);
+  }
+  // Files are created 0600 by mkstemp; give them the usual permissions (0666 less the umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  if (::close(fd) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    return fileError(tmp, 0, "write error: " + why);
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
+    ::unlink(tmp.c_str());
     return fileError(path, 0, "cannot rename the temporary file into place: " + why);
   }
   return Status::Ok();

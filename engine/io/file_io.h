@@ -9,8 +9,11 @@
 namespace mojo::engine {
 
 struct ReadOptions {
-  // Refuse inputs (after decompression) larger than this, so a gzip bomb cannot exhaust memory.
-  std::size_t max_bytes = std::size_t(4) << 30;  // 4 GiB
+  std::size_t max_bytes = std::size_t(4) << 30;  // refuse files larger than this (4 GiB)
+  // Refuse gzip inputs that decompress to more than this, checked while inflating, so a gzip
+  // bomb fails fast and small: 128 MiB suits mocap text (the largest CMU BVH is ~50 MB); the
+  // npz readers (datasets, predictions) allow 4 GiB.
+  std::size_t max_decompressed_bytes = std::size_t(128) << 20;
 };
 
 // Reads a file into memory. Files whose first bytes are the gzip magic (1f 8b), whatever their

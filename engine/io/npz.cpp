@@ -6,7 +6,9 @@
 namespace mojo::engine {
 
 Expected<NpzFile> NpzFile::read(const std::string& path) {
-  MOJO_ASSIGN_OR_RETURN(std::string bytes, readFile(path));
+  ReadOptions o;
+  o.max_decompressed_bytes = std::size_t(4) << 30;  // datasets are large
+  MOJO_ASSIGN_OR_RETURN(std::string bytes, readFile(path, o));
   return parse(bytes, path);
 }
 

@@ -1,6 +1,7 @@
 #include "engine/io/file_io.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "tests/test_util.h"
 
@@ -46,10 +47,17 @@ TEST(ReadFile, CorruptGzipIsAnError) {
 TEST(ReadFile, GzipBombIsRefused) {
   std::string gz = test::gzipBytes(std::string(1 << 20, '\0'));
   ReadOptions options;
-  options.max_bytes = 1000;
+  options.max_decompressed_bytes = 1000;
   auto out = gunzip(gz, "bomb.gz", options);
   ASSERT_FALSE(out.ok());
   EXPECT_NE(out.error().message().find("limit"), std::string::npos);
+  // The default for mocap text: 136 MiB of zeros (a 140 KB file) is refused while inflating.
+  test::TempDir dir;
+  test::writeFile(dir.file("bomb.bvh.gz"), test::gzipBytes(std::string(136u << 20, '\0')));
+  auto big = readFile(dir.file("bomb.bvh.gz"));
+  ASSERT_FALSE(big.ok());
+  EXPECT_NE(big.error().message().find("bomb.bvh.gz"), std::string::npos);
+  EXPECT_NE(big.error().message().find("128 MiB"), std::string::npos) << big.error().message();
 }
 
 TEST(ReadFile, MissingFileNamesThePath) {
@@ -68,6 +76,13 @@ TEST(WriteFileAtomic, ReplacesAndLeavesNoTemporary) {
   for (auto& e : std::filesystem::directory_iterator(dir.path())) (void)e, ++files;
   EXPECT_EQ(files, 1);
   EXPECT_FALSE(writeFileAtomic(dir.file("no/such/dir/x"), "y").ok());
+  // A symlink planted at the old predictable temporary name is not followed.
+  const std::string victim = dir.file("victim.txt");
+  test::writeFile(victim, "keep");
+  std::filesystem::create_symlink(victim, path + ".tmp-" + std::to_string(::getpid()));
+  ASSERT_TRUE(writeFileAtomic(path, "three").ok());
+  EXPECT_EQ(*readFile(victim), "keep");
+  EXPECT_EQ(*readFile(path), "three");
 }
 
 TEST(FormatExtension, IgnoresGz) {
