@@ -147,7 +147,7 @@ engine::Expected<ModelDiagnosis> Sampler::diagnose(const std::vector<float>& win
   auto all = torch::from_blob(const_cast<float*>(windows.data()), {n, T, D}, torch::kFloat32);
   ModelDiagnosis d;
   d.windows = n, d.samples = K;
-  std::vector<double> kl, rs, ps, qs;
+  std::vector<double> kl, rs, ps, qs, zs;
   double hist_speed = 0;
   for (int lo = 0; lo < n; lo += 16) {
     const int B = std::min(n, lo + 16) - lo;
@@ -185,6 +185,7 @@ engine::Expected<ModelDiagnosis> Sampler::diagnose(const std::vector<float>& win
     add(&rs, speedPerSecond(y, last, info.fps), B);
     add(&ps, speedPerSecond(rec, last, info.fps), B);
     add(&qs, speedPerSecond(pred, xk[P - 1], info.fps), B);
+    add(&zs, speedPerSecond(cvae->decodeFast(x, h, torch::zeros_like(mu)), last, info.fps), B);
     const auto hc = horizontalCentroid(x.slice(0, P - 6));
     hist_speed +=
         ((hc.slice(0, 1) - hc.slice(0, 0, -1)).norm(2, 2).mean(0) * info.fps).sum().item<double>();
@@ -194,9 +195,9 @@ engine::Expected<ModelDiagnosis> Sampler::diagnose(const std::vector<float>& win
   for (double* v : {&d.posterior_ade, &d.posterior_fde, &d.prior_ade, &d.prior_fde,
                     &d.prior_diversity, &d.zero_velocity_ade, &d.zero_velocity_fde})
     *v /= n;
-  for (auto* v : {&rs, &ps, &qs})
+  for (auto* v : {&rs, &ps, &qs, &zs})
     for (double& x : *v) x /= n;
-  d.recorded_speed = rs, d.posterior_speed = ps, d.prior_speed = qs;
+  d.recorded_speed = rs, d.posterior_speed = ps, d.prior_speed = qs, d.zero_latent_speed = zs;
   d.history_speed = hist_speed / n;
   return d;
 }

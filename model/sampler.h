@@ -50,6 +50,7 @@ struct ModelDiagnosis {
   // Per future second (frames [0, fps), [fps, 2 fps), ...): mean speed of the recording, of the
   // posterior reconstruction and of the prior samples.
   std::vector<double> recorded_speed, posterior_speed, prior_speed;
+  std::vector<double> zero_latent_speed;  // z = 0, the prior's mean: what the history alone says
 };
 
 class Sampler {

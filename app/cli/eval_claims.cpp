@@ -11,9 +11,23 @@ using Json = nlohmann::json;
 engine::Status checkClaims(const Json& claims, const std::set<std::string>& run_names) {
   if (!claims.is_array()) return Error("claims: expected a list");
   static const std::set<std::string> kinds = {"greater", "less", "within", "within_abs", "at_most"};
-  static const std::set<std::string> metrics = {"diversity", "ade",     "fde",      "mmade",
-                                                "mmfde",     "fse",     "def_head", "def_upper",
-                                                "def_lower", "skating", "bdf"};
+  static const std::set<std::string> metrics = {"diversity",
+                                                "ade",
+                                                "fde",
+                                                "mmade",
+                                                "mmfde",
+                                                "fse",
+                                                "def_head",
+                                                "def_upper",
+                                                "def_lower",
+                                                "skating",
+                                                "bdf",
+                                                "ade_vs_zero_velocity",
+                                                "fde_vs_zero_velocity",
+                                                "travel_median",
+                                                "travel_correlation",
+                                                "moving_travel_median",
+                                                "moving_travel_ratio"};
   for (const auto& c : claims) {
     if (!c.is_object()) return Error("claims: every claim must be an object");
     const std::string text = c.value("claim", std::string("?"));
@@ -23,7 +37,9 @@ engine::Status checkClaims(const Json& claims, const std::set<std::string>& run_
     if (!metrics.count(c.value("metric", std::string())))
       return Error("claim \"" + text + "\": no " + c.value("metric", std::string()) +
                    " metric (diversity, ade, fde, mmade, mmfde, fse, def_head, def_upper, "
-                   "def_lower, skating, bdf)");
+                   "def_lower, skating, bdf, ade_vs_zero_velocity, fde_vs_zero_velocity, "
+                   "travel_median, travel_correlation, moving_travel_median, "
+                   "moving_travel_ratio)");
     for (const char* side : {"a", "b"}) {
       const std::string r = c.value(side, std::string());
       if (r != "ground truth" && !run_names.count(r))

@@ -199,6 +199,7 @@ int diagnoseModel(const model::Sampler& sampler, const CommandLine& cl) {
   row("recording", r->recorded_speed);
   row("reconstruction (mean z)", r->posterior_speed);
   row("prior samples", r->prior_speed);
+  row("zero latents (prior mean)", r->zero_latent_speed);
   return 0;
 }
 
