@@ -19,7 +19,7 @@ mkdir -p build/demo
 echo "no display: the Studio's state rendered headless, plus an export and a filmstrip"
 ./build/app/studio/mojo-studio --headless "$clip" --ui --samples 10 --frame 40 \
   --screenshot build/demo/studio.png --log build/demo/studio.log "$@"
-./build/app/cli/mojo predict "$clip" --frame 46 --samples 10 --out build/demo/prediction.npz
+./build/app/cli/mojo predict "$clip" --frame 46 --samples 10 --force --out build/demo/prediction.npz
 ./build/app/cli/mojo export build/demo/prediction.npz --force --out build/demo/prediction.glb
 ./build/app/cli/mojo render "$clip" --samples 4 --filmstrip --poses 6 --start-frame 46 \
   --out build/demo/filmstrip.png

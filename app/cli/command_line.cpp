@@ -1,5 +1,7 @@
 #include "app/cli/command_line.h"
 
+#include <filesystem>
+
 #include "engine/io/text_parser.h"
 
 namespace mojo::app {
@@ -96,5 +98,26 @@ std::string CommandLine::helpText() const {
   out += "  --help                show this help\n";
   return out;
 }
+
+std::string refuseExistingOutput(const std::string& path, bool force,
+                                 const std::vector<std::string>& files_in_folder) {
+  std::error_code ec;
+  if (files_in_folder.empty()) {
+    if (std::filesystem::is_directory(path, ec))
+      return path + " is a folder (a file name is expected)";
+    if (!force && std::filesystem::exists(path, ec))
+      return path + " exists (use --force to replace it)";
+    return "";
+  }
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec))
+    return path + " is a file (a folder is expected)";
+  if (force) return "";
+  for (const auto& f : files_in_folder)
+    if (std::filesystem::exists(path + "/" + f, ec))
+      return path + "/" + f + " exists (use --force to replace it, or another folder)";
+  return "";
+}
+
+OptionSpec forceOption() { return {"force", "", "replace an existing output", ""}; }
 
 }  // namespace mojo::app

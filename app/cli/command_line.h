@@ -17,6 +17,15 @@ struct OptionSpec {
   std::string default_value;
 };
 
+// The output policy of every command: an existing output (a file, or for a folder output any
+// of the files the command writes there) is replaced only with --force. Returns "" when the
+// command may write, else the message to fail with (exit 2).
+std::string refuseExistingOutput(const std::string& path, bool force,
+                                 const std::vector<std::string>& files_in_folder = {});
+
+// The --force option of the commands above.
+OptionSpec forceOption();
+
 class CommandLine {
  public:
   CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options)

@@ -58,12 +58,19 @@ int runEvalCommand(const std::vector<std::string>& args) {
                  "Runs the configured predictions on every window of a dataset split and writes\n"
                  "DIR/report.md and DIR/results.json (docs/evaluation.md).",
                  {{"out", "DIR", "the report folder", ""},
+                  forceOption(),
                   {"windows", "N", "evaluate the first N windows only (0 = all)", ""},
                   {"check", "", "check the config, its models and dataset, then stop", ""}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().size() != 1 || (!cl.has("out") && !cl.has("check")))
     return fail("expected CONFIG.json and --out DIR (or --check)", 2);
+  if (cl.has("out")) {
+    if (auto why =
+            refuseExistingOutput(cl.get("out"), cl.has("force"), {"report.md", "results.json"});
+        !why.empty())
+      return fail(why, 2);
+  }
   auto text = engine::readFile(cl.positional()[0]);
   if (!text.ok()) return fail(text.error().message(), 2);
   Json cfg = Json::parse(*text, nullptr, false);

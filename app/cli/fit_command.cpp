@@ -37,6 +37,7 @@ int runFitCommand(const std::vector<std::string>& args) {
       "(F,M,3) of --markers, joint_errors (F,C) in metres, and fps; prints residual\n"
       "statistics. Glitches are repaired first (T-pose, corrupt leading frames, spikes).",
       {{"out", "FILE", "the result (npz, atomically)", ""},
+       forceOption(),
        {"model", "MODEL.npz", "body model", std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
        {"markers", "LAYOUT.json", "marker layout for the markers array",
         std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_CMU41.json"},
@@ -47,6 +48,8 @@ int runFitCommand(const std::vector<std::string>& args) {
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().size() != 1 || !cl.has("out"))
     return fail("expected CLIP and --out FITTED.npz (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
   auto fps = cl.getDouble("fps");
   auto shape_frames = cl.getInt("shape-frames");
   if (!fps.ok() || *fps < 0) return fail("--fps: expected a rate >= 0", 2);

@@ -59,10 +59,13 @@ int runPredictCommand(const std::vector<std::string>& args) {
         std::string(MOJO_ASSETS_DIR) + "/prior/mojo_body_pose_prior.json"},
        {"prior-weight", "W", "weight of the learned prior (Mahalanobis^2 against m^2)", "1e-3"},
        {"limit-weight", "W", "weight of the learned joint limits", "0.1"},
-       {"out", "FILE", "the prediction (npz, atomically)", ""}});
+       {"out", "FILE", "the prediction (npz, atomically)", ""},
+       forceOption()});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (!cl.has("out")) return fail("--out PRED.npz is required (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
   const bool from_dataset = cl.has("dataset");
   if (from_dataset == (cl.positional().size() == 1))
     return fail("give either a CLIP with --frame, or --dataset with --window", 2);

@@ -208,6 +208,7 @@ int runPrepareCommand(const std::vector<std::string>& args) {
       "performer (default: ../shared/data/mocap/README.md). Bad clips are skipped with a\n"
       "reason. The file is written atomically; Ctrl-C stops without writing.",
       {{"out", "FILE", "the dataset (.npz, format in engine/motion/motion_dataset.h)", ""},
+       forceOption(),
        {"model", "MODEL.npz", "body model", std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
        {"layouts", "L1,L2", "marker layouts: names (assets/markers/mojo_body_NAME.json) or files",
         "CMU41,SSM2_67"},
@@ -237,6 +238,8 @@ int runPrepareCommand(const std::vector<std::string>& args) {
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().empty() || !cl.has("out"))
     return fail("expected INPUT... and --out DATASET.npz (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
 
   engine::PrepareOptions options;
   auto number = [&](const char* name, double lo, double hi, double* out) -> bool {

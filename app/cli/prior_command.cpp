@@ -28,6 +28,7 @@ int runPriorCommand(const std::vector<std::string>& args) {
       "body poses of a dataset made by mojo prepare; mirrored windows included. Each source\n"
       "frame is used once (overlapping windows are not counted twice).",
       {{"out", "FILE", "the prior (JSON, atomically)", ""},
+       forceOption(),
        {"split", "SPLIT", "the split to learn from", "train"},
        {"limit-quantile", "Q", "limits at quantiles Q and 1 - Q of each component", "0.001"},
        {"limit-margin", "RAD", "radians added outside those quantiles", "0.15"}});
@@ -35,6 +36,8 @@ int runPriorCommand(const std::vector<std::string>& args) {
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().size() != 1 || !cl.has("out"))
     return fail("expected DATASET.npz and --out PRIOR.json (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
   engine::PosePriorLearnOptions options;
   auto q = cl.getDouble("limit-quantile");
   auto margin = cl.getDouble("limit-margin");

@@ -60,11 +60,14 @@ int runSampleCommand(const std::vector<std::string>& args) {
                   {"bands", "L", "bands driven by DLow (-1: the model's; 0: plain N(0, I))", "-1"},
                   {"no-dlow", "", "sample every band from N(0, I) even with a DLow model", ""},
                   {"seed", "S", "random seed", "0"},
-                  {"out", "FILE", "the futures (npz, atomically)", ""}});
+                  {"out", "FILE", "the futures (npz, atomically)", ""},
+                  forceOption()});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().size() != 1 || !cl.has("dataset") || !cl.has("out"))
     return fail("expected MODEL.pt, --dataset and --out (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
   auto k = cl.getInt("samples"), l = cl.getInt("bands"), w = cl.getInt("window"),
        seed = cl.getInt("seed");
   if (!k.ok() || !l.ok() || !w.ok() || !seed.ok() || *seed < 0)

@@ -63,6 +63,22 @@ TEST(MojoEval, BaselinesAndTravel) {
   std::string md((std::istreambuf_iterator<char>(md_in)), {});
   EXPECT_NE(md.find("| zero_velocity |"), std::string::npos) << md;
   EXPECT_NE(md.find("vs zero velocity"), std::string::npos) << md;
+  // An existing report is replaced only with --force; a file given as the folder is refused;
+  // an existing dataset likewise.
+  auto again = run("eval " + dir.file("eval.json") + " --out " + dir.file("report"));
+  EXPECT_EQ(again.exit_code, 2) << again.output;
+  EXPECT_NE(again.output.find("report.md exists"), std::string::npos) << again.output;
+  EXPECT_EQ(
+      run("eval " + dir.file("eval.json") + " --out " + dir.file("report") + " --force").exit_code,
+      0);
+  auto onto_file = run("eval " + dir.file("eval.json") + " --out " + dir.file("demo.npz"));
+  EXPECT_EQ(onto_file.exit_code, 2) << onto_file.output;
+  EXPECT_NE(onto_file.output.find("is a file"), std::string::npos) << onto_file.output;
+  const auto size_before = std::filesystem::file_size(dir.file("demo.npz"));
+  auto prep = run("prepare " + demo + " --out " + dir.file("demo.npz"));
+  EXPECT_EQ(prep.exit_code, 2) << prep.output;
+  EXPECT_NE(prep.output.find("--force"), std::string::npos) << prep.output;
+  EXPECT_EQ(std::filesystem::file_size(dir.file("demo.npz")), size_before);
   // Fields of the wrong type are refused with the field named, never a crash.
   for (const auto& [field, config] :
        std::vector<std::pair<std::string, std::string>>{{"samples", "\"samples\": \"many\", "},
