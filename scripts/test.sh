@@ -11,8 +11,19 @@ FUZZ_SECONDS=${MOJO_FUZZ_SECONDS:-20}
 
 bash scripts/packages.sh test
 
-echo "== main build (build/)"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo > build.configure.log 2>&1 || {
+echo "== code style (clang-format, .clang-format)"
+if command -v clang-format > /dev/null 2>&1; then
+  unformatted=$(git ls-files '*.cpp' '*.h' | grep -v '^third_party/' |
+    xargs clang-format --dry-run 2>&1 | grep -c 'warning:' || true)
+  if [ "$unformatted" != "0" ]; then
+    git ls-files '*.cpp' '*.h' | grep -v '^third_party/' | xargs clang-format --dry-run 2>&1 | head -20
+    echo "clang-format: $unformatted places differ from .clang-format (run clang-format -i)"; exit 1
+  fi
+fi
+
+echo "== main build (build/, warnings are errors)"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOJO_WARNINGS_AS_ERRORS=ON \
+  > build.configure.log 2>&1 || {
   cat build.configure.log; exit 1; }
 grep -A12 "MOJO Studio .* configuration" build.configure.log || true
 cmake --build build -j "$JOBS"

@@ -114,7 +114,9 @@ TEST(WindowSampler, WindowsAreCanonicalSequenceFrames) {
     const double err = bestMatch(d, w->data_ptr<float>() + i * T * 6, T, 1.0, &q, &start);
     EXPECT_LT(err, 1e-5) << "window " << i;
     sequences_seen.insert(q);
-    if (q == 0) EXPECT_FALSE(start < 120 && start + T - 1 >= 120) << "covers the glitch";
+    if (q == 0) {
+      EXPECT_FALSE(start < 120 && start + T - 1 >= 120) << "covers the glitch";
+    }
   }
   EXPECT_EQ(sequences_seen.size(), 2u);  // the mirrored copy is drawn too
   // Deterministic in the seed.
