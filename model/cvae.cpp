@@ -1,6 +1,9 @@
 #include "model/cvae.h"
 
+#include <cmath>
+
 #include "model/dct_basis.h"
+#include "model/distributed.h"
 
 namespace mojo::model {
 
@@ -127,45 +130,67 @@ torch::Tensor CvaeImpl::decodeFast(const torch::Tensor& x, const torch::Tensor& 
   return torch::stack(ys);
 }
 
-CvaeForward CvaeImpl::forward(const torch::Tensor& x, const torch::Tensor& y) {
+CvaeForward CvaeImpl::forward(const torch::Tensor& x, const torch::Tensor& y,
+                              const torch::Tensor& eps) {
   CvaeForward out;
   const auto h_x = encodePast(x);
   std::tie(out.mu, out.logvar) = encodeFuture(h_x, y);
-  const auto z = out.mu + torch::exp(0.5 * out.logvar) * torch::randn_like(out.mu);
+  const auto z =
+      out.mu + torch::exp(0.5 * out.logvar) * (eps.defined() ? eps : torch::randn_like(out.mu));
   out.y = decode(x, h_x, z);
   return out;
 }
 
-CvaeLossTerms CvaeImpl::loss(const torch::Tensor& x, const torch::Tensor& y,
-                             const CvaeForward& out) const {
+CvaeLossTerms CvaeImpl::loss(const torch::Tensor& x, const torch::Tensor& y, const CvaeForward& out,
+                             const BatchShard* shard) const {
   const auto& o = options_;
-  const double B = static_cast<double>(y.size(1));
+  // With a shard: mean terms scaled by the shard's fraction, sums divided by the global batch,
+  // so the processes' terms add up to the global batch's.
+  const double f = shard ? shard->fraction : 1.0;
+  const double B =
+      shard && shard->global_batch > 0 ? shard->global_batch : static_cast<double>(y.size(1));
+  const double live = f > 0 ? 1.0 : 0.0;
   CvaeLossTerms t;
   torch::Tensor rec, kld;
   if (o.reconstruction == "l1_mean") {
     rec = (y - out.y).abs().mean();
     kld = 0.5 * (-1 - out.logvar + out.mu.pow(2) + out.logvar.exp()).mean();
+    if (shard) rec = rec * f, kld = kld * f;
   } else {
     rec = (y - out.y).pow(2).sum() / B;
     kld = 0.5 * (-1 - out.logvar + out.mu.pow(2) + out.logvar.exp()).sum() / B;
+    if (shard) rec = rec * live, kld = kld * live;
   }
-  torch::Tensor total = rec;
-  t.reconstruction = rec.item<double>();
+  torch::Tensor total = rec, vel, first;
   if (o.velocity_weight > 0) {
     const auto dy = y.slice(0, 1) - y.slice(0, 0, -1);
     const auto dr = out.y.slice(0, 1) - out.y.slice(0, 0, -1);
-    const auto vel = (dy - dr).abs().mean();
+    vel = (dy - dr).abs().mean();
+    if (shard) vel = vel * f;
     total = total + o.velocity_weight * vel;
-    t.velocity = vel.item<double>();
   }
   if (o.first_frame_weight > 0) {
-    const auto first = (x[x.size(0) - 1] - out.y[0]).pow(2).sum() / B;
+    first = (x[x.size(0) - 1] - out.y[0]).pow(2).sum() / B;
+    if (shard) first = first * live;
     total = total + o.first_frame_weight * first;
-    t.first_frame = first.item<double>();
   }
-  const auto k = o.robust_kld ? torch::sqrt(1 + kld.pow(2)) - 1 : kld;
-  total = total + o.kld_weight * k;
-  t.kld = kld.item<double>();
+  std::vector<double> v = {rec.item<double>(), vel.defined() ? vel.item<double>() : 0.0,
+                           first.defined() ? first.item<double>() : 0.0, kld.item<double>()};
+  if (shard && shard->sum) {
+    shard->sum(&v);
+    // The robust KLD of the global mean s: its gradient is psi'(s) = s / sqrt(1 + s^2) times
+    // the gradient of s, which is the sum of the shards' kld terms.
+    const double s = v[3];
+    const double slope = o.robust_kld ? s / std::sqrt(1 + s * s) : 1.0;
+    total = total + o.kld_weight * slope * kld;
+    t.total_value = v[0] + o.velocity_weight * v[1] + o.first_frame_weight * v[2] +
+                    o.kld_weight * (o.robust_kld ? std::sqrt(1 + s * s) - 1 : s);
+  } else {
+    const auto k = o.robust_kld ? torch::sqrt(1 + kld.pow(2)) - 1 : kld;
+    total = total + o.kld_weight * k;
+    t.total_value = total.item<double>();
+  }
+  t.reconstruction = v[0], t.velocity = v[1], t.first_frame = v[2], t.kld = v[3];
   t.total = total;
   return t;
 }

@@ -19,9 +19,12 @@ struct CvaeForward {
 };
 
 struct CvaeLossTerms {
-  torch::Tensor total;                                                // scalar, what is minimised
+  torch::Tensor total;     // scalar, what is minimised
+  double total_value = 0;  // the global batch's loss (with a BatchShard: over all processes)
   double reconstruction = 0, velocity = 0, first_frame = 0, kld = 0;  // unweighted values
 };
+
+struct BatchShard;
 
 class CvaeImpl : public torch::nn::Module {
  public:
@@ -51,8 +54,13 @@ class CvaeImpl : public torch::nn::Module {
   // The per-frame latent z_i [F, B, L] of latents z [S, B, L] (the inverse DCT for MOJO).
   torch::Tensor latentsPerFrame(const torch::Tensor& z);
   // Reconstruction with the reparameterisation trick (noise from the global generator).
-  CvaeForward forward(const torch::Tensor& x, const torch::Tensor& y);
-  CvaeLossTerms loss(const torch::Tensor& x, const torch::Tensor& y, const CvaeForward& out) const;
+  // eps [S, B, L]: the reparameterisation noise (undefined: drawn here).
+  CvaeForward forward(const torch::Tensor& x, const torch::Tensor& y,
+                      const torch::Tensor& eps = {});
+  // With a shard (distributed.h), this process's part of a global batch's loss: its gradient
+  // summed over the processes is the global batch's gradient; the values are global.
+  CvaeLossTerms loss(const torch::Tensor& x, const torch::Tensor& y, const CvaeForward& out,
+                     const BatchShard* shard = nullptr) const;
 
   const CvaeOptions& options() const { return options_; }
 

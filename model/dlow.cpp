@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/distributed.h"
+
 namespace mojo::model {
 
 using engine::Error;
@@ -99,11 +101,14 @@ torch::Tensor DlowImpl::latents(const torch::Tensor& a, const torch::Tensor& b,
   return torch::cat({low, high}, 0);
 }
 
-DlowLossTerms DlowImpl::loss(Cvae& cvae, const torch::Tensor& x, const torch::Tensor& y) {
+DlowLossTerms DlowImpl::loss(Cvae& cvae, const torch::Tensor& x, const torch::Tensor& y,
+                             const BatchShard* shard, const torch::Tensor& eps_given,
+                             const torch::Tensor& high) {
   const int64_t B = x.size(1), K = options_.samples, F = y.size(0), D = y.size(2);
   auto [a, b] = forward(x);
-  const auto eps = torch::randn({a.size(0), B, a.size(3)}, a.options());
-  const auto z = latents(a, b, eps);
+  const auto eps =
+      eps_given.defined() ? eps_given : torch::randn({a.size(0), B, a.size(3)}, a.options());
+  const auto z = latents(a, b, eps, high);
   // Decode every sample: inputs repeated K times (sample k of input b at b * K + k).
   const auto xk = x.unsqueeze(2).expand({-1, -1, K, -1}).reshape({x.size(0), B * K, D});
   const auto h = cvae->encodePast(xk);
@@ -120,11 +125,17 @@ DlowLossTerms DlowImpl::loss(Cvae& cvae, const torch::Tensor& x, const torch::Te
   // Reconstruction: the best of the K samples, L1 summed over time and dims, batch mean.
   const auto err = (yk - y.unsqueeze(2)).abs().sum(std::vector<int64_t>{0, 3});  // [B, K]
   const auto rec = std::get<0>(err.min(1)).mean();
-  t.total = options_.kl_weight * kl + options_.diversity_weight * div +
-            options_.reconstruction_weight * rec;
-  t.kl = kl.item<double>();
-  t.diversity = div.item<double>();
-  t.reconstruction = rec.item<double>();
+  // Every term is a batch mean: a shard's share is its fraction of it.
+  const double f = shard ? shard->fraction : 1.0;
+  const auto unscaled = options_.kl_weight * kl + options_.diversity_weight * div +
+                        options_.reconstruction_weight * rec;
+  t.total = shard ? f * unscaled : unscaled;
+  std::vector<double> v = {f * kl.item<double>(), f * div.item<double>(), f * rec.item<double>()};
+  if (shard && shard->sum) shard->sum(&v);
+  t.kl = v[0], t.diversity = v[1], t.reconstruction = v[2];
+  t.total_value = shard ? options_.kl_weight * v[0] + options_.diversity_weight * v[1] +
+                              options_.reconstruction_weight * v[2]
+                        : t.total.item<double>();
   return t;
 }
 

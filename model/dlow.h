@@ -12,8 +12,11 @@
 
 namespace mojo::model {
 
+struct BatchShard;
+
 struct DlowLossTerms {
   torch::Tensor total;
+  double total_value = 0;  // the global batch's loss (with a BatchShard: over all processes)
   double kl = 0, diversity = 0, reconstruction = 0;
 };
 
@@ -29,7 +32,11 @@ class DlowImpl : public torch::nn::Module {
   torch::Tensor latents(const torch::Tensor& a, const torch::Tensor& b, const torch::Tensor& eps,
                         torch::Tensor high = {}) const;
   // The DLow losses for a frozen CVAE on a batch (x [P, B, D], y [F, B, D]).
-  DlowLossTerms loss(Cvae& cvae, const torch::Tensor& x, const torch::Tensor& y);
+  // With a shard (distributed.h): this process's part of a global batch's loss, eps [L, B, 16]
+  // and high [S - L, B K, 16] its slices of the global batch's noise (undefined: drawn here).
+  DlowLossTerms loss(Cvae& cvae, const torch::Tensor& x, const torch::Tensor& y,
+                     const BatchShard* shard = nullptr, const torch::Tensor& eps = {},
+                     const torch::Tensor& high = {});
 
   const DlowOptions& options() const { return options_; }
 

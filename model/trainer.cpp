@@ -16,6 +16,7 @@
 #include "engine/motion/motion_dataset.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
+#include "model/distributed.h"
 #include "model/dlow.h"
 #include "model/training.h"
 #include "model/window_data.h"
@@ -46,6 +47,15 @@ engine::Status TrainConfig::validate() const {
     return Error("train config: metrics_every >= 0 and metrics_samples 1 to 1000 expected");
   if (max_steps < 0) return Error("train config: max_steps must be >= 0");
   if (out.empty()) return Error("train config: 'out' (the run folder) is required");
+  if (world_size < 1 || world_size > 256 || rank < 0 || rank >= world_size)
+    return Error("train config: expected 1 <= world size <= 256 and 0 <= rank < world size");
+  if (world_size > batch)
+    return Error("train config: batch (" + std::to_string(batch) +
+                 ") must be at least the number of processes (" + std::to_string(world_size) + ")");
+  if (world_size > 1) {
+    auto address = parseMasterAddress(master);
+    if (!address.ok()) return Error("train config: " + address.error().message());
+  }
   if (windows != "auto" && windows != "random" && windows != "fixed")
     return Error("train config: windows must be 'auto', 'random' or 'fixed', not '" + windows +
                  "'");
@@ -84,7 +94,8 @@ std::string TrainConfig::toJson() const {
             {"metrics_every", metrics_every},
             {"metrics_samples", metrics_samples},
             {"max_steps", max_steps},
-            {"out", out}};
+            {"out", out},
+            {"world_size", world_size}};
   return j.dump();
 }
 
@@ -187,6 +198,7 @@ double lrAt(const TrainConfig& c, int epoch0) {
 std::string resumeKey(const TrainConfig& c) {
   auto j = Json::parse(c.toJson());
   for (const char* k : {"threads", "max_steps", "out", "device", "checkpoint_every"}) j.erase(k);
+  j.erase("world_size"), j.erase("rank"), j.erase("master");
   return j.dump();
 }
 
@@ -254,6 +266,12 @@ engine::Expected<TrainSummary> runTraining(
       return Error("train: --device cuda, but this LibTorch build has no usable CUDA device");
     device = torch::Device(torch::kCUDA);
   }
+  std::unique_ptr<ProcessGroup> group;
+  if (config.world_size > 1) {
+    MOJO_ASSIGN_OR_RETURN(group, ProcessGroup::join(config.master, config.rank, config.world_size,
+                                                    std::chrono::seconds(300)));
+  }
+  const bool lead = config.rank == 0;  // validates, logs and writes the run's files
   MOJO_ASSIGN_OR_RETURN(engine::MotionDataset dataset, engine::readMotionDataset(config.dataset));
   MOJO_ASSIGN_OR_RETURN(WindowData train, windowData(dataset, config.representation,
                                                      config.train_split, config.use_mirrored));
@@ -350,7 +368,7 @@ engine::Expected<TrainSummary> runTraining(
   std::error_code ec;
   std::filesystem::create_directories(config.out, ec);
   if (ec) return Error(config.out + ": cannot create the run folder: " + ec.message());
-  {
+  if (lead) {
     Json summary = meta;
     summary.erase("resume_key");
     MOJO_RETURN_IF_ERROR(
@@ -394,7 +412,10 @@ engine::Expected<TrainSummary> runTraining(
       log_rows.push_back(r.get<std::map<std::string, double>>());
     summary.resumed = true;
   }
+  // Every process starts from rank 0's weights (equal by the seed already; this makes sure).
+  if (group) group->broadcast(params);
   auto saveCheckpoint = [&](int epoch, long batch_in_epoch) -> engine::Status {
+    if (!lead) return engine::Status::Ok();
     Json m = meta;
     m["epoch"] = epoch;
     m["batch_in_epoch"] = batch_in_epoch;
@@ -453,34 +474,79 @@ engine::Expected<TrainSummary> runTraining(
     long counted = 0, skipped_nan = 0;
     config.kind == "cvae" ? cvae->train() : dlow->train();
     for (long b = epoch == start_epoch ? start_batch : 0; b < steps_per_epoch; ++b) {
-      const long lo = b * config.batch, hi = std::min(N, lo + config.batch);
-      auto idx = torch::from_blob(order.data() + lo, {hi - lo}, torch::kInt64).clone();
+      const long lo = b * config.batch, hi = std::min(N, lo + config.batch), global = hi - lo;
+      // This process's share [slo, shi) of the global batch [lo, hi); a process with no
+      // windows (a last batch smaller than the group) runs one window at weight 0.
+      long slo = lo, shi = hi;
+      BatchShard shard;
+      if (group) {
+        const long W = group->size(), r = group->rank();
+        slo = lo + global * r / W, shi = lo + global * (r + 1) / W;
+        shard.global_batch = static_cast<double>(global);
+        shard.fraction = static_cast<double>(shi - slo) / global;
+        shard.sum = [&](std::vector<double>* v) { group->sum(v); };
+        if (shi == slo) slo = lo, shi = lo + 1;
+      }
+      auto idx = torch::from_blob(order.data() + slo, {shi - slo}, torch::kInt64).clone();
       auto [x, y] = batchTensors(train.windows, idx);
       torch::manual_seed(config.seed * 7919ull + static_cast<unsigned long>(step));
       optimizer.zero_grad();
       std::map<std::string, double> terms;
       torch::Tensor total;
       if (config.kind == "cvae") {
-        auto out = cvae->forward(x, y);
-        auto t = cvae->loss(x, y, out);
+        // The noise of the global batch, this share's slice of it (as one process draws it).
+        torch::Tensor eps;
+        if (group)
+          eps = torch::randn({cvae_options.latentSteps(), global, cvae_options.latent_dims})
+                    .slice(1, slo - lo, shi - lo);
+        auto out = cvae->forward(x, y, eps);
+        auto t = cvae->loss(x, y, out, group ? &shard : nullptr);
         total = t.total;
-        terms = {{"total", total.item<double>()},
+        terms = {{"total", t.total_value},
                  {"reconstruction", t.reconstruction},
                  {"velocity", t.velocity},
                  {"first_frame", t.first_frame},
                  {"kld", t.kld}};
       } else {
-        auto t = dlow->loss(cvae, x, y);
+        torch::Tensor eps, high;
+        if (group) {
+          const long Lb = config.dlow.bands, K = config.dlow.samples, Ld = cvae_options.latent_dims,
+                     rest = cvae_options.latentSteps() - Lb;
+          eps = torch::randn({Lb, global, Ld}).slice(1, slo - lo, shi - lo);
+          if (rest > 0)
+            high = torch::randn({rest, global * K, Ld}).slice(1, (slo - lo) * K, (shi - lo) * K);
+        }
+        auto t = dlow->loss(cvae, x, y, group ? &shard : nullptr, eps, high);
         total = t.total;
-        terms = {{"total", total.item<double>()},
+        terms = {{"total", t.total_value},
                  {"kl", t.kl},
                  {"diversity", t.diversity},
                  {"reconstruction", t.reconstruction}};
       }
-      if (!std::isfinite(terms["total"])) {
+      // The total is the global batch's: every process decides alike.
+      const bool finite = std::isfinite(terms["total"]);
+      if (finite) total.backward();
+      bool stop_requested = cancel && cancel->load();
+      if (group) {
+        // One sum over the processes: every gradient, and whether any was asked to stop.
+        std::vector<torch::Tensor> flat;
+        for (auto& p : params)
+          flat.push_back(p.grad().defined() ? p.grad().reshape({-1})
+                                            : torch::zeros({p.numel()}, p.options()));
+        flat.push_back(torch::full({1}, stop_requested ? 1.0f : 0.0f));
+        auto all = torch::cat(flat);
+        group->sum(&all);
+        long at = 0;
+        for (auto& p : params) {
+          if (p.grad().defined())
+            p.mutable_grad().copy_(all.slice(0, at, at + p.numel()).view_as(p));
+          at += p.numel();
+        }
+        stop_requested = all[at].item<float>() > 0;
+      }
+      if (!finite) {
         ++skipped_nan;  // NaN batches are skipped (mojo-method.md section 3)
       } else {
-        total.backward();
         optimizer.step();
         for (const auto& [k, v] : terms) sums[k] += v;
         ++counted;
@@ -489,15 +555,14 @@ engine::Expected<TrainSummary> runTraining(
       windows_done += static_cast<double>(hi - lo);
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
-      if (progress) {
+      if (progress && lead) {
         TrainProgress p = baseProgress(epoch, b + 1, sums, counted, lr);
         p.windows_per_second = windows_done / std::max(elapsed, 1e-9);
         const long remaining = steps_total - step;
         p.eta_seconds = remaining * elapsed / std::max(1.0, windows_done / config.batch);
         progress(p);
       }
-      const bool stop =
-          (cancel && cancel->load()) || (config.max_steps > 0 && step >= config.max_steps);
+      const bool stop = stop_requested || (config.max_steps > 0 && step >= config.max_steps);
       if (stop) {
         MOJO_RETURN_IF_ERROR(saveCheckpoint(epoch, b + 1));
         summary.interrupted = true;
@@ -519,7 +584,7 @@ engine::Expected<TrainSummary> runTraining(
             1e-9,
             std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count());
     std::map<std::string, double> validation;
-    if (val.windows.defined() && val.windows.size(0) > 0) {
+    if (lead && val.windows.defined() && val.windows.size(0) > 0) {
       torch::NoGradGuard no_grad;
       cvae->eval();
       if (dlow) dlow->eval();
@@ -574,9 +639,9 @@ engine::Expected<TrainSummary> runTraining(
     }
     for (const auto& [k, v] : validation) row[k] = v;
     log_rows.push_back(row);
-    writeLog(config.out, log_rows);
+    if (lead) writeLog(config.out, log_rows);
     summary.last_validation = validation;
-    if (progress) {
+    if (progress && lead) {
       TrainProgress p = baseProgress(epoch, steps_per_epoch, sums, counted, lr);
       p.epoch_done = true;
       p.validation = validation;
@@ -592,7 +657,9 @@ engine::Expected<TrainSummary> runTraining(
   final_meta["step"] = step;
   final_meta["validation"] = summary.last_validation;
   final_meta["complete"] = true;
-  MOJO_RETURN_IF_ERROR(saveModelFile(config.out + "/model.pt", final_meta.dump(), modules()));
+  if (lead)
+    MOJO_RETURN_IF_ERROR(saveModelFile(config.out + "/model.pt", final_meta.dump(), modules()));
+  if (group) group->barrier();  // no process leaves before the files are written
   summary.epochs_done = config.epochs;
   summary.steps = step;
   summary.seconds =

@@ -51,7 +51,13 @@ struct TrainConfig {
   int metrics_every = 10;      // epochs between validation sampling metrics (0 = never)
   int metrics_samples = 50;    // K of those metrics
   long max_steps = 0;  // stop (checkpointed, resumable) after this many steps in total; 0 = none
-  std::string out;     // the run folder
+  // Data-parallel training (model/distributed.h): this process is `rank` of `world_size`, the
+  // group meets at `master` ("HOST:PORT", served by rank 0). Each global batch of `batch`
+  // windows is split over the processes; rank 0 validates, logs and writes the files. Not part
+  // of the resume key: a run may resume with another number of processes.
+  int world_size = 1, rank = 0;
+  std::string master = "127.0.0.1:29500";
+  std::string out;  // the run folder
 
   engine::Status validate() const;
   std::string toJson() const;

@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   cmake ninja-build g++ pkg-config ccache git
   zlib1g-dev libeigen3-dev nlohmann-json3-dev libzip-dev
-  libtorch-dev libceres-dev
+  libtorch-dev libgloo-dev libceres-dev
   libglfw3-dev libglm-dev libosmesa6-dev libimgui-dev libtinygltf-dev libopenimageio-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -2,15 +2,24 @@
 // (model/training.h) with a progress bar (loss terms, speed, ETA), a validation pass per epoch,
 // log.csv and loss.svg in the run folder, atomic checkpoints and exact resume. Ctrl-C saves a
 // checkpoint and exits; the same command resumes.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "model/training.h"
+
+extern char** environ;
 
 namespace mojo::app {
 namespace {
@@ -30,6 +39,75 @@ std::string duration(double s) {
   else
     std::snprintf(b, sizeof b, "%dh%02dm", int(s) / 3600, (int(s) % 3600) / 60);
   return b;
+}
+
+// A free TCP port on the loopback interface (bound, read, closed).
+int freeLoopbackPort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return 29500;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t len = sizeof a;
+  int port = 29500;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  ::close(fd);
+  return port;
+}
+
+// `--workers N`: this program again as processes 0..N-1 of a group on the loopback interface,
+// the same arguments plus --rank, --world-size and --master; waits for all. Ctrl-C reaches
+// every process (one process group), and they stop together at the same step.
+int launchWorkers(const std::vector<std::string>& args, int workers, std::string master,
+                  const std::string& name) {
+  if (master.empty()) master = "127.0.0.1:" + std::to_string(freeLoopbackPort());
+  std::vector<std::string> base = {"/proc/self/exe", name};
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--workers" || args[i] == "--master") {
+      ++i;  // and its value
+      continue;
+    }
+    if (args[i].rfind("--workers=", 0) == 0 || args[i].rfind("--master=", 0) == 0) continue;
+    base.push_back(args[i]);
+  }
+  std::printf("mojo %s: %d processes meeting at %s\n", name.c_str(), workers, master.c_str());
+  std::fflush(stdout);
+  std::vector<pid_t> pids;
+  for (int r = 0; r < workers; ++r) {
+    std::vector<std::string> argv = base;
+    argv.insert(argv.end(), {"--rank", std::to_string(r), "--world-size", std::to_string(workers),
+                             "--master", master});
+    if (r > 0) argv.push_back("--quiet");
+    std::vector<char*> c;
+    for (auto& a : argv) c.push_back(a.data());
+    c.push_back(nullptr);
+    pid_t pid = 0;
+    if (::posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, c.data(), environ) != 0) {
+      std::fprintf(stderr, "mojo %s: cannot start process %d\n", name.c_str(), r);
+      for (pid_t p : pids) ::kill(p, SIGTERM);
+      return 1;
+    }
+    pids.push_back(pid);
+  }
+  std::signal(SIGINT, SIG_IGN);  // the workers get Ctrl-C themselves and save a checkpoint
+  int worst = 0;
+  for (pid_t p : pids) {
+    int status = 0;
+    while (::waitpid(p, &status, 0) < 0 && errno == EINTR) {
+    }
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (code != 0 && worst == 0) {
+      worst = code;
+      // One process failed: the others would wait for it at the next step.
+      for (pid_t q : pids)
+        if (q != p) ::kill(q, SIGTERM);
+    }
+  }
+  std::signal(SIGINT, SIG_DFL);
+  return worst;
 }
 
 int runTraining(const std::vector<std::string>& args, const std::string& kind) {
@@ -54,6 +132,11 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
        {"threads", "N", "LibTorch threads (0 = all cores)", ""},
        {"device", "DEV", "cpu or cuda", ""},
        {"max-steps", "N", "stop after N steps in total (resumable)", ""},
+       {"workers", "N",
+        "data-parallel: start N local processes splitting every batch (docs/training.md)", "1"},
+       {"rank", "R", "join a data-parallel group as process R (with --world-size, --master)", ""},
+       {"world-size", "N", "the number of processes of the group", ""},
+       {"master", "HOST:PORT", "where the group meets (rank 0 listens there)", ""},
        {"quiet", "", "no progress bar", ""}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
@@ -82,6 +165,23 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
   config->threads = static_cast<int>(threads);
   config->max_steps = max_steps;
   if (cl.has("device")) config->device = cl.get("device");
+  long workers = 1, rank = 0, world = 1;
+  if (!integer("workers", 1, 256, &workers)) return fail("--workers: expected 1 to 256", 2);
+  if (cl.has("workers") && (cl.has("rank") || cl.has("world-size")))
+    return fail("--workers starts the processes itself; --rank and --world-size join a group", 2);
+  if (cl.has("rank") != cl.has("world-size"))
+    return fail("--rank and --world-size go together (and --master)", 2);
+  if (!integer("world-size", 1, 256, &world)) return fail("--world-size: expected 1 to 256", 2);
+  if (!integer("rank", 0, world - 1, &rank))
+    return fail("--rank: expected 0 to world size - 1 (" + std::to_string(world - 1) + ")", 2);
+  config->world_size = static_cast<int>(world), config->rank = static_cast<int>(rank);
+  if (cl.has("master")) config->master = cl.get("master");
+  if (workers > 1) {
+    config->world_size = static_cast<int>(workers);
+    if (auto st = config->validate(); !st.ok()) return fail(st.error().message(), 2);
+    return launchWorkers(args, static_cast<int>(workers), cl.has("master") ? cl.get("master") : "",
+                         name);
+  }
   if (auto st = config->validate(); !st.ok()) return fail(st.error().message(), 2);
 
   std::printf("mojo %s: %s\n  config: %s\n", name.c_str(), cl.positional()[0].c_str(),
@@ -117,9 +217,13 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
     }
   };
   std::signal(SIGINT, onTrainInterrupt);
-  auto summary = model::runTraining(*config, progress, &g_stop);
+  auto summary = model::runTraining(
+      *config,
+      config->rank == 0 ? std::function<void(const model::TrainProgress&)>(progress) : nullptr,
+      &g_stop);
   std::signal(SIGINT, SIG_DFL);
   if (!summary.ok()) return fail(summary.error().message(), 1);
+  if (config->rank != 0) return g_stop.load() ? 130 : 0;
   std::printf("%s after %d epoch(s), %ld steps, %s; %d training and %d validation windows%s\n",
               summary->interrupted ? "stopped (checkpoint saved; run the same command to resume)"
                                    : "finished",

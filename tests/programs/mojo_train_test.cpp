@@ -2,6 +2,8 @@
 // dataset with a small network (a few epochs).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "engine/io/npz.h"
@@ -89,6 +91,76 @@ TEST(MojoBench, RunsAndReportsEveryFigure) {
        {"training:", "projection fit", "projection off", "projection on", "sampling only"})
     EXPECT_NE(b.output.find(line), std::string::npos) << line;
   EXPECT_EQ(run("bench --samples 0").exit_code, 2);
+}
+
+// The futures a trained model samples for window 1 with seed 2: [K * F * D] floats.
+std::vector<float> sampled(const mojo::test::TempDir& dir, const std::string& run_dir) {
+  const std::string out = dir.file(run_dir + "_f.npz");
+  auto s = run("sample " + dir.file(run_dir + "/model.pt") + " --dataset " + dir.file("demo.npz") +
+               " --window 1 --samples 4 --seed 2 --force --out " + out);
+  EXPECT_EQ(s.exit_code, 0) << s.output;
+  auto npz = mojo::engine::NpzFile::read(out);
+  if (!npz.ok()) return {};
+  return npz->find("futures")->toFloats();
+}
+
+double maxDifference(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    worst = std::max(worst, double(std::abs(a[i] - b[i])));
+  return worst;
+}
+
+// Two processes (c10d, Gloo over loopback) train the model one process trains at the same
+// global batch: batches of 3 over 4 windows, so the last batch of 1 leaves one process without
+// a window. Interrupted (--max-steps) and resumed with two processes, the same again.
+TEST(MojoTrain, TwoWorkersTrainTheModelOneProcessTrains) {
+  mojo::test::TempDir dir;
+  const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+  ASSERT_EQ(run("prepare " + demo + " --mirror --out " + dir.file("demo.npz")).exit_code, 0);
+  auto config = [&](const std::string& out, int seed) {
+    const std::string path = dir.file(out + ".json");
+    mojo::test::writeFile(path,
+                          "{\"dataset\": \"" + dir.file("demo.npz") +
+                              "\", \"epochs\": 4, \"batch\": 3, \"seed\": " + std::to_string(seed) +
+                              ", \"threads\": 1, \"cvae\": {\"hidden\": 16, "
+                              "\"encoder_mlp\": [16], \"decoder_mlp\": [16]}, "
+                              "\"metrics_every\": 0, \"out\": \"" +
+                              dir.file(out) + "\"}");
+    return path;
+  };
+  ASSERT_EQ(run("train " + config("one", 1)).exit_code, 0);
+  auto two = run("train " + config("two", 1) + " --workers 2");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_NE(two.output.find("2 processes"), std::string::npos) << two.output;
+  EXPECT_NE(two.output.find("epoch 4/4"), std::string::npos) << two.output;
+  const auto f_one = sampled(dir, "one"), f_two = sampled(dir, "two");
+  ASSERT_FALSE(f_one.empty());
+  // Float rounding of the split sums, grown by Adam over 8 steps: 1e-3 of the values' scale.
+  double scale = 0;
+  for (float v : f_one) scale = std::max(scale, double(std::abs(v)));
+  const double tolerance = 1e-3 * scale;
+  EXPECT_LT(maxDifference(f_one, f_two), tolerance);
+  // The tolerance means something: another seed trains another model.
+  ASSERT_EQ(run("train " + config("other", 5)).exit_code, 0);
+  EXPECT_GT(maxDifference(f_one, sampled(dir, "other")), 10 * tolerance);
+  // Interrupted after 3 of 8 steps and resumed, both times with two processes.
+  const std::string part = config("part", 1);
+  auto first = run("train " + part + " --workers 2 --max-steps 3");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("part/model.pt")));
+  auto rest = run("train " + part + " --workers 2");
+  ASSERT_EQ(rest.exit_code, 0) << rest.output;
+  EXPECT_NE(rest.output.find("resumed"), std::string::npos) << rest.output;
+  EXPECT_LT(maxDifference(f_one, sampled(dir, "part")), tolerance);
+  // Misuse is refused with a message.
+  EXPECT_EQ(run("train " + part + " --rank 1").exit_code, 2);
+  EXPECT_EQ(run("train " + part + " --workers 2 --rank 0 --world-size 2").exit_code, 2);
+  auto small = run("train " + part + " --workers 4");
+  EXPECT_EQ(small.exit_code, 2);
+  EXPECT_NE(small.output.find("at least the number of processes"), std::string::npos)
+      << small.output;
 }
 
 }  // namespace
