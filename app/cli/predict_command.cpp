@@ -59,6 +59,9 @@ int runPredictCommand(const std::vector<std::string>& args) {
         std::string(MOJO_ASSETS_DIR) + "/prior/mojo_body_pose_prior.json"},
        {"prior-weight", "W", "weight of the learned prior (Mahalanobis^2 against m^2)", "1e-3"},
        {"limit-weight", "W", "weight of the learned joint limits", "0.1"},
+       {"units", "UNIT", "length unit of the clip (see mojo info)", "auto"},
+       {"source-fps", "FPS", "the clip's true frame rate, overriding the file (mojo info --fps)",
+        ""},
        {"out", "FILE", "the prediction (npz, atomically)", ""},
        forceOption()});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
@@ -143,6 +146,13 @@ int runPredictCommand(const std::vector<std::string>& args) {
     po.fps = info.fps;
     po.past_frames = info.past_frames;
     po.future_frames = info.future_frames;
+    po.units = cl.get("units");
+    if (cl.has("source-fps")) {
+      auto f = cl.getDouble("source-fps");
+      if (!f.ok() || !(*f >= 1 && *f <= 10000)) return fail("--source-fps: expected 1 to 10000", 2);
+      po.source_fps = *f;
+    }
+    if (auto st = po.validate(); !st.ok()) return fail(st.error().message(), 2);
     auto prepared = engine::prepareClipWindows(cl.positional()[0], in, po);
     if (!prepared.ok()) return fail(prepared.error().message(), 1);
     d = std::move(*prepared);

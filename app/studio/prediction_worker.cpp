@@ -120,10 +120,10 @@ std::uint64_t PredictionWorker::loadModel(const StudioModelPaths& paths) {
 }
 
 std::uint64_t PredictionWorker::loadClip(std::shared_ptr<const StudioModel> model,
-                                         const std::string& path, const std::string& amass_model) {
-  return post(JobKind::kLoadClip, [this, model, path, amass_model](Job& job) {
-    engine::PrepareOptions po;
-    po.amass_model = amass_model;
+                                         const std::string& path,
+                                         const engine::PrepareOptions& reading) {
+  return post(JobKind::kLoadClip, [this, model, path, reading](Job& job) {
+    engine::PrepareOptions po = reading;
     const auto t0 = std::chrono::steady_clock::now();
     WorkerEvent ev;
     ev.kind = job.kind, ev.generation = job.generation, ev.done = true;

@@ -41,9 +41,10 @@ class PredictionWorker {
   PredictionWorker& operator=(const PredictionWorker&) = delete;
 
   std::uint64_t loadModel(const StudioModelPaths& paths);
-  // amass_model: the body model file AMASS .npz clips need ("" otherwise).
+  // How the clip is read: amass_model (the body model file AMASS .npz clips need), units and
+  // source_fps (mojo info's --units and --fps); the window lengths come from the model.
   std::uint64_t loadClip(std::shared_ptr<const StudioModel> model, const std::string& path,
-                         const std::string& amass_model = "");
+                         const engine::PrepareOptions& reading = {});
   // history: [P * M * 3] canonical frame (the clip's, or an edited one).
   std::uint64_t predict(std::shared_ptr<const StudioModel> model, std::vector<float> history,
                         const model::PredictOptions& options);

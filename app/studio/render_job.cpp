@@ -96,6 +96,8 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
   MOJO_ASSIGN_OR_RETURN(auto model, StudioModel::load({s.model, s.body, s.prior}));
   engine::PrepareOptions po;
   po.amass_model = s.amass_model;
+  po.units = s.units;
+  po.source_fps = s.source_fps;
   MOJO_ASSIGN_OR_RETURN(auto doc, ClipDocument::load(s.clip, *model, po));
   report.seconds_load = since(t0);
   say(doc->summary);

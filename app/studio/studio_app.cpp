@@ -380,7 +380,10 @@ void StudioApp::openClip(const std::string& path) {
   s_.clip = path;
   progress_what_ = "opening " + std::filesystem::path(path).filename().string();
   progress_step_ = 0, progress_steps_ = 0;
-  clip_gen_ = worker_.loadClip(model_, path, s_.amass_model);
+  engine::PrepareOptions reading;
+  reading.amass_model = s_.amass_model, reading.units = s_.units,
+  reading.source_fps = s_.source_fps;
+  clip_gen_ = worker_.loadClip(model_, path, reading);
 }
 
 void StudioApp::pollWorker() {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/file_io.h"
+#include "engine/motion/units.h"
 
 namespace mojo::app {
 namespace {
@@ -80,6 +81,10 @@ std::vector<SettingsField> makeFields() {
                   &S::clip),
       stringField("amass-model", "FILE", "your SMPL-H/SMPL-X model file for AMASS .npz clips",
                   &S::amass_model),
+      stringField("units", "UNIT", "length unit of the clip: auto, m, cm, mm, inch, cmu, or metres",
+                  &S::units),
+      floatField("source-fps", "FPS", "the clip's true frame rate (0: from the file)",
+                 &S::source_fps),
       intField("window", "I", "dataset window (when the clip is a dataset)", &S::window),
       intField("start-frame", "N", "first predicted frame of the clip at 15 fps (-1: middle)",
                &S::start_frame),
@@ -191,6 +196,11 @@ Status StudioSettings::validate() const {
   if (bands < -1 || bands > 45)
     return Error("bands: expected -1 to 45, got " + std::to_string(bands));
   if (seed < 0) return Error("seed: expected a number >= 0");
+  if (units != "auto" && !engine::parseLengthUnit(units).ok())
+    return Error("units: expected auto, m, cm, mm, inch, cmu or metres per unit, got '" + units +
+                 "'");
+  if (!(source_fps == 0 || (source_fps >= 1 && source_fps <= 10000)))
+    return Error("source-fps: expected 0 (from the file) or 1 to 10000");
   if (threads < 0 || threads > 256) return Error("threads: expected 0 to 256");
   if (window < 0) return Error("window: expected a window >= 0");
   if (start_frame < -1) return Error("start-frame: expected -1 or a frame >= 15");

@@ -19,17 +19,19 @@ const char* loopModeName(LoopMode l);
 
 struct StudioSettings {
   // What to predict.
-  std::string clip;         // BVH, ASF/AMC (the .amc), AMASS .npz, or a dataset .npz; "": none
-  std::string amass_model;  // the SMPL-H/SMPL-X file AMASS .npz clips are evaluated with
-  int window = 0;           // dataset window (clip = dataset .npz)
-  int start_frame = -1;     // first predicted frame of the clip at 15 fps (-1: the middle)
-  std::string model;        // trained model (empty: assets/models/dlow_cmu41.pt)
-  std::string body;         // body model (empty: assets/body/mojo_body.npz)
-  std::string prior;        // projection pose prior (empty: the shipped one; "none": isotropic)
-  int samples = 10;         // K, 1..50
-  int bands = -1;           // L (-1: the model's; 0: N(0, I) everywhere), 0..45
-  bool dlow = true;         // DLow sampling on the lowest L bands
-  bool projection = true;   // recursive projection
+  std::string clip;            // BVH, ASF/AMC (the .amc), AMASS .npz, or a dataset .npz; "": none
+  std::string units = "auto";  // length unit of the clip (mojo info --units)
+  double source_fps = 0;       // > 0: the clip's true frame rate (mojo info --fps)
+  std::string amass_model;     // the SMPL-H/SMPL-X file AMASS .npz clips are evaluated with
+  int window = 0;              // dataset window (clip = dataset .npz)
+  int start_frame = -1;        // first predicted frame of the clip at 15 fps (-1: the middle)
+  std::string model;           // trained model (empty: assets/models/dlow_cmu41.pt)
+  std::string body;            // body model (empty: assets/body/mojo_body.npz)
+  std::string prior;           // projection pose prior (empty: the shipped one; "none": isotropic)
+  int samples = 10;            // K, 1..50
+  int bands = -1;              // L (-1: the model's; 0: N(0, I) everywhere), 0..45
+  bool dlow = true;            // DLow sampling on the lowest L bands
+  bool projection = true;      // recursive projection
   int seed = 0;
   int threads = 0;  // fitting threads (0: all cores)
   // What to show.

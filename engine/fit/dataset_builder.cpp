@@ -14,6 +14,7 @@
 #include "engine/motion/canonical_frame.h"
 #include "engine/motion/clip_loader.h"
 #include "engine/motion/resample.h"
+#include "engine/motion/units.h"
 #include "engine/util/thread_pool.h"
 
 namespace mojo::engine {
@@ -100,6 +101,7 @@ void readClip(const PrepareOptions& options, const BodyModel& model, const BodyM
   } else {
     ClipLoadOptions load;
     load.read.units = options.units;
+    load.read.fps = options.source_fps;
     load.repair = true;
     auto loaded = loadClip(path, load);
     if (!loaded.ok()) {
@@ -247,6 +249,11 @@ Status makeWindows(const PrepareOptions& options, const PrepareInputs& in,
 
 Status PrepareOptions::validate() const {
   if (!(fps >= 1 && fps <= 1000)) return Error("prepare options: fps must be 1 to 1000");
+  if (units != "auto" && !parseLengthUnit(units).ok())
+    return Error("prepare options: units '" + units +
+                 "' (expected auto, m, cm, mm, inch, cmu or metres per unit)");
+  if (!(source_fps == 0 || (source_fps >= 1 && source_fps <= 10000)))
+    return Error("prepare options: the source fps must be 0 (from the file) or 1 to 10000");
   if (past_frames < 1 || past_frames > 10000 || future_frames < 1 || future_frames > 10000)
     return Error("prepare options: past and future frames must be 1 to 10000");
   if (stride < 0 || stride > 100000) return Error("prepare options: stride must be 0 to 100000");
@@ -269,6 +276,7 @@ std::string PrepareOptions::toJson() const {
   j["mirror"] = mirror;
   j["sequences"] = sequences;
   j["units"] = units;
+  j["source_fps"] = source_fps;
   j["amass_model"] = amass_model;
   j["max_mean_error_m"] = max_mean_error;
   j["max_marker_jump_m"] = max_marker_jump;

@@ -32,6 +32,7 @@ struct PrepareOptions {
   bool sequences = true;
   int threads = 0;               // 0 = all cores
   std::string units = "auto";    // length unit of the clips (see mojo info)
+  double source_fps = 0;         // > 0: the clips' true frame rate (overrides files and tables)
   std::string amass_model;       // body model file that AMASS .npz clips are evaluated with
   double max_mean_error = 0.05;  // metres: clips retargeted worse are skipped
   double max_marker_jump = 1.0;  // metres per frame: windows with a larger jump are dropped

@@ -7,6 +7,8 @@
 #include <filesystem>
 
 #include "engine/io/npz.h"
+#include "engine/motion/bvh_reader.h"
+#include "engine/motion/bvh_writer.h"
 #include "tests/programs/run_program.h"
 #include "tests/test_util.h"
 
@@ -161,6 +163,27 @@ TEST(MojoTrain, TwoWorkersTrainTheModelOneProcessTrains) {
   EXPECT_EQ(small.exit_code, 2);
   EXPECT_NE(small.output.find("at least the number of processes"), std::string::npos)
       << small.output;
+}
+
+// A clip whose unit cannot be detected (feet) is predicted with the reading options of mojo info.
+TEST(MojoPredict, ClipReadingOptionsLikeMojoInfo) {
+  mojo::test::TempDir dir;
+  auto clip = mojo::engine::readBvh(std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh");
+  ASSERT_TRUE(clip.ok());
+  mojo::engine::BvhWriteOptions feet;
+  feet.metres_per_unit = 0.3048;
+  ASSERT_TRUE(mojo::engine::writeBvh(*clip, dir.file("feet.bvh"), feet).ok());
+  auto refused =
+      run("predict " + dir.file("feet.bvh") + " --frame 20 --samples 2 --out " + dir.file("a.npz"));
+  EXPECT_NE(refused.exit_code, 0) << refused.output;
+  auto ok =
+      run("predict " + dir.file("feet.bvh") +
+          " --units 0.3048 --frame 20 --samples 2 --projection off --out " + dir.file("b.npz"));
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_EQ(run("predict " + dir.file("feet.bvh") + " --units furlong --frame 20 --out " +
+                dir.file("c.npz"))
+                .exit_code,
+            2);
 }
 
 }  // namespace
