@@ -69,7 +69,8 @@ TEST(Baselines, BadInputIsRefused) {
   auto h = walkingHistory();
   h[3] = NAN;
   EXPECT_FALSE(predictBaseline("zero_velocity", h, 6, 6, 3, 15).ok());
-  auto short_h = std::vector<float>(walkingHistory().begin(), walkingHistory().begin() + 24);
+  const auto full = walkingHistory();
+  const std::vector<float> short_h(full.begin(), full.begin() + 24);
   EXPECT_FALSE(predictBaseline("rigid_velocity", short_h, 4, 6, 3, 15).ok());
 }
 
