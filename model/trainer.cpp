@@ -393,6 +393,8 @@ engine::Expected<TrainSummary> runTraining(
   int start_epoch = 0;
   long start_batch = 0, step = 0;
   std::vector<std::map<std::string, double>> log_rows;
+  std::map<std::string, double> epoch_sums;  // this epoch's loss terms so far
+  long epoch_counted = 0, epoch_skipped = 0;
   if (std::filesystem::exists(ckpt)) {
     MOJO_ASSIGN_OR_RETURN(std::string text, readModelMeta(ckpt));
     auto saved = Json::parse(text, nullptr, false);
@@ -407,6 +409,11 @@ engine::Expected<TrainSummary> runTraining(
     MOJO_RETURN_IF_ERROR(loadModelWeights(ckpt, "model", trained, &optimizer));
     start_epoch = saved.value("epoch", 0);
     start_batch = saved.value("batch_in_epoch", 0L);
+    // The interrupted epoch's running sums, so its log row equals an uninterrupted run's.
+    if (saved.contains("epoch_sums"))
+      epoch_sums = saved["epoch_sums"].get<std::map<std::string, double>>();
+    epoch_counted = saved.value("epoch_counted", 0L);
+    epoch_skipped = saved.value("epoch_skipped", 0L);
     step = saved.value("step", 0L);
     for (const auto& r : saved.value("log", Json::array()))
       log_rows.push_back(r.get<std::map<std::string, double>>());
@@ -420,6 +427,9 @@ engine::Expected<TrainSummary> runTraining(
     m["epoch"] = epoch;
     m["batch_in_epoch"] = batch_in_epoch;
     m["step"] = step;
+    m["epoch_sums"] = epoch_sums;
+    m["epoch_counted"] = epoch_counted;
+    m["epoch_skipped"] = epoch_skipped;
     m["log"] = log_rows;
     MOJO_RETURN_IF_ERROR(saveModelFile(ckpt, m.dump(), modules(), &optimizer));
     // The same weights without the optimizer state, usable for sampling before the run ends.
@@ -470,8 +480,9 @@ engine::Expected<TrainSummary> runTraining(
     std::iota(order.begin(), order.end(), 0);
     std::mt19937_64 rng(config.seed * 1000003ull + static_cast<unsigned long>(epoch));
     std::shuffle(order.begin(), order.end(), rng);
-    std::map<std::string, double> sums;
-    long counted = 0, skipped_nan = 0;
+    std::map<std::string, double>& sums = epoch_sums;
+    long &counted = epoch_counted, &skipped_nan = epoch_skipped;
+    if (!(epoch == start_epoch && start_batch > 0)) sums.clear(), counted = 0, skipped_nan = 0;
     config.kind == "cvae" ? cvae->train() : dlow->train();
     for (long b = epoch == start_epoch ? start_batch : 0; b < steps_per_epoch; ++b) {
       const long lo = b * config.batch, hi = std::min(N, lo + config.batch), global = hi - lo;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "engine/motion/motion_dataset.h"
 #include "model/checkpoint.h"
@@ -151,6 +152,27 @@ TEST(Training, InterruptedAndResumedEqualsUninterrupted) {
   auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
   ASSERT_EQ(wa.size(), wb.size());
   for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+  // And the same log: the interrupted epoch's row averages all its batches (timings aside).
+  auto table = [](const std::string& path) {
+    std::ifstream in(path);
+    std::string line, header;
+    std::getline(in, header);
+    std::vector<std::string> cols, rows;
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+    while (std::getline(in, line)) {
+      std::stringstream ls(line);
+      std::string kept;
+      int i = 0;
+      for (std::string v; std::getline(ls, v, ','); ++i)
+        if (cols[i] != "windows_per_second") kept += v + ",";
+      rows.push_back(kept);
+    }
+    return rows;
+  };
+  const auto la = table(a.out + "/log.csv"), lb = table(b.out + "/log.csv");
+  ASSERT_EQ(la.size(), 4u);
+  EXPECT_EQ(la, lb);
   // A different config on the same folder is refused.
   TrainConfig c = b;
   c.lr = 1e-3;
