@@ -42,18 +42,9 @@ def loss_of(m, x, y):
 
 
 def decode(m, x, z):
-    """The decoder of `Mojo.forward` for given latents z [45, B, 16]."""
+    """Futures of the history x for given latents z [45, B, 16] (the network's own decoder)."""
     _, hx = m.past(x)
-    hx = hx[0]
-    zf = torch.einsum("wt,wbc->tbc", m.dct, z)
-    state = m.init(hx)
-    prev = x[-1]
-    ys = []
-    for i in range(m.F):
-        state = m.cell(torch.cat([hx, zf[i], prev], -1), state)
-        prev = prev + m.out(m.dec(state))
-        ys.append(prev)
-    return torch.stack(ys)
+    return m.decode(x, hx[0], z)
 
 
 def speeds(y, last, fps=15.0):

@@ -52,6 +52,10 @@ class Mojo(nn.Module):
         h = self.enc(f)
         mu, logvar = self.mu(h), self.logvar(h)
         z = mu + torch.exp(0.5 * logvar) * torch.randn_like(mu)
+        return self.decode(x, hx, z), mu, logvar
+
+    def decode(self, x, hx, z):
+        """The residual GRU decoder: latents z [45 bands, B, 16] -> futures [45, B, D]."""
         zf = torch.einsum("wt,wbc->tbc", self.dct, z)
         state = self.init(hx)
         prev = x[-1]
@@ -60,7 +64,7 @@ class Mojo(nn.Module):
             state = self.cell(torch.cat([hx, zf[i], prev], -1), state)
             prev = prev + self.out(self.dec(state))
             ys.append(prev)
-        return torch.stack(ys), mu, logvar
+        return torch.stack(ys)
 
 
 def main():

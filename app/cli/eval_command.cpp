@@ -142,17 +142,8 @@ int runEvalCommand(const std::vector<std::string>& args) {
   // not cost the minutes of the runs before it).
   std::set<std::string> run_names;
   for (const auto& run : cfg["runs"]) {
-    if (run.is_object() && run.contains("baseline")) {
-      if (!run["baseline"].is_string())
-        return fail(cl.positional()[0] + ": a run's \"baseline\" must be a string", 2);
-      for (auto it = run.begin(); it != run.end(); ++it) {
-        static const std::set<std::string> known = {"name", "baseline", "layout"};
-        if (!known.count(it.key()))
-          return fail(cl.positional()[0] + ": baseline run \"" +
-                          run.value("name", run["baseline"].get<std::string>()) +
-                          "\": unknown field '" + it.key() + "' (baselines take name, layout)",
-                      2);
-      }
+    // Field names and types were checked above (checkFields).
+    if (run.contains("baseline")) {
       if (auto b = engine::predictBaseline(run["baseline"].get<std::string>(),
                                            std::vector<float>(6 * 3, 0.f), 6, 3, 1, 15);
           !b.ok())
@@ -164,14 +155,6 @@ int runEvalCommand(const std::vector<std::string>& args) {
     }
     if (!run.is_object() || !run.contains("model") || !run["model"].is_string())
       return fail(cl.positional()[0] + ": every run needs a \"model\" path (or a \"baseline\")", 2);
-    for (auto it = run.begin(); it != run.end(); ++it) {
-      static const std::set<std::string> known = {"name",  "model", "projection",  "dlow",
-                                                  "bands", "prior", "prior_weight"};
-      if (!known.count(it.key()))
-        return fail(cl.positional()[0] + ": run \"" + run.value("name", std::string("?")) +
-                        "\": unknown field '" + it.key() + "'",
-                    2);
-    }
     const std::string name = run.value("name", run["model"].get<std::string>());
     if (!run_names.insert(name).second)
       return fail(cl.positional()[0] + ": two runs are named \"" + name + "\"", 2);
