@@ -7,8 +7,11 @@
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
 #include "engine/body/builtin_body.h"
+#include "engine/body/makehuman_body.h"
 #include "engine/body/marker_layout.h"
+#include "engine/body/marker_transfer.h"
 #include "engine/export/obj_mesh.h"
+#include "engine/io/file_io.h"
 #include "engine/io/text_parser.h"
 
 namespace mojo::app {
@@ -208,20 +211,115 @@ int runBodyLayout(const std::vector<std::string>& args) {
   return 0;
 }
 
+// Writes the model and its marker layouts (BODY_CMU41.json, BODY_SSM2_67.json beside it or in
+// markers_dir), then the report.
+int writeBuiltBody(const engine::BodyModelArrays& arrays,
+                   const std::vector<const engine::MarkerLayout*>& layouts,
+                   const std::vector<std::string>& report, const std::string& out,
+                   const std::string& dir) {
+  auto model = engine::BodyModel::fromArrays(arrays);
+  if (!model.ok())
+    return fail("internal: the generated body is invalid: " + model.error().message());
+  std::string stem = out.size() > 4 && out.compare(out.size() - 4, 4, ".npz") == 0
+                         ? out.substr(0, out.size() - 4)
+                         : out;
+  std::string base =
+      stem.substr(stem.find_last_of('/') == std::string::npos ? 0 : stem.find_last_of('/') + 1);
+  std::string prefix = dir.empty() ? stem : dir + "/" + base;
+  if (auto st = engine::saveBodyModel(*model, out, true); !st.ok())
+    return fail(st.error().message());
+  for (const engine::MarkerLayout* layout : layouts) {
+    if (auto st = layout->validateFor(*model); !st.ok()) return fail(st.error().message());
+    std::string path = prefix + "_" + layout->name + ".json";
+    if (auto st = engine::saveMarkerLayout(*layout, path); !st.ok())
+      return fail(st.error().message());
+    std::printf("wrote %s\n", path.c_str());
+  }
+  for (const auto& line : report) std::printf("  %s\n", line.c_str());
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
 int runBodyBuild(const std::vector<std::string>& args) {
   CommandLine cl(
       "mojo body build [options] --out BODY.npz",
-      "Generates MOJO Studio's built-in open body model (deterministic) in the SMPL npz\n"
-      "layout, and its CMU-41 and SSM2-67 marker layouts beside it\n"
-      "(BODY_CMU41.json, BODY_SSM2_67.json, or in --markers-dir).",
+      "Generates a body model in the SMPL npz layout and its CMU-41 and SSM2-67 marker\n"
+      "layouts beside it (BODY_CMU41.json, BODY_SSM2_67.json, or in --markers-dir):\n"
+      "with --makehuman DIR, the CC0 MakeHuman hm08 body converted from DIR (the\n"
+      "makehuman_cc0 folder: mesh, macro targets, default rig and weights); otherwise the\n"
+      "implicit built-in body (deterministic either way).",
       {{"out", "FILE", "the body model to write (deflate npz, atomically)", ""},
        {"markers-dir", "DIR", "folder for the two marker layouts (default: beside --out)", ""},
-       {"grid", "M", "surface-net cell size in metres (vertex spacing)", "0.013"},
-       {"smoothing", "N", "Taubin smoothing passes", "6"}});
+       {"makehuman", "DIR", "convert the MakeHuman data in DIR", ""},
+       {"markers-from", "MESH.obj",
+        "MakeHuman: transfer the CMU-41 and SSM2-67 layouts from this SMPL-X rest mesh\n"
+        "(e.g. ../shared/reference/smpl-template-meshes/human_neutral.obj) and\n"
+        "assets/markers/smplx_*.json; without it no layouts are written",
+        ""},
+       {"shapes", "N", "MakeHuman: shape components kept", "16"},
+       {"samples", "N", "MakeHuman: adult phenotypes sampled for the shape PCA", "4000"},
+       {"seed", "N", "MakeHuman: phenotype sampling seed", "1"},
+       {"regressor-vertices", "N", "MakeHuman: body vertices per joint in the joint regressor",
+        "128"},
+       {"grid", "M", "built-in: surface-net cell size in metres (vertex spacing)", "0.013"},
+       {"smoothing", "N", "built-in: Taubin smoothing passes", "6"}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (!cl.has("out") || !cl.positional().empty())
     return fail("expected --out BODY.npz (see --help)", 2);
+  if (cl.has("makehuman")) {
+    engine::MakeHumanBuildOptions options;
+    auto shapes = cl.getInt("shapes");
+    auto samples = cl.getInt("samples");
+    auto seed = cl.getInt("seed");
+    auto regressor = cl.getInt("regressor-vertices");
+    for (const auto* v : {&shapes, &samples, &seed, &regressor}) {
+      if (!v->ok()) return fail(v->error().message(), 2);
+    }
+    if (*seed < 0) return fail("--seed must be >= 0", 2);
+    options.num_shapes = static_cast<int>(*shapes);
+    options.samples = static_cast<int>(*samples);
+    options.seed = static_cast<std::uint64_t>(*seed);
+    options.regressor_vertices = static_cast<int>(*regressor);
+    if (auto st = options.validate(); !st.ok()) return fail(st.error().message(), 2);
+    auto body = engine::buildMakeHumanBody(cl.get("makehuman"), options);
+    if (!body.ok()) return fail(body.error().message());
+    std::vector<engine::MarkerLayout> layouts;
+    if (cl.has("markers-from")) {
+      auto model = engine::BodyModel::fromArrays(body->arrays);
+      if (!model.ok())
+        return fail("internal: the converted body is invalid: " + model.error().message());
+      auto mesh = engine::readObj(cl.get("markers-from"));
+      if (!mesh.ok()) return fail(mesh.error().message());
+      for (const char* name : {"CMU41", "SSM2_67"}) {
+        auto src = engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/smplx_" +
+                                            name + ".json");
+        if (!src.ok()) return fail(src.error().message());
+        auto moved = engine::transferMarkers(mesh->vertices, *src, *model);
+        if (!moved.ok()) return fail(cl.get("markers-from") + ": " + moved.error().message());
+        moved->layout.name = name;
+        double mean = 0, worst = 0;
+        std::string worst_name;
+        for (int m = 0; m < moved->layout.size(); ++m) {
+          mean += moved->residuals[m] / moved->layout.size();
+          if (moved->residuals[m] > worst)
+            worst = moved->residuals[m], worst_name = moved->layout.names[m];
+        }
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "%s markers from %s: alignment RMS %.1f mm, marker residuals mean %.1f mm, "
+                      "max %.1f mm (%s)",
+                      name, engine::baseNameWithoutGz(cl.get("markers-from")).c_str(),
+                      1000 * moved->icp_rms, 1000 * mean, 1000 * worst, worst_name.c_str());
+        body->report.push_back(line);
+        layouts.push_back(std::move(moved->layout));
+      }
+    }
+    std::vector<const engine::MarkerLayout*> pointers;
+    for (const auto& l : layouts) pointers.push_back(&l);
+    return writeBuiltBody(body->arrays, pointers, body->report, cl.get("out"),
+                          cl.get("markers-dir"));
+  }
   engine::BuiltinBodyOptions options;
   auto grid = cl.getDouble("grid");
   auto smoothing = cl.getInt("smoothing");
@@ -232,28 +330,8 @@ int runBodyBuild(const std::vector<std::string>& args) {
   if (auto st = options.validate(); !st.ok()) return fail(st.error().message(), 2);
   auto body = engine::buildBuiltinBody(options);
   if (!body.ok()) return fail(body.error().message());
-  auto model = engine::BodyModel::fromArrays(body->arrays);
-  if (!model.ok())
-    return fail("internal: the generated body is invalid: " + model.error().message());
-  std::string out = cl.get("out");
-  std::string stem = out.size() > 4 && out.compare(out.size() - 4, 4, ".npz") == 0
-                         ? out.substr(0, out.size() - 4)
-                         : out;
-  std::string dir = cl.get("markers-dir");
-  std::string base =
-      stem.substr(stem.find_last_of('/') == std::string::npos ? 0 : stem.find_last_of('/') + 1);
-  std::string prefix = dir.empty() ? stem : dir + "/" + base;
-  if (auto st = engine::saveBodyModel(*model, out, true); !st.ok())
-    return fail(st.error().message());
-  for (const engine::MarkerLayout* layout : {&body->cmu41, &body->ssm2_67}) {
-    std::string path = prefix + "_" + layout->name + ".json";
-    if (auto st = engine::saveMarkerLayout(*layout, path); !st.ok())
-      return fail(st.error().message());
-    std::printf("wrote %s\n", path.c_str());
-  }
-  for (const auto& line : body->report) std::printf("  %s\n", line.c_str());
-  std::printf("wrote %s\n", out.c_str());
-  return 0;
+  return writeBuiltBody(body->arrays, {&body->cmu41, &body->ssm2_67}, body->report, cl.get("out"),
+                        cl.get("markers-dir"));
 }
 
 }  // namespace

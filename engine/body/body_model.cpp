@@ -52,6 +52,8 @@ const char* bodyKindName(BodyKind kind) {
       return "SMPL-X";
     case BodyKind::kBuiltin:
       return "MOJO built-in body";
+    case BodyKind::kMakeHuman:
+      return "MOJO MakeHuman body";
     case BodyKind::kOther:
       return "custom";
   }
@@ -112,6 +114,20 @@ Expected<BodyModel> BodyModel::fromArrays(BodyModelArrays a) {
                  ", expected 1");
     }
   }
+  if (!a.uv_faces.empty() || !a.uvs.empty()) {
+    if (a.uvs.size() % 2 != 0 || a.uvs.empty())
+      return bad("'vt' must have shape (T, 2) with T > 0");
+    MOJO_RETURN_IF_ERROR(need("ft", a.uv_faces.size(), a.faces.size(), "(F, 3) like 'f'"));
+    const long T = static_cast<long>(a.uvs.size() / 2);
+    for (std::int32_t t : a.uv_faces) {
+      if (t < 0 || t >= T)
+        return bad("'ft' holds uv index " + std::to_string(t) + ", outside [0, " +
+                   std::to_string(T) + ")");
+    }
+    for (double x : a.uvs) {
+      if (!std::isfinite(x)) return bad("'vt' holds a non-finite value");
+    }
+  }
   for (const auto* comp : {&a.hands_components_left, &a.hands_components_right}) {
     if (!comp->empty() && comp->size() % 45 != 0)
       return bad("hands_components must have shape (K, 45)");
@@ -167,7 +183,10 @@ Expected<BodyModel> BodyModel::fromArrays(BodyModelArrays a) {
       if (w != 0.0) m.sparse_weights_[v].emplace_back(static_cast<int>(j), w);
     }
   }
-  if (m.hasHandPca()) {
+  // SMPL-H's hands: with hand PCA, or named as SMPL-H names them (the MakeHuman body).
+  const bool smplh_names =
+      J == 52 && b.joint_names[22] == "left_index1" && b.joint_names[37] == "right_index1";
+  if (m.hasHandPca() || smplh_names) {
     if (J == 52) m.left_hand_first_ = 22, m.right_hand_first_ = 37;
     if (J == 55) m.left_hand_first_ = 25, m.right_hand_first_ = 40;
   }

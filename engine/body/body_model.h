@@ -17,13 +17,13 @@
 
 namespace mojo::engine {
 
-enum class BodyKind { kSmpl, kSmplh, kSmplx, kBuiltin, kOther };
+enum class BodyKind { kSmpl, kSmplh, kSmplx, kBuiltin, kMakeHuman, kOther };
 const char* bodyKindName(BodyKind kind);
 
 // The raw arrays, row-major, as stored in the npz files.
 struct BodyModelArrays {
   BodyKind kind = BodyKind::kOther;
-  std::string name;                 // file name or "mojo-builtin"
+  std::string name;                 // file name, "mojo-builtin" or "mojo-makehuman"
   int num_vertices = 0;             // V
   int num_joints = 0;               // J
   int num_shapes = 0;               // S (shape directions used; expression directions dropped)
@@ -38,6 +38,10 @@ struct BodyModelArrays {
   // Hand PCA (SMPL-H/SMPL-X): [K, 45] components and [45] means per hand; empty without hands.
   std::vector<double> hands_components_left, hands_components_right;
   std::vector<double> hands_mean_left, hands_mean_right;
+  // Texture coordinates (optional; "vt" and "ft" in the file, as in SMPL-X's uv files): uvs
+  // [T, 2] (u, v with v up) and uv_faces [F, 3], the uv of each corner of faces.
+  std::vector<double> uvs;
+  std::vector<std::int32_t> uv_faces;
 };
 
 // Pose parameters: per-joint axis-angle (radians), joint 0 = global orientation.
@@ -65,6 +69,7 @@ class BodyModel {
   int numFaces() const { return static_cast<int>(a_.faces.size() / 3); }
   bool hasPoseCorrectives() const { return !a_.posedirs.empty(); }
   bool hasHandPca() const { return !a_.hands_mean_left.empty(); }
+  bool hasUvs() const { return !a_.uv_faces.empty(); }
   int handPcaComponents() const;
   // First joint of each hand's 15 finger joints (SMPL-H 22/37, SMPL-X 25/40), -1 without hands.
   int leftHandFirstJoint() const { return left_hand_first_; }

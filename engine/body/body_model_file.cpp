@@ -123,11 +123,25 @@ Expected<BodyModel> bodyModelFromNpz(const NpzFile& npz, const BodyModelLoadOpti
       hands("hands_componentsl", "hands_meanl", &a.hands_components_left, &a.hands_mean_left));
   MOJO_RETURN_IF_ERROR(
       hands("hands_componentsr", "hands_meanr", &a.hands_components_right, &a.hands_mean_right));
+  if (npz.has("vt") || npz.has("ft")) {
+    if (!npz.has("vt") || !npz.has("ft"))
+      return Error(a.name + ": texture coordinates need both 'vt' (T, 2) and 'ft' (F, 3)");
+    MOJO_ASSIGN_OR_RETURN(NpyArray vt, numeric(npz, "vt", 2));
+    MOJO_ASSIGN_OR_RETURN(NpyArray ft, numeric(npz, "ft", 2));
+    if (vt.shape[1] != 2)
+      return Error(a.name + ": 'vt' must have shape (T, 2), found " + vt.shapeString());
+    if (ft.shape[1] != 3 || ft.shape[0] * 3 != static_cast<std::int64_t>(a.faces.size()))
+      return Error(a.name + ": 'ft' must have the shape of 'f', found " + ft.shapeString());
+    a.uvs = vt.toDoubles();
+    for (double t : ft.toDoubles())
+      a.uv_faces.push_back(static_cast<std::int32_t>(std::clamp(t, -1.0, 2147483647.0)));
+  }
   if (const NpyArray* names = npz.find("joint_names"); names && names->isString())
     a.joint_names = names->toStrings();
   if (const NpyArray* kind = npz.find("mojo_body_kind");
-      kind && kind->isString() && !kind->toStrings().empty() && kind->toStrings()[0] == "builtin") {
-    a.kind = BodyKind::kBuiltin;
+      kind && kind->isString() && !kind->toStrings().empty()) {
+    if (kind->toStrings()[0] == "builtin") a.kind = BodyKind::kBuiltin;
+    if (kind->toStrings()[0] == "makehuman") a.kind = BodyKind::kMakeHuman;
   }
   return BodyModel::fromArrays(std::move(a));
 }
@@ -161,8 +175,14 @@ Status saveBodyModel(const BodyModel& model, const std::string& path, bool compr
     npz.set("hands_meanl", makeNpyArray(a.hands_mean_left, {45}));
     npz.set("hands_meanr", makeNpyArray(a.hands_mean_right, {45}));
   }
+  if (!a.uv_faces.empty()) {
+    npz.set("vt", makeNpyArray(a.uvs, {static_cast<std::int64_t>(a.uvs.size() / 2), 2}));
+    npz.set("ft", makeNpyArray(std::vector<std::int32_t>(a.uv_faces),
+                               {static_cast<std::int64_t>(a.uv_faces.size() / 3), 3}));
+  }
   npz.set("joint_names", makeNpyStrings(a.joint_names));
   if (a.kind == BodyKind::kBuiltin) npz.set("mojo_body_kind", makeNpyString("builtin"));
+  if (a.kind == BodyKind::kMakeHuman) npz.set("mojo_body_kind", makeNpyString("makehuman"));
   return npz.write(path, compress);
 }
 
