@@ -124,8 +124,8 @@ int runFitCommand(const std::vector<std::string>& args) {
   auto body = model->evaluate(rest);
   double lo = 1e9, hi = -1e9;
   for (const auto& v : body->vertices) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
-  std::printf("%s: %d frames at %.6g fps, %s, %d joint correspondences\n",
-              cl.positional()[0].c_str(), F, clip.fps, family.c_str(), C);
+  std::printf("%s: %d frames at %.6g fps, %s, %d joint correspondences, torso scaled by %.3f\n",
+              cl.positional()[0].c_str(), F, clip.fps, family.c_str(), C, targets->torso_scale);
   std::printf(
       "  joint residuals: mean %.1f mm, median %.1f mm, 95th percentile %.1f mm, max %.1f mm\n",
       1e3 * sum / sorted.size(), 1e3 * sorted[sorted.size() / 2],
@@ -134,6 +134,12 @@ int runFitCommand(const std::vector<std::string>& args) {
       "  stature of the fitted body %.3f m; shape fit %.2f s, poses %.2f ms per frame"
       " (%d re-solved from a torso alignment)\n",
       hi - lo, shape_seconds, 1e3 * frame_seconds / F, fitted->refits);
+  std::printf(
+      "  spine and neck bend from rest (degrees, median / 95th percentile / max, share > 35):");
+  for (const auto& b : engine::spineBendStats(poses))
+    std::printf(" %s %.0f / %.0f / %.0f, %.0f %%;", b.joint.c_str(), b.p50, b.p95, b.max,
+                100 * b.share_over);
+  std::printf("\n");
   std::printf("wrote %s\n", cl.get("out").c_str());
   return 0;
 }

@@ -91,7 +91,8 @@ int sideOf(int smpl_joint) {
 
 struct JointResidual {
   const BodyModel* model;
-  std::vector<std::pair<int, Eigen::Vector3d>> targets;  // (body joint, position)
+  std::vector<JointCorrespondence> pairs;
+  std::vector<Eigen::Vector3d> targets;  // [C] positions
   std::vector<double> weights;
 
   template <typename T>
@@ -102,8 +103,12 @@ struct JointResidual {
                           joints.data());
     for (std::size_t i = 0; i < targets.size(); ++i) {
       for (int k = 0; k < 3; ++k) {
-        residuals[3 * i + k] =
-            T(weights[i]) * (joints[3 * targets[i].first + k] - T(targets[i].second[k]));
+        T point = joints[3 * pairs[i].body_joint + k];
+        if (!pairs[i].blend.empty()) {
+          point = T(0);
+          for (const auto& [j, c] : pairs[i].blend) point += T(c) * joints[3 * j + k];
+        }
+        residuals[3 * i + k] = T(weights[i]) * (point - T(targets[i][k]));
       }
     }
     return true;
@@ -131,7 +136,126 @@ class ScaledIdentity : public ceres::CostFunction {
   int skip_;
 };
 
+int matchedJoint(const std::vector<JointCorrespondence>& pairs, int body_joint) {
+  for (const auto& p : pairs) {
+    if (p.body_joint == body_joint && !p.spine_point) return p.skeleton_joint;
+  }
+  return -1;
+}
+
+// Spine, neck and pelvis (see bodyCorrespondence). Lengths are measured from the midpoint of
+// the hips on both sides, so a skeleton's pelvis joint 6 cm above its hips (CMU) and the body's
+// 1 cm above its own (MakeHuman) start the chains at the same level.
+void torsoCorrespondences(const Skeleton& skeleton, const BodyModel& model,
+                          std::vector<JointCorrespondence>* pairs) {
+  const int pelvis = matchedJoint(*pairs, 0), head = matchedJoint(*pairs, 15);
+  const int lhip = matchedJoint(*pairs, 1), rhip = matchedJoint(*pairs, 2);
+  if (pelvis < 0 || head < 0 || lhip < 0 || rhip < 0) return;
+  std::vector<int> chain;  // skeleton joints between the pelvis and the head, bottom up
+  for (int s = skeleton.joint(head).parent; s != pelvis; s = skeleton.joint(s).parent) {
+    if (s < 0) return;  // the head does not hang from the pelvis joint
+    chain.push_back(s);
+  }
+  std::reverse(chain.begin(), chain.end());
+  const std::vector<Eigen::Vector3d> P = skeleton.restPositions();
+  const Eigen::Vector3d mid_s = 0.5 * (P[lhip] + P[rhip]);
+  const auto rest = model.restJoints({});
+  const Eigen::Vector3d mid_b = 0.5 * (rest[1] + rest[2]);
+  std::vector<double> along;  // skeleton arc length from the hips' midpoint to chain[k]
+  double length = (P[pelvis] - mid_s).norm();
+  for (int s : chain) along.push_back(length += skeleton.joint(s).offset.norm());
+  length += skeleton.joint(head).offset.norm();
+  const int body_chain[] = {0, 3, 6, 9, 12, 15};
+  double body_along[6] = {(rest[0] - mid_b).norm()};
+  for (int i = 1; i < 6; ++i)
+    body_along[i] = body_along[i - 1] + (rest[body_chain[i]] - rest[body_chain[i - 1]]).norm();
+  if (!(length > 0) || !(body_along[5] > 0)) return;
+  pairs->erase(std::remove_if(pairs->begin(), pairs->end(),
+                              [](const JointCorrespondence& p) {
+                                return p.body_joint == 3 || p.body_joint == 6 ||
+                                       p.body_joint == 9 || p.body_joint == 12;
+                              }),
+               pairs->end());
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const double at = along[k] / length * body_along[5];
+    // Below the neck, skeletons and bodies curve their spines differently at rest (MakeHuman's
+    // pelvis-to-spine1 bone leans back 26 degrees, mocap spines are straight): matching points
+    // there bends the body's spine into the skeleton's curve. The torso is set by the pelvis,
+    // the neck, the head and the shoulders; the pose prior spreads the bend over the spine.
+    if (at < body_along[4] - 1e-9) continue;
+    int i = 0;
+    while (i < 4 && body_along[i + 1] < at) ++i;
+    const double seg = body_along[i + 1] - body_along[i];
+    const double f = std::clamp(seg > 0 ? (at - body_along[i]) / seg : 0.0, 0.0, 1.0);
+    JointCorrespondence c;
+    c.skeleton_joint = chain[k];
+    c.body_joint = f < 0.5 ? body_chain[i] : body_chain[i + 1];
+    c.blend = {{body_chain[i], 1 - f}, {body_chain[i + 1], f}};
+    c.carrier = body_chain[i];
+    c.spine_point = true;
+    pairs->push_back(c);
+  }
+  // The pelvis: the point at the skeleton's pelvis height above the hips (as a fraction of the
+  // torso) on the body's line from the hips' midpoint to spine1; it moves with the pelvis.
+  const Eigen::Vector3d up_s = (P[head] - mid_s).normalized(),
+                        up_b = (rest[15] - mid_b).normalized();
+  const double h_s = (P[pelvis] - mid_s).dot(up_s) / length * body_along[5];
+  const double h3 = (rest[3] - mid_b).dot(up_b);
+  if (!(h3 > 1e-3)) return;
+  const double alpha = std::clamp(h_s / h3, -0.5, 1.5);
+  for (auto& c : *pairs) {
+    if (c.body_joint != 0 || c.spine_point) continue;
+    c.blend = {{1, 0.5 * (1 - alpha)}, {2, 0.5 * (1 - alpha)}, {3, alpha}};
+    c.carrier = 0;
+  }
+}
+
+// The spine and neck terms of JointFitOptions on a full pose vector [3 J]: residuals
+// sqrt(w) theta_k and sqrt(limit_weight) * (|theta_k| - limit) beyond the limit.
+class SpinePrior : public ceres::CostFunction {
+ public:
+  SpinePrior(int size, const JointFitOptions& o)
+      : size_(size),
+        w_(std::sqrt(o.spine_prior_weight)),
+        limit_(o.spine_limit),
+        lw_(std::sqrt(o.spine_limit_weight)) {
+    set_num_residuals(2 * 12);
+    mutable_parameter_block_sizes()->push_back(size);
+  }
+  bool Evaluate(double const* const* x, double* r, double** jac) const override {
+    if (jac && jac[0]) std::fill(jac[0], jac[0] + 24 * size_, 0.0);
+    int i = 0;
+    for (int j : kSpineJoints) {
+      for (int k = 0; k < 3; ++k, ++i) {
+        const int col = 3 * j + k;
+        const double t = x[0][col];
+        r[i] = w_ * t;
+        const double over = limit_ > 0 ? std::max(0.0, std::abs(t) - limit_) : 0.0;
+        r[12 + i] = lw_ * over * (t < 0 ? -1 : 1);
+        if (jac && jac[0]) {
+          jac[0][i * size_ + col] = w_;
+          jac[0][(12 + i) * size_ + col] = over > 0 ? lw_ : 0.0;
+        }
+      }
+    }
+    return true;
+  }
+
+ private:
+  static constexpr int kSpineJoints[4] = {3, 6, 9, 12};
+  int size_;
+  double w_, limit_, lw_;
+};
+
 }  // namespace
+
+Eigen::Vector3d correspondencePoint(const JointCorrespondence& pair,
+                                    const std::vector<Eigen::Vector3d>& joints) {
+  if (pair.blend.empty()) return joints[pair.body_joint];
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (const auto& [j, c] : pair.blend) p += c * joints[j];
+  return p;
+}
 
 Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& skeleton,
                                                               const BodyModel& model,
@@ -155,6 +279,7 @@ Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& sk
     }
     if (out.size() >= 16) {
       if (family) *family = f.name;
+      torsoCorrespondences(skeleton, model, &out);
       return out;
     }
   }
@@ -199,12 +324,16 @@ Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& sk
                  "Hips/UpperLeg_L style)");
   }
   if (family) *family = "name matching";
+  torsoCorrespondences(skeleton, model, &out);
   return out;
 }
 
 Status JointFitOptions::validate() const {
-  if (!(pose_prior_weight >= 0) || !(shape_prior_weight >= 0))
+  if (!(pose_prior_weight >= 0) || !(shape_prior_weight >= 0) || !(spine_prior_weight >= 0) ||
+      !(spine_limit_weight >= 0))
     return Error("joint fit: prior weights must be >= 0");
+  if (!(spine_limit >= 0 && spine_limit <= 3.2))
+    return Error("joint fit: spine_limit must be 0 to pi radians");
   if (max_iterations < 1 || max_iterations > 100000)
     return Error("joint fit: max_iterations must be 1 to 100000");
   return Status::Ok();
@@ -244,7 +373,7 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
       for (std::size_t c = 0; c < pairs.size(); ++c) {
         if (pairs[c].body_joint == 0) c0 = static_cast<int>(c);
       }
-      Eigen::Vector3d t = targets[f][c0] - rest[pairs[c0].body_joint];
+      Eigen::Vector3d t = targets[f][c0] - correspondencePoint(pairs[c0], rest);
       for (int k = 0; k < 3; ++k) trans[f][k] = t[k];
     }
   }
@@ -253,11 +382,8 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
   for (std::size_t k = 0; k < options.betas.size() && static_cast<int>(k) < S; ++k)
     betas[k] = options.betas[k];
   for (int f = 0; f < F; ++f) {
-    auto* functor = new JointResidual{&model, {}, {}};
-    for (std::size_t c = 0; c < pairs.size(); ++c) {
-      functor->targets.emplace_back(pairs[c].body_joint, targets[f][c]);
-      functor->weights.push_back(pairs[c].weight);
-    }
+    auto* functor = new JointResidual{&model, pairs, targets[f], {}};
+    for (std::size_t c = 0; c < pairs.size(); ++c) functor->weights.push_back(pairs[c].weight);
     auto* cost = new ceres::DynamicAutoDiffCostFunction<JointResidual, 8>(functor);
     cost->AddParameterBlock(3);
     cost->AddParameterBlock(3 * J);
@@ -267,6 +393,9 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
     if (options.pose_prior_weight > 0) {
       problem.AddResidualBlock(new ScaledIdentity(3 * J, options.pose_prior_weight, 3), nullptr,
                                pose[f].data());
+    }
+    if (options.spine_prior_weight > 0 || options.spine_limit > 0) {
+      problem.AddResidualBlock(new SpinePrior(3 * J, options), nullptr, pose[f].data());
     }
   }
   if (S > 0 && options.shape_prior_weight > 0 && options.fit_shape) {
@@ -293,7 +422,8 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
     p.betas = result.betas;
     MOJO_ASSIGN_OR_RETURN(auto out, model.evaluateSubset(p, {}));
     for (std::size_t c = 0; c < pairs.size(); ++c) {
-      result.joint_errors.push_back((out.joints[pairs[c].body_joint] - targets[f][c]).norm());
+      result.joint_errors.push_back(
+          (correspondencePoint(pairs[c], out.joints) - targets[f][c]).norm());
     }
   }
   std::vector<double> sorted = result.joint_errors;
@@ -329,10 +459,17 @@ Expected<JointFitResult> fitJointsFrame(const BodyModel& model,
   problem.rest_joints = model.restJoints(init.betas);
   for (std::size_t c = 0; c < pairs.size(); ++c) {
     const int b = pairs[c].body_joint;
-    if (b < 0 || b >= J) return Error("joint fit: a correspondence names no body joint");
+    bool valid = b >= 0 && b < J && (pairs[c].blend.empty() || pairs[c].carrier >= 0);
+    for (const auto& [j, w] : pairs[c].blend)
+      valid = valid && j >= 0 && j < J && pairs[c].carrier < J;
+    if (!valid) return Error("joint fit: a correspondence names no body joint");
     SkinnedPoint p;
-    p.rest = problem.rest_joints[b];
-    p.weights = {{parents[b] >= 0 ? parents[b] : b, 1.0}};  // a joint moves with its parent
+    p.rest = correspondencePoint(pairs[c], problem.rest_joints);
+    // A joint moves with its parent; a blended point with its carrier.
+    p.weights = {{!pairs[c].blend.empty() ? pairs[c].carrier
+                  : parents[b] >= 0       ? parents[b]
+                                          : b,
+                  1.0}};
     p.target = targets[c];
     p.scale = pairs[c].weight;
     problem.points.push_back(std::move(p));
@@ -343,7 +480,15 @@ Expected<JointFitResult> fitJointsFrame(const BodyModel& model,
   for (int j = 1; j <= 21 && j < J; ++j) problem.stage_of[j] = 1;
   std::vector<double> weight(J, 0.0);
   for (int j = 1; j <= 21 && j < J; ++j) weight[j] = options.pose_prior_weight;
+  for (int j : {3, 6, 9, 12}) weight[j] = options.pose_prior_weight + options.spine_prior_weight;
   problem.priors = isotropicPriorTerms(J, weight);
+  if (options.spine_limit > 0) {
+    for (int j : {3, 6, 9, 12}) {
+      problem.priors[j].lower = Eigen::Vector3d::Constant(-options.spine_limit);
+      problem.priors[j].upper = Eigen::Vector3d::Constant(options.spine_limit);
+      problem.priors[j].limit_weight = options.spine_limit_weight;
+    }
+  }
   problem.stage_iterations[0] = 10;
   problem.stage_iterations[1] = options.max_iterations;
   problem.stage_iterations[2] = 0;
@@ -359,7 +504,7 @@ Expected<JointFitResult> fitJointsFrame(const BodyModel& model,
   pose.betas = result.betas;
   MOJO_ASSIGN_OR_RETURN(auto out, model.evaluateSubset(pose, {}));
   for (std::size_t c = 0; c < pairs.size(); ++c)
-    result.joint_errors.push_back((out.joints[pairs[c].body_joint] - targets[c]).norm());
+    result.joint_errors.push_back((correspondencePoint(pairs[c], out.joints) - targets[c]).norm());
   double sum = 0;
   for (double e : result.joint_errors) sum += e;
   std::vector<double> sorted = result.joint_errors;

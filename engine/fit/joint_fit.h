@@ -13,22 +13,43 @@
 
 namespace mojo::engine {
 
-// A skeleton joint that corresponds to a body joint.
+// A skeleton joint that corresponds to a body joint, or to a body point that is an affine
+// combination of body joints moving rigidly with one of them (`carrier`): points along the
+// spine for skeletons whose spine is divided differently from the body's, and the pelvis of
+// skeletons whose pelvis joint sits at another height above the hips.
 struct JointCorrespondence {
   int skeleton_joint = -1;
-  int body_joint = -1;
+  int body_joint = -1;  // the body joint it stands for
   double weight = 1.0;
+  std::vector<std::pair<int, double>>
+      blend;                 // (body joint, coefficient), sum 1; empty = body_joint
+  int carrier = -1;          // with blend: the joint whose rotation carries the point
+  bool spine_point = false;  // a skeleton spine or neck joint placed along the body's spine
 };
+
+// The body point of a correspondence, from the body's joint positions (rest or posed).
+Eigen::Vector3d correspondencePoint(const JointCorrespondence& pair,
+                                    const std::vector<Eigen::Vector3d>& joints);
 
 // The correspondence of a mocap skeleton to the 22 SMPL body joints, by skeleton family (CMU
 // MotionBuilder / HDM05 BVH, Acclaim ASF, Daz), else by name matching (Hips/UpperLeg_L/
 // LowerArm_R/...). `family` receives the family's name. Errors when fewer than 12 joints match.
+// Spine and neck: every skeleton joint between the pelvis and head correspondences is matched
+// to the point at the same fraction of the chain's length on the body's pelvis - spine1 -
+// spine2 - spine3 - neck - head chain, so skeletons that divide the spine differently from the
+// body (CMU's Spine/Spine1 sit lower than SMPL's spine3) do not fold it.
 Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& skeleton,
                                                               const BodyModel& model,
                                                               std::string* family = nullptr);
 
 struct JointFitOptions {
-  double pose_prior_weight = 1e-4;   // on |theta|^2 of joints 1.. (rad^2 vs m^2 residuals)
+  double pose_prior_weight = 1e-4;  // on |theta|^2 of joints 1.. (rad^2 vs m^2 residuals)
+  // Spine and neck (spine1, spine2, spine3, neck): a stronger |theta|^2 prior, which spreads a
+  // bend over the four joints rather than folding one, and a soft limit on each axis-angle
+  // component beyond spine_limit radians (0 = none).
+  double spine_prior_weight = 0;
+  double spine_limit = 0;
+  double spine_limit_weight = 0.1;
   double shape_prior_weight = 1e-4;  // on |beta|^2 (standard-deviation units)
   int max_iterations = 100;
   bool fit_shape = true;      // false: keep `betas` fixed (per-frame fits after a shape fit)

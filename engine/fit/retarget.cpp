@@ -16,15 +16,72 @@ Status RetargetOptions::validate() const {
   if (shape_iterations < 1 || shape_iterations > 10000 || frame_iterations < 1 ||
       frame_iterations > 10000)
     return Error("retarget options: iterations must be 1 to 10000");
-  if (!(pose_prior_weight >= 0) || !(shape_prior_weight >= 0))
+  if (!(pose_prior_weight >= 0) || !(shape_prior_weight >= 0) || !(spine_prior_weight >= 0))
     return Error("retarget options: prior weights must be >= 0");
+  if (!(spine_limit >= 0 && spine_limit <= 3.2))
+    return Error("retarget options: spine_limit must be 0 to pi radians");
   if (!(refit_error > 0)) return Error("retarget options: refit_error must be positive (metres)");
   return Status::Ok();
 }
 
-Expected<RetargetTargets> retargetTargets(const Clip& clip, const BodyModel& model) {
+namespace {
+
+// The skeleton joint matched to body joint b, or -1.
+int matched(const std::vector<JointCorrespondence>& pairs, int b) {
+  for (const auto& p : pairs) {
+    if (p.body_joint == b && !p.spine_point) return p.skeleton_joint;
+  }
+  return -1;
+}
+
+// Length of the skeleton's chain from `from` (an ancestor) down to `to`, or -1.
+double chainLength(const Skeleton& s, int from, int to) {
+  double length = 0;
+  for (int j = to; j != from; j = s.joint(j).parent) {
+    if (j < 0) return -1;
+    length += s.joint(j).offset.norm();
+  }
+  return length;
+}
+
+// See RetargetTargets: the factor for the skeleton's torso (1 when a length is missing).
+double torsoScale(const Skeleton& s, const std::vector<JointCorrespondence>& pairs,
+                  const BodyModel& model) {
+  const int pelvis = matched(pairs, 0), head = matched(pairs, 15);
+  const int hip = matched(pairs, 1), ankle = matched(pairs, 7);
+  if (pelvis < 0 || head < 0 || hip < 0 || ankle < 0) return 1;
+  const double torso = chainLength(s, pelvis, head), leg = chainLength(s, hip, ankle);
+  if (!(torso > 0) || !(leg > 0)) return 1;
+  const auto J = model.restJoints({});
+  double body_torso = 0;
+  const int chain[] = {0, 3, 6, 9, 12, 15};
+  for (int i = 1; i < 6; ++i) body_torso += (J[chain[i]] - J[chain[i - 1]]).norm();
+  const double body_leg = (J[1] - J[4]).norm() + (J[4] - J[7]).norm();
+  return std::clamp((body_torso / body_leg) / (torso / leg), 0.6, 1.7);
+}
+
+}  // namespace
+
+Expected<RetargetTargets> retargetTargets(const Clip& input, const BodyModel& model) {
   RetargetTargets out;
-  MOJO_ASSIGN_OR_RETURN(out.pairs, bodyCorrespondence(clip.skeleton, model, &out.family));
+  MOJO_ASSIGN_OR_RETURN(out.pairs, bodyCorrespondence(input.skeleton, model, &out.family));
+  out.torso_scale = torsoScale(input.skeleton, out.pairs, model);
+  Clip scaled;
+  if (std::abs(out.torso_scale - 1) > 1e-3) {
+    scaled = input;
+    Skeleton& s = scaled.skeleton;
+    const int pelvis = matched(out.pairs, 0), head = matched(out.pairs, 15);
+    std::vector<bool> chain(s.numJoints(), false);
+    for (int j = head; j != pelvis; j = s.joint(j).parent) chain[j] = true;
+    for (int j = 0; j < s.numJoints(); ++j) {
+      const int p = s.joint(j).parent;
+      if (!(chain[j] || (p >= 0 && chain[p] && p != head))) continue;
+      s.mutableJoint(j).offset *= out.torso_scale;
+      // The frames hold each joint's local translation (the offset, or its position channels).
+      for (int f = 0; f < scaled.numFrames(); ++f) scaled.translation(f, j) *= out.torso_scale;
+    }
+  }
+  const Clip& clip = scaled.skeleton.numJoints() > 0 ? scaled : input;
   // Body frame: Y up. Z-up clips are turned to Y up first.
   const Eigen::Matrix3d to_y_up = clip.up == UpAxis::kZ
                                       ? Eigen::Matrix3d(toZUp(UpAxis::kY).transpose())
@@ -66,11 +123,12 @@ BodyPose alignedRestPose(const BodyModel& model, const std::vector<JointCorrespo
   std::vector<Eigen::Vector3d> a, b;
   for (std::size_t c = 0; c < pairs.size(); ++c) {
     const int j = pairs[c].body_joint;
-    if (j >= 0 && j < 22 && kTorso[j]) a.push_back(rest[j]), b.push_back(targets[c]);
+    if (j >= 0 && j < 22 && kTorso[j])
+      a.push_back(correspondencePoint(pairs[c], rest)), b.push_back(targets[c]);
   }
   if (a.size() < 3) {
     for (std::size_t c = 0; c < pairs.size(); ++c)
-      a.push_back(rest[pairs[c].body_joint]), b.push_back(targets[c]);
+      a.push_back(correspondencePoint(pairs[c], rest)), b.push_back(targets[c]);
   }
   alignRigidly(a, b, rest[0], &pose);
   return pose;
@@ -106,6 +164,8 @@ Expected<std::vector<double>> fitRetargetShape(const BodyModel& model,
   JointFitOptions o;
   o.max_iterations = options.shape_iterations;
   o.pose_prior_weight = options.pose_prior_weight;
+  o.spine_prior_weight = options.spine_prior_weight;
+  o.spine_limit = options.spine_limit;
   o.shape_prior_weight = options.shape_prior_weight;
   MOJO_ASSIGN_OR_RETURN(auto fit, fitJointsWindow(model, clips[0]->pairs, window, init, o));
   return fit.betas;
@@ -121,6 +181,8 @@ Expected<RetargetResult> retargetFrames(const BodyModel& model, const RetargetTa
   o.betas = betas;
   o.max_iterations = options.frame_iterations;
   o.pose_prior_weight = options.pose_prior_weight;
+  o.spine_prior_weight = options.spine_prior_weight;
+  o.spine_limit = options.spine_limit;
   RetargetResult result;
   result.betas = betas;
   result.betas.resize(model.numShapes(), 0.0);
@@ -147,6 +209,36 @@ Expected<RetargetResult> retargetFrames(const BodyModel& model, const RetargetTa
   result.p95_error = sorted[(sorted.size() - 1) * 95 / 100];
   result.max_error = sorted.back();
   return result;
+}
+
+std::vector<SpineBendStats> spineBendStats(const std::vector<BodyPose>& poses,
+                                           double limit_degrees) {
+  const std::pair<int, const char*> joints[] = {
+      {3, "spine1"}, {6, "spine2"}, {9, "spine3"}, {12, "neck"}};
+  std::vector<SpineBendStats> out;
+  for (const auto& [j, name] : joints) {
+    std::vector<double> a;
+    for (const BodyPose& p : poses) {
+      if (static_cast<int>(p.axis_angles.size()) < 3 * (j + 1)) continue;
+      a.push_back(
+          Eigen::Vector3d(p.axis_angles[3 * j], p.axis_angles[3 * j + 1], p.axis_angles[3 * j + 2])
+              .norm() *
+          180 / 3.14159265358979323846);
+    }
+    SpineBendStats s;
+    s.joint = name;
+    if (!a.empty()) {
+      std::sort(a.begin(), a.end());
+      s.p50 = a[a.size() / 2];
+      s.p95 = a[(a.size() - 1) * 95 / 100];
+      s.max = a.back();
+      s.share_over =
+          static_cast<double>(a.end() - std::upper_bound(a.begin(), a.end(), limit_degrees)) /
+          a.size();
+    }
+    out.push_back(s);
+  }
+  return out;
 }
 
 }  // namespace mojo::engine

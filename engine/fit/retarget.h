@@ -18,19 +18,29 @@
 namespace mojo::engine {
 
 struct RetargetOptions {
-  int shape_frames = 30;             // frames for the shape fit (spread over the given clips)
-  int shape_iterations = 200;        // LM iterations of the shape fit
-  int frame_iterations = 50;         // LM iterations per frame (shape fixed)
-  double pose_prior_weight = 1e-4;   // rad^-2, against m^2 joint residuals
+  int shape_frames = 30;            // frames for the shape fit (spread over the given clips)
+  int shape_iterations = 200;       // LM iterations of the shape fit
+  int frame_iterations = 50;        // LM iterations per frame (shape fixed)
+  double pose_prior_weight = 1e-4;  // rad^-2, against m^2 joint residuals
+  // Spine and neck (JointFitOptions): a 30-degree bend of one joint costs as much as a 1.6 cm
+  // joint residual, and each axis-angle component beyond 35 degrees is held back.
+  double spine_prior_weight = 1e-3;
+  double spine_limit = 35 * 3.14159265358979323846 / 180;
   double shape_prior_weight = 1e-4;  // per beta^2 and frame
   double refit_error = 0.04;  // metres: a frame whose mean joint error exceeds this is re-solved
   Status validate() const;
 };
 
-// Joint positions of a clip for the correspondences of its skeleton family.
+// Joint positions of a clip for the correspondences of its skeleton family. The skeleton's
+// torso is first scaled to the body's proportions: its spine and neck offsets (pelvis to head,
+// and the offsets of the joints hanging from that chain, such as the clavicles) by
+// torso_scale = (body torso / body leg) / (skeleton torso / skeleton leg), torso = pelvis to
+// head along the chain, leg = hip - knee - ankle, so skeletons whose torso is short or long for
+// their legs (cgspeed's MotionBuilder files) are not folded into the body's longer spine.
 struct RetargetTargets {
   std::vector<JointCorrespondence> pairs;
   std::string family;                                // the skeleton family matched
+  double torso_scale = 1;                            // applied to the skeleton's torso
   std::vector<std::vector<Eigen::Vector3d>> frames;  // [F][C] model frame (Y up), metres
 };
 Expected<RetargetTargets> retargetTargets(const Clip& clip, const BodyModel& model);
@@ -63,5 +73,15 @@ struct RetargetResult {
 Expected<RetargetResult> retargetFrames(const BodyModel& model, const RetargetTargets& targets,
                                         const std::vector<double>& betas,
                                         const RetargetOptions& options = {});
+
+// How far the spine and neck bend: per joint (spine1, spine2, spine3, neck), percentiles of
+// the rotation angle from rest over the given poses, in degrees.
+struct SpineBendStats {
+  std::string joint;
+  double p50 = 0, p95 = 0, max = 0;  // degrees
+  double share_over = 0;             // share of poses bent beyond `limit_degrees`
+};
+std::vector<SpineBendStats> spineBendStats(const std::vector<BodyPose>& poses,
+                                           double limit_degrees = 35);
 
 }  // namespace mojo::engine
