@@ -80,8 +80,9 @@ int runFitCommand(const std::vector<std::string>& args) {
   const auto start = std::chrono::steady_clock::now();
   engine::RetargetOptions options;
   options.shape_frames = static_cast<int>(*shape_frames);
-  auto betas = engine::fitRetargetShape(*model, {&*targets}, options);
-  if (!betas.ok()) return fail(betas.error().message());
+  auto shape_fit = engine::fitRetargetShapeAndScales(*model, {&*targets}, options);
+  if (!shape_fit.ok()) return fail(shape_fit.error().message());
+  const std::vector<double>* betas = &shape_fit->betas;
   const auto shape_done = std::chrono::steady_clock::now();
   auto fitted = engine::retargetFrames(*model, *targets, *betas, options);
   if (!fitted.ok()) return fail(fitted.error().message());
@@ -124,8 +125,12 @@ int runFitCommand(const std::vector<std::string>& args) {
   auto body = model->evaluate(rest);
   double lo = 1e9, hi = -1e9;
   for (const auto& v : body->vertices) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
-  std::printf("%s: %d frames at %.6g fps, %s, %d joint correspondences, torso scaled by %.3f\n",
-              cl.positional()[0].c_str(), F, clip.fps, family.c_str(), C, targets->torso_scale);
+  std::printf("%s: %d frames at %.6g fps, %s, %d joint correspondences\n",
+              cl.positional()[0].c_str(), F, clip.fps, family.c_str(), C);
+  std::printf("  source bones scaled to the body's proportions:");
+  for (int g = 0; g < engine::kRetargetBoneGroups; ++g)
+    std::printf(" %s %.3f%s", engine::retargetBoneGroupName(g), shape_fit->scales[g],
+                g + 1 < engine::kRetargetBoneGroups ? "," : "\n");
   std::printf(
       "  joint residuals: mean %.1f mm, median %.1f mm, 95th percentile %.1f mm, max %.1f mm\n",
       1e3 * sum / sorted.size(), 1e3 * sorted[sorted.size() / 2],
@@ -135,8 +140,9 @@ int runFitCommand(const std::vector<std::string>& args) {
       " (%d re-solved from a torso alignment)\n",
       hi - lo, shape_seconds, 1e3 * frame_seconds / F, fitted->refits);
   std::printf(
-      "  spine and neck bend from rest (degrees, median / 95th percentile / max, share > 35):");
-  for (const auto& b : engine::spineBendStats(poses))
+      "  spine and neck bend from rest (degrees, median / 95th percentile / max, share > 35 while "
+      "the source bends less):");
+  for (const auto& b : engine::spineBendStats(poses, targets->source_spine_bend))
     std::printf(" %s %.0f / %.0f / %.0f, %.0f %%;", b.joint.c_str(), b.p50, b.p95, b.max,
                 100 * b.share_over);
   std::printf("\n");

@@ -388,14 +388,14 @@ Expected<MotionDataset> prepareDataset(const PrepareInputs& in, const PrepareOpt
   pool.parallelFor(groups.size(), [&](std::size_t g) {
     if (!cancelled()) {
       try {
-        std::vector<const RetargetTargets*> clips;
+        std::vector<RetargetTargets*> clips;
         for (auto* w : groups[g]) clips.push_back(&w->targets);
-        auto betas = fitRetargetShape(*in.model, clips, options.retarget);
-        if (betas.ok()) {
-          shapes[g] = *betas;
-          statures[g] = stature(*in.model, *betas);
+        auto fitted = fitRetargetShapeAndScales(*in.model, clips, options.retarget);
+        if (fitted.ok()) {
+          shapes[g] = fitted->betas;
+          statures[g] = stature(*in.model, fitted->betas);
         } else {
-          shape_errors[g] = betas.error().message();
+          shape_errors[g] = fitted.error().message();
         }
       } catch (const std::exception& e) {
         shape_errors[g] = std::string("internal error: ") + e.what();

@@ -94,6 +94,7 @@ struct JointResidual {
   std::vector<JointCorrespondence> pairs;
   std::vector<Eigen::Vector3d> targets;  // [C] positions
   std::vector<double> weights;
+  const std::vector<std::vector<Eigen::Vector3d>>* parts = nullptr;  // [C][G]: p[3] = d [G]
 
   template <typename T>
   bool operator()(T const* const* p, T* residuals) const {
@@ -108,7 +109,12 @@ struct JointResidual {
           point = T(0);
           for (const auto& [j, c] : pairs[i].blend) point += T(c) * joints[3 * j + k];
         }
-        residuals[3 * i + k] = T(weights[i]) * (point - T(targets[i][k]));
+        T target = T(targets[i][k]);
+        if (parts) {
+          for (std::size_t g = 0; g < (*parts)[i].size(); ++g)
+            target += p[3][g] * T((*parts)[i][g][k]);
+        }
+        residuals[3 * i + k] = T(weights[i]) * (point - target);
       }
     }
     return true;
@@ -343,7 +349,8 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
                                          const std::vector<JointCorrespondence>& pairs,
                                          const std::vector<std::vector<Eigen::Vector3d>>& targets,
                                          const std::vector<BodyPose>& init,
-                                         const JointFitOptions& options) {
+                                         const JointFitOptions& options,
+                                         const ScaledTargets* scaled) {
   MOJO_RETURN_IF_ERROR(options.validate());
   if (targets.empty()) return Error("joint fit: no frames");
   if (!init.empty() && init.size() != targets.size())
@@ -381,15 +388,41 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
   std::vector<double> betas(std::max(S, 1), 0.0);
   for (std::size_t k = 0; k < options.betas.size() && static_cast<int>(k) < S; ++k)
     betas[k] = options.betas[k];
+  int G = 0;
+  if (scaled) {
+    if (static_cast<int>(scaled->parts.size()) != F)
+      return Error("joint fit: scaled target parts must cover every frame");
+    G = scaled->parts.empty() || scaled->parts[0].empty()
+            ? 0
+            : static_cast<int>(scaled->parts[0][0].size());
+    for (const auto& frame : scaled->parts) {
+      if (frame.size() != pairs.size())
+        return Error("joint fit: one part list per correspondence expected");
+      for (const auto& c : frame) {
+        if (static_cast<int>(c.size()) != G)
+          return Error("joint fit: every part list needs G entries");
+      }
+    }
+  }
+  std::vector<double> deltas(std::max(G, 1), 0.0);
+  if (scaled && !scaled->start.empty()) {
+    if (static_cast<int>(scaled->start.size()) != G)
+      return Error("joint fit: start needs G values");
+    std::copy(scaled->start.begin(), scaled->start.end(), deltas.begin());
+  }
   for (int f = 0; f < F; ++f) {
     auto* functor = new JointResidual{&model, pairs, targets[f], {}};
     for (std::size_t c = 0; c < pairs.size(); ++c) functor->weights.push_back(pairs[c].weight);
+    if (G > 0) functor->parts = &scaled->parts[f];
     auto* cost = new ceres::DynamicAutoDiffCostFunction<JointResidual, 8>(functor);
     cost->AddParameterBlock(3);
     cost->AddParameterBlock(3 * J);
     cost->AddParameterBlock(std::max(S, 1));
+    if (G > 0) cost->AddParameterBlock(G);
     cost->SetNumResiduals(3 * static_cast<int>(pairs.size()));
-    problem.AddResidualBlock(cost, nullptr, {trans[f].data(), pose[f].data(), betas.data()});
+    std::vector<double*> blocks = {trans[f].data(), pose[f].data(), betas.data()};
+    if (G > 0) blocks.push_back(deltas.data());
+    problem.AddResidualBlock(cost, nullptr, blocks);
     if (options.pose_prior_weight > 0) {
       problem.AddResidualBlock(new ScaledIdentity(3 * J, options.pose_prior_weight, 3), nullptr,
                                pose[f].data());
@@ -403,6 +436,15 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
                              betas.data());
   }
   if (S == 0 || !options.fit_shape) problem.SetParameterBlockConstant(betas.data());
+  if (G > 0) {
+    if (scaled->prior_weight > 0)
+      problem.AddResidualBlock(new ScaledIdentity(G, scaled->prior_weight * F, 0), nullptr,
+                               deltas.data());
+    for (int g = 0; g < G; ++g) {
+      problem.SetParameterLowerBound(deltas.data(), g, scaled->min_delta);
+      problem.SetParameterUpperBound(deltas.data(), g, scaled->max_delta);
+    }
+  }
   ceres::Solver::Options so;
   so.linear_solver_type = F > 4 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(so.sparse_linear_algebra_library_type)) {
@@ -415,6 +457,7 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
   ceres::Solve(so, &problem, &summary);
   if (summary.termination_type == ceres::FAILURE) return Error("joint fit: " + summary.message);
   result.betas.assign(betas.begin(), betas.begin() + S);
+  result.scale_deltas.assign(deltas.begin(), deltas.begin() + G);
   for (int f = 0; f < F; ++f) {
     BodyPose& p = result.poses[f];
     p.translation = Eigen::Vector3d(trans[f][0], trans[f][1], trans[f][2]);
@@ -422,8 +465,9 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
     p.betas = result.betas;
     MOJO_ASSIGN_OR_RETURN(auto out, model.evaluateSubset(p, {}));
     for (std::size_t c = 0; c < pairs.size(); ++c) {
-      result.joint_errors.push_back(
-          (correspondencePoint(pairs[c], out.joints) - targets[f][c]).norm());
+      Eigen::Vector3d target = targets[f][c];
+      for (int g = 0; g < G; ++g) target += deltas[g] * scaled->parts[f][c][g];
+      result.joint_errors.push_back((correspondencePoint(pairs[c], out.joints) - target).norm());
     }
   }
   std::vector<double> sorted = result.joint_errors;

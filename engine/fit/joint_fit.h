@@ -57,8 +57,20 @@ struct JointFitOptions {
   Status validate() const;
 };
 
+// Targets that depend linearly on scales of groups of the source skeleton's bones (retargeting
+// fits the skeleton's proportions to the body's): target(f, c) = targets[f][c] +
+// sum_g d_g * parts[f][c][g] with d_g = scale_g - 1, fitted with the shape under a prior
+// prior_weight * d_g^2 per frame, each d_g within [min_delta, max_delta].
+struct ScaledTargets {
+  std::vector<std::vector<std::vector<Eigen::Vector3d>>> parts;  // [F][C][G] metres
+  std::vector<double> start;                                     // [G] starting d_g (empty: 0)
+  double prior_weight = 1e-3;
+  double min_delta = -0.4, max_delta = 0.7;
+};
+
 struct JointFitResult {
   std::vector<double> betas;
+  std::vector<double> scale_deltas;      // [G] d_g, with ScaledTargets
   std::vector<BodyPose> poses;           // one per frame
   std::vector<double> joint_errors;      // [frames * correspondences] metres
   double mean_error = 0, p95_error = 0;  // metres
@@ -71,7 +83,8 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
                                          const std::vector<JointCorrespondence>& pairs,
                                          const std::vector<std::vector<Eigen::Vector3d>>& targets,
                                          const std::vector<BodyPose>& init = {},
-                                         const JointFitOptions& options = {});
+                                         const JointFitOptions& options = {},
+                                         const ScaledTargets* scaled = nullptr);
 
 // One frame's pose with the shape fixed (init.betas), warm-started from `init`: the analytic
 // solver (skinned_point_solver.h) for models without pose correctives, else the Ceres window fit

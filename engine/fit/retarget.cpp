@@ -2,11 +2,13 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
 #include "engine/fit/rigid_alignment.h"
 #include "engine/motion/forward_kinematics.h"
+#include "engine/motion/rotation.h"
 
 namespace mojo::engine {
 
@@ -62,40 +64,88 @@ double torsoScale(const Skeleton& s, const std::vector<JointCorrespondence>& pai
 
 }  // namespace
 
-Expected<RetargetTargets> retargetTargets(const Clip& input, const BodyModel& model) {
+const char* retargetBoneGroupName(int group) {
+  static const char* kNames[kRetargetBoneGroups] = {"torso",  "upper arms", "forearms",
+                                                    "thighs", "shanks",     "hip width"};
+  return group >= 0 && group < kRetargetBoneGroups ? kNames[group] : "?";
+}
+
+void RetargetTargets::setScales(const std::vector<double>& s) {
+  scales = s;
+  frames.resize(unscaled.size());
+  for (std::size_t f = 0; f < unscaled.size(); ++f) {
+    frames[f].resize(unscaled[f].size());
+    for (std::size_t c = 0; c < unscaled[f].size(); ++c) {
+      frames[f][c] = unscaled[f][c];
+      for (int g = 0; g < kRetargetBoneGroups; ++g) frames[f][c] += (s[g] - 1) * parts[f][c][g];
+    }
+  }
+}
+
+Expected<RetargetTargets> retargetTargets(const Clip& clip, const BodyModel& model) {
   RetargetTargets out;
-  MOJO_ASSIGN_OR_RETURN(out.pairs, bodyCorrespondence(input.skeleton, model, &out.family));
-  out.torso_scale = torsoScale(input.skeleton, out.pairs, model);
-  Clip scaled;
-  if (std::abs(out.torso_scale - 1) > 1e-3) {
-    scaled = input;
-    Skeleton& s = scaled.skeleton;
-    const int pelvis = matched(out.pairs, 0), head = matched(out.pairs, 15);
+  MOJO_ASSIGN_OR_RETURN(out.pairs, bodyCorrespondence(clip.skeleton, model, &out.family));
+  const Skeleton& s = clip.skeleton;
+  // The bone group of each skeleton joint's offset (its bone from the parent), -1 for none.
+  std::vector<int> group(s.numJoints(), -1);
+  const int pelvis = matched(out.pairs, 0), head = matched(out.pairs, 15);
+  if (pelvis >= 0 && head >= 0 && chainLength(s, pelvis, head) > 0) {
     std::vector<bool> chain(s.numJoints(), false);
     for (int j = head; j != pelvis; j = s.joint(j).parent) chain[j] = true;
     for (int j = 0; j < s.numJoints(); ++j) {
       const int p = s.joint(j).parent;
-      if (!(chain[j] || (p >= 0 && chain[p] && p != head))) continue;
-      s.mutableJoint(j).offset *= out.torso_scale;
-      // The frames hold each joint's local translation (the offset, or its position channels).
-      for (int f = 0; f < scaled.numFrames(); ++f) scaled.translation(f, j) *= out.torso_scale;
+      if (chain[j] || (p >= 0 && chain[p] && p != head)) group[j] = kTorsoBones;
     }
   }
-  const Clip& clip = scaled.skeleton.numJoints() > 0 ? scaled : input;
+  // Limb bones: every joint from a matched child up to (not including) its matched parent.
+  const int segments[][3] = {{16, 18, kUpperArms}, {17, 19, kUpperArms}, {18, 20, kForearms},
+                             {19, 21, kForearms},  {1, 4, kThighs},      {2, 5, kThighs},
+                             {4, 7, kShanks},      {5, 8, kShanks},      {0, 1, kHipWidth},
+                             {0, 2, kHipWidth}};
+  for (const auto& [from, to, g] : segments) {
+    const int a = matched(out.pairs, from), b = matched(out.pairs, to);
+    if (a < 0 || b < 0 || chainLength(s, a, b) < 0) continue;
+    for (int j = b; j != a; j = s.joint(j).parent) {
+      if (group[j] < 0) group[j] = g;
+    }
+  }
   // Body frame: Y up. Z-up clips are turned to Y up first.
   const Eigen::Matrix3d to_y_up = clip.up == UpAxis::kZ
                                       ? Eigen::Matrix3d(toZUp(UpAxis::kY).transpose())
                                       : Eigen::Matrix3d::Identity();
-  out.frames.resize(clip.numFrames());
-  for (int f = 0; f < clip.numFrames(); ++f) {
+  const int F = clip.numFrames(), C = static_cast<int>(out.pairs.size());
+  out.unscaled.assign(F, {});
+  out.source_spine_bend.assign(F, 0.0);
+  out.parts.assign(F, std::vector<std::vector<Eigen::Vector3d>>(
+                          C, std::vector<Eigen::Vector3d>(kRetargetBoneGroups)));
+  // part[j][g]: the displacement of joint j by the group-g bones among its ancestors.
+  std::vector<std::array<Eigen::Vector3d, kRetargetBoneGroups>> part(s.numJoints());
+  for (int f = 0; f < F; ++f) {
     auto pose = forwardKinematics(clip, f);
-    for (const auto& p : out.pairs) {
-      const Eigen::Vector3d v = to_y_up * pose[p.skeleton_joint].position;
+    for (int j = 0; j < s.numJoints(); ++j) {
+      const int p = s.joint(j).parent;
+      for (int g = 0; g < kRetargetBoneGroups; ++g)
+        part[j][g] = p < 0 ? Eigen::Vector3d::Zero() : part[p][g];
+      if (p >= 0 && group[j] >= 0)
+        part[j][group[j]] += pose[p].orientation * clip.translation(f, j);
+    }
+    if (pelvis >= 0 && head >= 0) {
+      Eigen::Quaterniond bend =
+          pose[pelvis].orientation.conjugate() * pose[s.joint(head).parent].orientation;
+      out.source_spine_bend[f] = rotationAngle(bend) * 180 / 3.14159265358979323846;
+    }
+    for (int c = 0; c < C; ++c) {
+      const int j = out.pairs[c].skeleton_joint;
+      const Eigen::Vector3d v = to_y_up * pose[j].position;
       if (!v.allFinite())
         return Error("frame " + std::to_string(f) + ": a joint position is not finite");
-      out.frames[f].push_back(v);
+      out.unscaled[f].push_back(v);
+      for (int g = 0; g < kRetargetBoneGroups; ++g) out.parts[f][c][g] = to_y_up * part[j][g];
     }
   }
+  std::vector<double> scales(kRetargetBoneGroups, 1.0);
+  scales[kTorsoBones] = torsoScale(s, out.pairs, model);
+  out.setScales(scales);
   return out;
 }
 
@@ -134,9 +184,15 @@ BodyPose alignedRestPose(const BodyModel& model, const std::vector<JointCorrespo
   return pose;
 }
 
-Expected<std::vector<double>> fitRetargetShape(const BodyModel& model,
-                                               const std::vector<const RetargetTargets*>& clips,
-                                               const RetargetOptions& options) {
+namespace {
+
+// The shape fit of fitRetargetShape; *mean_error (if given) receives its mean joint residual.
+// With `deltas`, the bone-group scales are fitted too (starting at the clips' scales; the
+// frames' unscaled positions and parts are used) and *deltas receives scale - 1 per group.
+Expected<std::vector<double>> fitShapeWindow(const BodyModel& model,
+                                             const std::vector<const RetargetTargets*>& clips,
+                                             const RetargetOptions& options, double* mean_error,
+                                             std::vector<double>* deltas = nullptr) {
   MOJO_RETURN_IF_ERROR(options.validate());
   if (clips.empty()) return Error("shape fit: no clips");
   long total = 0;
@@ -150,16 +206,24 @@ Expected<std::vector<double>> fitRetargetShape(const BodyModel& model,
   const long n = std::min<long>(total, options.shape_frames);
   std::vector<std::vector<Eigen::Vector3d>> window;
   std::vector<BodyPose> init;
+  ScaledTargets scaled;
+  scaled.prior_weight = options.scale_prior_weight;
   for (long k = 0; k < n; ++k) {
     long g = n == 1 ? 0 : k * (total - 1) / (n - 1);
     for (const auto* c : clips) {
       if (g < static_cast<long>(c->frames.size())) {
-        window.push_back(c->frames[g]);
+        const bool has_parts = g < static_cast<long>(c->parts.size());
+        window.push_back(deltas && has_parts ? c->unscaled[g] : c->frames[g]);
+        if (deltas && has_parts) scaled.parts.push_back(c->parts[g]);
         init.push_back(alignedRestPose(model, c->pairs, c->frames[g], {}));
         break;
       }
       g -= static_cast<long>(c->frames.size());
     }
+  }
+  const bool fit_scales = deltas && scaled.parts.size() == window.size();
+  if (fit_scales) {
+    for (double x : clips[0]->scales) scaled.start.push_back(x - 1);
   }
   JointFitOptions o;
   o.max_iterations = options.shape_iterations;
@@ -167,8 +231,35 @@ Expected<std::vector<double>> fitRetargetShape(const BodyModel& model,
   o.spine_prior_weight = options.spine_prior_weight;
   o.spine_limit = options.spine_limit;
   o.shape_prior_weight = options.shape_prior_weight;
-  MOJO_ASSIGN_OR_RETURN(auto fit, fitJointsWindow(model, clips[0]->pairs, window, init, o));
+  MOJO_ASSIGN_OR_RETURN(auto fit, fitJointsWindow(model, clips[0]->pairs, window, init, o,
+                                                  fit_scales ? &scaled : nullptr));
+  if (mean_error) *mean_error = fit.mean_error;
+  if (deltas) *deltas = fit_scales ? fit.scale_deltas : std::vector<double>();
   return fit.betas;
+}
+
+}  // namespace
+
+Expected<std::vector<double>> fitRetargetShape(const BodyModel& model,
+                                               const std::vector<const RetargetTargets*>& clips,
+                                               const RetargetOptions& options) {
+  return fitShapeWindow(model, clips, options, nullptr);
+}
+
+Expected<RetargetShape> fitRetargetShapeAndScales(const BodyModel& model,
+                                                  const std::vector<RetargetTargets*>& clips,
+                                                  const RetargetOptions& options) {
+  MOJO_RETURN_IF_ERROR(options.validate());
+  if (clips.empty()) return Error("retarget: no clips for the shape fit");
+  std::vector<const RetargetTargets*> view(clips.begin(), clips.end());
+  RetargetShape out;
+  std::vector<double> deltas;
+  MOJO_ASSIGN_OR_RETURN(out.betas, fitShapeWindow(model, view, options, &out.mean_error, &deltas));
+  out.scales.assign(kRetargetBoneGroups, 1.0);
+  for (int g = 0; g < kRetargetBoneGroups && g < static_cast<int>(deltas.size()); ++g)
+    out.scales[g] = 1 + deltas[g];
+  for (auto* c : clips) c->setScales(out.scales);
+  return out;
 }
 
 Expected<RetargetResult> retargetFrames(const BodyModel& model, const RetargetTargets& targets,
@@ -212,18 +303,23 @@ Expected<RetargetResult> retargetFrames(const BodyModel& model, const RetargetTa
 }
 
 std::vector<SpineBendStats> spineBendStats(const std::vector<BodyPose>& poses,
+                                           const std::vector<double>& source_bends,
                                            double limit_degrees) {
   const std::pair<int, const char*> joints[] = {
       {3, "spine1"}, {6, "spine2"}, {9, "spine3"}, {12, "neck"}};
   std::vector<SpineBendStats> out;
   for (const auto& [j, name] : joints) {
     std::vector<double> a;
-    for (const BodyPose& p : poses) {
+    int over = 0;
+    for (std::size_t f = 0; f < poses.size(); ++f) {
+      const BodyPose& p = poses[f];
       if (static_cast<int>(p.axis_angles.size()) < 3 * (j + 1)) continue;
       a.push_back(
           Eigen::Vector3d(p.axis_angles[3 * j], p.axis_angles[3 * j + 1], p.axis_angles[3 * j + 2])
               .norm() *
           180 / 3.14159265358979323846);
+      const bool source_bent = f < source_bends.size() && source_bends[f] >= limit_degrees;
+      over += a.back() > limit_degrees && !source_bent;
     }
     SpineBendStats s;
     s.joint = name;
@@ -232,9 +328,7 @@ std::vector<SpineBendStats> spineBendStats(const std::vector<BodyPose>& poses,
       s.p50 = a[a.size() / 2];
       s.p95 = a[(a.size() - 1) * 95 / 100];
       s.max = a.back();
-      s.share_over =
-          static_cast<double>(a.end() - std::upper_bound(a.begin(), a.end(), limit_degrees)) /
-          a.size();
+      s.share_over = static_cast<double>(over) / a.size();
     }
     out.push_back(s);
   }

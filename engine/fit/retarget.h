@@ -28,20 +28,36 @@ struct RetargetOptions {
   double spine_limit = 35 * 3.14159265358979323846 / 180;
   double shape_prior_weight = 1e-4;  // per beta^2 and frame
   double refit_error = 0.04;  // metres: a frame whose mean joint error exceeds this is re-solved
+  double scale_prior_weight = 1e-3;  // on (bone-group scale - 1)^2 per shape-fit frame
   Status validate() const;
 };
 
-// Joint positions of a clip for the correspondences of its skeleton family. The skeleton's
-// torso is first scaled to the body's proportions: its spine and neck offsets (pelvis to head,
-// and the offsets of the joints hanging from that chain, such as the clavicles) by
-// torso_scale = (body torso / body leg) / (skeleton torso / skeleton leg), torso = pelvis to
-// head along the chain, leg = hip - knee - ankle, so skeletons whose torso is short or long for
-// their legs (cgspeed's MotionBuilder files) are not folded into the body's longer spine.
+// The groups of source-skeleton bones whose lengths retargeting fits to the body's
+// proportions (see RetargetTargets): the torso (the spine and neck from the pelvis to the head,
+// and the joints hanging from that chain, such as the clavicles), upper arms, forearms, thighs,
+// shanks and the hip width (pelvis to hip joints); left and right share a scale.
+enum RetargetBoneGroup { kTorsoBones, kUpperArms, kForearms, kThighs, kShanks, kHipWidth };
+constexpr int kRetargetBoneGroups = 6;
+const char* retargetBoneGroupName(int group);
+
+// Joint positions of a clip for the correspondences of its skeleton family, with the source's
+// bone groups scaled: frames = unscaled + sum_g (scales_g - 1) * parts_g, where parts_g holds
+// each joint's displacement by the bones of group g among its ancestors (positions are linear
+// in the bone lengths), so the scales are fitted with the shape (fitRetargetShape) without
+// forward kinematics again. The scales start at 1, the torso's at the body's torso/leg
+// proportion over the skeleton's (cgspeed's MotionBuilder torsos are short for their legs).
 struct RetargetTargets {
   std::vector<JointCorrespondence> pairs;
-  std::string family;                                // the skeleton family matched
-  double torso_scale = 1;                            // applied to the skeleton's torso
-  std::vector<std::vector<Eigen::Vector3d>> frames;  // [F][C] model frame (Y up), metres
+  std::string family;  // the skeleton family matched
+  std::vector<double> scales = std::vector<double>(kRetargetBoneGroups, 1.0);
+  std::vector<std::vector<Eigen::Vector3d>> frames;    // [F][C] model frame (Y up), metres
+  std::vector<std::vector<Eigen::Vector3d>> unscaled;  // [F][C]
+  std::vector<std::vector<std::vector<Eigen::Vector3d>>> parts;  // [F][C][G]
+  // [F] degrees: how far the source's own spine and neck bend from its rest pose (the angle
+  // of the composed local rotations of the joints between its pelvis and head joints).
+  std::vector<double> source_spine_bend;
+  // Sets the scales and recomputes frames.
+  void setScales(const std::vector<double>& scales);
 };
 Expected<RetargetTargets> retargetTargets(const Clip& clip, const BodyModel& model);
 
@@ -61,6 +77,17 @@ Expected<std::vector<double>> fitRetargetShape(const BodyModel& model,
                                                const std::vector<const RetargetTargets*>& clips,
                                                const RetargetOptions& options = {});
 
+// The shape and the bone-group scales of one performer, fitted together on frames of all its
+// clips; every clip's scales are set to the result.
+struct RetargetShape {
+  std::vector<double> betas;
+  std::vector<double> scales;  // [kRetargetBoneGroups]
+  double mean_error = 0;       // metres, on the shape fit's frames
+};
+Expected<RetargetShape> fitRetargetShapeAndScales(const BodyModel& model,
+                                                  const std::vector<RetargetTargets*>& clips,
+                                                  const RetargetOptions& options = {});
+
 struct RetargetResult {
   std::vector<double> betas;
   std::vector<BodyPose> poses;                          // [F]
@@ -79,9 +106,11 @@ Expected<RetargetResult> retargetFrames(const BodyModel& model, const RetargetTa
 struct SpineBendStats {
   std::string joint;
   double p50 = 0, p95 = 0, max = 0;  // degrees
-  double share_over = 0;             // share of poses bent beyond `limit_degrees`
+  double share_over = 0;  // share of poses bent beyond `limit_degrees` while the source's own
+                          // spine bends less than that (source_bends [F] degrees, if given)
 };
 std::vector<SpineBendStats> spineBendStats(const std::vector<BodyPose>& poses,
+                                           const std::vector<double>& source_bends = {},
                                            double limit_degrees = 35);
 
 }  // namespace mojo::engine

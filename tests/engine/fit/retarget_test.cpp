@@ -93,3 +93,68 @@ TEST(Retarget, SkeletonSignatureFollowsBoneLengths) {
 
 }  // namespace
 }  // namespace mojo::engine
+
+namespace mojo::engine {
+namespace {
+
+// A clip of the body's own skeleton with its upper arms 25 % longer and thighs 10 % shorter:
+// the fitted bone-group scales undo that, the joints are matched to a few millimetres, and the
+// walk's spine stays nearly straight.
+TEST(Retarget, BoneGroupScalesFitTheSkeletonToTheBody) {
+  const BodyModel& m = builtin();
+  const Clip truth = test::walkingClip(m, 3.0, 15);
+  Clip clip = truth;
+  for (const auto& [joint, factor] :
+       {std::pair<int, double>{18, 1.25}, {19, 1.25}, {4, 0.9}, {5, 0.9}}) {
+    clip.skeleton.mutableJoint(joint).offset *= factor;
+    for (int f = 0; f < clip.numFrames(); ++f) clip.translation(f, joint) *= factor;
+  }
+  auto targets = retargetTargets(clip, m);
+  ASSERT_TRUE(targets.ok()) << targets.error().message();
+  auto shape = fitRetargetShapeAndScales(m, {&*targets}, {});
+  ASSERT_TRUE(shape.ok()) << shape.error().message();
+  EXPECT_NEAR(shape->scales[kUpperArms], 0.8, 0.04);
+  EXPECT_NEAR(shape->scales[kThighs], 1 / 0.9, 0.04);
+  EXPECT_NEAR(shape->scales[kForearms], 1, 0.05);
+  EXPECT_EQ(targets->scales, shape->scales);  // the clip's targets now use the fitted scales
+  auto fit = retargetFrames(m, *targets, shape->betas, {});
+  ASSERT_TRUE(fit.ok()) << fit.error().message();
+  EXPECT_LT(fit->mean_error, 0.006);
+  for (const auto& b : spineBendStats(fit->poses, targets->source_spine_bend)) {
+    EXPECT_LT(b.max, 20) << b.joint;
+    EXPECT_EQ(b.share_over, 0) << b.joint;
+  }
+  // The scaled targets are the unscaled ones moved by the parts: a scale of 1 gives them back.
+  targets->setScales(std::vector<double>(kRetargetBoneGroups, 1.0));
+  for (std::size_t c = 0; c < targets->pairs.size(); ++c)
+    EXPECT_LT((targets->frames[7][c] - targets->unscaled[7][c]).norm(), 1e-12);
+}
+
+// The spine and neck of a skeleton are matched along the body's chain: blended points that
+// move with their carrier joint, at fractions in [0, 1].
+TEST(Retarget, SpineChainCorrespondencesAreBlendsAlongTheBodysSpine) {
+  const BodyModel& m = builtin();
+  const Clip clip = test::walkingClip(m, 1.0, 15);
+  auto pairs = bodyCorrespondence(clip.skeleton, m);
+  ASSERT_TRUE(pairs.ok());
+  int spine_points = 0;
+  const auto rest = m.restJoints({});
+  for (const auto& p : *pairs) {
+    if (!p.spine_point) continue;
+    ++spine_points;
+    ASSERT_EQ(p.blend.size(), 2u);
+    EXPECT_NEAR(p.blend[0].second + p.blend[1].second, 1, 1e-12);
+    EXPECT_GE(p.blend[1].second, 0);
+    EXPECT_EQ(m.arrays().parents[p.blend[1].first], p.blend[0].first);
+    EXPECT_EQ(p.carrier, p.blend[0].first);
+    const Eigen::Vector3d x = correspondencePoint(p, rest);
+    EXPECT_GE(x.y(), rest[p.blend[0].first].y() - 0.03);
+  }
+  EXPECT_GE(spine_points, 1);  // the neck (spine joints below it are left to the prior)
+  RetargetOptions bad;
+  bad.spine_limit = -1;
+  EXPECT_FALSE(bad.validate().ok());
+}
+
+}  // namespace
+}  // namespace mojo::engine
