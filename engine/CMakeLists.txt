@@ -10,4 +10,5 @@ file(GLOB MOJO_ENGINE_SOURCES CONFIGURE_DEPENDS
 add_library(mojo_engine STATIC ${MOJO_ENGINE_SOURCES})
 target_include_directories(mojo_engine PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
+target_compile_definitions(mojo_engine PRIVATE MOJO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(mojo_engine PUBLIC Eigen3::Eigen Ceres::ceres Threads::Threads PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF mojo_warnings)

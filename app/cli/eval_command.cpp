@@ -25,6 +25,7 @@
 #include "engine/metrics/motion_metrics.h"
 #include "engine/metrics/prediction_metrics.h"
 #include "engine/motion/motion_dataset.h"
+#include "engine/util/assets.h"
 #include "model/predictor.h"
 
 #ifndef MOJO_ASSETS_DIR
@@ -212,12 +213,15 @@ int runEvalCommand(const std::vector<std::string>& args) {
     return 0;
   }
 
-  const std::string body_path = std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz";
+  // The dataset's body (its recorded hash among the shipped bodies) and that body's prior.
+  auto body_found = engine::bodyFor("", d->body_model_hash);
+  if (!body_found.ok())
+    return fail(cfg["dataset"].get<std::string>() + ": " + body_found.error().message(), 1);
+  const std::string body_path = *body_found;
   auto body = engine::loadBodyModel(body_path);
   if (!body.ok()) return fail(body.error().message(), 1);
   const std::string hash = engine::fnv1a64Hex(*engine::readFile(body_path));
-  auto prior =
-      engine::loadPosePrior(std::string(MOJO_ASSETS_DIR) + "/prior/mojo_body_pose_prior.json");
+  auto prior = engine::loadPosePrior(engine::posePriorPath(body_path));
   const int T = d->windowFrames(), P = d->past_frames, F = d->future_frames;
   std::filesystem::create_directories(cl.get("out"));
   Json results = {
@@ -263,8 +267,7 @@ int runEvalCommand(const std::vector<std::string>& args) {
     if (!joints_model) {
       li = d->layoutIndex(info.layout);
       if (li < 0) return fail(name + ": the dataset has no " + info.layout + " markers", 1);
-      auto layout = engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_" +
-                                             info.layout + ".json");
+      auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(body_path, info.layout));
       if (!layout.ok()) return fail(layout.error().message(), 1);
       layout_value = std::move(*layout);
     }

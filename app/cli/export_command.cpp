@@ -12,6 +12,7 @@
 #include "engine/export/gltf_writer.h"
 #include "engine/io/npz.h"
 #include "engine/motion/bvh_writer.h"
+#include "engine/util/assets.h"
 
 #ifndef MOJO_ASSETS_DIR
 #define MOJO_ASSETS_DIR "assets"
@@ -54,8 +55,8 @@ int runExportCommand(const std::vector<std::string>& args) {
       {{"out", "FILE.glb", "the glTF file: .glb binary, or .gltf JSON (written atomically)", ""},
        {"layout", "NAME", "animations | side-by-side", "animations"},
        {"spacing", "M", "metres between samples side by side", "1.0"},
-       {"body", "BODY.npz", "the body model of the prediction",
-        std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
+       {"body", "BODY.npz",
+        "the body model of the prediction (default: the shipped body whose hash it records)", ""},
        {"bvh", "FILE.bvh", "write one sample as BVH instead", ""},
        {"sample", "K", "the sample for --bvh (1-based)", "1"},
        {"units", "UNIT", "length unit of --bvh: m, or cm (MotionBuilder, Maya)", "m"},
@@ -92,7 +93,13 @@ int runExportCommand(const std::vector<std::string>& args) {
   auto meta_arr = npz->get("meta");
   const auto meta_text = meta_arr->toStrings();
   auto meta = nlohmann::json::parse(meta_text.empty() ? "" : meta_text[0], nullptr, false);
-  auto body = engine::loadBodyModel(cl.get("body"));
+  const std::string recorded_hash =
+      meta.is_object() && meta.contains("body_model_hash") && meta["body_model_hash"].is_string()
+          ? meta["body_model_hash"].get<std::string>()
+          : "";
+  auto body_path = engine::bodyFor(cl.get("body"), recorded_hash);
+  if (!body_path.ok()) return fail(path + ": " + body_path.error().message(), 1);
+  auto body = engine::loadBodyModel(*body_path);
   if (!body.ok()) return fail(body.error().message(), 1);
   const auto poses = npz->get("poses"), trans = npz->get("trans"), betas = npz->get("betas"),
              hposes = npz->get("history_poses"), htrans = npz->get("history_trans");
@@ -101,7 +108,7 @@ int runExportCommand(const std::vector<std::string>& args) {
   const int K = int(poses->shape[0]), F = int(poses->shape[1]), J3 = int(poses->shape[2]);
   if (J3 != 3 * body->numJoints())
     return fail(path + ": poses have " + std::to_string(J3 / 3) + " joints; the body model " +
-                    cl.get("body") + " has " + std::to_string(body->numJoints()),
+                    *body_path + " has " + std::to_string(body->numJoints()),
                 1);
   const int P = int(hposes->shape[0]);
   const auto b = betas->toDoubles();

@@ -13,6 +13,7 @@
 #include "engine/io/npz.h"
 #include "engine/motion/clip_loader.h"
 #include "engine/motion/resample.h"
+#include "engine/util/assets.h"
 
 #ifndef MOJO_ASSETS_DIR
 #define MOJO_ASSETS_DIR "assets"
@@ -38,9 +39,11 @@ int runFitCommand(const std::vector<std::string>& args) {
       "statistics. Glitches are repaired first (T-pose, corrupt leading frames, spikes).",
       {{"out", "FILE", "the result (npz, atomically)", ""},
        forceOption(),
-       {"model", "MODEL.npz", "body model", std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
-       {"markers", "LAYOUT.json", "marker layout for the markers array",
-        std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_CMU41.json"},
+       {"model", "MODEL.npz", "body model", engine::defaultBodyPath()},
+       {"markers", "LAYOUT",
+        "marker layout for the markers array: a name (the model's\n"
+        "assets/markers/<model>_NAME.json) or a file",
+        "CMU41"},
        {"fps", "FPS", "resample to this rate first (0 = keep the clip's)", "0"},
        {"shape-frames", "N", "frames used to fit the shape", "30"},
        {"units", "UNIT", "length unit of the clip (see mojo info)", "auto"}});
@@ -57,7 +60,8 @@ int runFitCommand(const std::vector<std::string>& args) {
     return fail("--shape-frames: expected 1 to 1000", 2);
   auto model = engine::loadBodyModel(cl.get("model"));
   if (!model.ok()) return fail(model.error().message());
-  auto layout = engine::loadMarkerLayout(cl.get("markers"));
+  auto layout =
+      engine::loadMarkerLayout(engine::markerLayoutPath(cl.get("model"), cl.get("markers")));
   if (!layout.ok()) return fail(layout.error().message());
   if (auto st = layout->validateFor(*model); !st.ok()) return fail(st.error().message());
 

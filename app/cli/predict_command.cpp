@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "app/cli/command_line.h"
@@ -16,6 +17,7 @@
 #include "engine/io/npz.h"
 #include "engine/metrics/body_deformation.h"
 #include "engine/metrics/prediction_metrics.h"
+#include "engine/util/assets.h"
 #include "model/predictor.h"
 
 #ifndef MOJO_ASSETS_DIR
@@ -44,8 +46,10 @@ int runPredictCommand(const std::vector<std::string>& args) {
       "first (as mojo prepare does); the history is its 15 frames before --frame (15 fps).",
       {{"model", "MODEL.pt", "a trained marker model (CVAE or DLow)",
         std::string(MOJO_ASSETS_DIR) + "/models/dlow_cmu41.pt"},
-       {"body", "BODY.npz", "the body model it was trained with",
-        std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
+       {"body", "BODY.npz",
+        "the body model it was trained with (default: the shipped body whose hash the model\n"
+        "records)",
+        ""},
        {"frame", "N", "first predicted frame of the clip (at 15 fps; N >= 15)", ""},
        {"dataset", "D.npz", "take the history from a dataset window instead", ""},
        {"window", "I", "the dataset window", "0"},
@@ -55,8 +59,10 @@ int runPredictCommand(const std::vector<std::string>& args) {
        {"projection", "on|off", "recursive projection", "on"},
        {"seed", "S", "random seed", "0"},
        {"threads", "N", "fitting threads (0 = all cores)", "0"},
-       {"prior", "PRIOR.json", "the projection's learned pose prior ('none': isotropic)",
-        std::string(MOJO_ASSETS_DIR) + "/prior/mojo_body_pose_prior.json"},
+       {"prior", "PRIOR.json",
+        "the projection's learned pose prior ('none': isotropic; default: the body's\n"
+        "assets/prior/<body>_pose_prior.json, isotropic if there is none)",
+        ""},
        {"prior-weight", "W", "weight of the learned prior (Mahalanobis^2 against m^2)", "1e-3"},
        {"limit-weight", "W", "weight of the learned joint limits", "0.1"},
        {"units", "UNIT", "length unit of the clip (see mojo info)", "auto"},
@@ -84,9 +90,18 @@ int runPredictCommand(const std::vector<std::string>& args) {
   if (proj != "on" && proj != "off") return fail("--projection: expected on or off", 2);
   o.projection = proj == "on";
 
+  auto meta_probe = model::Sampler::load(cl.get("model"));
+  if (!meta_probe.ok()) return fail(meta_probe.error().message(), 1);
+  auto body_path = engine::bodyFor(cl.get("body"), (*meta_probe)->info().body_model_hash);
+  if (!body_path.ok()) return fail(cl.get("model") + ": " + body_path.error().message(), 1);
+  std::string prior_path = cl.get("prior");
+  if (prior_path.empty()) {
+    prior_path = engine::posePriorPath(*body_path);
+    if (!std::ifstream(prior_path).good()) prior_path = "none";
+  }
   engine::PosePrior prior;
-  if (cl.get("prior") != "none") {
-    auto loaded = engine::loadPosePrior(cl.get("prior"));
+  if (prior_path != "none") {
+    auto loaded = engine::loadPosePrior(prior_path);
     if (!loaded.ok()) return fail(loaded.error().message(), 1);
     prior = std::move(*loaded);
     auto pw = cl.getDouble("prior-weight"), lw = cl.getDouble("limit-weight");
@@ -96,25 +111,22 @@ int runPredictCommand(const std::vector<std::string>& args) {
     o.fit.learned_prior_weight = *pw;
     o.fit.joint_limit_weight = *lw;
   }
-  auto body_bytes = engine::readFile(cl.get("body"));
+  auto body_bytes = engine::readFile(*body_path);
   if (!body_bytes.ok()) return fail(body_bytes.error().message(), 1);
   const std::string body_hash = engine::fnv1a64Hex(*body_bytes);
-  auto body = engine::loadBodyModel(cl.get("body"));
+  auto body = engine::loadBodyModel(*body_path);
   if (!body.ok()) return fail(body.error().message(), 1);
-  auto meta_probe = model::Sampler::load(cl.get("model"));
-  if (!meta_probe.ok()) return fail(meta_probe.error().message(), 1);
   auto layout_found = model::modelLayoutName(cl.get("model"));
   if (!layout_found.ok()) return fail(layout_found.error().message(), 2);
   const std::string layout_name = *layout_found;
-  auto layout = engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_" +
-                                         layout_name + ".json");
+  auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(*body_path, layout_name));
   if (!layout.ok()) return fail(layout.error().message(), 1);
   auto predictor = model::Predictor::load(cl.get("model"), *body, body_hash, *layout);
   if (!predictor.ok()) return fail(predictor.error().message(), 1);
   const auto& info = (*predictor)->info();
   if (auto st = o.validate(info); !st.ok()) return fail(st.error().message(), 2);
   if (o.fit.pose_prior && !prior.body_model.empty() && prior.body_model != body_hash)
-    return fail(cl.get("prior") + ": learned for another body model (" + prior.body_model + ")", 1);
+    return fail(prior_path + ": learned for another body model (" + prior.body_model + ")", 1);
 
   // The window: from the dataset, or the clip prepared in memory (every start frame).
   engine::MotionDataset d;
@@ -139,7 +151,7 @@ int runPredictCommand(const std::vector<std::string>& args) {
       return fail("--frame: expected a frame >= " + std::to_string(info.past_frames), 2);
     engine::ClipWindowsInputs in;
     in.model = &*body;
-    in.model_path = cl.get("body");
+    in.model_path = *body_path;
     in.model_hash = body_hash;
     in.layouts = {&*layout};
     engine::PrepareOptions po;
@@ -185,7 +197,7 @@ int runPredictCommand(const std::vector<std::string>& args) {
   nlohmann::json meta = {{"format", "mojo-prediction"},
                          {"version", 1},
                          {"model", cl.get("model")},
-                         {"body_model", cl.get("body")},
+                         {"body_model", *body_path},
                          {"body_model_hash", body_hash},
                          {"layout", layout_name},
                          {"source", source},

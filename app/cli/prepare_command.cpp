@@ -20,6 +20,7 @@
 #include "engine/fit/dataset_builder.h"
 #include "engine/io/file_io.h"
 #include "engine/metrics/body_deformation.h"
+#include "engine/util/assets.h"
 
 #ifndef MOJO_ASSETS_DIR
 #define MOJO_ASSETS_DIR "assets"
@@ -38,12 +39,6 @@ extern "C" void onInterrupt(int) {
 int fail(const std::string& m, int code = 1) {
   std::fprintf(stderr, "mojo prepare: %s\n", m.c_str());
   return code;
-}
-
-// A layout argument: a JSON file, or a name looked up as assets/markers/mojo_body_<NAME>.json.
-std::string layoutPath(const std::string& arg) {
-  if (arg.find('/') != std::string::npos || arg.find(".json") != std::string::npos) return arg;
-  return std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_" + arg + ".json";
 }
 
 std::vector<std::string> splitComma(const std::string& s) {
@@ -163,6 +158,33 @@ void printSummary(const engine::MotionDataset& d, double seconds, const std::str
                 1e3 * percentile(ground, 0.5), jumps.empty() ? 0.0 : percentile(jumps, 1.0),
                 deformation);
   }
+  // Spine and neck bends per source: the frame-weighted share beyond 35 degrees while the
+  // source's own spine bends less, and the largest 95th percentile and maximum over its clips.
+  std::printf(
+      "\nspine and neck bend from rest per source (degrees; spine1 / spine2 / spine3 / neck):\n");
+  std::printf("  %-14s %26s %26s %30s\n", "source", "p95 (worst clip)", "max",
+              "share > 35 (source less) %");
+  for (const auto& [label, clips] : by_source) {
+    double p95[4] = {0}, mx[4] = {0}, over[4] = {0};
+    double frames = 0;
+    for (int c : clips) {
+      const auto& k = d.clips[c];
+      if (k.spine_bend_p95.size() != 4 || k.spine_bend_over.size() != 4) continue;
+      frames += k.frames;
+      for (int j = 0; j < 4; ++j) {
+        p95[j] = std::max(p95[j], k.spine_bend_p95[j]);
+        mx[j] = std::max(mx[j], k.spine_bend_max[j]);
+        over[j] += k.spine_bend_over[j] * k.frames;
+      }
+    }
+    if (frames == 0) continue;
+    std::printf(
+        "  %-14s %5.0f / %4.0f / %4.0f / %4.0f  %5.0f / %4.0f / %4.0f / %4.0f  %6.2f / %5.2f / "
+        "%5.2f / %5.2f\n",
+        label.c_str(), p95[0], p95[1], p95[2], p95[3], mx[0], mx[1], mx[2], mx[3],
+        100 * over[0] / frames, 100 * over[1] / frames, 100 * over[2] / frames,
+        100 * over[3] / frames);
+  }
   // Per skeleton (performer): one fitted shape each.
   std::map<int, std::vector<int>> by_group;
   for (std::size_t c = 0; c < d.clips.size(); ++c)
@@ -209,8 +231,9 @@ int runPrepareCommand(const std::vector<std::string>& args) {
       "reason. The file is written atomically; Ctrl-C stops without writing.",
       {{"out", "FILE", "the dataset (.npz, format in engine/motion/motion_dataset.h)", ""},
        forceOption(),
-       {"model", "MODEL.npz", "body model", std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz"},
-       {"layouts", "L1,L2", "marker layouts: names (assets/markers/mojo_body_NAME.json) or files",
+       {"model", "MODEL.npz", "body model", engine::defaultBodyPath()},
+       {"layouts", "L1,L2",
+        "marker layouts: names (the model's assets/markers/<model>_NAME.json) or files",
         "CMU41,SSM2_67"},
        {"fps", "FPS", "dataset frame rate", "15"},
        {"past", "N", "observed frames per window", "15"},
@@ -299,7 +322,7 @@ int runPrepareCommand(const std::vector<std::string>& args) {
   in.model = &*model;
   std::vector<engine::MarkerLayout> layouts;
   for (const auto& name : splitComma(cl.get("layouts"))) {
-    auto layout = engine::loadMarkerLayout(layoutPath(name));
+    auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(cl.get("model"), name));
     if (!layout.ok()) return fail("--layouts: " + layout.error().message(), 2);
     if (auto st = layout->validateFor(*model); !st.ok()) return fail(st.error().message(), 2);
     layouts.push_back(*layout);

@@ -1,10 +1,13 @@
 #include "app/studio/studio_model.h"
 
 #include <cstdlib>
+#include <fstream>
 
 #include "engine/body/body_model_file.h"
 #include "engine/io/file_io.h"
 #include "engine/motion/motion_dataset.h"
+#include "engine/util/assets.h"
+#include "model/sampler.h"
 
 #ifndef MOJO_ASSETS_DIR
 #define MOJO_ASSETS_DIR "assets"
@@ -12,10 +15,7 @@
 
 namespace mojo::app {
 
-std::string assetsDir() {
-  const char* env = std::getenv("MOJO_ASSETS");
-  return env && *env ? env : MOJO_ASSETS_DIR;
-}
+std::string assetsDir() { return engine::assetsDir(); }
 
 model::PredictOptions StudioModel::predictOptions() const {
   model::PredictOptions o;
@@ -31,14 +31,22 @@ engine::Expected<std::shared_ptr<const StudioModel>> StudioModel::load(
     const StudioModelPaths& paths) {
   auto m = std::make_shared<StudioModel>();
   m->model_path = paths.model.empty() ? assetsDir() + "/models/dlow_cmu41.pt" : paths.model;
-  m->body_path = paths.body.empty() ? assetsDir() + "/body/mojo_body.npz" : paths.body;
-  m->prior_path =
-      paths.prior.empty() ? assetsDir() + "/prior/mojo_body_pose_prior.json" : paths.prior;
+  // The body the model was trained on (its recorded hash among the shipped bodies) unless the
+  // settings name one; then that body's learned prior, if it has one.
+  MOJO_ASSIGN_OR_RETURN(auto probe, model::Sampler::load(m->model_path));
+  auto body = engine::bodyFor(paths.body, probe->info().body_model_hash);
+  if (!body.ok()) return engine::Error(m->model_path + ": " + body.error().message());
+  m->body_path = *body;
+  m->prior_path = paths.prior;
+  if (m->prior_path.empty()) {
+    m->prior_path = engine::posePriorPath(m->body_path);
+    if (!std::ifstream(m->prior_path).good()) m->prior_path = "none";
+  }
   MOJO_ASSIGN_OR_RETURN(auto bytes, engine::readFile(m->body_path));
   m->body_hash = engine::fnv1a64Hex(bytes);
   MOJO_ASSIGN_OR_RETURN(m->body, engine::loadBodyModel(m->body_path));
   MOJO_ASSIGN_OR_RETURN(auto layout_name, model::modelLayoutName(m->model_path));
-  const std::string layout_path = assetsDir() + "/markers/mojo_body_" + layout_name + ".json";
+  const std::string layout_path = engine::markerLayoutPath(m->body_path, layout_name);
   MOJO_ASSIGN_OR_RETURN(m->layout, engine::loadMarkerLayout(layout_path));
   if (m->prior_path != "none") {
     MOJO_ASSIGN_OR_RETURN(m->prior, engine::loadPosePrior(m->prior_path));

@@ -493,6 +493,12 @@ Expected<MotionDataset> prepareDataset(const PrepareInputs& in, const PrepareOpt
     c.stature = statures[w.group];
     c.refits = w.fit.refits;
     c.ground = w.ground;
+    for (const auto& b : spineBendStats(w.fit.poses, w.targets.source_spine_bend)) {
+      c.spine_bend_p95.push_back(b.p95);
+      c.spine_bend_max.push_back(b.max);
+      c.spine_bend_over.push_back(b.share_over);
+    }
+    c.bone_scales = w.targets.scales;
     const int clip_index = static_cast<int>(d.clips.size());
     for (auto& win : w.windows) {
       if (!win.mirrored) ++c.windows;

@@ -150,11 +150,13 @@ Expected<RetargetTargets> retargetTargets(const Clip& clip, const BodyModel& mod
 }
 
 std::string skeletonSignature(const Skeleton& skeleton) {
+  // Bone lengths to the millimetre; the root's offset is left out (some files store the take's
+  // start position there) and so are bone directions (rest poses differ between exports).
   std::string s;
-  char buf[96];
+  char buf[64];
   for (const auto& j : skeleton.joints()) {
-    std::snprintf(buf, sizeof buf, "|%d:%.4f,%.4f,%.4f", j.parent, j.offset.x(), j.offset.y(),
-                  j.offset.z());
+    const double length = j.parent < 0 ? 0.0 : j.offset.norm();
+    std::snprintf(buf, sizeof buf, "|%d:%.3f", j.parent, length);
     s += j.name + buf;
   }
   return s;

@@ -61,8 +61,9 @@ struct RetargetTargets {
 };
 Expected<RetargetTargets> retargetTargets(const Clip& clip, const BodyModel& model);
 
-// A text that is equal for skeletons with the same joints and bone lengths (to 0.1 mm): clips of
-// one performer's skeleton share one fitted shape.
+// A text that is equal for skeletons with the same joints and bone lengths (to 1 mm; the root's
+// offset, which some files use for the take's start position, is ignored): clips of one
+// performer's skeleton share one fitted shape.
 std::string skeletonSignature(const Skeleton& skeleton);
 
 // The pose (translation, global orientation; other joints at rest) that best aligns the shaped

@@ -144,7 +144,11 @@ Status writeMotionDataset(const MotionDataset& d, const std::string& path) {
                              {"max_error_m", c.max_error},
                              {"stature_m", c.stature},
                              {"ground_m", c.ground},
-                             {"refits", c.refits}});
+                             {"refits", c.refits},
+                             {"spine_bend_p95_deg", c.spine_bend_p95},
+                             {"spine_bend_max_deg", c.spine_bend_max},
+                             {"spine_bend_over", c.spine_bend_over},
+                             {"bone_scales", c.bone_scales}});
   }
   meta["skipped"] = Json::array();
   for (const auto& [clip, reason] : d.skipped)
@@ -238,6 +242,16 @@ Expected<MotionDataset> readMotionDataset(const std::string& path) {
       clip.stature = c.value("stature_m", 0.0);
       clip.ground = c.value("ground_m", 0.0);
       clip.refits = c.value("refits", 0);
+      auto numbers = [&](const char* key, std::vector<double>* out) {
+        if (!c.contains(key) || !c[key].is_array()) return;
+        for (const auto& x : c[key]) {
+          if (x.is_number()) out->push_back(x.get<double>());
+        }
+      };
+      numbers("spine_bend_p95_deg", &clip.spine_bend_p95);
+      numbers("spine_bend_max_deg", &clip.spine_bend_max);
+      numbers("spine_bend_over", &clip.spine_bend_over);
+      numbers("bone_scales", &clip.bone_scales);
       d.clips.push_back(clip);
     }
     for (const auto& s : meta.value("skipped", Json::array()))

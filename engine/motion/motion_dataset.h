@@ -51,6 +51,11 @@ struct DatasetClip {
   double stature = 0;                                   // metres, of the fitted body
   double ground = 0;  // metres: the clip's floor height in the world (Z up); canonical z = 0 there
   int refits = 0;
+  // Retargeting: per joint (spine1, spine2, spine3, neck) the 95th percentile and maximum bend
+  // from rest (degrees) and the share of frames bent beyond 35 degrees while the source's own
+  // spine bends less (see spineBendStats); the source's bone-group scales (RetargetBoneGroup).
+  std::vector<double> spine_bend_p95, spine_bend_max, spine_bend_over;
+  std::vector<double> bone_scales;
 };
 
 struct MotionDataset {

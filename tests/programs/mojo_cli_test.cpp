@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -99,14 +100,29 @@ TEST(MojoCli, FitRetargetsTheDemoClip) {
   EXPECT_NE(r.output.find("joint residuals: mean"), std::string::npos) << r.output;
   auto npz = mojo::engine::NpzFile::read(dir.file("fit.npz"));
   ASSERT_TRUE(npz.ok()) << npz.error().message();
-  // 8 s at 15 fps: 121 frames; the built-in body has 30 joints; CMU-41 markers.
-  EXPECT_EQ(npz->get("poses")->shape, (std::vector<std::int64_t>{121, 90}));
+  // 8 s at 15 fps: 121 frames; the default (MakeHuman) body has 52 joints; CMU-41 markers.
+  EXPECT_EQ(npz->get("poses")->shape, (std::vector<std::int64_t>{121, 156}));
   EXPECT_EQ(npz->get("markers")->shape, (std::vector<std::int64_t>{121, 41, 3}));
-  EXPECT_EQ(npz->get("joints")->shape, (std::vector<std::int64_t>{121, 30, 3}));
+  EXPECT_EQ(npz->get("joints")->shape, (std::vector<std::int64_t>{121, 52, 3}));
   auto errors = npz->get("joint_errors")->toDoubles();
   double sum = 0;
   for (double e : errors) sum += e;
-  EXPECT_LT(sum / errors.size(), 0.02);  // metres: the demo's CMU-style skeleton fits within 2 cm
+  EXPECT_LT(sum / errors.size(), 0.005);  // metres: the demo's skeleton fits within 5 mm
+  // The spine stays anatomical (it folded to -55 / +110 / -50 degrees before the bone-group
+  // scales): every spine and neck joint within 20 degrees of rest on this walk.
+  EXPECT_NE(r.output.find("share > 35"), std::string::npos) << r.output;
+  const auto poses = npz->get("poses")->toDoubles();
+  for (int f = 0; f < 121; ++f) {
+    for (int j : {3, 6, 9, 12}) {
+      const double* a = poses.data() + f * 156 + 3 * j;
+      EXPECT_LT(std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), 20 * 3.14159265 / 180)
+          << "frame " << f << " joint " << j;
+    }
+  }
+  // The built-in body remains available.
+  Result builtin = run("fit " + kDemo + " --fps 15 --model " + std::string(MOJO_SOURCE_DIR) +
+                       "/assets/body/mojo_body.npz --out " + dir.file("fit_builtin.npz"));
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.output;
   EXPECT_EQ(run("fit " + dir.file("absent.bvh") + " --out " + dir.file("x.npz")).exit_code, 1);
   EXPECT_EQ(run("fit " + kDemo + " --fps -3 --out " + dir.file("x.npz")).exit_code, 2);
   EXPECT_EQ(run("fit " + kDemo).exit_code, 2);
