@@ -105,7 +105,8 @@ engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& 
   std::unique_ptr<Predictor> p(new Predictor());
   p->impl_->joints = joints;
   if (joints)
-    for (int j = 0; j < 22; ++j) p->impl_->pairs.push_back({j, j, 1.0});
+    for (int j = 0; j < 22; ++j)
+      p->impl_->pairs.push_back(engine::JointCorrespondence::joint(j, j));
   p->impl_->model = std::move(lm);
   p->impl_->body = &body;
   p->impl_->layout = layout;

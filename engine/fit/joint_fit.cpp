@@ -281,7 +281,7 @@ Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& sk
       int s = exact(f.joints[b]);
       // Collar joints are defined differently by every skeleton (the CMU/Acclaim clavicle starts
       // at the midline, SMPL's collar sits ~7 cm out): not used.
-      if (s >= 0 && b != 13 && b != 14) out.push_back({s, b, 1.0});
+      if (s >= 0 && b != 13 && b != 14) out.push_back(JointCorrespondence::joint(s, b));
     }
     if (out.size() >= 16) {
       if (family) *family = f.name;
@@ -321,7 +321,7 @@ Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& sk
     }
     if (best >= 0) {
       taken[best] = true;
-      if (b != 13 && b != 14) out.push_back({best, b, 1.0});
+      if (b != 13 && b != 14) out.push_back(JointCorrespondence::joint(best, b));
     }
   }
   if (out.size() < 12) {

@@ -25,6 +25,13 @@ struct JointCorrespondence {
       blend;                 // (body joint, coefficient), sum 1; empty = body_joint
   int carrier = -1;          // with blend: the joint whose rotation carries the point
   bool spine_point = false;  // a skeleton spine or neck joint placed along the body's spine
+
+  // A skeleton joint matched to the body joint itself.
+  static JointCorrespondence joint(int skeleton_joint, int body_joint, double weight = 1.0) {
+    JointCorrespondence c;
+    c.skeleton_joint = skeleton_joint, c.body_joint = body_joint, c.weight = weight;
+    return c;
+  }
 };
 
 // The body point of a correspondence, from the body's joint positions (rest or posed).

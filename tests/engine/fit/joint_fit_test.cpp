@@ -22,7 +22,7 @@ TEST(JointFit, RecoversShapeAndPosesFromJointPositions) {
   std::vector<double> betas(m.numShapes());
   for (double& b : betas) b = n(rng);
   std::vector<JointCorrespondence> pairs;
-  for (int j = 0; j < 22; ++j) pairs.push_back({j, j, 1.0});
+  for (int j = 0; j < 22; ++j) pairs.push_back(JointCorrespondence::joint(j, j));
   std::vector<std::vector<Eigen::Vector3d>> targets;
   std::vector<BodyPose> truth;
   for (int f = 0; f < 6; ++f) {
@@ -81,7 +81,7 @@ TEST(JointFit, CorrespondenceByFamilyAndByName) {
 }
 
 TEST(JointFit, BadInput) {
-  std::vector<JointCorrespondence> pairs = {{0, 0, 1.0}};
+  std::vector<JointCorrespondence> pairs = {JointCorrespondence::joint(0, 0)};
   EXPECT_FALSE(fitJointsWindow(builtin(), pairs, {}).ok());
   EXPECT_FALSE(fitJointsWindow(builtin(), pairs, {{Eigen::Vector3d(std::nan(""), 0, 0)}}).ok());
   EXPECT_FALSE(fitJointsWindow(builtin(), pairs, {{}}).ok());

@@ -19,7 +19,7 @@ const BodyModel& builtin() {
 
 std::vector<JointCorrespondence> identityPairs() {
   std::vector<JointCorrespondence> pairs;
-  for (int j = 0; j < 22; ++j) pairs.push_back({j, j, 1.0});
+  for (int j = 0; j < 22; ++j) pairs.push_back(JointCorrespondence::joint(j, j));
   return pairs;
 }
 
