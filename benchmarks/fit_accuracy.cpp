@@ -11,6 +11,7 @@
 
 #include "engine/body/body_model_file.h"
 #include "engine/fit/marker_fit.h"
+#include "engine/util/assets.h"
 
 #ifndef MOJO_ASSETS_DIR
 #define MOJO_ASSETS_DIR "assets"
@@ -29,15 +30,17 @@ double pct(std::vector<double> v, double q) {
 
 int main(int argc, char** argv) {
   const int samples = argc > 1 ? std::atoi(argv[1]) : 300;
-  if (samples < 10) return std::fprintf(stderr, "usage: fit_accuracy [samples >= 10]\n"), 2;
-  auto model = loadBodyModel(std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz");
+  if (samples < 10)
+    return std::fprintf(stderr, "usage: fit_accuracy [samples >= 10] [BODY.npz]\n"), 2;
+  const std::string body_path =
+      argc > 2 ? argv[2] : std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz";
+  auto model = loadBodyModel(body_path);
   if (!model.ok()) return std::fprintf(stderr, "%s\n", model.error().message().c_str()), 1;
   std::printf(
       "| layout | noise (RMS) | marker RMSE to targets p50 / p95 / max | to true markers p50 / p95 "
       "/ max | mean joint error p50 / p95 / max |\n|---|---|---|---|---|\n");
   for (const char* name : {"CMU41", "SSM2_67"}) {
-    auto layout =
-        loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_" + name + ".json");
+    auto layout = loadMarkerLayout(markerLayoutPath(body_path, name));
     if (!layout.ok()) return std::fprintf(stderr, "%s\n", layout.error().message().c_str()), 1;
     for (double noise_mm : {0.0, 5.0}) {
       std::mt19937 rng(42);

@@ -7,9 +7,14 @@
 #include <random>
 
 #include "benchmarks/synthetic_smplx.h"
+#include "engine/body/body_model_file.h"
 #include "engine/body/builtin_body.h"
 #include "engine/fit/marker_fit.h"
 #include "engine/util/thread_pool.h"
+
+#ifndef MOJO_ASSETS_DIR
+#define MOJO_ASSETS_DIR "assets"
+#endif
 
 namespace {
 
@@ -44,6 +49,49 @@ void BM_ProjectionFitWarmStart(benchmark::State& state) {
   state.counters["iterations"] = benchmark::Counter(iterations);
 }
 BENCHMARK(BM_ProjectionFitWarmStart)
+    ->Arg(41)
+    ->Arg(67)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// The same on the MakeHuman body (assets/body/mojo_makehuman.npz, the default body: 13,380
+// vertices, 52 joints; fingers are not fitted by CMU-41). Target of the body issue: <= 1 ms.
+struct Shipped {
+  BodyModel model;
+  MarkerLayout cmu41, ssm2_67;
+};
+const Shipped& makehuman() {
+  static const Shipped s = [] {
+    const std::string a = MOJO_ASSETS_DIR;
+    return Shipped{std::move(loadBodyModel(a + "/body/mojo_makehuman.npz")).value(),
+                   std::move(loadMarkerLayout(a + "/markers/mojo_makehuman_CMU41.json")).value(),
+                   std::move(loadMarkerLayout(a + "/markers/mojo_makehuman_SSM2_67.json")).value()};
+  }();
+  return s;
+}
+
+void BM_ProjectionFitMakeHuman(benchmark::State& state) {
+  const Shipped& b = makehuman();
+  const MarkerLayout& layout = state.range(0) == 41 ? b.cmu41 : b.ssm2_67;
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n(0.0, 1.0);
+  BodyPose truth = b.model.restPose();
+  for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.25 * n(rng);
+  auto markers = b.model.evaluateSubset(truth, layout.vertex_ids)->vertices;
+  BodyPose init = truth;
+  for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
+  int iterations = 0;
+  for (auto _ : state) {
+    auto fit = fitMarkers(b.model, layout, markers, init);
+    iterations = fit->iterations;
+    benchmark::DoNotOptimize(fit->pose.axis_angles.data());
+  }
+  auto fit = fitMarkers(b.model, layout, markers, init);
+  state.counters["rmse_mm"] = benchmark::Counter(fit->rmse * 1e3);
+  state.counters["iterations"] = benchmark::Counter(iterations);
+}
+BENCHMARK(BM_ProjectionFitMakeHuman)
     ->Arg(41)
     ->Arg(67)
     ->Unit(benchmark::kMillisecond)
