@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -163,6 +164,35 @@ void addChannels(tinygltf::Model* m, tinygltf::Animation* anim, const BodyModel&
                     "translation");
 }
 
+// A model with texture coordinates (the MakeHuman body): the mesh's vertices split wherever
+// a vertex has several uvs (glTF has one uv per vertex), every copy with the vertex's position,
+// normal and skin; *texcoords receives [V', 2] in glTF's convention (v down: 1 - v).
+SkinnedMesh withTexcoords(const BodyModel& model, SkinnedMesh mesh, std::vector<float>* texcoords) {
+  texcoords->clear();
+  if (!model.hasUvs()) return mesh;
+  const auto& uvs = model.arrays().uvs;
+  const auto& ft = model.arrays().uv_faces;
+  std::map<std::pair<std::uint32_t, std::int32_t>, std::uint32_t> index;
+  SkinnedMesh out = mesh;
+  out.positions.clear(), out.normals.clear(), out.joints.clear(), out.weights.clear();
+  for (std::size_t c = 0; c < mesh.indices.size(); ++c) {
+    const std::uint32_t v = mesh.indices[c];
+    const auto key = std::make_pair(v, ft[c]);
+    auto [it, fresh] = index.emplace(key, static_cast<std::uint32_t>(index.size()));
+    if (fresh) {
+      for (int k = 0; k < 3; ++k) out.positions.push_back(mesh.positions[3 * v + k]);
+      for (int k = 0; k < 3; ++k) out.normals.push_back(mesh.normals[3 * v + k]);
+      for (int k = 0; k < 4; ++k) out.joints.push_back(mesh.joints[4 * v + k]);
+      for (int k = 0; k < 4; ++k) out.weights.push_back(mesh.weights[4 * v + k]);
+      texcoords->push_back(static_cast<float>(uvs[2 * ft[c]]));
+      texcoords->push_back(static_cast<float>(1.0 - uvs[2 * ft[c] + 1]));
+    }
+    out.indices[c] = it->second;
+  }
+  out.num_vertices = static_cast<int>(index.size());
+  return out;
+}
+
 int addTimes(tinygltf::Model* m, std::size_t frames, double fps) {
   std::vector<float> t(frames);
   for (std::size_t f = 0; f < frames; ++f) t[f] = float(f / fps);
@@ -207,7 +237,8 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
     if (motion.samples[k].empty())
       return Error("gltf: sample " + std::to_string(k + 1) + " has no frames");
   }
-  const SkinnedMesh mesh = makeSkinnedMesh(model, motion.betas);
+  std::vector<float> texcoords;  // [V', 2] with the model's uvs (vertices split at uv seams)
+  const SkinnedMesh mesh = withTexcoords(model, makeSkinnedMesh(model, motion.betas), &texcoords);
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = o.generator;
@@ -239,6 +270,11 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
   prim.attributes["WEIGHTS_0"] = addAccessor(
       &m, addView(&m, mesh.weights.data(), mesh.weights.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
       TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, V);
+  if (!texcoords.empty()) {
+    prim.attributes["TEXCOORD_0"] = addAccessor(
+        &m, addView(&m, texcoords.data(), texcoords.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, texcoords.size() / 2);
+  }
   prim.indices =
       addAccessor(&m,
                   addView(&m, mesh.indices.data(), mesh.indices.size() * 4,

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "engine/body/body_model_file.h"
+#include "engine/body/skinned_mesh.h"
 #include "engine/export/body_clip.h"
 #include "engine/motion/bvh_reader.h"
 #include "engine/motion/bvh_writer.h"
@@ -179,6 +180,65 @@ TEST(BodyClip, BuiltinBodyBvhInMetresAndCentimetres) {
   ASSERT_GE(head_end, 0);
   EXPECT_TRUE(clip->skeleton.joint(head_end).end_site);
   EXPECT_GT(clip->skeleton.joint(head_end).offset.y(), 0.02);
+}
+
+}  // namespace
+}  // namespace mojo::engine
+
+namespace mojo::engine {
+namespace {
+
+// The float data of an accessor in a GLB's binary chunk.
+std::vector<float> accessorFloats(const std::string& glb, const nlohmann::json& j, int accessor) {
+  std::uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.data() + 12, 4);
+  const std::size_t bin = 20 + json_length + 8;  // the BIN chunk's data
+  const auto& a = j["accessors"][accessor];
+  const auto& view = j["bufferViews"][a["bufferView"].get<int>()];
+  const std::size_t offset = bin + view.value("byteOffset", 0) + a.value("byteOffset", 0);
+  const int per = a["type"] == "VEC2" ? 2 : a["type"] == "VEC3" ? 3 : 4;
+  std::vector<float> out(a["count"].get<std::size_t>() * per);
+  std::memcpy(out.data(), glb.data() + offset, out.size() * 4);
+  return out;
+}
+
+// A body with texture coordinates: a vertex with two uvs (a seam) becomes two glTF vertices
+// at the same position, each with its own TEXCOORD_0 (v flipped to glTF's top-left origin).
+TEST(GltfWriter, TextureCoordinatesSplitVerticesAtSeams) {
+  BodyModelArrays a = test::syntheticBodyArrays(2, false);
+  const int V = a.num_vertices;
+  for (int v = 0; v < V; ++v) a.uvs.push_back(double(v) / (2 * V)), a.uvs.push_back(0.25);
+  a.uvs.push_back(0.9), a.uvs.push_back(0.8);  // uv V: a second uv of one corner's vertex
+  a.faces.insert(a.faces.end(), {0, 4, 5});    // vertex 0 in two faces, with two uvs
+  a.uv_faces = a.faces;
+  a.uv_faces[a.faces.size() - 3] = V;
+  const int seam_vertex = 0;
+  std::map<int, int> uses;
+  for (int f : a.faces) ++uses[f];
+  auto m = BodyModel::fromArrays(a);
+  ASSERT_TRUE(m.ok()) << m.error().message();
+  GltfMotion motion;
+  motion.samples = {randomPoses(*m, 2, 2)};
+  auto glb = makeGltf(*m, motion, {});
+  ASSERT_TRUE(glb.ok()) << glb.error().message();
+  const auto j = glbJson(*glb);
+  const auto& prim = j["meshes"][0]["primitives"][0];
+  ASSERT_TRUE(prim["attributes"].contains("TEXCOORD_0"));
+  const auto pos = accessorFloats(*glb, j, prim["attributes"]["POSITION"].get<int>());
+  const auto uv = accessorFloats(*glb, j, prim["attributes"]["TEXCOORD_0"].get<int>());
+  ASSERT_EQ(pos.size() / 3, uses.size() + 1);  // the referenced vertices and one copy
+  ASSERT_EQ(uv.size() / 2, pos.size() / 3);
+  // Every glTF vertex's position is its model vertex's and its uv the corner's.
+  const SkinnedMesh rest = makeSkinnedMesh(*m, {});
+  int seam_copies = 0;
+  for (std::size_t i = 0; i < uv.size() / 2; ++i) {
+    const bool seam = std::abs(uv[2 * i] - 0.9f) < 1e-6f;
+    const int v = seam ? seam_vertex : static_cast<int>(std::lround(uv[2 * i] * 2 * V));
+    seam_copies += seam;
+    EXPECT_NEAR(uv[2 * i + 1], seam ? 0.2f : 0.75f, 1e-6f);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(pos[3 * i + k], rest.positions[3 * v + k], 1e-6f);
+  }
+  EXPECT_EQ(seam_copies, 1);
 }
 
 }  // namespace
