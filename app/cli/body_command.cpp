@@ -216,7 +216,7 @@ int runBodyLayout(const std::vector<std::string>& args) {
 int writeBuiltBody(const engine::BodyModelArrays& arrays,
                    const std::vector<const engine::MarkerLayout*>& layouts,
                    const std::vector<std::string>& report, const std::string& out,
-                   const std::string& dir) {
+                   const std::string& dir, bool force) {
   auto model = engine::BodyModel::fromArrays(arrays);
   if (!model.ok())
     return fail("internal: the generated body is invalid: " + model.error().message());
@@ -226,6 +226,10 @@ int writeBuiltBody(const engine::BodyModelArrays& arrays,
   std::string base =
       stem.substr(stem.find_last_of('/') == std::string::npos ? 0 : stem.find_last_of('/') + 1);
   std::string prefix = dir.empty() ? stem : dir + "/" + base;
+  for (const engine::MarkerLayout* layout : layouts) {  // nothing is written if one exists
+    if (auto why = refuseExistingOutput(prefix + "_" + layout->name + ".json", force); !why.empty())
+      return fail(why, 2);
+  }
   if (auto st = engine::saveBodyModel(*model, out, true); !st.ok())
     return fail(st.error().message());
   for (const engine::MarkerLayout* layout : layouts) {
@@ -249,6 +253,7 @@ int runBodyBuild(const std::vector<std::string>& args) {
       "makehuman_cc0 folder: mesh, macro targets, default rig and weights); otherwise the\n"
       "implicit built-in body (deterministic either way).",
       {{"out", "FILE", "the body model to write (deflate npz, atomically)", ""},
+       forceOption(),
        {"markers-dir", "DIR", "folder for the two marker layouts (default: beside --out)", ""},
        {"makehuman", "DIR", "convert the MakeHuman data in DIR", ""},
        {"markers-from", "MESH.obj",
@@ -267,6 +272,8 @@ int runBodyBuild(const std::vector<std::string>& args) {
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (!cl.has("out") || !cl.positional().empty())
     return fail("expected --out BODY.npz (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
   if (cl.has("makehuman")) {
     engine::MakeHumanBuildOptions options;
     auto shapes = cl.getInt("shapes");
@@ -318,7 +325,7 @@ int runBodyBuild(const std::vector<std::string>& args) {
     std::vector<const engine::MarkerLayout*> pointers;
     for (const auto& l : layouts) pointers.push_back(&l);
     return writeBuiltBody(body->arrays, pointers, body->report, cl.get("out"),
-                          cl.get("markers-dir"));
+                          cl.get("markers-dir"), cl.has("force"));
   }
   engine::BuiltinBodyOptions options;
   auto grid = cl.getDouble("grid");
@@ -331,7 +338,7 @@ int runBodyBuild(const std::vector<std::string>& args) {
   auto body = engine::buildBuiltinBody(options);
   if (!body.ok()) return fail(body.error().message());
   return writeBuiltBody(body->arrays, {&body->cmu41, &body->ssm2_67}, body->report, cl.get("out"),
-                        cl.get("markers-dir"));
+                        cl.get("markers-dir"), cl.has("force"));
 }
 
 }  // namespace

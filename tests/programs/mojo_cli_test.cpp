@@ -91,6 +91,9 @@ TEST(MojoCli, BodyBuildWritesTheBuiltinBodyAndItsMarkers) {
   EXPECT_LT(worst, 1e-9);
   EXPECT_EQ(run("body build --out " + dir.file("x.npz") + " --grid 0.5").exit_code, 2);
   EXPECT_EQ(run("body build").exit_code, 2);
+  // An existing body or layout is not replaced without --force.
+  EXPECT_EQ(run("body build --out " + dir.file("b.npz")).exit_code, 2);
+  EXPECT_EQ(run("body build --out " + dir.file("b.npz") + " --force").exit_code, 0);
 }
 
 TEST(MojoCli, FitRetargetsTheDemoClip) {
@@ -182,3 +185,26 @@ TEST(MojoCli, BodyInfoAndExport) {
 }
 
 }  // namespace
+
+// `mojo body build --makehuman` makes the shipped MakeHuman body and its transferred layouts.
+TEST(MojoCli, BodyBuildMakeHumanMakesTheShippedAssets) {
+  const std::string shared = mojo::test::sharedDir();
+  if (shared.empty()) GTEST_SKIP() << "../shared is absent: skipping the MakeHuman conversion";
+  mojo::test::TempDir dir;
+  Result r =
+      run("body build --makehuman " + shared + "/data/body/makehuman_cc0 --markers-from " + shared +
+          "/reference/smpl-template-meshes/human_neutral.obj --out " + dir.file("mh.npz"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("52 joints, 16 shape components"), std::string::npos) << r.output;
+  for (const char* layout : {"CMU41", "SSM2_67"}) {
+    auto made = mojo::engine::loadMarkerLayout(dir.file(std::string("mh_") + layout + ".json"));
+    auto shipped = mojo::engine::loadMarkerLayout(
+        std::string(MOJO_SOURCE_DIR) + "/assets/markers/mojo_makehuman_" + layout + ".json");
+    ASSERT_TRUE(made.ok() && shipped.ok());
+    EXPECT_EQ(made->names, shipped->names);
+    EXPECT_EQ(made->vertex_ids, shipped->vertex_ids) << layout;
+  }
+  EXPECT_EQ(
+      run("body build --makehuman " + dir.file("absent") + " --out " + dir.file("x.npz")).exit_code,
+      1);
+}
