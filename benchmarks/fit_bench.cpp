@@ -4,6 +4,7 @@
 // Run: build/benchmarks/fit_bench   Results: benchmarks/RESULTS.md
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
 #include "benchmarks/synthetic_smplx.h"
@@ -29,24 +30,31 @@ const BodyModel& model() {
   return m;
 }
 
-void BM_ProjectionFitWarmStart(benchmark::State& state) {
-  const MarkerLayout& layout = state.range(0) == 41 ? builtin().cmu41 : builtin().ssm2_67;
+// One frame of `layout` markers of a random pose (0.25 rad per axis of the first `posed` / 3
+// joints after the root) fitted from a warm start 0.05 rad per body-joint axis away.
+void runWarmStart(benchmark::State& state, const BodyModel& m, const MarkerLayout& layout,
+                  int posed) {
   std::mt19937 rng(1);
   std::normal_distribution<double> n(0.0, 1.0);
-  BodyPose truth = model().restPose();
-  for (int k = 3; k < 3 * model().numJoints(); ++k) truth.axis_angles[k] = 0.25 * n(rng);
-  auto markers = model().evaluateSubset(truth, layout.vertex_ids)->vertices;
+  BodyPose truth = m.restPose();
+  for (int k = 3; k < posed; ++k) truth.axis_angles[k] = 0.25 * n(rng);
+  auto markers = m.evaluateSubset(truth, layout.vertex_ids)->vertices;
   BodyPose init = truth;
   for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
   int iterations = 0;
   for (auto _ : state) {
-    auto fit = fitMarkers(model(), layout, markers, init);
+    auto fit = fitMarkers(m, layout, markers, init);
     iterations = fit->iterations;
     benchmark::DoNotOptimize(fit->pose.axis_angles.data());
   }
-  auto fit = fitMarkers(model(), layout, markers, init);
+  auto fit = fitMarkers(m, layout, markers, init);
   state.counters["rmse_mm"] = benchmark::Counter(fit->rmse * 1e3);
   state.counters["iterations"] = benchmark::Counter(iterations);
+}
+
+void BM_ProjectionFitWarmStart(benchmark::State& state) {
+  runWarmStart(state, model(), state.range(0) == 41 ? builtin().cmu41 : builtin().ssm2_67,
+               3 * model().numJoints());  // every joint, hands included
 }
 BENCHMARK(BM_ProjectionFitWarmStart)
     ->Arg(41)
@@ -73,23 +81,7 @@ const Shipped& makehuman() {
 
 void BM_ProjectionFitMakeHuman(benchmark::State& state) {
   const Shipped& b = makehuman();
-  const MarkerLayout& layout = state.range(0) == 41 ? b.cmu41 : b.ssm2_67;
-  std::mt19937 rng(1);
-  std::normal_distribution<double> n(0.0, 1.0);
-  BodyPose truth = b.model.restPose();
-  for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.25 * n(rng);
-  auto markers = b.model.evaluateSubset(truth, layout.vertex_ids)->vertices;
-  BodyPose init = truth;
-  for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
-  int iterations = 0;
-  for (auto _ : state) {
-    auto fit = fitMarkers(b.model, layout, markers, init);
-    iterations = fit->iterations;
-    benchmark::DoNotOptimize(fit->pose.axis_angles.data());
-  }
-  auto fit = fitMarkers(b.model, layout, markers, init);
-  state.counters["rmse_mm"] = benchmark::Counter(fit->rmse * 1e3);
-  state.counters["iterations"] = benchmark::Counter(iterations);
+  runWarmStart(state, b.model, state.range(0) == 41 ? b.cmu41 : b.ssm2_67, 66);  // body joints
 }
 BENCHMARK(BM_ProjectionFitMakeHuman)
     ->Arg(41)
