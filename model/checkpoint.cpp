@@ -5,6 +5,7 @@
 #include <random>
 
 #include "engine/io/file_io.h"
+#include "engine/io/temp_file.h"
 
 namespace mojo::model {
 
@@ -27,15 +28,12 @@ engine::Status saveModelFile(
       optimizer->save(o);
       archive.write("optimizer", o);
     }
-    std::random_device rd;
-    const std::string tmp = path + ".tmp" + std::to_string(rd());
-    archive.save_to(tmp);
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-      std::filesystem::remove(tmp, ec);
-      return Error(path + ": cannot write: " + ec.message());
-    }
+    // Created exclusively beside the file, removed on failure and on SIGINT/SIGTERM.
+    auto tmp = engine::TempFile::create(path);
+    if (!tmp.ok()) return tmp.error();
+    MOJO_RETURN_IF_ERROR(tmp->closeDescriptor());  // LibTorch writes it by name
+    archive.save_to(tmp->path());
+    MOJO_RETURN_IF_ERROR(tmp->commit());
   } catch (const std::exception& e) {
     return Error(path + ": cannot write the model file: " + e.what());
   }

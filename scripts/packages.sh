@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages MOJO Studio needs, quietly and only when missing (idempotent).
 # Usage: scripts/packages.sh [build|test]   (test adds the fuzzing toolchain, python3-numpy, Xvfb, ffmpeg and
-# chromium, and the npm packages of tools/gltf: the Khronos glTF validator and three.js)
+# chromium, Blender 3.4 (the export import test), and the npm packages of tools/gltf: the Khronos glTF validator and three.js)
 set -euo pipefail
 PACKAGES=(
   cmake ninja-build g++ pkg-config ccache git
@@ -11,7 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 if [ "${1:-build}" = "test" ]; then
-  PACKAGES+=(clang-14 libclang-rt-14-dev clang-format python3-numpy chromium xvfb xauth libgl1-mesa-dri ffmpeg)
+  PACKAGES+=(clang-14 libclang-rt-14-dev clang-format python3-numpy chromium xvfb xauth libgl1-mesa-dri ffmpeg blender)
 fi
 missing=()
 for p in "${PACKAGES[@]}"; do

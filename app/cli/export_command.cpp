@@ -1,6 +1,7 @@
 // `mojo export`: a prediction file (mojo predict) -> glTF 2.0 binary with a skinned body of the
 // fitted shape (one animation per sample, or all samples side by side), or one sample's body as
 // BVH. The prediction's settings go into the glTF asset's extras.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
 #include "engine/export/body_clip.h"
+#include "engine/export/face_forward.h"
 #include "engine/export/gltf_writer.h"
 #include "engine/io/npz.h"
 #include "engine/motion/bvh_writer.h"
@@ -51,7 +53,8 @@ int runExportCommand(const std::vector<std::string>& args) {
       "one body with an animation per sample (the 15 observed frames, then the future)\n"
       "plus the history alone, or all samples side by side in one animation. Frames at\n"
       "k / fps seconds; the prediction's settings in the asset's extras. --bvh writes one\n"
-      "sample's body (--sample K) as BVH instead.",
+      "sample's body (--sample K) as BVH instead. The armature is named after the body\n"
+      "(Blender's actions: sample_1_NAME); the frame rate is in the extras (\"fps\").",
       {{"out", "FILE.glb", "the glTF file: .glb binary, or .gltf JSON (written atomically)", ""},
        {"layout", "NAME", "animations | side-by-side", "animations"},
        {"spacing", "M", "metres between samples side by side", "1.0"},
@@ -60,6 +63,9 @@ int runExportCommand(const std::vector<std::string>& args) {
        {"bvh", "FILE.bvh", "write one sample as BVH instead", ""},
        {"sample", "K", "the sample for --bvh (1-based)", "1"},
        {"units", "UNIT", "length unit of --bvh: m, or cm (MotionBuilder, Maya)", "m"},
+       {"name", "NAME", "the armature's name (default: the body file's stem)", ""},
+       {"face-z", "",
+        "turn and move everything so the last observed body faces +Z above the origin", ""},
        {"force", "", "overwrite an existing output", ""}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
@@ -79,6 +85,10 @@ int runExportCommand(const std::vector<std::string>& args) {
   auto spacing = cl.getDouble("spacing");
   if (!spacing.ok()) return fail("--spacing: expected metres", 2);
   o.spacing = *spacing;
+  if (cl.has("name")) {
+    o.name = cl.get("name");
+    if (auto st = o.validate(); !st.ok()) return fail("--name: " + st.error().message(), 2);
+  }
 
   const std::string path = cl.positional()[0];
   auto npz = engine::NpzFile::read(path);
@@ -111,7 +121,48 @@ int runExportCommand(const std::vector<std::string>& args) {
                     *body_path + " has " + std::to_string(body->numJoints()),
                 1);
   const int P = int(hposes->shape[0]);
+  // Every array's shape against the poses' (a short array would be read past its end).
+  auto shapeIs = [](const engine::NpyArray& a, std::vector<std::int64_t> want) {
+    return a.shape == want;
+  };
+  if (K < 1 || F < 1) return fail(path + ": poses " + poses->shapeString() + " hold no frames", 1);
+  auto wrongShape = [&](const char* name, const engine::NpyArray& a, const std::string& want) {
+    return fail(path + ": " + name + " has shape " + a.shapeString() + ", expected " + want, 1);
+  };
+  if (!shapeIs(*trans, {K, F, 3}))
+    return wrongShape("trans", *trans, "(" + std::to_string(K) + ", " + std::to_string(F) + ", 3)");
+  if (hposes->shape[1] != J3)
+    return wrongShape("history_poses", *hposes, "(P, " + std::to_string(J3) + ")");
+  if (!shapeIs(*htrans, {P, 3}))
+    return wrongShape("history_trans", *htrans, "(" + std::to_string(P) + ", 3)");
+  if (betas->size() > std::size_t(body->numShapes()))
+    return fail(path + ": betas has " + std::to_string(betas->size()) + " values; the body " +
+                    *body_path + " has " + std::to_string(body->numShapes()) + " shape components",
+                1);
+  const std::pair<const char*, const engine::NpyArray*> arrays[] = {{"poses", &*poses},
+                                                                    {"trans", &*trans},
+                                                                    {"history_poses", &*hposes},
+                                                                    {"history_trans", &*htrans},
+                                                                    {"betas", &*betas}};
+  for (const auto& [name, a] : arrays) {
+    if (!a->isNumeric()) return fail(path + ": " + name + " is not a numeric array", 1);
+    const auto v = a->toDoubles();
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]) || std::abs(v[i]) > 1e6)
+        return fail(path + ": " + name + " element " + std::to_string(i) + " is " +
+                        std::to_string(v[i]) + " (expected finite values under 1e6)",
+                    1);
+  }
   const auto b = betas->toDoubles();
+  double fps = 15.0;
+  if (meta.is_object() && meta.contains("fps")) {
+    if (!meta["fps"].is_number() || !(meta["fps"].get<double>() > 0) ||
+        meta["fps"].get<double>() > 1000)
+      return fail(path + ": meta field \"fps\" is " + meta["fps"].dump() +
+                      ", expected a number in (0, 1000]",
+                  1);
+    fps = meta["fps"].get<double>();
+  }
   engine::GltfMotion motion;
   motion.betas = b;
   motion.history = posesOf(hposes->toFloats(), htrans->toFloats(), 0, P, J3, b);
@@ -120,7 +171,11 @@ int runExportCommand(const std::vector<std::string>& args) {
     motion.samples.push_back(posesOf(pa, ta, std::size_t(k) * F, F, J3, b));
     motion.sample_names.push_back("sample_" + std::to_string(k + 1));
   }
-  o.fps = meta.is_object() && meta.contains("fps") ? meta["fps"].get<double>() : 15.0;
+  if (!cl.has("name")) o.name = engine::gltfName(engine::bodyStem(*body_path));
+  if (cl.has("face-z"))
+    if (auto st = engine::faceForward(*body, &motion); !st.ok())
+      return fail(path + ": " + st.error().message(), 1);
+  o.fps = fps;
   if (cl.has("bvh")) {
     auto s = cl.getInt("sample");
     if (!s.ok() || *s < 1 || *s > K) return fail("--sample: expected 1 to " + std::to_string(K), 2);

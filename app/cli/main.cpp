@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/cli/commands.h"
+#include "engine/io/temp_file.h"
 
 #ifndef MOJO_VERSION
 #define MOJO_VERSION "unknown"
@@ -72,6 +73,8 @@ void printUsage(FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ctrl-C, SIGTERM, SIGHUP: no temporary file is left behind (engine/io/temp_file.h).
+  mojo::engine::installTempFileCleanup();
   if (argc < 2) {
     printUsage(stderr);
     return 2;

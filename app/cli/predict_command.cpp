@@ -15,6 +15,7 @@
 #include "engine/fit/pose_prior.h"
 #include "engine/io/file_io.h"
 #include "engine/io/npz.h"
+#include "engine/io/temp_file.h"
 #include "engine/metrics/body_deformation.h"
 #include "engine/metrics/prediction_metrics.h"
 #include "engine/util/assets.h"
@@ -189,7 +190,7 @@ int runPredictCommand(const std::vector<std::string>& args) {
   auto result = (*predictor)->predict(history, o, {}, &g_cancel);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::signal(SIGINT, SIG_DFL);
+  engine::installTempFileCleanup();
   if (!result.ok()) return fail(result.error().message(), g_cancel.load() ? 130 : 1);
   const auto& r = **result;
   const std::int64_t K = r.samples;

@@ -19,6 +19,7 @@
 #include "engine/body/marker_layout.h"
 #include "engine/fit/dataset_builder.h"
 #include "engine/io/file_io.h"
+#include "engine/io/temp_file.h"
 #include "engine/metrics/body_deformation.h"
 #include "engine/util/assets.h"
 
@@ -33,7 +34,7 @@ std::atomic<bool> g_interrupted{false};
 
 extern "C" void onInterrupt(int) {
   g_interrupted.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
+  engine::installTempFileCleanup();  // a second Ctrl-C ends the program at once
 }
 
 int fail(const std::string& m, int code = 1) {
@@ -383,7 +384,7 @@ int runPrepareCommand(const std::vector<std::string>& args) {
     std::printf("interrupted after %s was written completely\n", cl.get("out").c_str());
     return 130;
   }
-  std::signal(SIGINT, SIG_DFL);
+  engine::installTempFileCleanup();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (cl.has("verbose")) {

@@ -16,6 +16,7 @@
 #include <functional>
 
 #include "app/cli/command_line.h"
+#include "engine/io/temp_file.h"
 #include "app/cli/commands.h"
 #include "model/training.h"
 
@@ -27,7 +28,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void onTrainInterrupt(int) {
   g_stop.store(true);
-  std::signal(SIGINT, SIG_DFL);
+  engine::installTempFileCleanup();
 }
 
 std::string duration(double s) {
@@ -106,7 +107,7 @@ int launchWorkers(const std::vector<std::string>& args, int workers, std::string
         if (q != p) ::kill(q, SIGTERM);
     }
   }
-  std::signal(SIGINT, SIG_DFL);
+  engine::installTempFileCleanup();
   return worst;
 }
 
@@ -221,7 +222,7 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
       *config,
       config->rank == 0 ? std::function<void(const model::TrainProgress&)>(progress) : nullptr,
       &g_stop);
-  std::signal(SIGINT, SIG_DFL);
+  engine::installTempFileCleanup();
   if (!summary.ok()) return fail(summary.error().message(), 1);
   if (config->rank != 0) return g_stop.load() ? 130 : 0;
   std::printf("%s after %d epoch(s), %ld steps, %s; %d training and %d validation windows%s\n",

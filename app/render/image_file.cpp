@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "engine/io/temp_file.h"
+
 namespace mojo::app {
 
 engine::Status writeImage(const std::string& path, const RgbaImage& image) {
@@ -19,26 +21,21 @@ engine::Status writeImage(const std::string& path, const RgbaImage& image) {
   if (target.has_parent_path() && !fs::exists(target.parent_path(), ec))
     return engine::Error(path + ": the folder " + target.parent_path().string() +
                          " does not exist");
-  // Same extension for the temporary file: OpenImageIO picks the format by it.
-  const std::string tmp = (target.parent_path() / (".tmp." + target.filename().string())).string();
+  // The temporary file keeps the extension (OpenImageIO picks the format by it); created
+  // exclusively, removed on failure and on SIGINT/SIGTERM (engine/io/temp_file.h).
   auto out = OIIO::ImageOutput::create(path);
   if (!out) return engine::Error(path + ": no image writer for this extension (use .png)");
+  MOJO_ASSIGN_OR_RETURN(auto tmp, engine::TempFile::create(path));
+  MOJO_RETURN_IF_ERROR(tmp.closeDescriptor());  // OpenImageIO opens it by name
   OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:UnassociatedAlpha", 1);  // straight alpha, written as is
-  if (!out->open(tmp, spec))
+  if (!out->open(tmp.path(), spec))
     return engine::Error(path + ": cannot write (" + out->geterror() + ")");
   const bool ok = out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data());
   const std::string err = ok ? "" : out->geterror();
   out->close();
-  if (!ok) {
-    fs::remove(tmp, ec);
-    return engine::Error(path + ": writing failed (" + err + ")");
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return engine::Error(path + ": cannot rename the finished file into place");
-  }
+  if (!ok) return engine::Error(path + ": writing failed (" + err + ")");
+  MOJO_RETURN_IF_ERROR(tmp.commit());
   return engine::Status();
 }
 

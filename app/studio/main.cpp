@@ -10,6 +10,7 @@
 
 #include "app/studio/studio_app.h"
 #include "app/studio/studio_model.h"
+#include "engine/io/temp_file.h"
 
 namespace {
 
@@ -24,6 +25,10 @@ const char* kUsage =
     "  --headless            no window: run the app in OSMesa, write --screenshot, exit\n"
     "  --screenshot FILE     headless: the PNG to write [mojo-studio-headless.png]\n"
     "  --ui                  headless: draw the UI into the screenshot too\n"
+    "  --export FILE         headless: export the prediction as the Export dialog does, by the\n"
+    "                        name: .glb/.gltf (layout: overlay = an animation per sample, else\n"
+    "                        side by side), .bvh (sample: --solo or 1), .mp4, .png (filmstrip)\n"
+    "  --face-z              with --export: the last observed body faces +Z above the origin\n"
     "  --frames N            headless: draw at least N frames (it always waits for the work)\n"
     "  --timeout S           headless: give up waiting after S seconds [120]\n"
     "  --log FILE            write the log panel's lines to FILE at exit\n"
@@ -61,6 +66,10 @@ int studioMain(int argc, char** argv) {
       run.headless = true;
     } else if (a == "--screenshot") {
       next(&run.screenshot);
+    } else if (a == "--export") {
+      next(&run.export_path);
+    } else if (a == "--face-z") {
+      run.export_face_z = true;
     } else if (a == "--ui") {
       run.screenshot_ui = true;
     } else if (a == "--frames") {
@@ -125,7 +134,8 @@ int studioMain(int argc, char** argv) {
         "mojo-studio: no display (DISPLAY is not set): rendering the same state headless\n");
     run.headless = true;
   }
-  if (run.headless && run.screenshot.empty()) run.screenshot = "mojo-studio-headless.png";
+  if (run.headless && run.screenshot.empty() && run.export_path.empty())
+    run.screenshot = "mojo-studio-headless.png";
   if (run.headless && run.headless_timeout <= 0) run.headless_timeout = 120;
   if (run.headless) run.save_settings = false;
   StudioApp app(s, run);
@@ -135,6 +145,7 @@ int studioMain(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mojo::engine::installTempFileCleanup();  // no temporary file left behind on Ctrl-C / SIGTERM
   // No input may abort the app: anything not caught below becomes a message and exit 1.
   try {
     return studioMain(argc, argv);

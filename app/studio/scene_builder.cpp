@@ -212,7 +212,9 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
     const double t = frame - f0;
     const Placement pl = placementFor(in);
     const auto* r = in.prediction.get();
-    const bool in_future = frame >= P - 1;  // from the last observed frame on, futures show
+    // From the last observed frame on, futures show; overlaid, only after it: at that frame
+    // every sample and the observed body are the same body (they would z-fight).
+    const bool in_future = s.layout == SampleLayout::kOverlay ? frame >= P : frame >= P - 1;
     // Samples shown.
     std::vector<int> samples;
     if (r && in_future) {

@@ -70,6 +70,7 @@ void StudioApp::logMessage(LogEntry::Level level, const std::string& text) {
   } else {
     log_.push_back({level, text, 1, t});
   }
+  if (level != LogEntry::kInfo) toast_ = log_.back();
   if (o_.headless || level != LogEntry::kInfo)
     std::fprintf(level == LogEntry::kInfo ? stdout : stderr, "[%s] %s\n",
                  level == LogEntry::kError     ? "error"
@@ -133,6 +134,9 @@ bool StudioApp::initGraphics(std::string* why) {
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 4.0f;
   ImGui::GetStyle().FrameRounding = 3.0f;
+  // Menus, popups and tooltips opaque (the dark style's are see-through over the bodies).
+  ImGui::GetStyle().Colors[ImGuiCol_PopupBg].w = 1.0f;
+  ImGui::GetStyle().Colors[ImGuiCol_MenuBarBg].w = 1.0f;
   io.FontGlobalScale = s_.presentation ? 1.4f * s_.ui_scale : s_.ui_scale;
   if (window_) ImGui_ImplGlfw_InitForOpenGL(window_, true);
   auto ir = ImGuiRenderer::create(gl);
@@ -166,7 +170,9 @@ void StudioApp::registerCommands() {
       "open a BVH, ASF/AMC or dataset file (or drop one on the window)", {{GLFW_KEY_O, C}},
       [this] { open_popup_ = true; });
   add(
-      "file.export", "File", "Export glTF...", "the futures as a skinned glTF 2.0 binary",
+      "file.export", "File", "Export...",
+      "the futures as glTF (an animation per sample or side by side), a sample as BVH, a video "
+      "or a filmstrip",
       {{GLFW_KEY_E, C}}, [this] { export_popup_ = true; }, {},
       [this] {
         return prediction_ && prediction_->hasBodies() &&
@@ -601,14 +607,35 @@ void StudioApp::screenshot(const std::string& path_in) {
   logMessage(LogEntry::kInfo, "screenshot: wrote " + path);
 }
 
-void StudioApp::exportGltf(const std::string& path) {
+void StudioApp::startExport(const ExportRequest& request) {
   if (!prediction_ || !document_ || !model_)
     return logMessage(LogEntry::kWarning, "export: nothing predicted yet");
-  auto st = exportPredictionGltf(
-      path, *model_, *prediction_, s_,
-      exportLayoutFromName(s_.layout == SampleLayout::kOverlay ? "animations" : "side-by-side"));
-  if (!st.ok()) return logMessage(LogEntry::kError, "export: " + st.error().message());
-  logMessage(LogEntry::kInfo, "export: wrote " + path);
+  if (export_job_.valid())
+    return logMessage(LogEntry::kWarning,
+                      "export: " + export_job_path_ + " is still being written");
+  if (request.format == ExportFormat::kGltf || request.format == ExportFormat::kBvh) {
+    auto r = writeExport(request, *model_, *prediction_, s_);
+    if (!r.ok()) return logMessage(LogEntry::kError, r.error().message());
+    return logMessage(LogEntry::kInfo, "export: " + *r);
+  }
+  // Video and filmstrip: a render job of its own (an OSMesa context, the same seed) beside the UI.
+  if (auto st = request.validate(prediction_->samples); !st.ok())
+    return logMessage(LogEntry::kError, st.error().message());
+  export_job_path_ = request.path;
+  logMessage(LogEntry::kInfo, "export: rendering " + request.path + " ...");
+  export_job_ =
+      std::async(std::launch::async, [request, model = model_, prediction = prediction_, s = s_] {
+        return writeExport(request, *model, *prediction, s);
+      });
+}
+
+void StudioApp::pollExport() {
+  if (!export_job_.valid() ||
+      export_job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return;
+  auto r = export_job_.get();
+  if (!r.ok()) return logMessage(LogEntry::kError, r.error().message());
+  logMessage(LogEntry::kInfo, "export: " + *r);
 }
 
 void StudioApp::saveEditedClip(const std::string& path) {
@@ -636,7 +663,7 @@ int StudioApp::run() {
   double fps_time = 0;
   int fps_frames = 0;
   const auto headless_start = last;
-  bool screenshot_done = false;
+  bool screenshot_done = false, export_done = false;
   while (!quit_) {
     const auto now = std::chrono::steady_clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();
@@ -658,6 +685,7 @@ int StudioApp::run() {
     ImGui::GetIO().FontGlobalScale = s_.presentation ? 1.4f * s_.ui_scale : s_.ui_scale;
     ImGui::NewFrame();
     pollWorker();
+    pollExport();
     maybeRequestPrediction();
     advancePlayback(dt);
     handleViewportMouse();
@@ -681,6 +709,28 @@ int StudioApp::run() {
       if (enough || elapsed > o_.headless_timeout) {
         if (elapsed > o_.headless_timeout)
           logMessage(LogEntry::kWarning, "headless: timed out waiting for the prediction");
+        if (!o_.export_path.empty()) {
+          ExportRequest request;
+          request.path = o_.export_path;
+          request.face_z = o_.export_face_z;
+          request.layout = s_.layout == SampleLayout::kOverlay
+                               ? engine::GltfLayout::kAnimationPerSample
+                               : engine::GltfLayout::kSideBySide;
+          request.sample = s_.solo > 0 ? s_.solo : 1;
+          auto format = exportFormatForPath(request.path);
+          if (!format.ok()) {
+            logMessage(LogEntry::kError, format.error().message());
+          } else if (!prediction_ || !model_) {
+            logMessage(LogEntry::kError, "export: nothing was predicted");
+          } else {
+            request.format = *format;
+            auto r = writeExport(request, *model_, *prediction_, s_);
+            if (r.ok())
+              logMessage(LogEntry::kInfo, "export: " + *r), export_done = true;
+            else
+              logMessage(LogEntry::kError, r.error().message());
+          }
+        }
         if (!o_.screenshot.empty()) {
           auto img = renderer_->capture(w, h, 4, [&] {
             drawFrame(w, h);
@@ -699,6 +749,10 @@ int StudioApp::run() {
       }
     }
     ++frames_drawn_;
+  }
+  if (export_job_.valid()) {  // a video or filmstrip still rendering: finish it
+    export_job_.wait();
+    pollExport();
   }
   const double run_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - headless_start).count();
@@ -726,7 +780,10 @@ int StudioApp::run() {
                                               : "")
           << e.text << (e.repeats > 1 ? " (x" + std::to_string(e.repeats) + ")" : "") << "\n";
   }
-  return !o_.screenshot.empty() && !screenshot_done && (o_.headless || o_.quit_after > 0) ? 1 : 0;
+  const bool screenshot_failed =
+      !o_.screenshot.empty() && !screenshot_done && (o_.headless || o_.quit_after > 0);
+  const bool export_failed = o_.headless && !o_.export_path.empty() && !export_done;
+  return screenshot_failed || export_failed ? 1 : 0;
 }
 
 }  // namespace mojo::app

@@ -6,12 +6,14 @@
 
 #include <chrono>
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "app/render/renderer.h"
 #include "app/studio/command_registry.h"
+#include "app/studio/export_request.h"
 #include "app/studio/history_edit.h"
 #include "app/studio/prediction_worker.h"
 #include "app/studio/studio_settings.h"
@@ -34,6 +36,10 @@ struct StudioRunOptions {
   bool save_settings = true;
   std::string log_path;   // the log panel's lines are also written here at exit
   double quit_after = 0;  // window: quit this many seconds after launch (0: never)
+  // headless: after the prediction, export it here (format by the extension, as the Export
+  // dialog: .glb/.gltf, .bvh (sample = solo or 1), .mp4, .png filmstrip); a failure exits 1.
+  std::string export_path;
+  bool export_face_z = false;
 };
 
 struct LogEntry {
@@ -70,7 +76,10 @@ class StudioApp {
   void drawUi(int width, int height);
   void handleViewportMouse();
   void screenshot(const std::string& path);
-  void exportGltf(const std::string& path);
+  void drawExportDialog();
+  void startExport(const ExportRequest& request);  // glTF/BVH now, video/filmstrip in background
+  void pollExport();
+  void drawToast(int width);
   void saveEditedClip(const std::string& path);
   std::string predictionKey() const;
   std::vector<float> currentHistory() const;
@@ -114,6 +123,12 @@ class StudioApp {
   bool follow_ = false, want_frame_ = true, quit_ = false;
   bool open_popup_ = false, goto_popup_ = false, export_popup_ = false, save_popup_ = false;
   char path_buffer_[1024] = {0};
+  // The Export dialog's choices and a running video or filmstrip export.
+  ExportRequest export_request_;
+  std::future<engine::Expected<std::string>> export_job_;
+  std::string export_job_path_;
+  // The last warning or error, shown over the viewport for a few seconds.
+  LogEntry toast_;
   int goto_frame_ = 0;
   double last_mouse_x_ = 0, last_mouse_y_ = 0;
   std::string hovered_marker_;

@@ -3,7 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/export/body_clip.h"
+#include "engine/export/face_forward.h"
 #include "engine/motion/bvh_writer.h"
+#include "engine/util/assets.h"
 
 namespace mojo::app {
 
@@ -72,7 +74,7 @@ std::string predictionExtras(const StudioModel& m, const model::PredictionResult
 
 engine::Status exportPredictionGltf(const std::string& path, const StudioModel& m,
                                     const model::PredictionResult& r, const StudioSettings& s,
-                                    engine::GltfLayout layout) {
+                                    engine::GltfLayout layout, bool face_z) {
   if (!r.hasBodies())
     return engine::Error("the prediction has no fitted bodies (predict with bodies first)");
   if (r.frames_ready < r.frames) return engine::Error("the prediction is still running");
@@ -81,7 +83,27 @@ engine::Status exportPredictionGltf(const std::string& path, const StudioModel& 
   o.fps = m.info().fps;
   o.spacing = s.spacing;
   o.extras_json = predictionExtras(m, r, s.clip);
-  return engine::writeGltf(path, m.body, predictionMotion(r, s.solo), o);
+  o.name = engine::gltfName(engine::bodyStem(m.body_path));
+  engine::GltfMotion motion = predictionMotion(r, s.solo);
+  if (face_z) MOJO_RETURN_IF_ERROR(engine::faceForward(m.body, &motion));
+  return engine::writeGltf(path, m.body, motion, o);
+}
+
+engine::Status exportPredictionBvh(const std::string& path, const StudioModel& m,
+                                   const model::PredictionResult& r, int sample, bool face_z) {
+  if (!r.hasBodies())
+    return engine::Error("the prediction has no fitted bodies (predict with bodies first)");
+  if (r.frames_ready < r.frames) return engine::Error("the prediction is still running");
+  if (sample < 1 || sample > r.samples)
+    return engine::Error("sample " + std::to_string(sample) + ": expected 1 to " +
+                         std::to_string(r.samples));
+  engine::GltfMotion motion = predictionMotion(r, sample);
+  if (face_z) MOJO_RETURN_IF_ERROR(engine::faceForward(m.body, &motion));
+  std::vector<engine::BodyPose> frames = motion.history;
+  frames.insert(frames.end(), motion.samples[0].begin(), motion.samples[0].end());
+  MOJO_ASSIGN_OR_RETURN(auto clip, engine::bodyPosesToClip(m.body, r.betas, frames, m.info().fps));
+  clip.source.path = path;
+  return engine::writeBvh(clip, path);
 }
 
 engine::Status saveWindowBvh(const std::string& path, const StudioModel& m, const ClipDocument& d,

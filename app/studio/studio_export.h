@@ -23,9 +23,16 @@ engine::GltfMotion predictionMotion(const model::PredictionResult& r, int solo =
 std::string predictionExtras(const StudioModel& m, const model::PredictionResult& r,
                              const std::string& source);
 
+// The armature is named after the body file; face_z: turned so the last observed body faces +Z
+// above the origin (engine/export/face_forward.h).
 engine::Status exportPredictionGltf(const std::string& path, const StudioModel& m,
                                     const model::PredictionResult& r, const StudioSettings& s,
-                                    engine::GltfLayout layout);
+                                    engine::GltfLayout layout, bool face_z = false);
+
+// One sample (1-based) of the prediction, history then future, as BVH of the body's skeleton.
+engine::Status exportPredictionBvh(const std::string& path, const StudioModel& m,
+                                   const model::PredictionResult& r, int sample,
+                                   bool face_z = false);
 
 // The window's body (history with the edits, then the recorded future) as a BVH of the body's
 // skeleton at the dataset fps.

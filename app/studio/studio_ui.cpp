@@ -315,10 +315,13 @@ void StudioApp::drawUi(int width, int height) {
       const ImVec4 col = e.level == LogEntry::kError     ? ImVec4(1.0f, 0.45f, 0.4f, 1)
                          : e.level == LogEntry::kWarning ? ImVec4(1.0f, 0.8f, 0.3f, 1)
                                                          : ImVec4(0.8f, 0.82f, 0.86f, 1);
+      // Wrapped: long messages (paths, refusals) are read whole.
+      ImGui::PushStyleColor(ImGuiCol_Text, col);
       if (e.repeats > 1)
-        ImGui::TextColored(col, "%s (x%d)", e.text.c_str(), e.repeats);
+        ImGui::TextWrapped("%s (x%d)", e.text.c_str(), e.repeats);
       else
-        ImGui::TextColored(col, "%s", e.text.c_str());
+        ImGui::TextWrapped("%s", e.text.c_str());
+      ImGui::PopStyleColor();
     }
     if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY() - 1) ImGui::SetScrollHereY(1.0f);
     ImGui::End();
@@ -326,6 +329,7 @@ void StudioApp::drawUi(int width, int height) {
 
   if (show_help_) {
     ImGui::SetNextWindowSize(ImVec2(620, 520), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(1.0f);  // readable over the bodies
     ImGui::Begin("Help: commands and shortcuts", &show_help_);
     for (const auto& menu : commands_.menus()) {
       if (!ImGui::CollapsingHeader(menu.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) continue;
@@ -374,13 +378,7 @@ void StudioApp::drawUi(int width, int height) {
   };
   pathPopup("Open clip", &open_popup_, s_.clip.c_str(),
             [this](const std::string& p) { openClip(p); });
-  pathPopup("Export glTF", &export_popup_, "mojo-prediction.glb", [this](const std::string& p) {
-    if (std::filesystem::exists(p))
-      logMessage(LogEntry::kWarning,
-                 "export: " + p + " exists; not overwritten (choose another name)");
-    else
-      exportGltf(p);
-  });
+  drawExportDialog();
   pathPopup("Save edited clip", &save_popup_, "mojo-edited.bvh", [this](const std::string& p) {
     if (std::filesystem::exists(p))
       logMessage(LogEntry::kWarning,
@@ -406,6 +404,7 @@ void StudioApp::drawUi(int width, int height) {
     ImGui::EndPopup();
   }
   if (!hovered_marker_.empty()) ImGui::SetTooltip("%s", hovered_marker_.c_str());
+  drawToast(width);
 }
 
 }  // namespace mojo::app

@@ -6,6 +6,7 @@
 #define TINYGLTF_USE_CPP14
 #include <tiny_gltf.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -80,8 +81,8 @@ struct Skeleton {
 // Joint nodes (rest offsets as translations), the skin with inverse bind matrices, and the mesh
 // node that uses it. The skeleton root is placed at `offset` (metres, glTF frame).
 Skeleton addSkeleton(tinygltf::Model* m, const BodyModel& model, const SkinnedMesh& mesh,
-                     int mesh_index, const std::string& prefix, const Eigen::Vector3d& offset,
-                     int ibm_accessor, tinygltf::Scene* scene) {
+                     int mesh_index, const std::string& prefix, const std::string& name,
+                     const Eigen::Vector3d& offset, int ibm_accessor, tinygltf::Scene* scene) {
   Skeleton s;
   const int J = model.numJoints();
   const auto& names = model.arrays().joint_names;
@@ -104,14 +105,14 @@ Skeleton addSkeleton(tinygltf::Model* m, const BodyModel& model, const SkinnedMe
       s.root_node = first + j;
   }
   tinygltf::Skin skin;
-  skin.name = prefix + "skin";
+  skin.name = prefix + name;
   skin.joints = s.joint_nodes;
   skin.skeleton = s.root_node;
   skin.inverseBindMatrices = ibm_accessor;
   m->skins.push_back(skin);
   s.skin = static_cast<int>(m->skins.size() - 1);
   tinygltf::Node body;
-  body.name = prefix + "body";
+  body.name = prefix + name + "_mesh";
   body.mesh = mesh_index;
   body.skin = s.skin;
   m->nodes.push_back(body);
@@ -203,9 +204,21 @@ int addTimes(tinygltf::Model* m, std::size_t frames, double fps) {
 
 }  // namespace
 
+std::string gltfName(const std::string& text) {
+  std::string out = text.substr(0, 64);
+  for (char& c : out)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  return out.empty() ? "body" : out;
+}
+
 Status GltfExportOptions::validate() const {
   if (!(fps > 0 && fps <= 1000)) return Error("gltf: fps must be in (0, 1000]");
   if (!(spacing >= 0 && spacing <= 100)) return Error("gltf: spacing must be 0 to 100 metres");
+  if (name.empty() || name.size() > 64)
+    return Error("gltf: name must have 1 to 64 characters, got " + std::to_string(name.size()));
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return Error("gltf: name \"" + name + "\" may hold only letters, digits, '_', '-' and '.'");
   if (!extras_json.empty()) {
     auto j = nlohmann::json::parse(extras_json, nullptr, false);
     if (j.is_discarded() || !j.is_object()) return Error("gltf: extras must be a JSON object");
@@ -242,10 +255,18 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
   tinygltf::Model m;
   m.asset.version = "2.0";
   m.asset.generator = o.generator;
-  if (!o.extras_json.empty()) m.asset.extras = toValue(nlohmann::json::parse(o.extras_json));
+  nlohmann::json asset_extras =
+      o.extras_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(o.extras_json);
+  asset_extras["fps"] = o.fps;  // glTF times are seconds; clients that count frames need it
+  m.asset.extras = toValue(asset_extras);
   m.buffers.resize(1);
   tinygltf::Scene scene;
   scene.name = "MOJO prediction";
+  scene.extras = toValue(nlohmann::json{{"fps", o.fps}});
+  // An animation's extras: its frame rate and number of keyframes.
+  auto frameExtras = [&](std::size_t frames) {
+    return toValue(nlohmann::json{{"fps", o.fps}, {"frames", frames}});
+  };
 
   // The mesh: positions (rest, shaped), normals, 4 joints + weights, triangles.
   const std::size_t V = mesh.num_vertices;
@@ -311,10 +332,12 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
 
   if (o.layout == GltfLayout::kAnimationPerSample) {
     const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-    const Skeleton s = addSkeleton(&m, model, mesh, 0, "", zero, inverseBinds(zero), &scene);
+    const Skeleton s =
+        addSkeleton(&m, model, mesh, 0, "", o.name, zero, inverseBinds(zero), &scene);
     if (!motion.history.empty()) {
       tinygltf::Animation a;
       a.name = "history";
+      a.extras = frameExtras(motion.history.size());
       addChannels(&m, &a, model, mesh, s, motion.history, zero,
                   addTimes(&m, motion.history.size(), o.fps));
       m.animations.push_back(a);
@@ -324,6 +347,7 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
       frames.insert(frames.end(), motion.samples[k].begin(), motion.samples[k].end());
       tinygltf::Animation a;
       a.name = sampleName(k);
+      a.extras = frameExtras(frames.size());
       addChannels(&m, &a, model, mesh, s, frames, zero, addTimes(&m, frames.size(), o.fps));
       m.animations.push_back(a);
     }
@@ -335,13 +359,15 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
     for (const auto& smp : motion.samples)
       longest = std::max(longest, motion.history.size() + smp.size());
     const int times = addTimes(&m, std::max<std::size_t>(1, longest), o.fps);
+    a.extras = frameExtras(std::max<std::size_t>(1, longest));
     // Every skeleton binds the one mesh at the origin: the inverse bind matrices are those of
     // the rest joints, and the offset is only in the root's translation (an offset inside them
     // would be turned by every joint's rotation and tear the body apart).
     const int binds = inverseBinds(Eigen::Vector3d::Zero());
     for (std::size_t k = 0; k < K; ++k) {
       const Eigen::Vector3d off((double(k) - 0.5 * double(K - 1)) * o.spacing, 0, 0);
-      const Skeleton s = addSkeleton(&m, model, mesh, 0, sampleName(k) + "/", off, binds, &scene);
+      const Skeleton s =
+          addSkeleton(&m, model, mesh, 0, sampleName(k) + "/", o.name, off, binds, &scene);
       std::vector<BodyPose> frames = motion.history;
       frames.insert(frames.end(), motion.samples[k].begin(), motion.samples[k].end());
       while (frames.size() < longest) frames.push_back(frames.back());  // hold the last pose

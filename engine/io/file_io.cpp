@@ -11,11 +11,26 @@
 #include <cstring>
 #include <fstream>
 
+#include "engine/io/temp_file.h"
+
 namespace mojo::engine {
+
+std::uint64_t decompressionLimit(std::uint64_t compressed, std::uint64_t ceiling,
+                                 const ReadOptions& options) {
+  const double by_ratio = options.max_expansion * static_cast<double>(compressed);
+  const std::uint64_t ratio_bound = std::max<std::uint64_t>(
+      options.expansion_floor, by_ratio >= 1.8e19 ? UINT64_MAX : std::uint64_t(by_ratio));
+  return std::min(ceiling, ratio_bound);
+}
 
 Expected<std::string> gunzip(const std::string& bytes, const std::string& name,
                              const ReadOptions& options) {
   std::string out;
+  const std::uint64_t limit =
+      decompressionLimit(bytes.size(), options.max_decompressed_bytes, options);
+  // Room for the most the input may inflate to, when that is moderate: the string never doubles
+  // (a doubling holds the old and the new buffer at once); untouched pages cost no memory.
+  if (limit <= (std::uint64_t(512) << 20)) out.reserve(limit);
   z_stream zs{};
   if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) {  // 16 + MAX_WBITS: gzip wrapper only
     return fileError(name, 0, "cannot initialise the gzip decoder");
@@ -35,12 +50,15 @@ Expected<std::string> gunzip(const std::string& bytes, const std::string& name,
       zs.avail_out = sizeof(buffer);
       int rc = inflate(&zs, Z_NO_FLUSH);
       const std::size_t produced = sizeof(buffer) - zs.avail_out;
-      if (out.size() + produced > options.max_decompressed_bytes) {  // before growing
+      if (out.size() + produced > limit) {  // before growing
         inflateEnd(&zs);
-        return fileError(name, 0,
-                         "decompresses to more than " +
-                             std::to_string(options.max_decompressed_bytes >> 20) +
-                             " MiB (the limit for this kind of input; a gzip bomb?)");
+        return fileError(
+            name, 0,
+            "decompresses to more than " + std::to_string(limit >> 20) + " MiB from " +
+                std::to_string(bytes.size()) + " bytes (the limit for this kind of input is " +
+                std::to_string(options.max_decompressed_bytes >> 20) + " MiB, and " +
+                std::to_string(int(options.max_expansion)) + " times the compressed size beyond " +
+                std::to_string(options.expansion_floor >> 20) + " MiB; a gzip bomb?)");
       }
       out.append(buffer, produced);
       if (rc == Z_STREAM_END) break;
@@ -95,42 +113,19 @@ Expected<std::string> readFile(const std::string& path, const ReadOptions& optio
 }
 
 Status writeFileAtomic(const std::string& path, const std::string& bytes) {
-  // The temporary file is created exclusively under an unpredictable name beside the
-  // destination (mkstemp: O_CREAT | O_EXCL, so a planted file or symlink is never followed),
-  // and removed on every failure.
-  std::string tmp = path + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0)
-    return fileError(path, 0,
-                     std::string("cannot create a temporary file: ") + std::strerror(errno));
+  // The temporary file (engine/io/temp_file.h) is created exclusively beside the destination
+  // and removed on every failure and on SIGINT/SIGTERM.
+  MOJO_ASSIGN_OR_RETURN(TempFile tmp, TempFile::create(path));
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n =
-        ::write(fd, bytes.data() + done, std::min<std::size_t>(bytes.size() - done, 1 << 30));
+        ::write(tmp.fd(), bytes.data() + done, std::min<std::size_t>(bytes.size() - done, 1 << 30));
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return fileError(tmp, 0, "write error: " + why);
-    }
+    if (n <= 0)
+      return fileError(tmp.path(), 0, std::string("write error: ") + std::strerror(errno));
     done += static_cast<std::size_t>(n);
   }
-  // Files are created 0600 by mkstemp; give them the usual permissions (0666 less the umask).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  if (::close(fd) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    return fileError(tmp, 0, "write error: " + why);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    return fileError(path, 0, "cannot rename the temporary file into place: " + why);
-  }
-  return Status::Ok();
+  return tmp.commit();
 }
 
 std::string baseNameWithoutGz(const std::string& path) {

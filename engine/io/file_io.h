@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "engine/io/error.h"
@@ -14,7 +15,17 @@ struct ReadOptions {
   // bomb fails fast and small: 128 MiB suits mocap text (the largest CMU BVH is ~50 MB); the
   // npz readers (datasets, predictions) allow 4 GiB.
   std::size_t max_decompressed_bytes = std::size_t(128) << 20;
+  // And beyond `expansion_floor` bytes, at most `max_expansion` times the compressed size: real
+  // mocap text, datasets and predictions compress 1.1-10x, a gzip or zip bomb about 1000x, so a
+  // bomb is refused after inflating at most max(floor, ratio x its size), whatever the ceiling.
+  double max_expansion = 20;
+  std::size_t expansion_floor = std::size_t(64) << 20;
 };
+
+// The most bytes `compressed` bytes may inflate to under `options` with `ceiling` as the upper
+// bound (e.g. options.max_decompressed_bytes).
+std::uint64_t decompressionLimit(std::uint64_t compressed, std::uint64_t ceiling,
+                                 const ReadOptions& options = {});
 
 // Reads a file into memory. Files whose first bytes are the gzip magic (1f 8b), whatever their
 // name, are decompressed; concatenated gzip members are read in turn. Errors name the file.

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "engine/io/file_io.h"
+
 namespace mojo::engine {
 namespace {
 
@@ -121,6 +123,14 @@ Expected<std::string> ZipArchive::read(const ZipEntry& e, std::uint64_t max_byte
   }
   if (e.uncompressed_size > max_bytes) {
     return bad("uncompressed size " + std::to_string(e.uncompressed_size) + " exceeds the limit");
+  }
+  // A deflated member may expand beyond 64 MiB only 20-fold (file_io.h): a zip bomb is refused
+  // before anything is allocated.
+  const std::uint64_t limit = decompressionLimit(e.compressed_size, max_bytes);
+  if (e.method == 8 && e.uncompressed_size > limit) {
+    return bad("inflates " + std::to_string(e.compressed_size) + " bytes to " +
+               std::to_string(e.uncompressed_size) + " (over " + std::to_string(limit >> 20) +
+               " MiB: more than 20 times its size beyond 64 MiB; a zip bomb?)");
   }
   std::string out;
   if (e.method == 0) {

@@ -8,7 +8,8 @@ target_compile_definitions(program_tests PRIVATE
   MOJO_SHARED_DIR="${MOJO_SHARED_DIR}")
 add_dependencies(program_tests mojo)
 if(MOJO_BUILD_MODEL)
-  target_sources(program_tests PRIVATE mojo_train_test.cpp mojo_eval_test.cpp)
+  target_sources(program_tests PRIVATE mojo_train_test.cpp mojo_eval_test.cpp blender_import_test.cpp
+    mojo_export_test.cpp)
 endif()
 gtest_discover_tests(program_tests PROPERTIES LABELS program DISCOVERY_TIMEOUT 60)
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -53,6 +54,46 @@ TEST(MojoStudioHeadless, BadFileIsLoggedAndTheAppKeepsRunning) {
   EXPECT_NE(log->find("error: "), std::string::npos) << *log;
   EXPECT_NE(log->find("broken.bvh"), std::string::npos) << *log;
   EXPECT_TRUE(fs::exists(dir.file("shot.png")));
+}
+
+// The Export dialog's formats, headless (--export): glTF in both layouts (by the view's layout),
+// one sample as BVH (--solo), a filmstrip; an existing file is kept and the run exits 1, as does
+// an unknown extension.
+TEST(MojoStudioHeadless, ExportsEveryFormatAndNeverReplacesAFile) {
+  mojo::test::TempDir dir;
+  const std::string common = " --headless --samples 3 --frame 40 --export ";
+  auto r = studio(kDemo + common + dir.file("a.glb"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto glbJson = [](const std::string& path) {
+    const std::string glb = *mojo::engine::readFile(path);
+    std::uint32_t chunk = 0;
+    std::memcpy(&chunk, glb.data() + 12, 4);
+    return nlohmann::json::parse(glb.substr(20, chunk));
+  };
+  auto a = glbJson(dir.file("a.glb"));
+  EXPECT_EQ(a["animations"].size(), 4u);  // history + 3 samples
+  EXPECT_EQ(a["skins"][0]["name"], "mojo_body");
+  EXPECT_FALSE(fs::exists("mojo-studio-headless.png"));  // no stray screenshot
+  r = studio(kDemo + common + dir.file("s.glb") + " --layout lineup");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(glbJson(dir.file("s.glb"))["skins"].size(), 3u);  // side by side
+  r = studio(kDemo + common + dir.file("b.bvh") + " --solo 2 --face-z");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run("info " + dir.file("b.bvh"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("frames     60"), std::string::npos) << r.output;
+  r = studio(kDemo + common + dir.file("f.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(mojo::app::readImage(dir.file("f.png")).ok());
+  // Never replaced: the run fails and the file keeps its bytes.
+  mojo::test::writeFile(dir.file("keep.glb"), "mine");
+  r = studio(kDemo + common + dir.file("keep.glb"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("exists"), std::string::npos) << r.output;
+  EXPECT_EQ(*mojo::engine::readFile(dir.file("keep.glb")), "mine");
+  r = studio(kDemo + common + dir.file("x.obj"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(".glb"), std::string::npos) << r.output;
 }
 
 TEST(MojoStudioWindow, OpensAGlfwWindowUnderXvfbPredictsAndQuits) {

@@ -183,7 +183,7 @@ TEST(GltfContent, AnimationPerSampleShowsTheEngineBodies) {
     ASSERT_TRUE(writeGltf(dir.file(name), f.body, f.motion, o).ok());
     const auto m = load(dir.file(name));
     ASSERT_EQ(m.animations.size(), 4u);  // history + 3 samples
-    const int body = nodeNamed(m, "body");
+    const int body = nodeNamed(m, "body_mesh");
     ASSERT_GE(body, 0);
     for (int k = 0; k < 3; ++k) {
       std::vector<BodyPose> frames = f.motion.history;
@@ -208,7 +208,7 @@ TEST(GltfContent, SideBySideShowsEveryBodyAtItsOffset) {
   const auto m = load(dir.file("s.glb"));
   ASSERT_EQ(m.animations.size(), 1u);
   for (int k = 0; k < 3; ++k) {
-    const int body = nodeNamed(m, "sample_" + std::to_string(k + 1) + "/body");
+    const int body = nodeNamed(m, "sample_" + std::to_string(k + 1) + "/body_mesh");
     ASSERT_GE(body, 0) << k;
     std::vector<BodyPose> frames = f.motion.history;
     frames.insert(frames.end(), f.motion.samples[k].begin(), f.motion.samples[k].end());

@@ -76,6 +76,38 @@ TEST(GltfWriter, OneBodyWithAnAnimationPerSample) {
   const auto& prim = j["meshes"][0]["primitives"][0];
   EXPECT_EQ(j["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"], 60);
   EXPECT_EQ(j["accessors"][prim["attributes"]["JOINTS_0"].get<int>()]["componentType"], 5123);
+  // The frame rate where clients look: the asset, the scene and every animation (with frames).
+  EXPECT_EQ(j["asset"]["extras"]["fps"], 10.0);
+  EXPECT_EQ(j["scenes"][0]["extras"]["fps"], 10.0);
+  EXPECT_EQ(j["animations"][0]["extras"]["frames"], 3);
+  EXPECT_EQ(j["animations"][2]["extras"]["frames"], 7);
+  EXPECT_EQ(j["animations"][2]["extras"]["fps"], 10.0);
+}
+
+// The armature is named after the body (Blender: the armature object, actions
+// "sample_1_<name>"), the mesh node "<name>_mesh"; names outside [A-Za-z0-9_.-] are refused.
+TEST(GltfWriter, ArmatureAndMeshNamedAfterTheBody) {
+  const BodyModel m = synthetic();
+  GltfMotion motion;
+  motion.samples = {randomPoses(m, 2, 1), randomPoses(m, 2, 2)};
+  GltfExportOptions o;
+  o.name = "mojo_makehuman";
+  auto glb = makeGltf(m, motion, o);
+  ASSERT_TRUE(glb.ok()) << glb.error().message();
+  auto j = glbJson(*glb);
+  EXPECT_EQ(j["skins"][0]["name"], "mojo_makehuman");
+  bool mesh_node = false;
+  for (const auto& n : j["nodes"]) mesh_node |= n.value("name", "") == "mojo_makehuman_mesh";
+  EXPECT_TRUE(mesh_node);
+  o.layout = GltfLayout::kSideBySide;
+  j = glbJson(*makeGltf(m, motion, o));
+  EXPECT_EQ(j["skins"][1]["name"], "sample_2/mojo_makehuman");
+  for (const char* bad : {"", "a b", "x;y", "\xff"}) {
+    o.name = bad;
+    EXPECT_FALSE(makeGltf(m, motion, o).ok()) << bad;
+  }
+  o.name = std::string(65, 'a');
+  EXPECT_FALSE(makeGltf(m, motion, o).ok());
 }
 
 TEST(GltfWriter, SideBySideHasOneSkeletonPerSample) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "engine/io/npz.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
@@ -89,6 +90,35 @@ TEST(FormatExtension, IgnoresGz) {
   EXPECT_EQ(formatExtension("a/b/01_01.BVH.gz"), "bvh");
   EXPECT_EQ(baseNameWithoutGz("a/b/01_01.bvh.gz"), "01_01.bvh");
   EXPECT_EQ(formatExtension("noext"), "");
+}
+
+// Beyond 64 MiB a file may inflate only 20-fold, whatever the kind's ceiling: an .npz.gz (4 GiB
+// ceiling) of 80 MiB of zeros (~80 KB) is refused after inflating 64 MiB, and a deflated npz
+// member of 80 MiB of zeros is refused from its directory entry before anything is allocated;
+// 8 MiB of zeros (under the floor) still read.
+TEST(ReadFile, ExpansionBeyondTheFloorIsBoundedByTheCompressedSize) {
+  EXPECT_EQ(decompressionLimit(1000, std::uint64_t(4) << 30), std::uint64_t(64) << 20);
+  EXPECT_EQ(decompressionLimit(std::uint64_t(10) << 20, std::uint64_t(4) << 30), std::uint64_t(200)
+                                                                                     << 20);
+  EXPECT_EQ(decompressionLimit(std::uint64_t(1) << 30, std::uint64_t(4) << 30), std::uint64_t(4)
+                                                                                    << 30);
+  test::TempDir dir;
+  const std::string zeros(80u << 20, '\0');
+  test::writeFile(dir.file("bomb.npz.gz"), test::gzipBytes(zeros));
+  auto npz = NpzFile::read(dir.file("bomb.npz.gz"));
+  ASSERT_FALSE(npz.ok());
+  EXPECT_NE(npz.error().message().find("64 MiB"), std::string::npos) << npz.error().message();
+  NpzFile big;
+  big.set("zeros", makeNpyArray(std::vector<float>(20u << 20, 0.0f), {20 << 20}));
+  ASSERT_TRUE(big.write(dir.file("member.npz"), /*compress=*/true).ok());
+  auto member = NpzFile::read(dir.file("member.npz"));
+  ASSERT_FALSE(member.ok());
+  EXPECT_NE(member.error().message().find("zip bomb"), std::string::npos)
+      << member.error().message();
+  NpzFile small;
+  small.set("zeros", makeNpyArray(std::vector<float>(2u << 20, 0.0f), {2 << 20}));
+  ASSERT_TRUE(small.write(dir.file("small.npz"), true).ok());
+  EXPECT_TRUE(NpzFile::read(dir.file("small.npz")).ok());
 }
 
 }  // namespace
