@@ -16,8 +16,8 @@
 #include <functional>
 
 #include "app/cli/command_line.h"
-#include "engine/io/temp_file.h"
 #include "app/cli/commands.h"
+#include "engine/io/temp_file.h"
 #include "model/training.h"
 
 extern char** environ;
