@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/util/json_reader.h"
+
 namespace mojo::model {
 
 using engine::Error;
@@ -93,40 +95,34 @@ engine::Expected<CvaeOptions> CvaeOptions::fromJson(const std::string& text) {
   auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error("cvae options: not a JSON object");
   CvaeOptions o;
-  static const char* kKnown[] = {
-      "variant",     "input_dims",     "past_frames",     "future_frames",      "hidden",
-      "encoder_mlp", "decoder_mlp",    "latent_mode",     "latent_dims",        "dct",
-      "residual",    "reconstruction", "velocity_weight", "first_frame_weight", "kld_weight",
-      "robust_kld"};
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    bool known = false;
-    for (const char* k : kKnown) known = known || it.key() == k;
-    if (!known) return Error("cvae options: unknown field '" + it.key() + "'");
+  // Every field typed and bounded (engine/util/json_reader.h): sizes that fit in memory.
+  engine::JsonReader r(j, "cvae options");
+  std::string variant;
+  r.text("variant", &variant);
+  if (!variant.empty()) {
+    int dims = 123;
+    r.integer("input_dims", &dims, 1, 100000);
+    MOJO_RETURN_IF_ERROR(r.status());
+    auto p = preset(variant, dims);
+    if (!p.ok()) return p.error();
+    o = *p;
   }
-  try {
-    if (j.contains("variant")) {
-      auto p = preset(j["variant"].get<std::string>(), j.value("input_dims", 123));
-      if (!p.ok()) return p.error();
-      o = *p;
-    }
-    o.input_dims = j.value("input_dims", o.input_dims);
-    o.past_frames = j.value("past_frames", o.past_frames);
-    o.future_frames = j.value("future_frames", o.future_frames);
-    o.hidden = j.value("hidden", o.hidden);
-    o.encoder_mlp = j.value("encoder_mlp", o.encoder_mlp);
-    o.decoder_mlp = j.value("decoder_mlp", o.decoder_mlp);
-    o.latent_mode = j.value("latent_mode", o.latent_mode);
-    o.latent_dims = j.value("latent_dims", o.latent_dims);
-    o.dct = j.value("dct", o.dct);
-    o.residual = j.value("residual", o.residual);
-    o.reconstruction = j.value("reconstruction", o.reconstruction);
-    o.velocity_weight = j.value("velocity_weight", o.velocity_weight);
-    o.first_frame_weight = j.value("first_frame_weight", o.first_frame_weight);
-    o.kld_weight = j.value("kld_weight", o.kld_weight);
-    o.robust_kld = j.value("robust_kld", o.robust_kld);
-  } catch (const std::exception& e) {
-    return Error(std::string("cvae options: a field has the wrong type: ") + e.what());
-  }
+  r.integer("input_dims", &o.input_dims, 1, 100000)
+      .integer("past_frames", &o.past_frames, 1, 1000)
+      .integer("future_frames", &o.future_frames, 1, 1000)
+      .integer("hidden", &o.hidden, 1, 4096)
+      .integers("encoder_mlp", &o.encoder_mlp, 1, 8192, 8)
+      .integers("decoder_mlp", &o.decoder_mlp, 1, 8192, 8)
+      .text("latent_mode", &o.latent_mode, {"sequence", "global"})
+      .integer("latent_dims", &o.latent_dims, 1, 1024)
+      .boolean("dct", &o.dct)
+      .boolean("residual", &o.residual)
+      .text("reconstruction", &o.reconstruction, {"l1_mean", "sse_batch"})
+      .number("velocity_weight", &o.velocity_weight, 0, 1e6)
+      .number("first_frame_weight", &o.first_frame_weight, 0, 1e6)
+      .number("kld_weight", &o.kld_weight, 0, 1e6)
+      .boolean("robust_kld", &o.robust_kld);
+  MOJO_RETURN_IF_ERROR(r.finish());
   if (auto st = o.validate(); !st.ok()) return st.error();
   return o;
 }

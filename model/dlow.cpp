@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/util/json_reader.h"
 #include "model/distributed.h"
 
 namespace mojo::model {
@@ -39,31 +40,16 @@ engine::Expected<DlowOptions> DlowOptions::fromJson(const std::string& text) {
   auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error("dlow options: not a JSON object");
   DlowOptions o;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    static const char* kKnown[] = {"bands",
-                                   "samples",
-                                   "hidden",
-                                   "mlp",
-                                   "kl_weight",
-                                   "diversity_weight",
-                                   "reconstruction_weight",
-                                   "diversity_scale"};
-    bool known = false;
-    for (const char* k : kKnown) known = known || it.key() == k;
-    if (!known) return Error("dlow options: unknown field '" + it.key() + "'");
-  }
-  try {
-    o.bands = j.value("bands", o.bands);
-    o.samples = j.value("samples", o.samples);
-    o.hidden = j.value("hidden", o.hidden);
-    o.mlp = j.value("mlp", o.mlp);
-    o.kl_weight = j.value("kl_weight", o.kl_weight);
-    o.diversity_weight = j.value("diversity_weight", o.diversity_weight);
-    o.reconstruction_weight = j.value("reconstruction_weight", o.reconstruction_weight);
-    o.diversity_scale = j.value("diversity_scale", o.diversity_scale);
-  } catch (const std::exception& e) {
-    return Error(std::string("dlow options: a field has the wrong type: ") + e.what());
-  }
+  engine::JsonReader r(j, "dlow options");
+  r.integer("bands", &o.bands, 1, 1000)
+      .integer("samples", &o.samples, 1, 1000)
+      .integer("hidden", &o.hidden, 1, 4096)
+      .integers("mlp", &o.mlp, 1, 8192, 8)
+      .number("kl_weight", &o.kl_weight, 0, 1e6)
+      .number("diversity_weight", &o.diversity_weight, 0, 1e6)
+      .number("reconstruction_weight", &o.reconstruction_weight, 0, 1e6)
+      .number("diversity_scale", &o.diversity_scale, 1e-9, 1e9);
+  MOJO_RETURN_IF_ERROR(r.finish());
   return o;
 }
 

@@ -14,6 +14,7 @@
 #include "engine/io/file_io.h"
 #include "engine/metrics/prediction_metrics.h"
 #include "engine/motion/motion_dataset.h"
+#include "engine/util/json_reader.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
 #include "model/distributed.h"
@@ -104,83 +105,76 @@ engine::Expected<TrainConfig> TrainConfig::fromJson(const std::string& text,
   auto j = Json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error(name + ": not a JSON object");
   TrainConfig c;
-  static const char* kKnown[] = {"kind",
-                                 "dataset",
-                                 "representation",
-                                 "train_split",
-                                 "validation_split",
-                                 "use_mirrored",
-                                 "windows",
-                                 "windows_per_epoch",
-                                 "time_scale",
-                                 "variant",
-                                 "cvae",
-                                 "dlow",
-                                 "cvae_model",
-                                 "epochs",
-                                 "batch",
-                                 "lr",
-                                 "lr_fixed_epochs",
-                                 "seed",
-                                 "threads",
-                                 "device",
-                                 "checkpoint_every",
-                                 "metrics_every",
-                                 "metrics_samples",
-                                 "max_steps",
-                                 "out",
-                                 "comment"};
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    bool known = false;
-    for (const char* k : kKnown) known = known || it.key() == k;
-    if (!known) return Error(name + ": unknown field '" + it.key() + "'");
+  // Every field typed and bounded (engine/util/json_reader.h): `true` is not 1 epoch, 1.9 not 1,
+  // -1 not a seed of 2^64 - 1.
+  engine::JsonReader r(j, name);
+  r.text("kind", &c.kind, {"cvae", "dlow"});
+  if (c.kind == "dlow") c.lr = 1e-4;
+  r.text("dataset", &c.dataset)
+      .text("representation", &c.representation)
+      .text("train_split", &c.train_split)
+      .text("validation_split", &c.validation_split)
+      .boolean("use_mirrored", &c.use_mirrored)
+      .text("windows", &c.windows, {"auto", "random", "fixed"})
+      .integer("windows_per_epoch", &c.windows_per_epoch, 0, 10000000)
+      .text("variant", &c.variant)
+      .any("cvae")
+      .any("dlow")
+      .any("time_scale")
+      .any("comment")
+      .text("cvae_model", &c.cvae_model)
+      .integer("epochs", &c.epochs, 1, 100000)
+      .integer("batch", &c.batch, 1, 100000)
+      .number("lr", &c.lr, 1e-12, 1)
+      .integer("seed", &c.seed, 0, 4294967295LL)
+      .integer("threads", &c.threads, 0, 1024)
+      .text("device", &c.device, {"cpu", "cuda"})
+      .integer("checkpoint_every", &c.checkpoint_every, 1, 100000)
+      .integer("metrics_every", &c.metrics_every, 0, 100000)
+      .integer("metrics_samples", &c.metrics_samples, 1, 1000)
+      .integer("max_steps", &c.max_steps, 0, 1000000000000LL)
+      .text("out", &c.out);
+  c.lr_fixed_epochs = std::min(c.lr_fixed_epochs, c.epochs);
+  r.integer("lr_fixed_epochs", &c.lr_fixed_epochs, 0, 100000);
+  MOJO_RETURN_IF_ERROR(r.finish());
+  if (j.contains("time_scale")) {
+    const auto& ts = j["time_scale"];
+    if (!ts.is_array() || ts.size() != 2 || !ts[0].is_number() || !ts[1].is_number())
+      return Error(name + ": field 'time_scale' must be [min, max], e.g. [0.8, 1.25]");
+    c.time_scale_min = ts[0].get<double>();
+    c.time_scale_max = ts[1].get<double>();
   }
-  try {
-    c.kind = j.value("kind", c.kind);
-    if (c.kind == "dlow") c.lr = 1e-4;
-    c.dataset = j.value("dataset", c.dataset);
-    c.representation = j.value("representation", c.representation);
-    c.train_split = j.value("train_split", c.train_split);
-    c.validation_split = j.value("validation_split", c.validation_split);
-    c.use_mirrored = j.value("use_mirrored", c.use_mirrored);
-    c.windows = j.value("windows", c.windows);
-    c.windows_per_epoch = j.value("windows_per_epoch", c.windows_per_epoch);
-    if (j.contains("time_scale")) {
-      const auto& ts = j["time_scale"];
-      if (!ts.is_array() || ts.size() != 2 || !ts[0].is_number() || !ts[1].is_number())
-        return Error(name + ": field 'time_scale' must be [min, max], e.g. [0.8, 1.25]");
-      c.time_scale_min = ts[0].get<double>();
-      c.time_scale_max = ts[1].get<double>();
-    }
-    c.variant = j.value("variant", c.variant);
-    if (j.contains("cvae")) c.cvae_overrides = j["cvae"].dump();
-    if (j.contains("dlow")) {
-      auto d = DlowOptions::fromJson(j["dlow"].dump());
-      if (!d.ok()) return Error(name + ": " + d.error().message());
-      c.dlow = *d;
-    }
-    c.cvae_model = j.value("cvae_model", c.cvae_model);
-    c.epochs = j.value("epochs", c.epochs);
-    c.batch = j.value("batch", c.batch);
-    c.lr = j.value("lr", c.lr);
-    c.lr_fixed_epochs = j.value("lr_fixed_epochs", std::min(c.lr_fixed_epochs, c.epochs));
-    c.seed = j.value("seed", c.seed);
-    c.threads = j.value("threads", c.threads);
-    c.device = j.value("device", c.device);
-    c.checkpoint_every = j.value("checkpoint_every", c.checkpoint_every);
-    c.metrics_every = j.value("metrics_every", c.metrics_every);
-    c.metrics_samples = j.value("metrics_samples", c.metrics_samples);
-    c.max_steps = j.value("max_steps", c.max_steps);
-    c.out = j.value("out", c.out);
-  } catch (const std::exception& e) {
-    return Error(name + ": a field has the wrong type: " + e.what());
+  if (j.contains("cvae")) {
+    if (!j["cvae"].is_object()) return Error(name + ": field 'cvae' must be an object");
+    // Checked now as the run will merge it: onto the variant's preset.
+    auto preset = CvaeOptions::preset(c.variant, 123);
+    if (!preset.ok()) return Error(name + ": " + preset.error().message());
+    auto merged = Json::parse(preset->toJson());
+    for (auto it = j["cvae"].begin(); it != j["cvae"].end(); ++it) merged[it.key()] = it.value();
+    auto o = CvaeOptions::fromJson(merged.dump());
+    if (!o.ok()) return Error(name + ": cvae: " + o.error().message());
+    c.cvae_overrides = j["cvae"].dump();
+  }
+  if (j.contains("dlow")) {
+    if (!j["dlow"].is_object()) return Error(name + ": field 'dlow' must be an object");
+    auto d = DlowOptions::fromJson(j["dlow"].dump());
+    if (!d.ok()) return Error(name + ": " + d.error().message());
+    c.dlow = *d;
   }
   return c;
 }
 
 engine::Expected<TrainConfig> TrainConfig::load(const std::string& path) {
   MOJO_ASSIGN_OR_RETURN(std::string text, engine::readFile(path));
-  return fromJson(text, path);
+  MOJO_ASSIGN_OR_RETURN(TrainConfig c, fromJson(text, path));
+  // Relative paths in a config name files beside it (not in the current folder): "out": "../x"
+  // in configs/a.json is x beside configs/, wherever mojo train runs.
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (std::string* p : {&c.dataset, &c.cvae_model, &c.out}) {
+    if (p->empty() || std::filesystem::path(*p).is_absolute()) continue;
+    *p = (folder / *p).lexically_normal().string();
+  }
+  return c;
 }
 
 // ---------------------------------------------------------------------------------------------

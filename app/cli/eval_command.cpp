@@ -123,6 +123,18 @@ int runEvalCommand(const std::vector<std::string>& args) {
   if (!cfg.contains("dataset") || !cfg.contains("runs") || !cfg["runs"].is_array() ||
       cfg["runs"].empty())
     return fail(cl.positional()[0] + ": 'dataset' and a non-empty 'runs' array are required", 2);
+  // Relative paths in the config name files beside it, not in the current folder.
+  {
+    const std::filesystem::path folder = std::filesystem::path(cl.positional()[0]).parent_path();
+    auto resolve = [&](nlohmann::json& v) {
+      if (!v.is_string()) return;
+      const std::filesystem::path p(v.get<std::string>());
+      if (!p.empty() && p.is_relative()) v = (folder / p).lexically_normal().string();
+    };
+    resolve(cfg["dataset"]);
+    for (auto& run : cfg["runs"])
+      if (run.is_object() && run.contains("model")) resolve(run["model"]);
+  }
   int K = cfg.value("samples", 50), windows = cfg.value("windows", 0),
       threads = cfg.value("threads", 0);
   const unsigned long seed = cfg.value("seed", 0UL);

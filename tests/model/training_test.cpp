@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -306,6 +307,62 @@ TEST(Sampler, DeterministicFuturesWithDlowAndWithout) {
   ASSERT_TRUE(spectrum.ok());
   EXPECT_EQ(spectrum->size(), 5u);
   EXPECT_FALSE(Sampler::load(dir.file("tiny.npz")).ok());
+}
+
+// Types and ranges are strict (engine/util/json_reader.h): nothing is coerced or wrapped.
+TEST(Training, ConfigFieldsAreNotCoerced) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"("epochs": true)", "'epochs' is true, expected a whole number"},
+      {R"("epochs": 1.9)", "'epochs' is 1.9"},
+      {R"("seed": -1)", "'seed' is -1"},
+      {R"("batch": "64")", "'batch' is \"64\""},
+      {R"("lr": 1e400)", "cfg.json"},
+      {R"("use_mirrored": 1)", "'use_mirrored' is 1, expected true or false"},
+      {R"("windows": "sometimes")", "one of 'auto', 'random', 'fixed'"},
+      {R"("cvae": {"hidden": 100000})",
+       "'hidden' is 100000, expected a whole number from 1 to 4096"},
+      {R"("cvae": {"encoder_mlp": [300, -2]})", "'encoder_mlp'"},
+      {R"("cvae": 3)", "'cvae' must be an object"},
+      {R"("dlow": {"samples": 0})", "'samples' is 0"},
+  };
+  for (const auto& [field, needle] : cases) {
+    const std::string text = std::string(R"({"dataset": "x.npz", "out": "r", )") + field + "}";
+    auto c = TrainConfig::fromJson(text, "cfg.json");
+    ASSERT_FALSE(c.ok()) << text;
+    EXPECT_NE(c.error().message().find(needle), std::string::npos)
+        << text << " -> " << c.error().message();
+  }
+  // Whole numbers written as 3.0 are whole numbers.
+  auto ok = TrainConfig::fromJson(R"({"dataset": "x.npz", "out": "r", "epochs": 3.0})", "cfg.json");
+  ASSERT_TRUE(ok.ok()) << ok.error().message();
+  EXPECT_EQ(ok->epochs, 3);
+}
+
+// The shipped training configs read under the strict reader.
+TEST(Training, ShippedConfigsParse) {
+  int n = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(MOJO_SOURCE_DIR) + "/configs")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".json" || name.rfind("eval_", 0) == 0) continue;
+    auto c = TrainConfig::load(e.path().string());
+    ASSERT_TRUE(c.ok()) << c.error().message();
+    EXPECT_TRUE(c->validate().ok()) << name << ": " << c->validate().error().message();
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+}
+
+// Relative paths resolve against the config's folder.
+TEST(Training, ConfigPathsAreRelativeToTheConfigFile) {
+  test::TempDir dir;
+  test::writeFile(dir.file("configs/a.json"),
+                  R"({"dataset": "../data/d.npz", "out": "../runs/a", "cvae_model": "/abs/m.pt"})");
+  auto c = TrainConfig::load(dir.file("configs/a.json"));
+  ASSERT_TRUE(c.ok()) << c.error().message();
+  EXPECT_EQ(c->dataset, (dir.path() / "data/d.npz").string());
+  EXPECT_EQ(c->out, (dir.path() / "runs/a").string());
+  EXPECT_EQ(c->cvae_model, "/abs/m.pt");
 }
 
 TEST(Training, ConfigErrorsNameTheField) {
