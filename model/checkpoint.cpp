@@ -39,8 +39,10 @@ engine::Status saveModelFile(
   }
   auto json_path = std::filesystem::path(path).replace_extension(".json").string();
   auto pretty = nlohmann::json::parse(meta_json, nullptr, false);
-  return engine::writeFileAtomic(json_path,
-                                 pretty.is_discarded() ? meta_json : pretty.dump(1) + "\n");
+  return engine::writeFileAtomic(
+      json_path, pretty.is_discarded()
+                     ? meta_json
+                     : pretty.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 engine::Expected<std::string> readModelMeta(const std::string& path) {
@@ -65,7 +67,27 @@ engine::Status loadModelWeights(const std::string& path, const std::string& name
     archive.load_from(path);
     torch::serialize::InputArchive m;
     if (!archive.try_read(name, m)) return Error(path + ": holds no weights named '" + name + "'");
+    // LibTorch's load replaces each tensor with the stored one whatever its shape: compare the
+    // shapes the options gave with what was loaded (metadata that disagrees with its weights).
+    std::vector<std::pair<std::string, std::vector<std::int64_t>>> expected;
+    for (const auto& p : module->named_parameters(true))
+      expected.emplace_back(p.key(), p.value().sizes().vec());
     module->load(m);
+    std::size_t i = 0;
+    for (const auto& p : module->named_parameters(true)) {
+      if (i >= expected.size() || p.value().sizes().vec() != expected[i].second) {
+        auto text = [](const std::vector<std::int64_t>& v) {
+          std::string t = "[";
+          for (std::size_t k = 0; k < v.size(); ++k) t += (k ? ", " : "") + std::to_string(v[k]);
+          return t + "]";
+        };
+        return Error(path + ": weights '" + name + "." + p.key() + "' are " +
+                     text(p.value().sizes().vec()) + ", the model's metadata makes them " +
+                     (i < expected.size() ? text(expected[i].second) : "absent") +
+                     " (metadata and weights disagree)");
+      }
+      ++i;
+    }
     if (optimizer) {
       torch::serialize::InputArchive o;
       if (archive.try_read("optimizer", o)) optimizer->load(o);

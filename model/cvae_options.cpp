@@ -88,7 +88,7 @@ std::string CvaeOptions::toJson() const {
                       {"first_frame_weight", first_frame_weight},
                       {"kld_weight", kld_weight},
                       {"robust_kld", robust_kld}};
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 engine::Expected<CvaeOptions> CvaeOptions::fromJson(const std::string& text) {

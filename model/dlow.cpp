@@ -33,7 +33,7 @@ std::string DlowOptions::toJson() const {
                          {"diversity_weight", diversity_weight},
                          {"reconstruction_weight", reconstruction_weight},
                          {"diversity_scale", diversity_scale}})
-      .dump();
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 engine::Expected<DlowOptions> DlowOptions::fromJson(const std::string& text) {

@@ -97,7 +97,7 @@ std::string TrainConfig::toJson() const {
             {"max_steps", max_steps},
             {"out", out},
             {"world_size", world_size}};
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 engine::Expected<TrainConfig> TrainConfig::fromJson(const std::string& text,
@@ -151,13 +151,15 @@ engine::Expected<TrainConfig> TrainConfig::fromJson(const std::string& text,
     if (!preset.ok()) return Error(name + ": " + preset.error().message());
     auto merged = Json::parse(preset->toJson());
     for (auto it = j["cvae"].begin(); it != j["cvae"].end(); ++it) merged[it.key()] = it.value();
-    auto o = CvaeOptions::fromJson(merged.dump());
+    auto o = CvaeOptions::fromJson(
+        merged.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     if (!o.ok()) return Error(name + ": cvae: " + o.error().message());
-    c.cvae_overrides = j["cvae"].dump();
+    c.cvae_overrides = j["cvae"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   }
   if (j.contains("dlow")) {
     if (!j["dlow"].is_object()) return Error(name + ": field 'dlow' must be an object");
-    auto d = DlowOptions::fromJson(j["dlow"].dump());
+    auto d = DlowOptions::fromJson(
+        j["dlow"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     if (!d.ok()) return Error(name + ": " + d.error().message());
     c.dlow = *d;
   }
@@ -193,7 +195,7 @@ std::string resumeKey(const TrainConfig& c) {
   auto j = Json::parse(c.toJson());
   for (const char* k : {"threads", "max_steps", "out", "device", "checkpoint_every"}) j.erase(k);
   j.erase("world_size"), j.erase("rank"), j.erase("master");
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 void writeLog(const std::string& dir, const std::vector<std::map<std::string, double>>& rows) {
@@ -303,7 +305,9 @@ engine::Expected<TrainSummary> runTraining(
     merged["input_dims"] = D;
     merged["past_frames"] = P;
     merged["future_frames"] = F;
-    MOJO_ASSIGN_OR_RETURN(cvae_options, CvaeOptions::fromJson(merged.dump()));
+    MOJO_ASSIGN_OR_RETURN(
+        cvae_options, CvaeOptions::fromJson(
+                          merged.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
   } else {
     MOJO_ASSIGN_OR_RETURN(std::string meta, readModelMeta(config.cvae_model));
     cvae_meta = Json::parse(meta, nullptr, false);
@@ -316,7 +320,9 @@ engine::Expected<TrainSummary> runTraining(
       return Error(config.cvae_model + ": trained on another body model (hash " +
                    cvae_meta.value("body_model_hash", "") + ", the dataset's is " +
                    dataset.body_model_hash + ")");
-    MOJO_ASSIGN_OR_RETURN(cvae_options, CvaeOptions::fromJson(cvae_meta["cvae"].dump()));
+    MOJO_ASSIGN_OR_RETURN(cvae_options,
+                          CvaeOptions::fromJson(cvae_meta["cvae"].dump(
+                              -1, ' ', false, nlohmann::json::error_handler_t::replace)));
   }
   torch::manual_seed(config.seed);
   Cvae cvae(cvae_options);
@@ -365,8 +371,9 @@ engine::Expected<TrainSummary> runTraining(
   if (lead) {
     Json summary = meta;
     summary.erase("resume_key");
-    MOJO_RETURN_IF_ERROR(
-        engine::writeFileAtomic(config.out + "/config.json", summary.dump(1) + "\n"));
+    MOJO_RETURN_IF_ERROR(engine::writeFileAtomic(
+        config.out + "/config.json",
+        summary.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"));
   }
   auto modules = [&]() {
     std::vector<std::pair<std::string, const torch::nn::Module*>> m;
@@ -425,7 +432,9 @@ engine::Expected<TrainSummary> runTraining(
     m["epoch_counted"] = epoch_counted;
     m["epoch_skipped"] = epoch_skipped;
     m["log"] = log_rows;
-    MOJO_RETURN_IF_ERROR(saveModelFile(ckpt, m.dump(), modules(), &optimizer));
+    MOJO_RETURN_IF_ERROR(
+        saveModelFile(ckpt, m.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                      modules(), &optimizer));
     // The same weights without the optimizer state, usable for sampling before the run ends.
     Json latest = meta;
     latest.erase("resume_key");
@@ -433,7 +442,9 @@ engine::Expected<TrainSummary> runTraining(
     latest["step"] = step;
     latest["validation"] = summary.last_validation;
     latest["complete"] = false;
-    return saveModelFile(config.out + "/latest_model.pt", latest.dump(), modules());
+    return saveModelFile(config.out + "/latest_model.pt",
+                         latest.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                         modules());
   };
 
   const long N = summary.train_windows;
@@ -663,7 +674,9 @@ engine::Expected<TrainSummary> runTraining(
   final_meta["validation"] = summary.last_validation;
   final_meta["complete"] = true;
   if (lead)
-    MOJO_RETURN_IF_ERROR(saveModelFile(config.out + "/model.pt", final_meta.dump(), modules()));
+    MOJO_RETURN_IF_ERROR(saveModelFile(
+        config.out + "/model.pt",
+        final_meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), modules()));
   if (group) group->barrier();  // no process leaves before the files are written
   summary.epochs_done = config.epochs;
   summary.steps = step;

@@ -504,7 +504,9 @@ int runEvalCommand(const std::vector<std::string>& args) {
   }
   if (auto st = engine::writeFileAtomic(cl.get("out") + "/report.md", md); !st.ok())
     return fail(st.error().message(), 1);
-  if (auto st = engine::writeFileAtomic(cl.get("out") + "/results.json", results.dump(1) + "\n");
+  if (auto st = engine::writeFileAtomic(
+          cl.get("out") + "/results.json",
+          results.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
       !st.ok())
     return fail(st.error().message(), 1);
   std::printf("%s", md.c_str());

@@ -158,7 +158,8 @@ int runExportCommand(const std::vector<std::string>& args) {
   if (meta.is_object() && meta.contains("fps")) {
     if (!meta["fps"].is_number() || !(meta["fps"].get<double>() > 0) ||
         meta["fps"].get<double>() > 1000)
-      return fail(path + ": meta field \"fps\" is " + meta["fps"].dump() +
+      return fail(path + ": meta field \"fps\" is " +
+                      meta["fps"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                       ", expected a number in (0, 1000]",
                   1);
     fps = meta["fps"].get<double>();
@@ -197,7 +198,7 @@ int runExportCommand(const std::vector<std::string>& args) {
   }
   nlohmann::json extras = {{"mojo", meta.is_object() ? meta : nlohmann::json::object()}};
   extras["mojo"]["exported_from"] = path;
-  o.extras_json = extras.dump();
+  o.extras_json = extras.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (auto st = engine::writeGltf(out, *body, motion, o); !st.ok())
     return fail(st.error().message(), 1);
   std::printf("wrote %s: %s, %d samples of %d + %d frames at %g fps, %d joints, %d vertices\n",

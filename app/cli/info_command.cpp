@@ -33,7 +33,9 @@ json clipSummary(const engine::LoadedClip& loaded) {
   j["units"] = c.source.units;
   j["metres_per_unit"] = c.source.unit_scale;
   j["up_axis"] = c.up == engine::UpAxis::kY ? "+Y" : "+Z";
-  j["height_m"] = engine::restHeight(c);
+  bool upright = true;
+  j["height_m"] = engine::restHeight(c, &upright);
+  j["rest_upright"] = upright;
   json g = json::array();
   for (const auto& gl : loaded.glitches) {
     g.push_back({{"kind", engine::glitchKindName(gl.kind)},
@@ -102,8 +104,9 @@ void printText(const json& j) {
                   j["height_m"].get<double>(), j["height_source"].get<std::string>().c_str());
     row("height", buf);
   } else if (j.contains("height_m")) {
-    std::snprintf(buf, sizeof(buf), "%.3f m (rest skeleton, feet to the top of the head)",
-                  j["height_m"].get<double>());
+    std::snprintf(buf, sizeof(buf), "%.3f m (rest skeleton, %s)", j["height_m"].get<double>(),
+                  j.value("rest_upright", true) ? "feet to the top of the head"
+                                                : "not upright: its longest extent");
     row("height", buf);
   } else {
     row("height", "needs the body model for these betas (--model MODEL.npz)");
@@ -205,7 +208,8 @@ int runInfoCommand(const std::vector<std::string>& args) {
       summary = clipSummary(*loaded);
     }
     if (as_json) {
-      std::printf("%s\n", summary.dump().c_str());
+      std::printf("%s\n",
+                  summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     } else {
       printText(summary);
     }

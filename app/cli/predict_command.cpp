@@ -3,6 +3,7 @@
 // prints timings, fitting residuals and the metrics against the recorded future.
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -182,6 +183,22 @@ int runPredictCommand(const std::vector<std::string>& args) {
   const int li = d.layoutIndex(layout_name);
   if (li < 0) return fail("the dataset has no " + layout_name + " markers", 1);
   const int T = d.windowFrames(), P = info.past_frames, F = info.future_frames, M = layout->size();
+  // The dataset's windows and markers must be the model's (a shorter window would be read past
+  // its end).
+  if (d.past_frames != P || d.future_frames != F)
+    return fail(cl.get("dataset") + ": windows of " + std::to_string(d.past_frames) + " + " +
+                    std::to_string(d.future_frames) + " frames; the model needs " +
+                    std::to_string(P) + " + " + std::to_string(F),
+                1);
+  if (static_cast<int>(d.layouts[li].markers.size()) != M)
+    return fail("the dataset's " + layout_name + " layout has " +
+                    std::to_string(d.layouts[li].markers.size()) + " markers; the model's has " +
+                    std::to_string(M),
+                1);
+  if (std::abs(d.fps - info.fps) > 1e-6)
+    return fail("the dataset is at " + std::to_string(d.fps) + " fps; the model at " +
+                    std::to_string(info.fps),
+                1);
   const float* wv = d.markers[li].data() + static_cast<std::size_t>(window) * T * M * 3;
   std::vector<float> history(wv, wv + P * M * 3), truth(wv + P * M * 3, wv + T * M * 3);
 
@@ -216,7 +233,8 @@ int runPredictCommand(const std::vector<std::string>& args) {
                            {"network", r.seconds_network},
                            {"fitting", r.seconds_fitting}}},
                          {"sample_errors", r.sample_errors}};
-  npz.set("meta", engine::makeNpyString(meta.dump()));
+  npz.set("meta", engine::makeNpyString(
+                      meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
   npz.set("markers", engine::makeNpyArray(r.marker_positions, {K, F, M, 3}));
   npz.set("history", engine::makeNpyArray(history, {P, M, 3}));
   npz.set("ground_truth", engine::makeNpyArray(truth, {F, M, 3}));

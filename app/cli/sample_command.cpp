@@ -243,7 +243,9 @@ int runModelInfoCommand(const std::vector<std::string>& args) {
   std::printf("  trained %d epochs, %ld steps on %s\n", meta.value("epoch", 0),
               meta.value("step", 0L), meta["data"].value("dataset", "").c_str());
   if (meta.contains("validation"))
-    std::printf("  validation: %s\n", meta["validation"].dump().c_str());
+    std::printf(
+        "  validation: %s\n",
+        meta["validation"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   if (cl.has("diagnose")) return diagnoseModel(**sampler, cl);
   if (!cl.has("spectrum")) return 0;
   auto d = engine::readMotionDataset(cl.get("spectrum"));

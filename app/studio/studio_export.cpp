@@ -69,7 +69,7 @@ std::string predictionExtras(const StudioModel& m, const model::PredictionResult
                         {"history_frames", m.info().past_frames},
                         {"future_frames", r.frames},
                         {"source", source}}}};
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 engine::Status exportPredictionGltf(const std::string& path, const StudioModel& m,

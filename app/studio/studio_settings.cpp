@@ -40,7 +40,7 @@ Status parseBool(const std::string& key, const std::string& v, bool* out) {
 }
 std::string num(double v) {
   nlohmann::json j = v;
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 SettingsField intField(const char* key, const char* vn, const char* help, int StudioSettings::*m) {
@@ -236,7 +236,7 @@ std::string settingsToJson(const StudioSettings& s) {
         j[f.key] = v;
     }
   }
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 Status applySettingsJson(const std::string& text, StudioSettings* s, const std::string& origin) {

@@ -126,7 +126,8 @@ Expected<MakeHumanSkeleton> parseMakeHumanSkeleton(const std::string& text, cons
     std::vector<int> v;
     for (const auto& id : ids) {
       if (!id.is_number_integer() || id.get<long>() < 0 || id.get<long>() >= num_vertices)
-        return Error(name + ": joints." + joint + " holds " + id.dump() +
+        return Error(name + ": joints." + joint + " holds " +
+                     id.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                      ", not a vertex id in [0, " + std::to_string(num_vertices) + ")");
       v.push_back(id.get<int>());
     }
@@ -189,7 +190,8 @@ Expected<MakeHumanWeights> parseMakeHumanWeights(const std::string& text, const 
                      std::to_string(v) + ", outside [0, " + std::to_string(num_vertices) + ")");
       if (!std::isfinite(x) || x < 0 || x > 10)
         return Error(name + ": weights." + bone + "[" + std::to_string(i) + "] has weight " +
-                     p[1].dump() + ", expected 0 to 1");
+                     p[1].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                     ", expected 0 to 1");
       w.emplace_back(static_cast<int>(v), x);
     }
   }
@@ -206,7 +208,9 @@ Expected<MakeHumanVertexGroups> parseMakeHumanVertexGroups(const std::string& te
     for (const auto& r : ranges) {
       if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() ||
           !r[1].is_number_integer() || r[0].get<long>() < 0 || r[1].get<long>() < r[0].get<long>())
-        return Error(name + ": '" + group + "' holds " + r.dump() + ", expected [first, last]");
+        return Error(name + ": '" + group + "' holds " +
+                     r.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                     ", expected [first, last]");
       out[group].emplace_back(r[0].get<int>(), r[1].get<int>());
     }
   }

@@ -93,7 +93,7 @@ std::string formatMarkerLayout(const MarkerLayout& layout) {
                                         {"marker_radius", layout.marker_radius},
                                         {"type", "body"},
                                         {"indices", indices}}});
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 Status saveMarkerLayout(const MarkerLayout& layout, const std::string& path) {

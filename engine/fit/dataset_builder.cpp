@@ -288,7 +288,7 @@ std::string PrepareOptions::toJson() const {
                    {"pose_prior_weight", retarget.pose_prior_weight},
                    {"shape_prior_weight", retarget.shape_prior_weight},
                    {"refit_error_m", retarget.refit_error}};
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 Expected<MotionDataset> prepareDataset(const PrepareInputs& in, const PrepareOptions& options,

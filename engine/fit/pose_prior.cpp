@@ -109,7 +109,8 @@ Status savePosePrior(const PosePrior& prior, const std::string& path) {
     e["upper"] = {prior.upper[k][0], prior.upper[k][1], prior.upper[k][2]};
     j["joints"].push_back(e);
   }
-  return writeFileAtomic(path, j.dump(1) + "\n");
+  return writeFileAtomic(path,
+                         j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 Expected<PosePrior> loadPosePrior(const std::string& path) {
@@ -119,7 +120,9 @@ Expected<PosePrior> loadPosePrior(const std::string& path) {
   if (j.value("format", "") != "mojo-pose-prior")
     return Error(path + ": not a MOJO pose prior (field 'format' must be 'mojo-pose-prior')");
   if (j.value("version", 0) != 1)
-    return Error(path + ": pose prior version " + j.value("version", nlohmann::json()).dump() +
+    return Error(path + ": pose prior version " +
+                 j.value("version", nlohmann::json())
+                     .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                  " is not supported (expected 1)");
   if (!j.contains("joints") || !j["joints"].is_array() || j["joints"].empty())
     return Error(path + ": field 'joints' must be a non-empty array");

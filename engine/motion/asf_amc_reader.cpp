@@ -379,6 +379,10 @@ Expected<Clip> parseAmc(const std::string& text, const std::string& name, const 
         return err(ln, "bone '" + bone + "': value " + std::to_string(i) +
                            " is not a finite number: " + quoteToken(t[i]));
       }
+      if (std::abs(v[i - 1]) > 1e6) {  // degrees or file units: no human take holds more
+        return err(ln, "bone '" + bone + "': value " + std::to_string(i) + " is " +
+                           quoteToken(t[i]) + ": expected at most 1e6 in size");
+      }
     }
     const int f = frames - 1;
     if (bone == "root") {

@@ -5,11 +5,15 @@
 
 #include "engine/io/file_io.h"
 #include "engine/io/text_parser.h"
+#include "engine/motion/forward_kinematics.h"
 #include "engine/motion/rotation.h"
 #include "engine/motion/units.h"
 
 namespace mojo::engine {
 namespace {
+
+// No channel or offset of a human take is larger (degrees, or file units: 1e6 cm = 10 km).
+constexpr double kMaxMotionValue = 1e6;
 
 constexpr int kMaxJoints = 10000;
 constexpr int kMaxDepth = 200;
@@ -68,7 +72,12 @@ class BvhParser {
 
   Status readOffset(Joint* joint) {
     MOJO_RETURN_IF_ERROR(expect("OFFSET"));
-    for (int a = 0; a < 3; ++a) MOJO_RETURN_IF_ERROR(readNumber(&joint->offset[a], "OFFSET"));
+    for (int a = 0; a < 3; ++a) {
+      MOJO_RETURN_IF_ERROR(readNumber(&joint->offset[a], "OFFSET"));
+      if (std::abs(joint->offset[a]) > kMaxMotionValue)
+        return error(tokens_.lineNumber(), "OFFSET value " + std::to_string(joint->offset[a]) +
+                                               ": expected at most 1e6 file units in size");
+    }
     return Status::Ok();
   }
 
@@ -198,7 +207,9 @@ class BvhParser {
     // Units: from the options or detected from the rest skeleton's extent.
     LengthUnit unit;
     if (options_.units == "auto") {
-      auto rest = clip.skeleton.restPositions();
+      // The body's joints only: a reference root whose child's OFFSET holds the take's position
+      // would make a skeleton in cm span hundreds of units.
+      auto rest = restBodyPositions(clip.skeleton);
       Eigen::Vector3d lo = rest[0], hi = rest[0];
       for (const auto& p : rest) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
       auto detected = detectLengthUnit((hi - lo).maxCoeff());
@@ -263,6 +274,11 @@ class BvhParser {
           return error(line_no, "value " + std::to_string(c + 1) + " of frame " +
                                     std::to_string(read) +
                                     " is not a finite number: " + quoteToken(values[c]));
+        }
+        if (std::abs(row[c]) > kMaxMotionValue) {
+          return error(line_no, "value " + std::to_string(c + 1) + " of frame " +
+                                    std::to_string(read) + " is " + quoteToken(values[c]) +
+                                    ": expected at most 1e6 degrees or file units in size");
         }
       }
       for (int j = 0; j < num_joints; ++j) {

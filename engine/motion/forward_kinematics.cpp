@@ -37,12 +37,26 @@ Eigen::Matrix3d toZUp(UpAxis up) {
   return m;
 }
 
-double restHeight(const Clip& clip) {
-  int axis = clip.up == UpAxis::kY ? 1 : 2;
-  auto rest = clip.skeleton.restPositions();
-  double lo = rest[0][axis], hi = rest[0][axis];
-  for (const auto& p : rest) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
-  return hi - lo;
+std::vector<Eigen::Vector3d> restBodyPositions(const Skeleton& skeleton) {
+  std::vector<Eigen::Vector3d> rest = skeleton.restPositions();
+  int root_children = 0, root = -1;
+  for (int j = 0; j < skeleton.numJoints(); ++j) {
+    if (skeleton.joint(j).parent < 0) root = j;
+    if (skeleton.joint(j).parent == 0) ++root_children;
+  }
+  if (root == 0 && root_children == 1 && rest.size() > 1) rest.erase(rest.begin());
+  return rest;
+}
+
+double restHeight(const Clip& clip, bool* upright) {
+  const int axis = clip.up == UpAxis::kY ? 1 : 2;
+  const auto rest = restBodyPositions(clip.skeleton);
+  Eigen::Vector3d lo = rest[0], hi = rest[0];
+  for (const auto& p : rest) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Eigen::Vector3d extent = hi - lo;
+  const bool up = extent[axis] >= 0.6 * extent.maxCoeff();
+  if (upright) *upright = up;
+  return up ? extent[axis] : extent.maxCoeff();
 }
 
 }  // namespace mojo::engine

@@ -23,7 +23,14 @@ std::vector<Eigen::Vector3d> worldPositions(const Clip& clip);
 // Y-up: x -> x, y -> z, z -> -y, a +90 degree turn about X).
 Eigen::Matrix3d toZUp(UpAxis up);
 
-// Height of the rest skeleton along its up axis (max minus min joint height), metres.
-double restHeight(const Clip& clip);
+// The rest skeleton's joints that show the body's size: all of them, except the root when it has
+// a single child (a "Reference" or "Root" joint above the hips whose child's OFFSET holds the
+// take's position, not a bone: with it a skeleton can span hundreds of units).
+std::vector<Eigen::Vector3d> restBodyPositions(const Skeleton& skeleton);
+
+// Height of the rest skeleton (restBodyPositions), metres: its extent along the up axis, or, for
+// a rest pose that is not upright (the up extent under 0.6 of the largest extent, e.g. a
+// horizontal spine), the largest extent; *upright tells which.
+double restHeight(const Clip& clip, bool* upright = nullptr);
 
 }  // namespace mojo::engine

@@ -156,7 +156,8 @@ Status writeMotionDataset(const MotionDataset& d, const std::string& path) {
 
   const long n = d.numWindows(), t = d.windowFrames();
   NpzFile npz;
-  npz.set("meta", makeNpyString(meta.dump(1)));
+  npz.set("meta",
+          makeNpyString(meta.dump(1, ' ', false, nlohmann::json::error_handler_t::replace)));
   for (std::size_t l = 0; l < d.layouts.size(); ++l) {
     npz.set("markers_" + d.layouts[l].name,
             makeNpyArray(d.markers[l],
@@ -206,7 +207,9 @@ Expected<MotionDataset> readMotionDataset(const std::string& path) {
   if (meta.value("format", "") != "mojo-dataset")
     return Error(path + ": not a MOJO dataset (meta.format must be 'mojo-dataset')");
   if (meta.value("version", 0) != MotionDataset::kVersion)
-    return Error(path + ": dataset version " + meta.value("version", Json()).dump() +
+    return Error(path + ": dataset version " +
+                 meta.value("version", Json())
+                     .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                  " is not supported (this build reads version " +
                  std::to_string(MotionDataset::kVersion) + "; run mojo prepare again)");
   MotionDataset d;
@@ -225,7 +228,8 @@ Expected<MotionDataset> readMotionDataset(const std::string& path) {
           {l.at("name").get<std::string>(), l.at("markers").get<std::vector<std::string>>()});
     d.joint_names = meta.at("joint_names").get<std::vector<std::string>>();
     d.splits = meta.at("splits").get<std::vector<std::string>>();
-    d.options_json = meta.value("options", Json::object()).dump();
+    d.options_json = meta.value("options", Json::object())
+                         .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     for (const auto& c : meta.at("clips")) {
       DatasetClip clip;
       clip.path = c.at("path").get<std::string>();

@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include "model/checkpoint.h"
+#include "model/loaded_model.h"
+#include "tests/test_util.h"
+
 namespace mojo::model {
 namespace {
 
@@ -113,6 +119,44 @@ TEST(CvaeOptions, JsonRoundTripAndErrors) {
   EXPECT_FALSE(CvaeOptions::fromJson("{\"hidden\": \"wide\"}").ok());
   EXPECT_FALSE(CvaeOptions::fromJson("{\"latent_mode\": \"global\", \"dct\": true}").ok());
   EXPECT_FALSE(CvaeOptions::fromJson("[1]").ok());
+}
+
+// A model file whose metadata disagrees with its weights (another GRU width, other frames) is
+// refused when loaded, naming the weights and both shapes; the same file with honest metadata
+// loads.
+TEST(LoadedModel, MetadataThatDisagreesWithTheWeightsIsRefused) {
+  test::TempDir dir;
+  CvaeOptions o = *CvaeOptions::preset("mojo", 123);
+  o.hidden = 32;
+  o.encoder_mlp = {16};
+  o.decoder_mlp = {16};
+  Cvae net(o);
+  auto meta = [&](const std::string& cvae_json, int past) {
+    return nlohmann::json{{"format", "mojo-model"},
+                          {"version", 1},
+                          {"kind", "cvae"},
+                          {"representation", "CMU41"},
+                          {"past_frames", past},
+                          {"future_frames", 45},
+                          {"cvae", nlohmann::json::parse(cvae_json)}}
+        .dump();
+  };
+  const std::string good = dir.file("good.pt"), wide = dir.file("wide.pt"),
+                    frames = dir.file("frames.pt");
+  ASSERT_TRUE(saveModelFile(good, meta(o.toJson(), 15), {{"model", net.get()}}).ok());
+  EXPECT_TRUE(loadTrainedModel(good).ok());
+  CvaeOptions w = o;
+  w.hidden = 64;
+  ASSERT_TRUE(saveModelFile(wide, meta(w.toJson(), 15), {{"model", net.get()}}).ok());
+  auto bad = loadTrainedModel(wide);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message().find("metadata and weights disagree"), std::string::npos)
+      << bad.error().message();
+  ASSERT_TRUE(saveModelFile(frames, meta(o.toJson(), 10), {{"model", net.get()}}).ok());
+  bad = loadTrainedModel(frames);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message().find("past/future frames"), std::string::npos)
+      << bad.error().message();
 }
 
 }  // namespace

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "engine/body/body_model_file.h"
 #include "engine/body/marker_layout.h"
 #include "engine/export/obj_mesh.h"
+#include "engine/io/file_io.h"
 #include "engine/io/npz.h"
 #include "tests/engine/body/synthetic_body.h"
 #include "tests/programs/run_program.h"
@@ -64,6 +66,23 @@ TEST(MojoCli, BadFilesExitNonZeroWithAReadableMessage) {
   EXPECT_EQ(run("info --units parsec " + kDemo).exit_code, 2);
   EXPECT_EQ(run("info --fps abc " + kDemo).exit_code, 2);
   EXPECT_EQ(run("info --bogus " + kDemo).exit_code, 2);
+}
+
+// Names that are not UTF-8 (a joint, the file name itself): JSON output replaces the bytes
+// (U+FFFD) instead of aborting; prepare reads such a file like any other.
+TEST(MojoCli, NonUtf8NamesAreReplacedInJson) {
+  mojo::test::TempDir dir;
+  std::string text = *mojo::engine::readFile(kDemo);
+  text.insert(text.find("JOINT ") + 6, "\xff\xfe");
+  const std::string odd_name = dir.file("na\xefve.bvh");
+  mojo::test::writeFile(odd_name, text);
+  Result r = run("info --json '" + odd_name + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')), nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << r.output;
+  EXPECT_NE(j.dump().find("\xef\xbf\xbd"), std::string::npos);  // U+FFFD
+  r = run("prepare " + dir.path().string() + " --out " + dir.file("d.npz"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 TEST(MojoCli, BodyBuildWritesTheBuiltinBodyAndItsMarkers) {

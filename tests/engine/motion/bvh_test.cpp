@@ -125,6 +125,126 @@ TEST(BvhReader, BadInputGivesLineNumbers) {
   }
 }
 
+// A "Reference" root at the origin whose child's OFFSET holds the take's start position (300 cm
+// away): units from the body's joints (not the 400-unit span with the reference), height 1.88 m.
+// A rest pose lying along +Z: its height is the longest extent, reported as not upright.
+TEST(BvhReader, UnitsAndHeightFromTheBodyNotTheReferenceRoot) {
+  const std::string reference = R"(HIERARCHY
+ROOT Reference
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Hips
+  {
+    OFFSET 300 95 250
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT Spine
+      {
+        OFFSET 0 20 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        JOINT Head
+        {
+          OFFSET 0 45 0
+          CHANNELS 3 Zrotation Xrotation Yrotation
+          End Site
+          {
+            OFFSET 0 25 0
+          }
+        }
+      }
+      JOINT LeftLeg
+      {
+        OFFSET 10 0 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        JOINT LeftFoot
+        {
+          OFFSET 0 -90 0
+          CHANNELS 3 Zrotation Xrotation Yrotation
+          End Site
+          {
+            OFFSET 0 -8 0
+          }
+        }
+      }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.0333333
+0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+)";
+  auto clip = parseBvh(reference, "reference.bvh");
+  ASSERT_TRUE(clip.ok()) << clip.error().message();
+  EXPECT_NEAR(clip->source.unit_scale, 0.01, 1e-12) << clip->source.units;
+  bool upright = false;
+  EXPECT_NEAR(restHeight(*clip, &upright), 1.88, 1e-9);
+  EXPECT_TRUE(upright);
+  const std::string lying = R"(HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+    JOINT Spine
+    {
+      OFFSET 0 0 20
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT Head
+      {
+        OFFSET 0 0 45
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 0 0 25
+        }
+      }
+    }
+    JOINT LeftLeg
+    {
+      OFFSET 10 0 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT LeftFoot
+      {
+        OFFSET 0 0 -90
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 0 0 -8
+        }
+      }
+    }
+}
+MOTION
+Frames: 1
+Frame Time: 0.0333333
+0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+)";
+  clip = parseBvh(lying, "lying.bvh");
+  ASSERT_TRUE(clip.ok()) << clip.error().message();
+  EXPECT_NEAR(restHeight(*clip, &upright), 1.88, 1e-9);
+  EXPECT_FALSE(upright);
+}
+
+// Values no human take holds are refused with the line: 1e308 degrees, offsets of 1e9 units.
+TEST(BvhReader, AbsurdValuesAreRefusedWithTheLine) {
+  std::string text = test::smallBvh();
+  const auto motion = text.find("MOTION");
+  const auto first_row = text.find('\n', text.find("Frame Time", motion)) + 1;
+  std::string huge = text;
+  huge.replace(first_row, 1, "1e308");
+  auto clip = parseBvh(huge, "huge.bvh");
+  ASSERT_FALSE(clip.ok());
+  EXPECT_NE(clip.error().message().find("at most 1e6"), std::string::npos)
+      << clip.error().message();
+  EXPECT_NE(clip.error().message().find("huge.bvh:"), std::string::npos);
+  std::string far = text;
+  far.replace(far.find("OFFSET ") + 7, 1, "1e9 ");
+  clip = parseBvh(far, "far.bvh");
+  ASSERT_FALSE(clip.ok());
+  EXPECT_NE(clip.error().message().find("at most 1e6"), std::string::npos)
+      << clip.error().message();
+}
+
 TEST(BvhReader, UndetectableUnitsAskForTheOption) {
   std::string tiny =
       "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n"
