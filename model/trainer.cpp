@@ -268,6 +268,28 @@ engine::Expected<TrainSummary> runTraining(
                                                     std::chrono::seconds(300)));
   }
   const bool lead = config.rank == 0;  // validates, logs and writes the run's files
+  // The run folder is this run's: a checkpoint of another configuration, or files of a run
+  // without a checkpoint (or of the user's), are never replaced without force. Checked before
+  // anything is written.
+  {
+    const std::string ckpt_path = config.out + "/checkpoint.pt";
+    if (std::filesystem::exists(ckpt_path)) {
+      auto text = readModelMeta(ckpt_path);
+      auto saved = Json::parse(text.ok() ? *text : "", nullptr, false);
+      if (saved.is_discarded() || saved.value("resume_key", "") != resumeKey(config))
+        return Error(config.out +
+                     " holds a checkpoint of a different configuration: use another "
+                     "--out folder, or delete " +
+                     ckpt_path + " to start afresh");
+    } else if (!config.force && lead) {  // rank 0 writes the files (the others would race it)
+      for (const char* f : {"config.json", "log.csv", "loss.svg", "model.pt", "model.json",
+                            "latest_model.pt", "latest_model.json"})
+        if (std::filesystem::exists(config.out + "/" + f))
+          return Error(config.out + "/" + f +
+                       " exists and the folder holds no checkpoint to resume: use another "
+                       "--out folder, or --force to replace the run");
+    }
+  }
   MOJO_ASSIGN_OR_RETURN(engine::MotionDataset dataset, engine::readMotionDataset(config.dataset));
   MOJO_ASSIGN_OR_RETURN(WindowData train, windowData(dataset, config.representation,
                                                      config.train_split, config.use_mirrored));

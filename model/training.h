@@ -58,6 +58,9 @@ struct TrainConfig {
   int world_size = 1, rank = 0;
   std::string master = "127.0.0.1:29500";
   std::string out;  // the run folder
+  // Replace the files of a finished or foreign run in `out` (mojo train --force); a checkpoint of
+  // the same configuration is resumed either way. Not a config field.
+  bool force = false;
 
   engine::Status validate() const;
   std::string toJson() const;

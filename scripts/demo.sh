@@ -22,5 +22,5 @@ echo "no display: the Studio's state rendered headless, plus an export and a fil
 ./build/app/cli/mojo predict "$clip" --frame 46 --samples 10 --force --out build/demo/prediction.npz
 ./build/app/cli/mojo export build/demo/prediction.npz --force --out build/demo/prediction.glb
 ./build/app/cli/mojo render "$clip" --samples 4 --filmstrip --poses 6 --start-frame 46 \
-  --out build/demo/filmstrip.png
+  --force --out build/demo/filmstrip.png
 echo "outputs: build/demo/studio.png build/demo/prediction.glb build/demo/filmstrip.png"

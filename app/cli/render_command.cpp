@@ -29,6 +29,7 @@ const char* kUsage =
     "  --poses N                       filmstrip columns [6]\n"
     "  --tile WxH                      filmstrip tile size in pixels [240x320]\n"
     "  --sequence                      PNG frames frame_0000.png ... into the --out folder\n"
+    "  --force                         replace an existing --out (or frames in the folder)\n"
     "  --video                         an .mp4 (ffmpeg)\n"
     "  --fps F                         frames per second of sequences and videos [30]\n"
     "  --turntable S                   with --sequence/--video: orbit the camera once in S "
@@ -60,6 +61,8 @@ int runRenderCommand(const std::vector<std::string>& args) {
       auto loaded = loadSettingsFile(v);
       if (!loaded.ok()) return fail(loaded.error().message(), 2);
       job.settings = *loaded;
+    } else if (a == "--force") {
+      job.force = true;
     } else if (a == "--filmstrip") {
       job.output = RenderOutput::kFilmstrip;
     } else if (a == "--sequence") {

@@ -138,7 +138,9 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
        {"rank", "R", "join a data-parallel group as process R (with --world-size, --master)", ""},
        {"world-size", "N", "the number of processes of the group", ""},
        {"master", "HOST:PORT", "where the group meets (rank 0 listens there)", ""},
-       {"quiet", "", "no progress bar", ""}});
+       {"quiet", "", "no progress bar", ""},
+       {"force", "", "replace a finished run's files in the folder (a checkpoint resumes anyway)",
+        ""}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().size() != 1) return fail("expected one CONFIG.json (see --help)", 2);
@@ -149,6 +151,7 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
                     (config->kind == "cvae" ? "train" : "train-dlow"),
                 2);
   if (cl.has("out")) config->out = cl.get("out");
+  config->force = cl.has("force");
   auto integer = [&](const char* opt, long lo, long hi, long* out) {
     if (!cl.has(opt)) return true;
     auto v = cl.getInt(opt);

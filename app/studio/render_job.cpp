@@ -92,6 +92,27 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
   };
   RenderReport report;
   const StudioSettings& s = job.settings;
+  // Never replace the user's files without force: checked before anything is loaded.
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (job.output == RenderOutput::kSequence) {
+      if (fs::exists(job.out, ec) && !fs::is_directory(job.out, ec))
+        return engine::Error(job.out + " is a file (a folder is expected for --sequence)");
+      if (!job.force && fs::is_directory(job.out, ec))
+        for (const auto& e : fs::directory_iterator(job.out, ec)) {
+          const std::string name = e.path().filename().string();
+          if (name.rfind("frame_", 0) == 0 && e.path().extension() == ".png")
+            return engine::Error(job.out + " holds frames already (" + name +
+                                 "); use --force to replace them, or another folder");
+        }
+    } else {
+      if (fs::is_directory(job.out, ec))
+        return engine::Error(job.out + " is a folder (a file name is expected)");
+      if (!job.force && fs::exists(job.out, ec))
+        return engine::Error(job.out + " exists (use --force to replace it)");
+    }
+  }
   auto t0 = clock_type::now();
   MOJO_ASSIGN_OR_RETURN(auto model, StudioModel::load({s.model, s.body, s.prior}));
   engine::PrepareOptions po;
@@ -101,6 +122,13 @@ engine::Expected<RenderReport> runRenderJob(const RenderJob& job,
   MOJO_ASSIGN_OR_RETURN(auto doc, ClipDocument::load(s.clip, *model, po));
   report.seconds_load = since(t0);
   say(doc->summary);
+  if (!doc->from_dataset && s.start_frame >= 0 &&
+      (s.start_frame < doc->predictionStart(0) ||
+       s.start_frame > doc->predictionStart(doc->numWindows() - 1)))
+    return engine::Error("--start-frame " + std::to_string(s.start_frame) + ": " + s.clip +
+                         " allows predictions from frame " +
+                         std::to_string(doc->predictionStart(0)) + " to " +
+                         std::to_string(doc->predictionStart(doc->numWindows() - 1)));
   const int window = doc->from_dataset ? s.window : doc->windowForStart(s.start_frame);
   if (window < 0 || window >= doc->numWindows())
     return engine::Error("window " + std::to_string(window) + ": the dataset has windows 0 to " +

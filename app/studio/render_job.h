@@ -25,6 +25,9 @@ struct RenderJob {
   int tile_width = 240, tile_height = 320;  // filmstrip tile size, pixels
   double sequence_fps = 30;                 // display frames per second of sequences and videos
   double turntable_seconds = 0;  // > 0: sequences and videos orbit the camera once at --frame
+  // Replace an existing image or video, or frames in the sequence folder (mojo render --force);
+  // without it the job refuses before predicting.
+  bool force = false;
   engine::Status validate() const;
 };
 

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "engine/io/file_io.h"
+#include "engine/util/json_reader.h"
 
 namespace mojo::engine {
 
@@ -36,6 +37,8 @@ Status MarkerLayout::validateFor(const BodyModel& model) const {
 Expected<MarkerLayout> parseMarkerLayout(const std::string& text, const std::string& name) {
   ordered_json j = ordered_json::parse(text, nullptr, false);
   if (j.is_discarded()) return fileError(name, 0, "not valid JSON");
+  // A marker named twice in one object would be dropped silently by the parser.
+  MOJO_RETURN_IF_ERROR(checkDuplicateKeys(text, name));
   if (!j.is_object() || !j.contains("markersets") || !j["markersets"].is_array()) {
     return fileError(name, 0, "expected an object with a 'markersets' array (MoSh marker layout)");
   }
@@ -54,9 +57,12 @@ Expected<MarkerLayout> parseMarkerLayout(const std::string& text, const std::str
     if (set.contains("type") && set["type"].is_string() && set["type"] != "body") continue;
     for (const char* key : {"distance_from_skin", "marker_radius"}) {
       if (set.contains(key)) {
-        if (!set[key].is_number() || set[key].get<double>() < 0) {
+        if (!set[key].is_number() || !(set[key].get<double>() >= 0) ||
+            set[key].get<double>() > 0.2) {
           return fileError(name, 0,
-                           where + "." + key + ": expected a non-negative number (metres)");
+                           where + "." + key + " is " + jsonValueText(set[key]) +
+                               ": expected 0 to 0.2 metres (markers sit within centimetres "
+                               "of the skin)");
         }
         (std::string(key) == "marker_radius" ? layout.marker_radius : layout.distance_from_skin) =
             set[key].get<double>();

@@ -313,6 +313,12 @@ Expected<MotionDataset> readMotionDataset(const std::string& path) {
     if (d.sequences.empty()) d.sequence_joints.clear(), d.sequence_glitch.clear();
   }
   if (auto st = d.validate(); !st.ok()) return Error(path + ": " + st.error().message());
+  for (std::size_t l = 0; l < d.markers.size(); ++l)
+    for (std::size_t i = 0; i < d.markers[l].size(); ++i)
+      if (!std::isfinite(d.markers[l][i]) || std::abs(d.markers[l][i]) > 1e6f)
+        return Error(path + ": member 'markers_" + d.layouts[l].name + "' element " +
+                     std::to_string(i) + " is " + std::to_string(d.markers[l][i]) +
+                     " (expected finite positions under 1e6 m)");
   for (const auto& a : d.sequence_markers)
     for (float v : a)
       if (!std::isfinite(v))

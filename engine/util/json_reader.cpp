@@ -11,6 +11,30 @@ std::string jsonValueText(const nlohmann::json& value) {
   return t;
 }
 
+Status checkDuplicateKeys(const std::string& text, const std::string& origin) {
+  std::vector<std::set<std::string>> keys;  // one set per open object
+  std::vector<std::string> path;
+  std::string duplicate;
+  nlohmann::json::parser_callback_t cb = [&](int /*depth*/, nlohmann::json::parse_event_t event,
+                                             nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    if (event == E::object_end && !keys.empty()) keys.pop_back();
+    if (event == E::key && !keys.empty() && duplicate.empty()) {
+      const std::string k = parsed.get<std::string>();
+      if (!keys.back().insert(k).second) duplicate = k;
+    }
+    return true;
+  };
+  const nlohmann::json whole = nlohmann::json::parse(text, cb, false);
+  (void)whole;
+  if (duplicate.empty()) return Status::Ok();
+  std::string key = jsonValueText(nlohmann::json(duplicate));
+  key = key.size() >= 2 ? key.substr(1, key.size() - 2) : key;  // without the JSON quotes
+  return Error(origin + ": the key '" + key +
+               "' appears twice in one object (a JSON parser would keep only one)");
+}
+
 JsonReader::JsonReader(const nlohmann::json& object, std::string origin)
     : j_(object), origin_(std::move(origin)) {
   if (!j_.is_object()) error_ = origin_ + ": expected a JSON object, got " + jsonValueText(j_);

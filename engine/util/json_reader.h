@@ -58,6 +58,10 @@ class JsonReader {
   std::string error_;
 };
 
+// Fails when an object of the JSON `text` names a key twice (parsers keep one silently), naming
+// the key and its path; text that does not parse passes (the caller's parse reports it).
+Status checkDuplicateKeys(const std::string& text, const std::string& origin);
+
 // A JSON value as short text for messages (strings quoted, long values cut, invalid UTF-8
 // replaced): never throws.
 std::string jsonValueText(const nlohmann::json& value);

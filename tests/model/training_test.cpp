@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "engine/io/file_io.h"
 #include "engine/motion/motion_dataset.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
@@ -106,6 +107,33 @@ std::vector<torch::Tensor> weightsOf(const std::string& model_file) {
   Cvae m(*CvaeOptions::fromJson(meta["cvae"].dump()));
   EXPECT_TRUE(loadModelWeights(model_file, "model", m.get()).ok());
   return m->parameters();
+}
+
+// A run folder holding another run's files or the user's (no checkpoint) is refused before
+// anything is written, and replaced only with force; a checkpoint of another configuration
+// is refused even with force, and nothing in the folder changes.
+TEST(Training, ForeignRunFoldersAreNeverReplacedWithoutForce) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"));
+  TrainConfig c = tinyConfig(dir, "run");
+  c.epochs = 1, c.lr_fixed_epochs = 1;
+  test::writeFile(c.out + "/config.json", "{\"mine\": true}");
+  auto refused = runTraining(c);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message().find("--force"), std::string::npos)
+      << refused.error().message();
+  EXPECT_EQ(*engine::readFile(c.out + "/config.json"), "{\"mine\": true}");
+  EXPECT_FALSE(std::filesystem::exists(c.out + "/log.csv"));
+  c.force = true;
+  ASSERT_TRUE(runTraining(c).ok());
+  EXPECT_TRUE(std::filesystem::exists(c.out + "/model.pt"));
+  const std::string before = *engine::readFile(c.out + "/config.json");
+  TrainConfig other = c;
+  other.lr = 1e-2;  // another configuration: its checkpoint is not this run's
+  auto clash = runTraining(other);
+  ASSERT_FALSE(clash.ok());
+  EXPECT_NE(clash.error().message().find("different configuration"), std::string::npos);
+  EXPECT_EQ(*engine::readFile(c.out + "/config.json"), before);
 }
 
 TEST(Training, LossGoesDownAndFilesAreWritten) {

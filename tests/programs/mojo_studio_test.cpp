@@ -197,6 +197,24 @@ TEST(MojoRender, ImageFilmstripSequenceAndErrors) {
   EXPECT_NE(r.output.find("layout: expected overlay, lineup or grid"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(dir.file("m.png")));
+  // Existing files and frames are the user's: refused without --force, replaced with it.
+  mojo::test::writeFile(dir.file("mine.png"), "mine");
+  r = run("render " + kDemo + " --width 64 --height 48 --out " + dir.file("mine.png"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("exists (use --force"), std::string::npos) << r.output;
+  EXPECT_EQ(*mojo::engine::readFile(dir.file("mine.png")), "mine");
+  r = run("render " + kDemo + " --samples 1 --sequence --fps 5 --width 64 --height 48 --out " +
+          dir.file("seq"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("holds frames already"), std::string::npos) << r.output;
+  r = run("render " + kDemo + " --force --width 64 --height 48 --out " + dir.file("mine.png"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(mojo::app::readImage(dir.file("mine.png")).ok());
+  // A start frame outside the clip is refused with the range, not clamped.
+  r = run("render " + kDemo + " --start-frame 100000 --out " + dir.file("far.png"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("allows predictions from frame"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir.file("far.png")));
 }
 
 std::string toolsDir() { return std::string(MOJO_SOURCE_DIR) + "/tools/gltf"; }

@@ -79,6 +79,18 @@ TEST(MarkerLayout, ParseSaveAndValidate) {
   EXPECT_FALSE(parseMarkerLayout("{", "bad.json").ok());
   EXPECT_FALSE(parseMarkerLayout(R"({"markersets": [{"indices": {"A": -1}}]})", "neg.json").ok());
   EXPECT_FALSE(parseMarkerLayout(R"({"markersets": []})", "none.json").ok());
+  // A marker given twice in one object (a parser keeps one silently), and an absurd skin
+  // distance, are refused with the file and what was expected.
+  auto twice =
+      parseMarkerLayout(R"({"markersets": [{"indices": {"A": 1, "B": 2, "A": 3}}]})", "twice.json");
+  ASSERT_FALSE(twice.ok());
+  EXPECT_NE(twice.error().message().find("'A' appears twice"), std::string::npos)
+      << twice.error().message();
+  auto far = parseMarkerLayout(
+      R"({"markersets": [{"distance_from_skin": 1e308, "indices": {"A": 1}}]})", "far.json");
+  ASSERT_FALSE(far.ok());
+  EXPECT_NE(far.error().message().find("expected 0 to 0.2 metres"), std::string::npos)
+      << far.error().message();
 }
 
 }  // namespace

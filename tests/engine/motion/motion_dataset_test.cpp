@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "engine/io/npz.h"
 #include "tests/test_util.h"
 
@@ -87,6 +89,22 @@ TEST(MotionDataset, InconsistentOrForeignFilesAreRefused) {
   }
   test::writeFile(dir.file("cut.npz"), bytes.substr(0, bytes.size() / 2));
   EXPECT_FALSE(readMotionDataset(dir.file("cut.npz")).ok());
+}
+
+// An all-NaN (or absurd) dataset is refused when read, naming the member and the element, so
+// nothing trains on it.
+TEST(MotionDataset, NonFiniteMarkersAreRefused) {
+  test::TempDir dir;
+  for (float bad : {std::nanf(""), 1e30f}) {
+    MotionDataset d = tinyDataset();
+    for (float& v : d.markers[0]) v = bad;
+    d.markers[0][0] = 0.5f;
+    ASSERT_TRUE(writeMotionDataset(d, dir.file("nan.npz")).ok());
+    auto back = readMotionDataset(dir.file("nan.npz"));
+    ASSERT_FALSE(back.ok());
+    EXPECT_NE(back.error().message().find("'markers_L' element 1"), std::string::npos)
+        << back.error().message();
+  }
 }
 
 }  // namespace
