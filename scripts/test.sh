@@ -43,8 +43,9 @@ if [ "$FUZZ_SECONDS" -gt 0 ]; then
     -DMOJO_SANITIZE=address,undefined -DMOJO_BUILD_FUZZERS=ON -DMOJO_BUILD_MODEL=OFF \
     -DMOJO_BUILD_APP=OFF -DMOJO_BUILD_TESTS=ON > build-fuzz.configure.log 2>&1 || {
     cat build-fuzz.configure.log; exit 1; }
-  cmake --build build-fuzz -j "$JOBS" --target bvh_fuzzer asf_amc_fuzzer npz_fuzzer
-  for t in bvh asf_amc npz; do
+  cmake --build build-fuzz -j "$JOBS" --target bvh_fuzzer asf_amc_fuzzer npz_fuzzer prediction_fuzzer \
+    json_fuzzer
+  for t in bvh asf_amc npz prediction json; do
     work=$(mktemp -d)
     cp -r "$ROOT/tests/fuzz/corpus/$t/." "$work/"
     (cd build-fuzz && "./tests/fuzz/${t}_fuzzer" -max_total_time="$FUZZ_SECONDS" -timeout=10 \

@@ -1,7 +1,6 @@
 // `mojo export`: a prediction file (mojo predict) -> glTF 2.0 binary with a skinned body of the
 // fitted shape (one animation per sample, or all samples side by side), or one sample's body as
 // BVH. The prediction's settings go into the glTF asset's extras.
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -12,7 +11,7 @@
 #include "engine/export/body_clip.h"
 #include "engine/export/face_forward.h"
 #include "engine/export/gltf_writer.h"
-#include "engine/io/npz.h"
+#include "engine/export/prediction_file.h"
 #include "engine/motion/bvh_writer.h"
 #include "engine/util/assets.h"
 
@@ -26,21 +25,6 @@ namespace {
 int fail(const std::string& m, int code) {
   std::fprintf(stderr, "mojo export: %s\n", m.c_str());
   return code;
-}
-
-// [rows, cols] float arrays of the prediction as poses.
-std::vector<engine::BodyPose> posesOf(const std::vector<float>& aa, const std::vector<float>& t,
-                                      std::size_t first, std::size_t frames, int J3,
-                                      const std::vector<double>& betas) {
-  std::vector<engine::BodyPose> out;
-  for (std::size_t f = 0; f < frames; ++f) {
-    engine::BodyPose p;
-    p.betas = betas;
-    p.axis_angles.assign(aa.begin() + (first + f) * J3, aa.begin() + (first + f + 1) * J3);
-    p.translation = {t[3 * (first + f)], t[3 * (first + f) + 1], t[3 * (first + f) + 2]};
-    out.push_back(p);
-  }
-  return out;
 }
 
 }  // namespace
@@ -91,92 +75,30 @@ int runExportCommand(const std::vector<std::string>& args) {
   }
 
   const std::string path = cl.positional()[0];
-  auto npz = engine::NpzFile::read(path);
-  if (!npz.ok()) return fail(npz.error().message(), 1);
-  for (const char* k : {"meta", "poses", "trans", "betas", "history_poses", "history_trans"}) {
-    if (!npz->has(k))
-      return fail(path + ": no \"" + k +
-                      "\" (a prediction with fitted bodies from mojo predict "
-                      "--projection on is needed)",
-                  1);
-  }
-  auto meta_arr = npz->get("meta");
-  const auto meta_text = meta_arr->toStrings();
-  auto meta = nlohmann::json::parse(meta_text.empty() ? "" : meta_text[0], nullptr, false);
-  const std::string recorded_hash =
-      meta.is_object() && meta.contains("body_model_hash") && meta["body_model_hash"].is_string()
-          ? meta["body_model_hash"].get<std::string>()
-          : "";
-  auto body_path = engine::bodyFor(cl.get("body"), recorded_hash);
+  // The prediction's bodies, every array checked (engine/export/prediction_file.h).
+  auto pred = engine::readPredictionBodies(path);
+  if (!pred.ok()) return fail(pred.error().message(), 1);
+  const auto meta = nlohmann::json::parse(pred->meta_json, nullptr, false);
+  auto body_path = engine::bodyFor(cl.get("body"), pred->body_model_hash);
   if (!body_path.ok()) return fail(path + ": " + body_path.error().message(), 1);
   auto body = engine::loadBodyModel(*body_path);
   if (!body.ok()) return fail(body.error().message(), 1);
-  const auto poses = npz->get("poses"), trans = npz->get("trans"), betas = npz->get("betas"),
-             hposes = npz->get("history_poses"), htrans = npz->get("history_trans");
-  if (poses->shape.size() != 3 || trans->shape.size() != 3 || hposes->shape.size() != 2)
-    return fail(path + ": poses must be [K, F, 3J], trans [K, F, 3], history_poses [P, 3J]", 1);
-  const int K = int(poses->shape[0]), F = int(poses->shape[1]), J3 = int(poses->shape[2]);
-  if (J3 != 3 * body->numJoints())
-    return fail(path + ": poses have " + std::to_string(J3 / 3) + " joints; the body model " +
+  if (pred->joints != body->numJoints())
+    return fail(path + ": poses have " + std::to_string(pred->joints) + " joints; the body model " +
                     *body_path + " has " + std::to_string(body->numJoints()),
                 1);
-  const int P = int(hposes->shape[0]);
-  // Every array's shape against the poses' (a short array would be read past its end).
-  auto shapeIs = [](const engine::NpyArray& a, std::vector<std::int64_t> want) {
-    return a.shape == want;
-  };
-  if (K < 1 || F < 1) return fail(path + ": poses " + poses->shapeString() + " hold no frames", 1);
-  auto wrongShape = [&](const char* name, const engine::NpyArray& a, const std::string& want) {
-    return fail(path + ": " + name + " has shape " + a.shapeString() + ", expected " + want, 1);
-  };
-  if (!shapeIs(*trans, {K, F, 3}))
-    return wrongShape("trans", *trans, "(" + std::to_string(K) + ", " + std::to_string(F) + ", 3)");
-  if (hposes->shape[1] != J3)
-    return wrongShape("history_poses", *hposes, "(P, " + std::to_string(J3) + ")");
-  if (!shapeIs(*htrans, {P, 3}))
-    return wrongShape("history_trans", *htrans, "(" + std::to_string(P) + ", 3)");
-  if (betas->size() > std::size_t(body->numShapes()))
-    return fail(path + ": betas has " + std::to_string(betas->size()) + " values; the body " +
+  if (pred->betas.size() > std::size_t(body->numShapes()))
+    return fail(path + ": betas has " + std::to_string(pred->betas.size()) + " values; the body " +
                     *body_path + " has " + std::to_string(body->numShapes()) + " shape components",
                 1);
-  const std::pair<const char*, const engine::NpyArray*> arrays[] = {{"poses", &*poses},
-                                                                    {"trans", &*trans},
-                                                                    {"history_poses", &*hposes},
-                                                                    {"history_trans", &*htrans},
-                                                                    {"betas", &*betas}};
-  for (const auto& [name, a] : arrays) {
-    if (!a->isNumeric()) return fail(path + ": " + name + " is not a numeric array", 1);
-    const auto v = a->toDoubles();
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (!std::isfinite(v[i]) || std::abs(v[i]) > 1e6)
-        return fail(path + ": " + name + " element " + std::to_string(i) + " is " +
-                        std::to_string(v[i]) + " (expected finite values under 1e6)",
-                    1);
-  }
-  const auto b = betas->toDoubles();
-  double fps = 15.0;
-  if (meta.is_object() && meta.contains("fps")) {
-    if (!meta["fps"].is_number() || !(meta["fps"].get<double>() > 0) ||
-        meta["fps"].get<double>() > 1000)
-      return fail(path + ": meta field \"fps\" is " +
-                      meta["fps"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                      ", expected a number in (0, 1000]",
-                  1);
-    fps = meta["fps"].get<double>();
-  }
-  engine::GltfMotion motion;
-  motion.betas = b;
-  motion.history = posesOf(hposes->toFloats(), htrans->toFloats(), 0, P, J3, b);
-  const auto pa = poses->toFloats(), ta = trans->toFloats();
-  for (int k = 0; k < K; ++k) {
-    motion.samples.push_back(posesOf(pa, ta, std::size_t(k) * F, F, J3, b));
-    motion.sample_names.push_back("sample_" + std::to_string(k + 1));
-  }
+  const int K = pred->samples, F = pred->frames, P = pred->history_frames;
+  const auto& b = pred->betas;
+  engine::GltfMotion motion = pred->motion();
   if (!cl.has("name")) o.name = engine::gltfName(engine::bodyStem(*body_path));
   if (cl.has("face-z"))
     if (auto st = engine::faceForward(*body, &motion); !st.ok())
       return fail(path + ": " + st.error().message(), 1);
-  o.fps = fps;
+  o.fps = pred->fps;
   if (cl.has("bvh")) {
     auto s = cl.getInt("sample");
     if (!s.ok() || *s < 1 || *s > K) return fail("--sample: expected 1 to " + std::to_string(K), 2);

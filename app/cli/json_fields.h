@@ -1,4 +1,5 @@
-// Checking a JSON config object's fields before use: each known field's type and range, with
+// Checking a JSON config object's fields before use (through engine/util/json_reader.h, the one
+// typed reader of every config): each known field's type and range, with
 // messages naming the file, the field, the value found and what was expected.
 #pragma once
 

@@ -197,6 +197,10 @@ Status writeMotionDataset(const MotionDataset& d, const std::string& path) {
 
 Expected<MotionDataset> readMotionDataset(const std::string& path) {
   MOJO_ASSIGN_OR_RETURN(NpzFile npz, NpzFile::read(path));
+  return motionDatasetFromNpz(npz, path);
+}
+
+Expected<MotionDataset> motionDatasetFromNpz(const NpzFile& npz, const std::string& path) {
   MOJO_ASSIGN_OR_RETURN(NpyArray meta_array, npz.get("meta"));
   auto meta_strings = meta_array.toStrings();
   if (!meta_array.isString() || meta_strings.size() != 1)

@@ -33,6 +33,8 @@
 
 namespace mojo::engine {
 
+class NpzFile;
+
 struct DatasetLayout {
   std::string name;                  // e.g. "CMU41"
   std::vector<std::string> markers;  // [M] in layout order
@@ -105,6 +107,8 @@ struct MotionDataset {
 
 Status writeMotionDataset(const MotionDataset& dataset, const std::string& path);  // atomic
 Expected<MotionDataset> readMotionDataset(const std::string& path);
+// The same from an archive already read (`path` names it in messages; fuzzing, tests).
+Expected<MotionDataset> motionDatasetFromNpz(const NpzFile& npz, const std::string& path);
 
 // FNV-1a 64-bit of bytes, as 16 hex digits.
 std::string fnv1a64Hex(const std::string& bytes);

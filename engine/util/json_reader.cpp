@@ -164,6 +164,18 @@ JsonReader& JsonReader::integers(const std::string& key, std::vector<int>* out, 
   return *this;
 }
 
+JsonReader& JsonReader::array(const std::string& key) {
+  const nlohmann::json* v = nullptr;
+  if (take(key, &v) && !v->is_array()) fail(key, *v, "an array");
+  return *this;
+}
+
+JsonReader& JsonReader::object(const std::string& key) {
+  const nlohmann::json* v = nullptr;
+  if (take(key, &v) && !v->is_object()) fail(key, *v, "an object");
+  return *this;
+}
+
 JsonReader& JsonReader::any(const std::string& key) {
   known_.insert(key);
   return *this;

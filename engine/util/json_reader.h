@@ -37,6 +37,9 @@ class JsonReader {
                    const std::vector<std::string>& choices = {});
   JsonReader& integers(const std::string& key, std::vector<int>* out, long long lo, long long hi,
                        std::size_t max_size = 64);
+  // Of a JSON type only (its elements or fields checked elsewhere, e.g. by a reader of their own).
+  JsonReader& array(const std::string& key);
+  JsonReader& object(const std::string& key);
   // Accepted as it is (checked elsewhere, e.g. a nested object with a reader of its own).
   JsonReader& any(const std::string& key);
 

@@ -13,7 +13,7 @@
 
 #include "engine/body/body_model_file.h"
 #include "engine/export/face_forward.h"
-#include "engine/io/npz.h"
+#include "engine/export/prediction_file.h"
 #include "engine/util/assets.h"
 #include "tests/programs/run_program.h"
 #include "tests/test_util.h"
@@ -40,30 +40,14 @@ struct Prediction {
 };
 
 Prediction readPrediction(const std::string& path) {
-  auto npz = engine::NpzFile::read(path);
-  EXPECT_TRUE(npz.ok());
-  const auto meta = nlohmann::json::parse(npz->get("meta")->toStrings()[0]);
-  auto body_path = engine::bodyFor("", meta["body_model_hash"].get<std::string>());
+  auto bodies = engine::readPredictionBodies(path);
+  EXPECT_TRUE(bodies.ok()) << bodies.error().message();
+  auto body_path = engine::bodyFor("", bodies->body_model_hash);
   EXPECT_TRUE(body_path.ok());
-  Prediction p{std::move(engine::loadBodyModel(*body_path)).value(), *body_path, {}, meta["fps"]};
-  const auto poses = *npz->get("poses"), trans = *npz->get("trans"),
-             hposes = *npz->get("history_poses"), htrans = *npz->get("history_trans");
-  const auto betas = npz->get("betas")->toDoubles();
-  const std::size_t K = poses.shape[0], F = poses.shape[1], J3 = poses.shape[2],
-                    P = hposes.shape[0];
-  const auto pa = poses.toDoubles(), ta = trans.toDoubles(), ha = hposes.toDoubles(),
-             hta = htrans.toDoubles();
-  auto pose = [&](const std::vector<double>& aa, const std::vector<double>& t, std::size_t i) {
-    engine::BodyPose b;
-    b.betas = betas;
-    b.axis_angles.assign(aa.begin() + i * J3, aa.begin() + (i + 1) * J3);
-    b.translation = {t[3 * i], t[3 * i + 1], t[3 * i + 2]};
-    return b;
-  };
-  for (std::size_t k = 0; k < K; ++k) {
-    std::vector<engine::BodyPose> f;
-    for (std::size_t i = 0; i < P; ++i) f.push_back(pose(ha, hta, i));
-    for (std::size_t i = 0; i < F; ++i) f.push_back(pose(pa, ta, k * F + i));
+  Prediction p{std::move(engine::loadBodyModel(*body_path)).value(), *body_path, {}, bodies->fps};
+  for (const auto& future : bodies->futures) {
+    std::vector<engine::BodyPose> f = bodies->history;
+    f.insert(f.end(), future.begin(), future.end());
     p.frames.push_back(f);
   }
   return p;

@@ -1,0 +1,19 @@
+// libFuzzer target: the npz files the programs read beyond clips: a prediction's fitted bodies
+// (engine/export/prediction_file.h) and a `mojo prepare` dataset (engine/motion/motion_dataset.h).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "engine/export/prediction_file.h"
+#include "engine/io/npz.h"
+#include "engine/motion/motion_dataset.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::string bytes(reinterpret_cast<const char*>(data), size);
+  auto npz = mojo::engine::NpzFile::parse(bytes, "fuzz.npz");
+  if (!npz.ok()) return 0;
+  auto bodies = mojo::engine::predictionBodiesFromNpz(*npz, "fuzz.npz", 16);
+  if (bodies.ok()) (void)bodies->motion();
+  (void)mojo::engine::motionDatasetFromNpz(*npz, "fuzz.npz");
+  return 0;
+}
