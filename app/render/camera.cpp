@@ -28,11 +28,13 @@ glm::mat4 viewMatrix(const Camera& c) {
 
 glm::mat4 projectionMatrix(const Camera& c, float aspect) {
   const float near = std::max(0.01f, c.distance * 0.02f), far = c.distance * 10.0f + 50.0f;
+  // The lens shift moves the image after the projection (x_ndc += shift_x, y_ndc += shift_y).
+  const glm::mat4 shift = glm::translate(glm::mat4(1.0f), glm::vec3(c.shift_x, c.shift_y, 0.0f));
   if (c.orthographic) {
     const float h = c.distance * std::tan(glm::radians(c.fov_degrees) / 2.0f);
-    return glm::ortho(-h * aspect, h * aspect, -h, h, -far, far);
+    return shift * glm::ortho(-h * aspect, h * aspect, -h, h, -far, far);
   }
-  return glm::perspective(glm::radians(c.fov_degrees), aspect, near, far);
+  return shift * glm::perspective(glm::radians(c.fov_degrees), aspect, near, far);
 }
 
 }  // namespace

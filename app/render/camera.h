@@ -16,6 +16,10 @@ struct Camera {
   float distance = 4.0f;        // metres from the target, > 0
   float fov_degrees = 40.0f;    // vertical field of view (perspective)
   bool orthographic = false;    // then the view is 2 * distance * tan(fov / 2) metres high
+  // Lens shift in normalised device units (-1..1 spans the image): the target appears at
+  // (shift_x, shift_y) instead of the centre, e.g. the centre of the part of the window that the
+  // Studio's panels leave free. A property of the window, not of the view: not in toJson.
+  float shift_x = 0, shift_y = 0;
 
   engine::Status validate() const;
   std::array<float, 3> eye() const;

@@ -522,10 +522,24 @@ void StudioApp::drawFrame(int width, int height) {
     in.history_markers = &edited;
   }
   in.bands_used = model_ ? (!s_.dlow ? 0 : s_.bands < 0 ? model_->info().dlow_bands : s_.bands) : 0;
+  // The subject centred in the part of the window the panels leave free: the lens shift, and
+  // framing to that part's aspect.
+  const bool panels = free_view_[2] > free_view_[0] && free_view_[3] > free_view_[1] && window_;
+  int win_w = width, win_h = height;
+  if (window_) glfwGetWindowSize(window_, &win_w, &win_h);
+  const float fw = panels ? (free_view_[2] - free_view_[0]) / float(std::max(1, win_w)) : 1.0f;
+  const float fh = panels ? (free_view_[3] - free_view_[1]) / float(std::max(1, win_h)) : 1.0f;
   if (want_frame_ && document_ && model_) {
-    s_.camera = autoFrameCamera(in);
+    SceneInputs framing = in;
+    framing.width = std::max(1, int(fw * float(width)));
+    framing.height = std::max(1, int(fh * float(height)));
+    s_.camera = autoFrameCamera(framing);
     want_frame_ = false;
   }
+  s_.camera.shift_x =
+      panels ? (free_view_[0] + free_view_[2]) / float(std::max(1, win_w)) - 1.0f : 0.0f;
+  s_.camera.shift_y =
+      panels ? 1.0f - (free_view_[1] + free_view_[3]) / float(std::max(1, win_h)) : 0.0f;
   SceneSummary summary;
   Scene scene = buildScene(in, &summary);
   if (follow_ && document_ && summary.hi[0] > summary.lo[0]) {

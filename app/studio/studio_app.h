@@ -4,6 +4,7 @@
 // blocks: models, clips and predictions go through the PredictionWorker.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <future>
@@ -118,6 +119,9 @@ class StudioApp {
 
   // Playback and view.
   double fps_measured_ = 0;
+  // The window area the panels leave free, pixels {x0, y0, x1, y1} (set by drawUi; the camera's
+  // lens shift centres the subject there).
+  std::array<float, 4> free_view_ = {0, 0, 0, 0};
   int frames_drawn_ = 0;
   bool hide_ui_ = false, show_help_ = false, show_log_ = true, show_controls_ = true;
   bool follow_ = false, want_frame_ = true, quit_ = false;

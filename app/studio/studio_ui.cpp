@@ -44,6 +44,7 @@ void toggleBox(const CommandRegistry& reg, const char* id) {
 
 void StudioApp::drawUi(int width, int height) {
   if (hide_ui_) {
+    free_view_ = {0.0f, 0.0f, float(width), float(height)};
     if (!hovered_marker_.empty()) ImGui::SetTooltip("%s", hovered_marker_.c_str());
     return;
   }
@@ -61,6 +62,8 @@ void StudioApp::drawUi(int width, int height) {
   }
   const float panel_w = 330.0f * io.FontGlobalScale;
   const float bottom_h = 118.0f * io.FontGlobalScale;
+  // The part of the window the panels leave to the bodies (F and the views centre there).
+  free_view_ = {0.0f, menu_h, float(width), float(height) - bottom_h};
 
   // Controls: prediction, view, edit, metrics.
   if (show_controls_) {
@@ -68,6 +71,8 @@ void StudioApp::drawUi(int width, int height) {
     ImGui::SetNextWindowSize(ImVec2(panel_w, float(height) - menu_h - bottom_h),
                              ImGuiCond_FirstUseEver);
     ImGui::Begin("Controls", &show_controls_);
+    if (ImGui::GetWindowPos().x < 0.25f * float(width))  // docked at the left edge
+      free_view_[0] = std::max(free_view_[0], ImGui::GetWindowPos().x + ImGui::GetWindowSize().x);
     if (ImGui::CollapsingHeader("Prediction", ImGuiTreeNodeFlags_DefaultOpen)) {
       if (document_) {
         ImGui::TextWrapped("%s", document_->summary.c_str());

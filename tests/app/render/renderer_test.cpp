@@ -133,5 +133,23 @@ TEST_F(RendererTest, ImageFilesRoundTripAndCompare) {
   EXPECT_FALSE(compareImages(img, small).ok());
 }
 
+// The lens shift: the target lands at (shift_x, shift_y) in normalised device coordinates, in
+// perspective and orthographic views, and is not saved with the camera.
+TEST(Camera, LensShiftMovesTheTargetOnScreen) {
+  for (bool ortho : {false, true}) {
+    Camera c;
+    c.orthographic = ortho;
+    c.shift_x = 0.3f, c.shift_y = -0.2f;
+    const auto vp = c.viewProjection(16.0f / 9.0f);
+    const auto& t = c.target;
+    const float x = vp[0] * t[0] + vp[4] * t[1] + vp[8] * t[2] + vp[12];
+    const float y = vp[1] * t[0] + vp[5] * t[1] + vp[9] * t[2] + vp[13];
+    const float w = vp[3] * t[0] + vp[7] * t[1] + vp[11] * t[2] + vp[15];
+    EXPECT_NEAR(x / w, 0.3f, 1e-5f) << ortho;
+    EXPECT_NEAR(y / w, -0.2f, 1e-5f) << ortho;
+    EXPECT_EQ(c.toJson().find("shift"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace mojo::app
