@@ -11,7 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 if [ "${1:-build}" = "test" ]; then
-  PACKAGES+=(clang-14 libclang-rt-14-dev clang-format python3-numpy chromium xvfb xauth libgl1-mesa-dri ffmpeg blender)
+  PACKAGES+=(clang-14 libclang-rt-14-dev clang-format python3-numpy chromium xvfb xauth libgl1-mesa-dri ffmpeg blender xdotool)
 fi
 missing=()
 for p in "${PACKAGES[@]}"; do

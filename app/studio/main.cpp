@@ -33,6 +33,7 @@ const char* kUsage =
     "  --timeout S           headless: give up waiting after S seconds [120]\n"
     "  --log FILE            write the log panel's lines to FILE at exit\n"
     "  --quit-after S        window: quit S seconds after launch (with --screenshot: write it)\n"
+    "  --frame-delay MS      window: sleep MS after every frame (a slow machine, for tests)\n"
     "  --settings FILE       the settings file to read and save\n"
     "  --no-save             do not save the settings at exit\n"
     "  --defaults            ignore the saved settings (start from the defaults)\n\n"
@@ -78,6 +79,13 @@ int studioMain(int argc, char** argv) {
     } else if (a == "--timeout") {
       next(&v);
       run.headless_timeout = std::atof(v.c_str());
+    } else if (a == "--frame-delay") {
+      next(&v);
+      run.frame_delay_ms = std::atoi(v.c_str());
+      if (run.frame_delay_ms < 0 || run.frame_delay_ms > 5000) {
+        std::fprintf(stderr, "mojo-studio: --frame-delay: expected 0 to 5000 ms\n");
+        return 2;
+      }
     } else if (a == "--quit-after") {
       next(&v);
       run.quit_after = std::atof(v.c_str());

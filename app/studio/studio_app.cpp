@@ -35,8 +35,16 @@ void* glfwLoader(const char* name) { return reinterpret_cast<void*>(glfwGetProcA
 // GLFW callbacks need a plain function; they forward to the app.
 struct StudioCallbacks {
   static void key(GLFWwindow* w, int key, int, int action, int mods) {
+    StudioApp* app = appOf(w);
+    // Dear ImGui 1.86 sees keys as a state per frame: a press and release between two frames
+    // (a quick tap at a low frame rate) would never reach it. Such a release is held one frame.
+    if (action == GLFW_PRESS) app->pressed_in_poll_.push_back(key);
+    if (action == GLFW_RELEASE &&
+        std::find(app->pressed_in_poll_.begin(), app->pressed_in_poll_.end(), key) !=
+            app->pressed_in_poll_.end())
+      app->held_release_.push_back(key);
     if (action == GLFW_PRESS || action == GLFW_REPEAT)
-      appOf(w)->onKey(key, mods & 7, action == GLFW_REPEAT);
+      app->onKey(key, mods & 7, action == GLFW_REPEAT);
   }
   static void drop(GLFWwindow* w, int count, const char** paths) {
     if (count > 0) appOf(w)->openClip(paths[0]);
@@ -686,7 +694,16 @@ int StudioApp::run() {
     if (fps_time >= 0.5) fps_measured_ = fps_frames / fps_time, fps_time = 0, fps_frames = 0;
     int w = s_.width, h = s_.height, fw = w, fh = h;
     if (window_) {
+      ImGuiIO& keys = ImGui::GetIO();
+      for (int k : release_now_)  // held one frame: released now, unless pressed again below
+        if (k >= 0 && k < IM_ARRAYSIZE(keys.KeysDown)) keys.KeysDown[k] = false;
+      release_now_.clear();
+      pressed_in_poll_.clear();
       glfwPollEvents();
+      for (int k : held_release_)
+        if (k >= 0 && k < IM_ARRAYSIZE(keys.KeysDown)) keys.KeysDown[k] = true;
+      release_now_.swap(held_release_);
+      held_release_.clear();
       if (glfwWindowShouldClose(window_)) quit_ = true;
       glfwGetWindowSize(window_, &w, &h);
       glfwGetFramebufferSize(window_, &fw, &fh);
@@ -709,6 +726,8 @@ int StudioApp::run() {
       drawFrame(fw, fh);
       imgui_renderer_->render(ImGui::GetDrawData());
       glfwSwapBuffers(window_);
+      if (o_.frame_delay_ms > 0)
+        std::this_thread::sleep_for(std::chrono::milliseconds(o_.frame_delay_ms));
       const double elapsed = std::chrono::duration<double>(now - headless_start).count();
       if (o_.quit_after > 0 && elapsed >= o_.quit_after) {
         if (!o_.screenshot.empty()) screenshot(o_.screenshot), screenshot_done = true;

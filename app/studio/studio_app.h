@@ -41,6 +41,9 @@ struct StudioRunOptions {
   // dialog: .glb/.gltf, .bvh (sample = solo or 1), .mp4, .png filmstrip); a failure exits 1.
   std::string export_path;
   bool export_face_z = false;
+  // window: sleep this long after every frame, milliseconds (a slow machine, for tests of input
+  // at low frame rates; 0 = none).
+  int frame_delay_ms = 0;
 };
 
 struct LogEntry {
@@ -135,6 +138,9 @@ class StudioApp {
   LogEntry toast_;
   int goto_frame_ = 0;
   double last_mouse_x_ = 0, last_mouse_y_ = 0;
+  // Keys pressed during this frame's event poll, releases held back one frame (a tap between two
+  // frames still reaches Dear ImGui), and those to release at the next frame.
+  std::vector<int> pressed_in_poll_, held_release_, release_now_;
   std::string hovered_marker_;
   std::vector<SphereInstance> last_spheres_;
   std::vector<std::string> sphere_labels_;

@@ -114,6 +114,32 @@ TEST(MojoStudioWindow, OpensAGlfwWindowUnderXvfbPredictsAndQuits) {
   EXPECT_TRUE(fs::exists(dir.file("w.png")));
 }
 
+// Quick key taps at about 2 fps (tests/programs/studio_keys.sh): Dear ImGui 1.86 reads keys
+// as a state per frame, so a press and release between two frames was lost (Return in the Go to
+// frame field: the frame stayed and the app never quit); the Studio holds such a release back
+// one frame.
+TEST(MojoStudioWindow, QuickKeyTapsAtLowFrameRatesAreNotLost) {
+  if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0 ||
+      std::system("command -v xdotool > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "xvfb-run or xdotool is not installed (Debian xvfb, xdotool)";
+  mojo::test::TempDir dir;
+  auto r = runCommand("timeout 120 xvfb-run -a -s '-screen 0 1280x800x24' bash " +
+                      std::string(MOJO_SOURCE_DIR) + "/tests/programs/studio_keys.sh " +
+                      std::string(MOJO_STUDIO_BINARY) + " " + dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("exit 0"), std::string::npos) << r.output;
+  auto settings = mojo::engine::readFile(dir.file("s.json"));
+  ASSERT_TRUE(settings.ok()) << r.output;
+  const auto j = nlohmann::json::parse(*settings);
+  EXPECT_EQ(j["frame"].get<double>(), 12.0) << *settings;
+  auto log = mojo::engine::readFile(dir.file("log.txt"));
+  ASSERT_TRUE(log.ok());
+  // Quit by Ctrl+Q after the keys, long before --quit-after 60.
+  const auto drew = log->find("drew ");
+  ASSERT_NE(drew, std::string::npos) << *log;
+  EXPECT_LT(std::atof(log->c_str() + log->find(" in ", drew) + 4), 40.0) << *log;
+}
+
 TEST(MojoStudioHeadless, InvalidOptionsExitWithAMessage) {
   auto r = studio("--headless --samples 99");
   EXPECT_EQ(r.exit_code, 2);
