@@ -218,6 +218,29 @@ int runEvalCommand(const std::vector<std::string>& args) {
     info.representation = info.layout = layout;
     info.dims = 3 * static_cast<int>(d->layouts[li].markers.size());
   }
+  // Every model run against the dataset: window lengths, frame rate and the layout's markers
+  // (a smaller layout would be read past its end).
+  for (std::size_t ri = 0; ri < cfg["runs"].size(); ++ri) {
+    const model::ModelInfo& info = infos[ri];
+    if (info.kind == "baseline") continue;
+    const std::string& ds = cfg["dataset"].get<std::string>();
+    if (info.past_frames != d->past_frames || info.future_frames != d->future_frames)
+      return fail(ds + ": windows of " + std::to_string(d->past_frames) + " + " +
+                      std::to_string(d->future_frames) + " frames; " + info.path + " needs " +
+                      std::to_string(info.past_frames) + " + " + std::to_string(info.future_frames),
+                  1);
+    if (std::abs(info.fps - d->fps) > 1e-6)
+      return fail(ds + ": " + std::to_string(d->fps) + " fps; " + info.path + " was trained at " +
+                      std::to_string(info.fps),
+                  1);
+    if (info.representation.rfind("joints", 0) == 0) continue;
+    const int li = d->layoutIndex(info.layout);
+    if (li >= 0 && 3 * static_cast<int>(d->layouts[li].markers.size()) != info.dims)
+      return fail(ds + ": its " + info.layout + " layout has " +
+                      std::to_string(d->layouts[li].markers.size()) + " markers; " + info.path +
+                      " reads " + std::to_string(info.dims / 3),
+                  1);
+  }
   if (cl.has("check")) {
     std::printf("%s: %zu runs, %zu claims, %zu windows of %s: ok\n", cl.positional()[0].c_str(),
                 cfg["runs"].size(), cfg.contains("claims") ? cfg["claims"].size() : 0, ws.size(),

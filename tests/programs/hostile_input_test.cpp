@@ -76,6 +76,30 @@ TEST(HostileInput, CompressionBombsFailFast) {
   EXPECT_FALSE(fs::exists(dir.file("x.glb")));
 }
 
+// A valid dataset whose windows are not the model's (5 + 10 frames): predict, sample and eval
+// refuse it before reading a window (it was read past its end).
+TEST(HostileInput, DatasetsWithOtherWindowsThanTheModelsAreRefused) {
+  mojo::test::TempDir dir;
+  Result r = mojo::test::run("prepare " + kDemo + " --past 5 --future 10 --model " +
+                             std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz --out " +
+                             dir.file("short.npz"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string model = std::string(MOJO_SOURCE_DIR) + "/assets/models/dlow_cmu41.pt";
+  mojo::test::writeFile(dir.file("e.json"), "{\"dataset\": \"" + dir.file("short.npz") +
+                                                "\", \"split\": \"train\", \"runs\": "
+                                                "[{\"name\": \"a\", \"model\": \"" +
+                                                model + "\"}]}");
+  for (const std::string cmd :
+       {"predict --dataset " + dir.file("short.npz") + " --out " + dir.file("p.npz"),
+        "sample " + model + " --dataset " + dir.file("short.npz") + " --out " + dir.file("s.npz"),
+        "eval " + dir.file("e.json") + " --out " + dir.file("rep")}) {
+    r = mojo::test::run(cmd);
+    EXPECT_EQ(r.exit_code, 1) << cmd << "\n" << r.output;
+    EXPECT_NE(r.output.find("5 + 10"), std::string::npos) << cmd << "\n" << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir.file("p.npz")));
+}
+
 // A symlink planted at an old-style temporary name, and stale temporaries of a killed writer:
 // a write follows no link and cleans up what is stale.
 TEST(HostileInput, PlantedLinksAreNotFollowed) {
