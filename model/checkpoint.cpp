@@ -9,6 +9,18 @@
 
 namespace mojo::model {
 
+namespace {
+
+// A LibTorch exception as one line: without the C++ backtrace c10::Error carries.
+std::string oneLine(const std::exception& e) {
+  const auto* c10 = dynamic_cast<const c10::Error*>(&e);
+  std::string m = c10 ? c10->what_without_backtrace() : e.what();
+  m = m.substr(0, m.find('\n'));
+  return m.size() > 200 ? m.substr(0, 197) + "..." : m;
+}
+
+}  // namespace
+
 using engine::Error;
 
 engine::Status saveModelFile(
@@ -35,7 +47,7 @@ engine::Status saveModelFile(
     archive.save_to(tmp->path());
     MOJO_RETURN_IF_ERROR(tmp->commit());
   } catch (const std::exception& e) {
-    return Error(path + ": cannot write the model file: " + e.what());
+    return Error(path + ": cannot write the model file: " + oneLine(e));
   }
   auto json_path = std::filesystem::path(path).replace_extension(".json").string();
   auto pretty = nlohmann::json::parse(meta_json, nullptr, false);
@@ -55,8 +67,7 @@ engine::Expected<std::string> readModelMeta(const std::string& path) {
       return Error(path + ": not a MOJO model file (no metadata)");
     return meta.toStringRef();
   } catch (const std::exception& e) {
-    return Error(path +
-                 ": not a readable MOJO model file: " + std::string(e.what()).substr(0, 200));
+    return Error(path + ": not a readable MOJO model file: " + oneLine(e));
   }
 }
 
@@ -93,8 +104,7 @@ engine::Status loadModelWeights(const std::string& path, const std::string& name
       if (archive.try_read("optimizer", o)) optimizer->load(o);
     }
   } catch (const std::exception& e) {
-    return Error(path +
-                 ": the weights do not fit the model: " + std::string(e.what()).substr(0, 300));
+    return Error(path + ": the weights do not fit the model: " + oneLine(e));
   }
   return engine::Status::Ok();
 }

@@ -48,6 +48,7 @@ TEST(HostileInput, EveryCaseOfTheCorpusIsRefusedCleanly) {
     EXPECT_EQ(r.exit_code, c["exit"].get<int>()) << what << "\n" << r.output;
     EXPECT_NE(r.output.find(c["contains"].get<std::string>()), std::string::npos) << what << "\n"
                                                                                   << r.output;
+    EXPECT_EQ(r.output.find("frame #"), std::string::npos) << what << ": a backtrace\n" << r.output;
     if (!file.empty() && c.value("names_file", true))
       EXPECT_NE(r.output.find(c["file"].get<std::string>()), std::string::npos)
           << what << " does not name the file:\n"
