@@ -30,13 +30,36 @@ void BM_TrainStep(benchmark::State& state) {
 }
 BENCHMARK(BM_TrainStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// K = 50 futures of one history as model/sampler.cpp computes them: the history encoded once,
+// the latents' input terms precomputed, the recurrence on the Eigen kernel (decoder_kernel.h).
 void BM_Sample50(benchmark::State& state) {
   torch::set_num_threads(static_cast<int>(state.range(0)));
   torch::manual_seed(0);
   Cvae m(*CvaeOptions::preset("mojo", 123));
   m->eval();
   torch::NoGradGuard g;
-  // As model/sampler.cpp does it: the history encoded once, the fast inference decoder.
+  const DecoderKernel kernel(m->kernelWeights());  // built once, when a model is loaded
+  auto x1 = 0.3 * torch::randn({15, 1, 123});
+  std::vector<float> y(45 * 50 * 123);
+  for (auto _ : state) {
+    auto h = m->encodePast(x1).expand({50, -1}).contiguous();
+    auto z = torch::randn({45, 50, 16});
+    auto batch = m->startKernel(kernel, h, z);
+    auto y0 = x1[14].expand({50, 123}).contiguous();
+    batch.run(y0.data_ptr<float>(), y.data());
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetLabel(DecoderKernel::instructionSet());
+}
+BENCHMARK(BM_Sample50)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same on LibTorch alone (CvaeImpl::decodeFast; what sampling used before the kernel).
+void BM_Sample50LibTorch(benchmark::State& state) {
+  torch::set_num_threads(static_cast<int>(state.range(0)));
+  torch::manual_seed(0);
+  Cvae m(*CvaeOptions::preset("mojo", 123));
+  m->eval();
+  torch::NoGradGuard g;
   auto x1 = 0.3 * torch::randn({15, 1, 123});
   for (auto _ : state) {
     auto h = m->encodePast(x1).expand({50, -1}).contiguous();
@@ -46,7 +69,7 @@ void BM_Sample50(benchmark::State& state) {
     benchmark::DoNotOptimize(y.data_ptr<float>());
   }
 }
-BENCHMARK(BM_Sample50)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Sample50LibTorch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One DLow step (the CVAE frozen): batch state.range(0) histories, K = 50 samples each, L = 9.
 void BM_DlowStep(benchmark::State& state) {

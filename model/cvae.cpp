@@ -117,6 +117,57 @@ torch::Tensor CvaeImpl::fastStep(FastDecoder* d, int64_t i, const torch::Tensor&
   return options_.residual ? y_prev + delta : delta;
 }
 
+namespace {
+
+std::vector<float> toVector(const torch::Tensor& t) {
+  const auto c = t.detach().to(torch::kFloat32).contiguous();
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+DecoderKernelWeights::Layer kernelLayer(const torch::nn::LinearImpl& linear, bool tanh) {
+  DecoderKernelWeights::Layer l;
+  l.in = static_cast<int>(linear.weight.size(1));
+  l.out = static_cast<int>(linear.weight.size(0));
+  l.w = toVector(linear.weight.t());
+  l.b = toVector(linear.bias);
+  l.tanh = tanh;
+  return l;
+}
+
+}  // namespace
+
+DecoderKernelWeights CvaeImpl::kernelWeights() {
+  torch::NoGradGuard no_grad;
+  const int64_t H = options_.hidden, L = options_.latent_dims;
+  DecoderKernelWeights w;
+  w.hidden = static_cast<int>(H);
+  w.latent_dims = static_cast<int>(L);
+  w.dims = options_.input_dims;
+  w.w_hh = toVector(cell_->weight_hh.t());
+  w.b_hh = toVector(cell_->bias_hh);
+  w.w_h = toVector(cell_->weight_ih.slice(1, 0, H).t());
+  w.w_z = toVector(cell_->weight_ih.slice(1, H, H + L).t());
+  w.w_y = toVector(cell_->weight_ih.slice(1, H + L).t());
+  w.b_ih = toVector(cell_->bias_ih);
+  for (auto& m : *decoder_mlp_) {
+    if (auto* linear = m.ptr()->as<torch::nn::Linear>())
+      w.head.push_back(kernelLayer(*linear, true));
+  }
+  w.head.push_back(kernelLayer(*out_, false));
+  w.residual = options_.residual;
+  return w;
+}
+
+DecoderKernel::Batch CvaeImpl::startKernel(const DecoderKernel& kernel, const torch::Tensor& h_x,
+                                           const torch::Tensor& z) {
+  torch::NoGradGuard no_grad;
+  const auto h = h_x.contiguous();
+  const auto latents = latentsPerFrame(z).contiguous();  // [F, K, L]
+  const auto state = initialState(h).contiguous();       // [K, H]
+  return kernel.start(static_cast<int>(h.size(0)), static_cast<int>(latents.size(0)),
+                      h.data_ptr<float>(), latents.data_ptr<float>(), state.data_ptr<float>());
+}
+
 torch::Tensor CvaeImpl::decodeFast(const torch::Tensor& x, const torch::Tensor& h_x,
                                    const torch::Tensor& z) {
   torch::NoGradGuard no_grad;

@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include "model/cvae_options.h"
+#include "model/decoder_kernel.h"
 
 namespace mojo::model {
 
@@ -47,6 +48,12 @@ class CvaeImpl : public torch::nn::Module {
   };
   FastDecoder startFastDecode(const torch::Tensor& h_x, const torch::Tensor& z);
   torch::Tensor fastStep(FastDecoder* d, int64_t i, const torch::Tensor& y_prev);
+  // The decoder's weights for DecoderKernel (a copy, for inference; decoder_kernel.h).
+  DecoderKernelWeights kernelWeights();
+  // A kernel batch for the K samples of h_x [K, H] and latents z [S, K, L]: the same numbers
+  // as startFastDecode, the recurrence on Eigen (the kernel must come from kernelWeights()).
+  DecoderKernel::Batch startKernel(const DecoderKernel& kernel, const torch::Tensor& h_x,
+                                   const torch::Tensor& z);
   // One decoder step (for projection between steps): state [B, H] in/out; returns y_i [B, D].
   torch::Tensor decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
                            const torch::Tensor& y_prev, torch::Tensor* state);

@@ -24,6 +24,11 @@ engine::Expected<LoadedModel> loadTrainedModel(const std::string& path) {
     lm.dlow->eval();
   }
   lm.cvae->eval();
+  try {
+    lm.kernel = std::make_shared<const DecoderKernel>(lm.cvae->kernelWeights());
+  } catch (const std::exception& e) {
+    return Error(path + ": " + e.what());
+  }
   return lm;
 }
 

@@ -4,6 +4,8 @@
 
 #include <torch/torch.h>
 
+#include <memory>
+
 #include "model/cvae.h"
 #include "model/dlow.h"
 #include "model/sampler.h"
@@ -14,6 +16,8 @@ struct LoadedModel {
   ModelInfo info;
   Cvae cvae{nullptr};
   Dlow dlow{nullptr};
+  // The CVAE decoder's recurrence on Eigen (shared: immutable, used by concurrent batches).
+  std::shared_ptr<const DecoderKernel> kernel;
 };
 
 engine::Expected<LoadedModel> loadTrainedModel(const std::string& path);

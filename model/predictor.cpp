@@ -244,8 +244,9 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
   so.samples = K, so.bands = o.bands, so.dlow = o.dlow;
   const auto z = drawLatents(impl_->model, x1, so, gen);
   const auto h = cvae->encodePast(x1).expand({K, -1}).contiguous();
-  auto decoder = cvae->startFastDecode(h, z);
-  torch::Tensor y_prev = x1[P - 1].expand({K, D}).contiguous();
+  auto decoder = cvae->startKernel(*impl_->model.kernel, h, z);  // the Eigen recurrence
+  std::vector<float> y_prev(static_cast<std::size_t>(K) * D), y(y_prev.size());  // [K, D]
+  for (int k = 0; k < K; ++k) std::copy_n(history.data() + (P - 1) * D, D, y_prev.data() + k * D);
   const std::size_t frame_values = static_cast<std::size_t>(M) * 3;
   result->marker_positions.assign(static_cast<std::size_t>(K) * F * frame_values, 0.f);
   result->sample_errors.assign(K, "");
@@ -264,10 +265,10 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
   for (int i = 0; i < F; ++i) {
     if (cancel && cancel->load()) return Error("predict: cancelled");
     auto s0 = clock::now();
-    torch::Tensor y = cvae->fastStep(&decoder, i, y_prev).contiguous();  // [K, D]
+    decoder.step(i, y_prev.data(), y.data());
     auto s1 = clock::now();
     network += std::chrono::duration<double>(s1 - s0).count();
-    const float* yv = y.data_ptr<float>();
+    const float* yv = y.data();
     auto out = [&](std::vector<float>& v, int k) {
       return v.data() + (static_cast<std::size_t>(k) * F + i) * frame_values;
     };
@@ -276,8 +277,8 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
         std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
       y_prev = y;
     } else {
-      torch::Tensor fed = y.clone();
-      float* fv = fed.data_ptr<float>();
+      std::vector<float> fed = y;  // what the next step sees: the fitted body's markers
+      float* fv = fed.data();
       pool.parallelFor(K, [&](std::size_t kk) {
         const int k = static_cast<int>(kk);
         std::copy(yv + k * D, yv + (k + 1) * D, out(result->raw_markers, k));

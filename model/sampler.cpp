@@ -75,13 +75,19 @@ engine::Expected<SampleSet> Sampler::sample(const std::vector<float>& history,
   // The history is the same for all K samples: encode it once.
   const auto h1 = cvae->encodePast(x1);
   const auto h = h1.expand({K, -1}).contiguous();
-  const auto x = x1.expand({P, K, D}).contiguous();
   const torch::Tensor z = drawLatents(*impl_, x1, o, gen);
-  const auto y = cvae->decodeFast(x, h, z);  // [F, K, D]
+  // The recurrence on the Eigen kernel (the same numbers as cvae->decodeFast).
+  auto batch = cvae->startKernel(*impl_->kernel, h, z);
+  const auto y0 = x1[P - 1].expand({K, D}).contiguous();
+  std::vector<float> y(static_cast<std::size_t>(F) * K * D);  // [F, K, D]
+  batch.run(y0.data_ptr<float>(), y.data());
   SampleSet out;
   out.samples = K, out.frames = F, out.dims = D;
-  auto t = y.permute({1, 0, 2}).contiguous();
-  out.futures.assign(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+  out.futures.resize(y.size());  // [K, F, D]
+  for (int i = 0; i < F; ++i)
+    for (int k = 0; k < K; ++k)
+      std::copy_n(y.data() + (static_cast<std::size_t>(i) * K + k) * D, D,
+                  out.futures.data() + (static_cast<std::size_t>(k) * F + i) * D);
   return out;
 }
 

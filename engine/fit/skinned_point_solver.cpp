@@ -242,6 +242,7 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
     if (max_iterations == 0 || (stage > 0 && joints_in_stage == 0)) continue;
     Eigen::MatrixXd jtj(n, n), damped(n, n);
     Eigen::VectorXd jtr(n), step(n), candidate(N);
+    Eigen::LLT<Eigen::MatrixXd> llt(n);
     double lambda = 1e-4;
     jtj.setZero();
     jtr.setZero();
@@ -251,7 +252,14 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
       ++result.iterations;
       damped = jtj;
       for (int d = 0; d < n; ++d) damped(d, d) += lambda * std::max(jtj(d, d), 1e-9);
-      step = damped.ldlt().solve(-jtr);
+      // The damped normal matrix is symmetric positive definite (J^T J + priors + lambda diag):
+      // Cholesky, several times faster than a pivoting LDL^T at these sizes (n <= ~100).
+      llt.compute(damped);
+      if (llt.info() == Eigen::Success) {
+        step = llt.solve(-jtr);
+      } else {
+        step = damped.ldlt().solve(-jtr);
+      }
       candidate = x;
       for (int k = 0; k < N; ++k) {
         if (index[k] >= 0) candidate[k] += step[index[k]];
