@@ -129,6 +129,39 @@ class PointCost {
   std::vector<Weight> weights_;
 };
 
+// The minimum of one joint's prior alone (a convex piecewise quadratic: the Gaussian term plus
+// the limit penalty), by Newton steps on the active limits from theta; returns its cost there.
+// With no precision and no violated limit every theta is a minimum and theta is kept.
+double decoupledPriorMinimum(const JointPriorTerm& t, Eigen::Vector3d* theta) {
+  auto costAt = [&](const Eigen::Vector3d& th, Eigen::Vector3d* g, Eigen::Matrix3d* h) {
+    const Eigen::Vector3d e = th - t.mean;
+    double c = e.dot(t.precision * e);
+    if (g) *g = t.precision * e, *h = t.precision;
+    for (int k = 0; k < 3 && t.limit_weight > 0; ++k) {
+      const double over = th[k] > t.upper[k]   ? th[k] - t.upper[k]
+                          : th[k] < t.lower[k] ? th[k] - t.lower[k]
+                                               : 0.0;
+      if (over == 0) continue;
+      c += t.limit_weight * over * over;
+      if (g) (*g)[k] += t.limit_weight * over, (*h)(k, k) += t.limit_weight;
+    }
+    return c;
+  };
+  Eigen::Vector3d g;
+  Eigen::Matrix3d h;
+  double c = costAt(*theta, &g, &h);
+  for (int it = 0; it < 20 && g.squaredNorm() > 1e-30; ++it) {
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(h);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 1e-300).all()) break;
+    const Eigen::Vector3d next = *theta - ldlt.solve(g);
+    const double cn = costAt(next, nullptr, nullptr);
+    if (!(cn < c)) break;
+    *theta = next;
+    c = costAt(*theta, &g, &h);
+  }
+  return c;
+}
+
 }  // namespace
 
 Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& problem,
@@ -182,15 +215,15 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
         const int idx = (*index)[3 + 3 * chain[q]];
         if (idx >= 0) cols[count] = idx, jb[count++] = jac[1 + q];
       }
+      // Only the lower triangle of J^T J is accumulated (the Cholesky reads no other); the
+      // columns ascend along the chain (parents first), so block (b, a) with b > a is below.
       const Eigen::Vector3d rv(r[0], r[1], r[2]);
       for (int a = 0; a < count; ++a) {
         Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> ja(jb[a]);
         jtr->segment<3>(cols[a]) += ja.transpose() * rv;
         for (int b = a; b < count; ++b) {
           Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> jbm(jb[b]);
-          const Eigen::Matrix3d blk = ja.transpose() * jbm;
-          jtj->block<3, 3>(cols[a], cols[b]) += blk;
-          if (b != a) jtj->block<3, 3>(cols[b], cols[a]) += blk.transpose();
+          jtj->block<3, 3>(cols[b], cols[a]).noalias() += jbm.transpose() * ja;
         }
       }
     }
@@ -224,6 +257,13 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
     return c;
   };
 
+  // Joints no point depends on (e.g. fingers without markers) are decoupled: only their prior
+  // sees them, so each is solved on its own (decoupledPriorMinimum) instead of widening every
+  // normal matrix of the LM by three columns.
+  std::vector<bool> touched(J, false);
+  for (const PointCost& pc : costs) {
+    for (int j : pc.chain()) touched[j] = true;
+  }
   SkinnedPointResult result;
   bool converged = true;
   double current = 0;
@@ -234,7 +274,7 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
     for (int k = 0; k < 3; ++k) index[k] = n++;
     int joints_in_stage = 0;
     for (int j = 0; j < J; ++j) {
-      if (problem.stage_of[j] <= stage) {
+      if (problem.stage_of[j] <= stage && touched[j]) {
         for (int k = 0; k < 3; ++k) index[3 + 3 * j + k] = n++;
         if (problem.stage_of[j] == stage) ++joints_in_stage;
       }
@@ -253,7 +293,7 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
       damped = jtj;
       for (int d = 0; d < n; ++d) damped(d, d) += lambda * std::max(jtj(d, d), 1e-9);
       // The damped normal matrix is symmetric positive definite (J^T J + priors + lambda diag):
-      // Cholesky, several times faster than a pivoting LDL^T at these sizes (n <= ~100).
+      // Cholesky (a pivoting LDL^T only if rounding made it indefinite).
       llt.compute(damped);
       if (llt.info() == Eigen::Success) {
         step = llt.solve(-jtr);
@@ -285,6 +325,13 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
         }
       }
     }
+  }
+  for (int j = 1; j < J; ++j) {
+    const int stage = problem.stage_of[j];
+    if (touched[j] || stage > 2 || problem.stage_iterations[stage] == 0) continue;
+    Eigen::Vector3d th = x.segment<3>(3 + 3 * j);
+    current += decoupledPriorMinimum(problem.priors[j], &th);
+    x.segment<3>(3 + 3 * j) = th;
   }
   if (!x.allFinite()) return Error("skinned point fit: the solution is not finite");
   result.converged = converged;
