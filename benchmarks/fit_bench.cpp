@@ -119,8 +119,9 @@ BENCHMARK(BM_ProjectionFitBatch)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The same fit on a 10,475-vertex, 55-joint model of SMPL-X's size: with pose correctives (Ceres
-// and automatic differentiation, the SMPL-X path) and without (the analytic path).
+// The same fit on a 10,475-vertex, 55-joint model of SMPL-X's size, without and with its 486
+// pose-corrective directions: Args({correctives, ceres}): the analytic path (ceres = 0) or Ceres
+// with automatic differentiation (ceres = 1, the SMPL-X path before issue 17).
 void BM_ProjectionFitSmplxSized(benchmark::State& state) {
   const bool correctives = state.range(0) != 0;
   static const BodyModel with =
@@ -138,14 +139,22 @@ void BM_ProjectionFitSmplxSized(benchmark::State& state) {
   BodyPose init = truth;
   for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
   double rmse = 0;
+  int iterations = 0;
+  MarkerFitOptions options;
+  options.analytic_jacobian = state.range(1) == 0;
   for (auto _ : state) {
-    auto fit = fitMarkers(m, layout, markers, init);
-    rmse = fit->rmse;
+    auto fit = fitMarkers(m, layout, markers, init, options);
+    rmse = fit->rmse, iterations = fit->iterations;
     benchmark::DoNotOptimize(fit->pose.axis_angles.data());
   }
   state.counters["rmse_mm"] = benchmark::Counter(rmse * 1e3);
+  state.counters["iterations"] = benchmark::Counter(iterations);
 }
-BENCHMARK(BM_ProjectionFitSmplxSized)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProjectionFitSmplxSized)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -131,6 +131,11 @@ Expected<MarkerFitResult> fitMarkersAnalytic(const BodyModel& model, const Marke
     p.rest = rest_points.vertices[i];
     p.weights = model.vertexWeights(layout.vertex_ids[i]);
     p.target = targets[i];
+    if (model.hasPoseCorrectives()) {  // the vertex's rows of posedirs [3, 9 (J - 1)]
+      const std::size_t row = static_cast<std::size_t>(layout.vertex_ids[i]) * 3 * 9 * (J - 1);
+      const auto& pd = model.arrays().posedirs;
+      p.corrective.assign(pd.begin() + row, pd.begin() + row + 27 * (J - 1));
+    }
     problem.points.push_back(std::move(p));
   }
   problem.stage_of.assign(J, 3);  // joints not fitted (e.g. SMPL-X jaw, eyes) stay fixed
@@ -212,7 +217,7 @@ Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout&
   if (model.numJoints() < 22) return Error("fit: the body model needs the 22 SMPL body joints");
 
   const std::vector<int> hands = handJoints(model);
-  if (options.analytic_jacobian && !model.hasPoseCorrectives()) {
+  if (options.analytic_jacobian) {
     MOJO_ASSIGN_OR_RETURN(MarkerFitResult fast,
                           fitMarkersAnalytic(model, layout, targets, init, options, hands));
     MOJO_RETURN_IF_ERROR(measureMarkerErrors(model, layout, targets, &fast));

@@ -27,8 +27,8 @@ struct MarkerFitOptions {
   double joint_limit_weight = 0.1;
   int stage_iterations[3] = {20, 40, 20};  // LM iterations per stage; 0 skips a stage
   double function_tolerance = 1e-8;
-  // Analytic Jacobians for models without pose correctives (the built-in body); automatic
-  // differentiation (Ceres Jets) otherwise or when false.
+  // Analytic Jacobians (skinned_point_solver.h; pose correctives included); false: Ceres with
+  // automatic differentiation (the reference the analytic path is tested against).
   bool analytic_jacobian = true;
   Status validate() const;
 };

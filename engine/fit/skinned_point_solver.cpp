@@ -32,11 +32,16 @@ Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& theta) {
 struct Kinematics {
   std::vector<Eigen::Matrix3d> world, turn;
   std::vector<Eigen::Vector3d> centre;
+  // With correctives: the pose feature vec(R_j - I) of joints 1.. [9 (J - 1)] (row-major R, as
+  // posedirs) and, with derivatives, d feature_j / d theta_j [9 x 3] per joint (index j - 1).
+  Eigen::VectorXd feature;
+  std::vector<Eigen::Matrix<double, 9, 3>> dfeature;
 
   void compute(const std::vector<int>& parents, const std::vector<Eigen::Vector3d>& joints,
-               const double* x, bool derivatives) {
+               const double* x, bool derivatives, bool correctives) {
     const std::size_t J = parents.size();
     world.resize(J), centre.resize(J), turn.resize(J);
+    if (correctives) feature.resize(9 * (J - 1)), dfeature.resize(J - 1);
     for (std::size_t j = 0; j < J; ++j) {
       double r[9];
       const double* th = x + 3 + 3 * j;
@@ -51,9 +56,20 @@ struct Kinematics {
         world[j] = world[p] * local;
         centre[j] = centre[p] + world[p] * (joints[j] - joints[p]);
       }
+      Eigen::Matrix3d jr;
       if (derivatives) {
-        turn[j] = (p < 0 ? Eigen::Matrix3d::Identity() : world[p]) * local *
-                  rightJacobian(Eigen::Vector3d(th[0], th[1], th[2]));
+        jr = rightJacobian(Eigen::Vector3d(th[0], th[1], th[2]));
+        turn[j] = (p < 0 ? Eigen::Matrix3d::Identity() : world[p]) * local * jr;
+      }
+      if (correctives && j > 0) {
+        for (int k = 0; k < 9; ++k) feature[9 * (j - 1) + k] = r[k] - (k % 4 == 0 ? 1.0 : 0.0);
+        if (derivatives) {
+          // R(theta + d) ~= R exp([Jr d]x): dR / dd_c = R [Jr e_c]x.
+          for (int c = 0; c < 3; ++c) {
+            const Eigen::Matrix3d d = local * skew(jr.col(c));
+            for (int k = 0; k < 9; ++k) dfeature[j - 1](k, c) = d(k / 3, k % 3);
+          }
+        }
       }
     }
   }
@@ -72,8 +88,19 @@ class PointCost {
     for (const auto& [j, w] : p.weights) {
       for (int a = j; a >= 0; a = parents[a]) on_chain[a] = true;
     }
+    // Joints whose correctives move the point join its columns (all of them, so the normal
+    // matrix is exact: leaving their cross terms out slowed the convergence fourfold).
+    std::vector<bool> moves = on_chain;
+    const int P = static_cast<int>(p.corrective.size() / 3);
+    if (P > 0) {
+      corrective_ = Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>(
+          p.corrective.data(), 3, P);
+      for (int j = 1; j <= P / 9; ++j) {
+        if (corrective_.middleCols(9 * (j - 1), 9).cwiseAbs().maxCoeff() != 0) moves[j] = true;
+      }
+    }
     for (std::size_t j = 0; j < parents.size(); ++j) {
-      if (on_chain[j]) chain_.push_back(static_cast<int>(j));  // parents before children
+      if (moves[j]) chain_.push_back(static_cast<int>(j));  // parents before children
     }
     MOJO_CHECK(chain_.size() <= kMaxChain && p.weights.size() <= kMaxWeights);
     for (const auto& [j, w] : p.weights) {
@@ -91,14 +118,20 @@ class PointCost {
     }
   }
   const std::vector<int>& chain() const { return chain_; }
+  bool hasCorrectives() const { return corrective_.cols() > 0; }
 
-  // jac: 1 + chain blocks of 3x3 row-major.
-  void evaluate(const Kinematics& k, const double* x, double* residual, double (*jac)[9]) const {
+  // jac: 1 + chain blocks of 3x3 row-major (the chain: the skinning joints' ancestors and the
+  // joints whose correctives move the point).
+  // index: the full parameter -> active column map; blocks of inactive joints are not computed.
+  void evaluate(const Kinematics& k, const double* x, double* residual, double (*jac)[9],
+                const std::vector<int>* index) const {
     Eigen::Vector3d y[kMaxWeights];
     Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d corr =
+        hasCorrectives() ? Eigen::Vector3d(corrective_ * k.feature) : Eigen::Vector3d::Zero();
     for (std::size_t q = 0; q < weights_.size(); ++q) {
       const int j = weights_[q].joint;
-      y[q] = k.world[j] * weights_[q].offset + k.centre[j];
+      y[q] = k.world[j] * (weights_[q].offset + corr) + k.centre[j];
       v += weights_[q].weight * y[q];
     }
     const Eigen::Vector3d r = scale_ * (v + Eigen::Vector3d(x[0], x[1], x[2]) - target_);
@@ -107,12 +140,25 @@ class PointCost {
     for (int i = 0; i < 9; ++i) jac[0][i] = (i % 4 == 0) ? scale_ : 0.0;
     for (std::size_t c = 0; c < chain_.size(); ++c) {
       const int j = chain_[c];
+      if ((*index)[3 + 3 * j] < 0) continue;
       Eigen::Vector3d d = Eigen::Vector3d::Zero();
       for (std::size_t q = 0; q < weights_.size(); ++q) {
         if (weights_[q].above & (1ull << c)) d += weights_[q].weight * (y[q] - k.centre[j]);
       }
       Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> out(jac[1 + c]);
       out = -scale_ * skew(d) * k.turn[j];
+    }
+    if (!hasCorrectives()) return;
+    // The corrective offset moves the point by A corr, A = sum_q w_q Rw_q; joint j's change
+    // moves it by A C_j dfeature_j d (C_j: the corrective's 9 columns of joint j).
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+    for (const Weight& q : weights_) a += q.weight * k.world[q.joint];
+    const Eigen::Matrix3d sa = scale_ * a;
+    for (std::size_t c = 0; c < chain_.size(); ++c) {
+      const int j = chain_[c];
+      if (j == 0 || (*index)[3 + 3 * j] < 0) continue;  // the root's rotation has no corrective
+      const Eigen::Matrix3d cd = corrective_.middleCols<9>(9 * (j - 1)) * k.dfeature[j - 1];
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(jac[1 + c]) += sa * cd;
     }
   }
 
@@ -127,6 +173,7 @@ class PointCost {
   double scale_;
   std::vector<int> chain_;
   std::vector<Weight> weights_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> corrective_;  // [3, 9 (J - 1)]
 };
 
 // The minimum of one joint's prior alone (a convex piecewise quadratic: the Gaussian term plus
@@ -184,6 +231,12 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
     for (const auto& [j, w] : p.weights) {
       if (j < 0 || j >= J) return Error("skinned point fit: a skinning weight names no joint");
     }
+    if (!p.corrective.empty() && J > kMaxChain)
+      return Error("skinned point fit: pose correctives are supported up to " +
+                   std::to_string(kMaxChain) + " joints (the model has " + std::to_string(J) + ")");
+    if (!p.corrective.empty() && p.corrective.size() != static_cast<std::size_t>(27 * (J - 1)))
+      return Error("skinned point fit: a point's correctives must be [3, 9 (J - 1)] = " +
+                   std::to_string(27 * (J - 1)) + " values");
   }
   std::vector<PointCost> costs;
   costs.reserve(problem.points.size());
@@ -196,15 +249,17 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
   x.head<3>() = translation;
   for (int k = 0; k < 3 * J; ++k) x[3 + k] = axis_angles[k];
   double jac[1 + kMaxChain][9];
+  bool correctives = false;
+  for (const PointCost& pc : costs) correctives = correctives || pc.hasCorrectives();
 
   auto cost = [&](const Eigen::VectorXd& v, Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr,
                   const std::vector<int>* index) {
     double c = 0;
-    kin.compute(parents, problem.rest_joints, v.data(), jtj != nullptr);
+    kin.compute(parents, problem.rest_joints, v.data(), jtj != nullptr, correctives);
     for (const PointCost& pc : costs) {
       const auto& chain = pc.chain();
       double r[3];
-      pc.evaluate(kin, v.data(), r, jtj ? jac : nullptr);
+      pc.evaluate(kin, v.data(), r, jtj ? jac : nullptr, index);
       c += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
       if (!jtj) continue;
       // Active columns of this point: translation (always active) and its chain joints.

@@ -1,9 +1,11 @@
-// Levenberg-Marquardt over the pose of a body model without pose correctives (the built-in body):
-// residuals are points carried by linear blend skinning (surface markers, or joints as points
-// skinned to their own joint) with analytic Jacobians, plus per-joint Gaussian priors and soft
-// joint-angle limits. The normal equations are accumulated block by block (each point touches
-// only its kinematic chain) and solved densely over the active parameters, with no allocation per
-// iteration. Shape is fixed. Shared by marker fitting (projection) and per-frame retargeting.
+// Levenberg-Marquardt over the pose of a body model: residuals are points carried by linear blend
+// skinning (surface markers, or joints as points skinned to their own joint), optionally with
+// pose-corrective offsets (SMPL family), with analytic Jacobians, plus per-joint Gaussian priors
+// and soft joint-angle limits. With correctives every joint whose correctives move a point is
+// one of its columns (exact Jacobian: the same optimum as Ceres' automatic differentiation). The
+// normal equations are accumulated block by block (each point touches only its kinematic chain) and
+// solved densely over the active parameters, with no allocation per iteration. Shape is fixed.
+// Shared by marker fitting (projection) and per-frame retargeting.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +24,9 @@ struct SkinnedPoint {
   std::vector<std::pair<int, double>> weights;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   double scale = 1.0;  // the residual is scale * (posed - target)
+  // Pose correctives of the point (SMPL family): [3, 9 (J - 1)] row-major, its vertex's rows of
+  // posedirs; the rest position becomes rest + corrective * vec(R_j - I)_{j >= 1}. Empty: none.
+  std::vector<double> corrective;
 };
 
 // Quadratic terms on one joint's axis-angle theta (radians):

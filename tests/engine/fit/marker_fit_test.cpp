@@ -138,6 +138,51 @@ TEST(MarkerFit, AnalyticAndAutomaticJacobiansReachTheSamePose) {
   }
 }
 
+// The built-in body with random pose-corrective directions (as SMPL-X's posedirs, dense):
+// the analytic path must reach Ceres' optimum on it, noise on the markers so that the optimum's
+// residuals (and so the correctives' share of the gradient) are not zero.
+TEST(MarkerFit, AnalyticCorrectivesReachTheAutomaticDifferentiationOptimum) {
+  BodyModelArrays a = setup().model.arrays();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  a.posedirs.resize(static_cast<std::size_t>(a.num_vertices) * 3 * 9 * (a.num_joints - 1));
+  for (double& v : a.posedirs) v = 0.004 * u(rng);
+  const BodyModel model = std::move(BodyModel::fromArrays(a)).value();
+  ASSERT_TRUE(model.hasPoseCorrectives());
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 2; ++trial) {
+    BodyPose truth = model.restPose();
+    for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.25 * n(rng);
+    auto markers = model.evaluateSubset(truth, setup().cmu41.vertex_ids)->vertices;
+    // Without the correctives the same pose puts the markers elsewhere: they matter here.
+    auto plain = setup().model.evaluateSubset(truth, setup().cmu41.vertex_ids)->vertices;
+    double moved = 0;
+    for (std::size_t i = 0; i < markers.size(); ++i)
+      moved = std::max(moved, (markers[i] - plain[i]).norm());
+    EXPECT_GT(moved, 0.01) << trial;
+    for (auto& v : markers) v += 0.003 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    BodyPose init = truth;
+    for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
+    MarkerFitOptions analytic, automatic;
+    automatic.analytic_jacobian = false;
+    auto fa = fitMarkers(model, setup().cmu41, markers, init, analytic);
+    auto fb = fitMarkers(model, setup().cmu41, markers, init, automatic);
+    ASSERT_TRUE(fa.ok() && fb.ok());
+    EXPECT_NEAR(fa->rmse, fb->rmse, 2e-5) << trial;
+    EXPECT_LT(fa->rmse, 0.004) << trial;
+    auto pa = model.evaluateSubset(fa->pose, setup().cmu41.vertex_ids)->vertices;
+    auto pb = model.evaluateSubset(fb->pose, setup().cmu41.vertex_ids)->vertices;
+    double worst = 0;
+    for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
+    EXPECT_LT(worst, 5e-4) << trial;
+    // The analytic path without the corrective Jacobian would stop elsewhere: the fitted pose
+    // is better for the model with correctives than the same fit on the plain body.
+    auto plain_fit = fitMarkers(setup().model, setup().cmu41, markers, init, analytic);
+    ASSERT_TRUE(plain_fit.ok());
+    EXPECT_LT(fa->rmse, plain_fit->rmse) << trial;
+  }
+}
+
 TEST(MarkerFit, BadInput) {
   const BodyModel& m = setup().model;
   auto markers = m.evaluateSubset(m.restPose(), setup().cmu41.vertex_ids)->vertices;
