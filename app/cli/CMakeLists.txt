@@ -1,6 +1,6 @@
 add_executable(mojo main.cpp command_line.cpp json_fields.cpp info_command.cpp body_command.cpp fit_command.cpp prepare_command.cpp prior_command.cpp)
 target_include_directories(mojo PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(mojo PRIVATE MOJO_VERSION="${PROJECT_VERSION}" MOJO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(mojo PRIVATE MOJO_VERSION="${PROJECT_VERSION}" MOJO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets" MOJO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mojo PRIVATE mojo_engine nlohmann_json::nlohmann_json mojo_warnings)
 if(MOJO_BUILD_MODEL)
   target_sources(mojo PRIVATE train_command.cpp sample_command.cpp predict_command.cpp bench_command.cpp eval_command.cpp eval_claims.cpp export_command.cpp)

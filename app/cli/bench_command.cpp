@@ -1,14 +1,17 @@
 // `mojo bench`: the speed figures of the method on this machine: the projection fit (ms per
-// frame per sample), a full K-sample 45-frame prediction with and without recursive projection,
-// sampling only, and one training step at batch 64. Medians of --repeats runs. With --model a
-// trained marker model is timed; otherwise a freshly initialised MOJO CVAE of the paper's size
-// (the speed does not depend on the weights).
+// frame per sample), full K-sample 45-frame predictions with and without recursive projection,
+// the Studio's first partial future, sampling only, and one training step at batch 64, each
+// beside the Python reference's (scripts/python_reference.py, python3-torch) where it can be
+// measured here. Medians of --repeats runs. With --model a trained marker model is timed;
+// otherwise a freshly initialised MOJO CVAE of the paper's size (the speed does not depend on
+// the weights).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <random>
 
 #include "app/cli/command_line.h"
@@ -18,11 +21,14 @@
 #include "engine/io/file_io.h"
 #include "engine/motion/canonical_frame.h"
 #include "engine/motion/motion_dataset.h"
+#include "engine/util/assets.h"
+#include "model/decoder_kernel.h"
 #include "model/predictor.h"
+#include "model/speed_probe.h"
 #include "model/training.h"
 
-#ifndef MOJO_ASSETS_DIR
-#define MOJO_ASSETS_DIR "assets"
+#ifndef MOJO_SOURCE_DIR
+#define MOJO_SOURCE_DIR "."
 #endif
 
 namespace mojo::app {
@@ -39,6 +45,48 @@ double medianSeconds(int repeats, const std::function<bool()>& fn) {
   return t[t.size() / 2];
 }
 
+// The Python reference's "name: milliseconds" lines (scripts/python_reference.py), or the
+// reason it could not be measured.
+engine::Expected<std::map<std::string, double>> pythonReference(const std::string& python,
+                                                                int repeats) {
+  const std::string script = std::string(MOJO_SOURCE_DIR) + "/scripts/python_reference.py";
+  if (!std::filesystem::exists(python)) return engine::Error(python + " not found");
+  if (!std::filesystem::exists(script)) return engine::Error(script + " not found");
+  const std::string cmd = "'" + python + "' '" + script + "' " + std::to_string(repeats) + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return engine::Error("cannot run " + python);
+  std::map<std::string, double> out;
+  std::string text;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe)) {
+    text += line;
+    char name[128];
+    double ms = 0;
+    if (std::sscanf(line, "%127[a-z0-9_]: %lf", name, &ms) == 2) out[name] = ms;
+  }
+  const int status = pclose(pipe);
+  if (status != 0 || out.empty()) {
+    const auto cut = text.find_last_of('\n', text.size() >= 2 ? text.size() - 2 : 0);
+    return engine::Error("the Python reference failed (is python3-torch installed?): " +
+                         (cut == std::string::npos ? text : text.substr(cut + 1)));
+  }
+  return out;
+}
+
+// "12.3 ms" beside the reference's "(reference 45.6 ms, 3.7x)" when it has the figure.
+std::string beside(double ours_ms, const std::map<std::string, double>& ref,
+                   const std::string& name) {
+  char b[160];
+  const auto it = ref.find(name);
+  if (it == ref.end()) {
+    std::snprintf(b, sizeof b, "%.1f ms", ours_ms);
+  } else {
+    std::snprintf(b, sizeof b, "%.1f ms (Python reference %.1f ms: %.1fx)", ours_ms, it->second,
+                  it->second / ours_ms);
+  }
+  return b;
+}
+
 }  // namespace
 
 int runBenchCommand(const std::vector<std::string>& args) {
@@ -51,24 +99,28 @@ int runBenchCommand(const std::vector<std::string>& args) {
       "Times the projection fit, full predictions with and without recursive projection,\n"
       "sampling only, and a training step; prints medians (seconds, milliseconds).",
       {{"model", "MODEL.pt", "a trained CMU-41 marker model (default: a fresh MOJO CVAE)", ""},
+       {"body", "BODY.npz", "the body model (its CMU-41 layout beside it)",
+        engine::defaultBodyPath()},
        {"samples", "K", "samples per prediction", "50"},
        {"threads", "N", "fitting threads (0 = all cores)", "0"},
-       {"repeats", "N", "runs per figure (the median is printed)", "3"}});
+       {"repeats", "N", "runs per figure (the median is printed)", "3"},
+       {"reference", "PYTHON",
+        "the Python with python3-torch that runs scripts/python_reference.py ('none': skip)",
+        "/usr/bin/python3"}});
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   auto k = cl.getInt("samples"), threads = cl.getInt("threads"), repeats = cl.getInt("repeats");
   if (!k.ok() || *k < 1 || *k > 1000 || !threads.ok() || *threads < 0 || !repeats.ok() ||
       *repeats < 1 || *repeats > 100)
     return fail("--samples 1-1000, --threads >= 0 and --repeats 1-100 expected", 2);
-  const std::string body_path = std::string(MOJO_ASSETS_DIR) + "/body/mojo_body.npz";
+  const std::string body_path = cl.get("body");
   auto body = engine::loadBodyModel(body_path);
-  auto layout =
-      engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/mojo_body_CMU41.json");
-  if (!body.ok() || !layout.ok())
-    return fail("cannot load the built-in body or its CMU-41 layout", 1);
+  if (!body.ok()) return fail(body.error().message(), 1);
+  auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(body_path, "CMU41"));
+  if (!layout.ok()) return fail(layout.error().message(), 1);
   const std::string hash = engine::fnv1a64Hex(*engine::readFile(body_path));
 
-  // A history: the built-in body walking in place (a slow turn and arm swing), canonical frame.
+  // A history: the body walking in place (a slow turn and arm swing), canonical frame.
   const Eigen::Matrix3d to_canonical =
       Eigen::Matrix3d((Eigen::Matrix3d() << 1, 0, 0, 0, 0, -1, 0, 1, 0).finished());
   std::vector<float> history;
@@ -88,10 +140,15 @@ int runBenchCommand(const std::vector<std::string>& args) {
   // The model: given, or a fresh MOJO CVAE trained for one step on a tiny dataset in a temp dir.
   std::string model_path = cl.get("model");
   std::string temp_dir;
+  std::shared_ptr<void> cleanup;  // removes temp_dir on every return
   if (model_path.empty()) {
     temp_dir = std::filesystem::temp_directory_path() /
                ("mojo_bench_" + std::to_string(std::random_device{}()));
     std::filesystem::create_directories(temp_dir);
+    cleanup = std::shared_ptr<void>(nullptr, [temp_dir](void*) {
+      std::error_code ec;
+      std::filesystem::remove_all(temp_dir, ec);
+    });
     engine::MotionDataset d;
     d.body_model = body_path, d.body_model_hash = hash;
     d.num_joints = body->numJoints(), d.num_shapes = body->numShapes();
@@ -158,19 +215,61 @@ int runBenchCommand(const std::vector<std::string>& args) {
   o.samples = static_cast<int>(*k);
   o.threads = static_cast<int>(*threads);
   if (auto st = o.validate((*predictor)->info()); !st.ok()) return fail(st.error().message(), 2);
+  auto timePrediction = [&](model::PredictOptions po, double* fit_s) {
+    return medianSeconds(R, [&] {
+      auto r = (*predictor)->predict(history, po);
+      if (r.ok() && fit_s) *fit_s = (*r)->seconds_fitting;
+      return r.ok();
+    });
+  };
   for (bool projection : {false, true}) {
     o.projection = projection;
     double fit_s = 0;
-    const double s = medianSeconds(R, [&] {
-      auto r = (*predictor)->predict(history, o);
-      if (r.ok()) fit_s = (*r)->seconds_fitting;
-      return r.ok();
-    });
+    const double s = timePrediction(o, &fit_s);
     if (s < 0) return fail("prediction failed", 1);
     std::printf(
         "prediction K = %d x 45 frames, projection %s: %.3f s%s\n", o.samples,
         projection ? "on " : "off", s,
         projection ? (" (fitting " + std::to_string(fit_s).substr(0, 5) + " s)").c_str() : "");
+  }
+  // The Studio's defaults: K = 10 with projection, a partial result every 5 frames.
+  model::PredictOptions studio = o;
+  studio.samples =
+      std::min(10, (*predictor)->info().dlow_bands > 0 ? (*predictor)->info().dlow_samples : 10);
+  studio.projection = true;
+  if (o.samples != studio.samples) {
+    const double s = timePrediction(studio, nullptr);
+    if (s < 0) return fail("prediction failed", 1);
+    std::printf("prediction K = %d x 45 frames, projection on : %.3f s\n", studio.samples, s);
+  }
+  {
+    std::vector<double> first;
+    for (int r = 0; r < R; ++r) {
+      const auto a = std::chrono::steady_clock::now();
+      double t = -1;
+      auto res =
+          (*predictor)
+              ->predict(history, studio, nullptr, nullptr,
+                        [&](std::shared_ptr<const model::PredictionResult>) {
+                          if (t < 0)
+                            t = std::chrono::duration<double>(std::chrono::steady_clock::now() - a)
+                                    .count();
+                        });
+      if (!res.ok() || t < 0) return fail("prediction failed or gave no partial result", 1);
+      first.push_back(t);
+    }
+    std::sort(first.begin(), first.end());
+    std::printf(
+        "first partial future (the Studio's: K = %d, projection on, %d of 45 frames): %.3f s\n",
+        studio.samples, studio.partial_every, first[first.size() / 2]);
+  }
+  std::map<std::string, double> ref;
+  if (cl.get("reference") != "none") {
+    auto r = pythonReference(cl.get("reference"), std::max(3, R));
+    if (r.ok())
+      ref = *r;
+    else
+      std::printf("(no Python reference: %s)\n", r.error().message().c_str());
   }
   auto sampler = model::Sampler::load(model_path);
   if (sampler.ok()) {
@@ -178,13 +277,19 @@ int runBenchCommand(const std::vector<std::string>& args) {
     so.samples = std::min(
         o.samples, (*sampler)->info().dlow_bands > 0 ? (*sampler)->info().dlow_samples : o.samples);
     const double s = medianSeconds(R, [&] { return (*sampler)->sample(history, so).ok(); });
-    std::printf("sampling only, K = %d: %.1f ms\n", so.samples, 1e3 * s);
+    std::printf("sampling only, K = %d (decoder kernel: %s): %s\n", so.samples,
+                model::DecoderKernel::instructionSet(),
+                so.samples == 50 ? beside(1e3 * s, ref, "sampling_k50_ms").c_str()
+                                 : beside(1e3 * s, {}, "").c_str());
   }
   std::printf(
-      "(threads for fitting: %s; model %s)\n",
-      *threads == 0 ? "all cores" : std::to_string(*threads).c_str(),
+      "training: one Adam step of MOJO (CMU-41, batch 64, 1 thread): %s\n",
+      beside(1e3 * model::medianTrainStepSeconds(64, std::max(1, R)), ref, "train_step_b64_ms")
+          .c_str());
+  std::printf(
+      "(threads for fitting: %s; body %s; model %s)\n",
+      *threads == 0 ? "all cores" : std::to_string(*threads).c_str(), body_path.c_str(),
       cl.get("model").empty() ? "fresh MOJO CVAE, 1,658,031 parameters" : model_path.c_str());
-  if (!temp_dir.empty()) std::filesystem::remove_all(temp_dir);
   return 0;
 }
 

@@ -337,7 +337,6 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
     if (max_iterations == 0 || (stage > 0 && joints_in_stage == 0)) continue;
     Eigen::MatrixXd jtj(n, n), damped(n, n);
     Eigen::VectorXd jtr(n), step(n), candidate(N);
-    Eigen::LLT<Eigen::MatrixXd> llt(n);
     double lambda = 1e-4;
     jtj.setZero();
     jtr.setZero();
@@ -349,10 +348,15 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
       for (int d = 0; d < n; ++d) damped(d, d) += lambda * std::max(jtj(d, d), 1e-9);
       // The damped normal matrix is symmetric positive definite (J^T J + priors + lambda diag):
       // Cholesky (a pivoting LDL^T only if rounding made it indefinite).
-      llt.compute(damped);
-      if (llt.info() == Eigen::Success) {
-        step = llt.solve(-jtr);
+      // Eigen's unblocked factorisation: at n <= ~100 the blocked one spends most of its time
+      // packing blocks for matrix products.
+      if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(damped) == -1) {
+        step = -jtr;
+        damped.triangularView<Eigen::Lower>().solveInPlace(step);
+        damped.triangularView<Eigen::Lower>().transpose().solveInPlace(step);
       } else {
+        damped = jtj;  // not positive definite to rounding: a pivoting LDL^T
+        for (int d = 0; d < n; ++d) damped(d, d) += lambda * std::max(jtj(d, d), 1e-9);
         step = damped.ldlt().solve(-jtr);
       }
       candidate = x;

@@ -87,12 +87,17 @@ TEST(MojoTrain, TrainSampleAndInspectOnTheDemoClip) {
 }
 
 TEST(MojoBench, RunsAndReportsEveryFigure) {
-  auto b = run("bench --samples 2 --repeats 1 --threads 1");
+  // A Python that is not there: the figures still come, with the reason for no reference.
+  auto b = run("bench --samples 2 --repeats 1 --threads 1 --reference /nonexistent/python3");
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  for (const char* line :
-       {"training:", "projection fit", "projection off", "projection on", "sampling only"})
+  for (const char* line : {"training:", "projection fit", "projection off", "projection on",
+                           "first partial future", "sampling only",
+                           "no Python reference: /nonexistent/python3 not found"})
     EXPECT_NE(b.output.find(line), std::string::npos) << line;
   EXPECT_EQ(run("bench --samples 0").exit_code, 2);
+  auto missing = run("bench --body /nonexistent/body.npz");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("/nonexistent/body.npz"), std::string::npos) << missing.output;
 }
 
 // The futures a trained model samples for window 1 with seed 2: [K * F * D] floats.
