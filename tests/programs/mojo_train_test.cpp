@@ -90,9 +90,9 @@ TEST(MojoBench, RunsAndReportsEveryFigure) {
   // A Python that is not there: the figures still come, with the reason for no reference.
   auto b = run("bench --samples 2 --repeats 1 --threads 1 --reference /nonexistent/python3");
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  for (const char* line : {"training:", "projection fit", "projection off", "projection on",
-                           "first partial future", "sampling only",
-                           "no Python reference: /nonexistent/python3 not found"})
+  for (const char* line :
+       {"training:", "projection fit", "projection off", "projection on", "first partial future",
+        "sampling only", "no Python reference: /nonexistent/python3 not found"})
     EXPECT_NE(b.output.find(line), std::string::npos) << line;
   EXPECT_EQ(run("bench --samples 0").exit_code, 2);
   auto missing = run("bench --body /nonexistent/body.npz");
