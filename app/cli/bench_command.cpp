@@ -5,6 +5,8 @@
 // measured here. Medians of --repeats runs. With --model a trained marker model is timed;
 // otherwise a freshly initialised MOJO CVAE of the paper's size (the speed does not depend on
 // the weights).
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -67,8 +69,13 @@ engine::Expected<std::map<std::string, double>> pythonReference(const std::strin
   const int status = pclose(pipe);
   if (status != 0 || out.empty()) {
     const auto cut = text.find_last_of('\n', text.size() >= 2 ? text.size() - 2 : 0);
-    return engine::Error("the Python reference failed (is python3-torch installed?): " +
-                         (cut == std::string::npos ? text : text.substr(cut + 1)));
+    std::string last = cut == std::string::npos ? text : text.substr(cut + 1);
+    while (!last.empty() && last.back() == '\n') last.pop_back();
+    if (last.empty())
+      last = "it exited with status " +
+             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : status) +
+             " and printed nothing";
+    return engine::Error("the Python reference failed (is python3-torch installed?): " + last);
   }
   return out;
 }
