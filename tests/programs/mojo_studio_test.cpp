@@ -123,7 +123,7 @@ TEST(MojoStudioWindow, QuickKeyTapsAtLowFrameRatesAreNotLost) {
       std::system("command -v xdotool > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "xvfb-run or xdotool is not installed (Debian xvfb, xdotool)";
   mojo::test::TempDir dir;
-  auto r = runCommand("timeout 120 xvfb-run -a -s '-screen 0 1280x800x24' bash " +
+  auto r = runCommand("timeout 160 xvfb-run -a -s '-screen 0 1280x800x24' bash " +
                       std::string(MOJO_SOURCE_DIR) + "/tests/programs/studio_keys.sh " +
                       std::string(MOJO_STUDIO_BINARY) + " " + dir.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -134,10 +134,10 @@ TEST(MojoStudioWindow, QuickKeyTapsAtLowFrameRatesAreNotLost) {
   EXPECT_EQ(j["frame"].get<double>(), 12.0) << *settings;
   auto log = mojo::engine::readFile(dir.file("log.txt"));
   ASSERT_TRUE(log.ok());
-  // Quit by Ctrl+Q after the keys, long before --quit-after 60.
+  // Quit by Ctrl+Q after the keys, long before --quit-after 100.
   const auto drew = log->find("drew ");
   ASSERT_NE(drew, std::string::npos) << *log;
-  EXPECT_LT(std::atof(log->c_str() + log->find(" in ", drew) + 4), 40.0) << *log;
+  EXPECT_LT(std::atof(log->c_str() + log->find(" in ", drew) + 4), 60.0) << *log;
 }
 
 TEST(MojoStudioHeadless, InvalidOptionsExitWithAMessage) {

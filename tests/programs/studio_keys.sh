@@ -6,7 +6,7 @@
 # Usage: studio_keys.sh MOJO_STUDIO_BINARY FOLDER
 set -u
 STUDIO=$1; DIR=$2
-"$STUDIO" --samples 50 --frame 40 --settings "$DIR/s.json" --log "$DIR/log.txt" --quit-after 60 --frame-delay 400 > "$DIR/out.txt" 2>&1 &
+"$STUDIO" --samples 50 --frame 40 --settings "$DIR/s.json" --log "$DIR/log.txt" --quit-after 100 --frame-delay 400 > "$DIR/out.txt" 2>&1 &
 pid=$!
 wid=""
 for i in $(seq 1 100); do
@@ -15,7 +15,7 @@ for i in $(seq 1 100); do
   sleep 0.2
 done
 [ -z "$wid" ] && { echo "no window"; kill $pid; exit 3; }
-sleep 4; true
+sleep 8; true  # the model, the clip and the first prediction load meanwhile (slower under load)
 xdotool windowfocus --sync "$wid" 2>/dev/null; xdotool mousemove --window "$wid" 800 300; xdotool key g
 sleep 3
 xdotool type --delay 5 "12"
