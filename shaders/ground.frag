@@ -1,14 +1,12 @@
 #version 330 core
-// A grid every uSpacing metres (every 5th line stronger), faded with distance from the centre,
-// darkened by soft contact shadows: uShadows[i] = (x, z, radius, strength).
+// A grid every uSpacing metres (every 5th line stronger), faded with distance from the centre.
+// The contact shadows are drawn over it afterwards (shadow.vert/frag), each only where it falls.
 in vec3 vWorld;
 uniform vec3 uCenter;
 uniform float uExtent;
 uniform float uSpacing;
 uniform vec4 uFloorColor;
 uniform vec4 uLineColor;
-uniform vec4 uShadows[64];
-uniform int uShadowCount;
 out vec4 fragColor;
 float gridLine(vec2 p, float spacing) {
   vec2 g = abs(fract(p / spacing - 0.5) - 0.5) / fwidth(p / spacing);
@@ -21,10 +19,5 @@ void main() {
   float fade = 1.0 - smoothstep(0.55 * uExtent, uExtent, length(p - uCenter.xz));
   vec3 c = uFloorColor.rgb;
   c = mix(c, uLineColor.rgb, max(minor * 0.45, major) * uLineColor.a * fade);
-  float shade = 1.0;
-  for (int i = 0; i < uShadowCount; ++i) {
-    float r = length(p - uShadows[i].xy) / uShadows[i].z;
-    shade *= 1.0 - uShadows[i].w * exp(-2.5 * r * r);
-  }
-  fragColor = vec4(c * shade, uFloorColor.a * fade);
+  fragColor = vec4(c, uFloorColor.a * fade);
 }

@@ -8,18 +8,90 @@
 
 #include "app/render/imgui_renderer.h"
 #include "app/render/shader_program.h"
+#include "engine/body/skinned_mesh_lod.h"
 
 namespace mojo::app {
 namespace {
 
 constexpr int kMaxJoints = 64;
-constexpr int kMaxShadows = 64;
+constexpr std::size_t kShadowBudget = 16;  // contact shadows merged down to this many
 
-struct MeshBuffers {
+// One skinned mesh on the GPU.
+struct GpuMesh {
   GLuint vao = 0, vbo_pos = 0, vbo_nrm = 0, vbo_jnt = 0, vbo_wgt = 0, ibo = 0;
   GLsizei index_count = 0;
+};
+
+// A body mesh: its full version and its coarse display version (skinned_mesh_lod.h).
+struct MeshBuffers {
+  GpuMesh full, coarse;
   int joints = 0;
 };
+
+GpuMesh uploadMesh(const GlFunctions& gl, const engine::SkinnedMesh& mesh) {
+  GpuMesh b;
+  b.index_count = static_cast<GLsizei>(mesh.indices.size());
+  gl.GenVertexArrays(1, &b.vao);
+  gl.BindVertexArray(b.vao);
+  auto upload = [&](GLuint* vbo, const void* data, std::size_t bytes) {
+    gl.GenBuffers(1, vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, *vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes), data, GL_STATIC_DRAW);
+  };
+  upload(&b.vbo_pos, mesh.positions.data(), mesh.positions.size() * 4);
+  gl.EnableVertexAttribArray(0);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(&b.vbo_nrm, mesh.normals.data(), mesh.normals.size() * 4);
+  gl.EnableVertexAttribArray(1);
+  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  upload(&b.vbo_jnt, mesh.joints.data(), mesh.joints.size() * 2);
+  gl.EnableVertexAttribArray(2);
+  gl.VertexAttribIPointer(2, 4, GL_UNSIGNED_SHORT, 0, nullptr);
+  upload(&b.vbo_wgt, mesh.weights.data(), mesh.weights.size() * 4);
+  gl.EnableVertexAttribArray(3);
+  gl.VertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+  gl.GenBuffers(1, &b.ibo);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ibo);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * 4, mesh.indices.data(),
+                GL_STATIC_DRAW);
+  gl.BindVertexArray(0);
+  return b;
+}
+
+void deleteMesh(const GlFunctions& gl, GpuMesh* b) {
+  GLuint bufs[] = {b->vbo_pos, b->vbo_nrm, b->vbo_jnt, b->vbo_wgt, b->ibo};
+  gl.DeleteBuffers(5, bufs);
+  gl.DeleteVertexArrays(1, &b->vao);
+  *b = {};
+}
+
+// At most `budget` contact shadows (each is one more pass over its square of the ground):
+// while there are more, the two closest (centre distance relative to their radii) become one
+// at their strength-weighted centre with the combined darkening 1 - (1 - a)(1 - b). Overlaid
+// samples stand on nearly the same spot, so K = 50 bodies cost a few shadows, not 50.
+std::vector<ContactShadow> mergeShadows(std::vector<ContactShadow> s, std::size_t budget) {
+  if (budget == 0) return {};
+  while (s.size() > budget) {
+    std::size_t a = 0, b = 1;
+    float best = 1e30f;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (std::size_t j = i + 1; j < s.size(); ++j) {
+        const float dx = s[i].x - s[j].x, dz = s[i].z - s[j].z;
+        const float d = (dx * dx + dz * dz) / std::max(1e-6f, s[i].radius * s[j].radius);
+        if (d < best) best = d, a = i, b = j;
+      }
+    }
+    const float wa = std::max(1e-6f, s[a].strength), wb = std::max(1e-6f, s[b].strength);
+    ContactShadow m;
+    m.x = (wa * s[a].x + wb * s[b].x) / (wa + wb);
+    m.z = (wa * s[a].z + wb * s[b].z) / (wa + wb);
+    m.radius = std::max(s[a].radius, s[b].radius);
+    m.strength = 1.0f - (1.0f - s[a].strength) * (1.0f - s[b].strength);
+    s[a] = m;
+    s.erase(s.begin() + static_cast<long>(b));
+  }
+  return s;
+}
 
 // A unit icosphere (subdivided twice: 320 triangles): positions = normals.
 void icosphere(std::vector<float>* pos, std::vector<std::uint32_t>* idx) {
@@ -63,7 +135,7 @@ void icosphere(std::vector<float>* pos, std::vector<std::uint32_t>* idx) {
 }  // namespace
 
 struct Renderer::Impl {
-  ShaderProgram body, sphere, line, ground, overlay;
+  ShaderProgram body, body_depth, sphere, line, ground, shadow, overlay;
   std::vector<MeshBuffers> meshes;
   GLuint sphere_vao = 0, sphere_vbo = 0, sphere_ibo = 0, sphere_instances = 0;
   GLsizei sphere_index_count = 0;
@@ -79,8 +151,8 @@ Renderer::Renderer(const GlFunctions& gl) : gl_(gl), impl_(std::make_unique<Impl
 Renderer::~Renderer() {
   removeBodyMeshes();
   const GlFunctions& gl = gl_;
-  for (ShaderProgram* p :
-       {&impl_->body, &impl_->sphere, &impl_->line, &impl_->ground, &impl_->overlay})
+  for (ShaderProgram* p : {&impl_->body, &impl_->body_depth, &impl_->sphere, &impl_->line,
+                           &impl_->ground, &impl_->overlay})
     if (p->id) gl.DeleteProgram(p->id);
   GLuint vaos[] = {impl_->sphere_vao, impl_->line_vao, impl_->ground_vao, impl_->text_vao};
   GLuint bufs[] = {impl_->sphere_vbo, impl_->sphere_ibo, impl_->sphere_instances,
@@ -96,13 +168,16 @@ engine::Expected<std::unique_ptr<Renderer>> Renderer::create(const GlFunctions& 
   MOJO_ASSIGN_OR_RETURN(m.body, linkShaderProgram(gl, "body.vert", "body.frag",
                                                   {"uBones", "uTruthBones", "uErrorMap",
                                                    "uViewProj", "uColor", "uEye"}));
+  MOJO_ASSIGN_OR_RETURN(m.body_depth, linkShaderProgram(gl, "body_depth.vert", "body_depth.frag",
+                                                        {"uBones", "uViewProj"}));
   MOJO_ASSIGN_OR_RETURN(m.sphere,
                         linkShaderProgram(gl, "sphere.vert", "sphere.frag", {"uViewProj", "uEye"}));
   MOJO_ASSIGN_OR_RETURN(m.line, linkShaderProgram(gl, "line.vert", "line.frag", {"uViewProj"}));
-  MOJO_ASSIGN_OR_RETURN(
-      m.ground, linkShaderProgram(gl, "ground.vert", "ground.frag",
-                                  {"uViewProj", "uCenter", "uExtent", "uSpacing", "uFloorColor",
-                                   "uLineColor", "uShadows", "uShadowCount"}));
+  MOJO_ASSIGN_OR_RETURN(m.ground, linkShaderProgram(gl, "ground.vert", "ground.frag",
+                                                    {"uViewProj", "uCenter", "uExtent", "uSpacing",
+                                                     "uFloorColor", "uLineColor"}));
+  MOJO_ASSIGN_OR_RETURN(m.shadow, linkShaderProgram(gl, "shadow.vert", "shadow.frag",
+                                                    {"uViewProj", "uShadow", "uHeight"}));
   MOJO_ASSIGN_OR_RETURN(m.overlay, linkShaderProgram(gl, "overlay.vert", "overlay.frag",
                                                      {"uProjection", "uTexture"}));
   // Sphere: static unit mesh + per-instance (centre, radius) and colour.
@@ -177,50 +252,30 @@ std::string Renderer::glVersion() const {
          (r ? reinterpret_cast<const char*>(r) : "?") + ")";
 }
 
-engine::Expected<int> Renderer::addBodyMesh(const engine::SkinnedMesh& mesh) {
+engine::Expected<int> Renderer::addBodyMesh(const engine::SkinnedMesh& mesh,
+                                            const engine::MeshLod* lod) {
   if (mesh.num_joints > kMaxJoints)
     return engine::Error("body mesh: " + std::to_string(mesh.num_joints) +
                          " joints; the renderer skins at most " + std::to_string(kMaxJoints));
   if (mesh.positions.size() != 3u * mesh.num_vertices ||
       mesh.joints.size() != 4u * mesh.num_vertices)
     return engine::Error("body mesh: arrays do not match its vertex count");
-  const GlFunctions& gl = gl_;
   MeshBuffers b;
   b.joints = mesh.num_joints;
-  b.index_count = static_cast<GLsizei>(mesh.indices.size());
-  gl.GenVertexArrays(1, &b.vao);
-  gl.BindVertexArray(b.vao);
-  auto upload = [&](GLuint* vbo, const void* data, std::size_t bytes) {
-    gl.GenBuffers(1, vbo);
-    gl.BindBuffer(GL_ARRAY_BUFFER, *vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes), data, GL_STATIC_DRAW);
-  };
-  upload(&b.vbo_pos, mesh.positions.data(), mesh.positions.size() * 4);
-  gl.EnableVertexAttribArray(0);
-  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  upload(&b.vbo_nrm, mesh.normals.data(), mesh.normals.size() * 4);
-  gl.EnableVertexAttribArray(1);
-  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  upload(&b.vbo_jnt, mesh.joints.data(), mesh.joints.size() * 2);
-  gl.EnableVertexAttribArray(2);
-  gl.VertexAttribIPointer(2, 4, GL_UNSIGNED_SHORT, 0, nullptr);
-  upload(&b.vbo_wgt, mesh.weights.data(), mesh.weights.size() * 4);
-  gl.EnableVertexAttribArray(3);
-  gl.VertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
-  gl.GenBuffers(1, &b.ibo);
-  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ibo);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * 4, mesh.indices.data(),
-                GL_STATIC_DRAW);
-  gl.BindVertexArray(0);
+  if (lod) {
+    MOJO_ASSIGN_OR_RETURN(const engine::SkinnedMesh coarse, engine::applyMeshLod(mesh, *lod));
+    b.coarse = uploadMesh(gl_, coarse);
+  }
+  b.full = uploadMesh(gl_, mesh);
+  if (!lod) b.coarse = b.full;
   impl_->meshes.push_back(b);
   return static_cast<int>(impl_->meshes.size() - 1);
 }
 
 void Renderer::removeBodyMeshes() {
   for (auto& b : impl_->meshes) {
-    GLuint bufs[] = {b.vbo_pos, b.vbo_nrm, b.vbo_jnt, b.vbo_wgt, b.ibo};
-    gl_.DeleteBuffers(5, bufs);
-    gl_.DeleteVertexArrays(1, &b.vao);
+    if (b.coarse.vao != b.full.vao) deleteMesh(gl_, &b.coarse);
+    deleteMesh(gl_, &b.full);
   }
   impl_->meshes.clear();
 }
@@ -255,19 +310,28 @@ RenderStats Renderer::render(const Scene& scene, int width, int height) {
     gl.Uniform1f(m.ground.uniforms["uSpacing"], g.spacing);
     gl.Uniform4fv(m.ground.uniforms["uFloorColor"], 1, g.floor.data());
     gl.Uniform4fv(m.ground.uniforms["uLineColor"], 1, g.line.data());
-    std::vector<float> sh;
-    const int n = std::min<int>(kMaxShadows, static_cast<int>(scene.shadows.size()));
-    for (int i = 0; i < n; ++i) {
-      const auto& s = scene.shadows[i];
-      sh.insert(sh.end(), {s.x, s.z, std::max(1e-3f, s.radius), s.strength});
-    }
-    if (n > 0) gl.Uniform4fv(m.ground.uniforms["uShadows"], n, sh.data());
-    gl.Uniform1i(m.ground.uniforms["uShadowCount"], n);
     gl.BindVertexArray(m.ground_vao);
     gl.Enable(GL_POLYGON_OFFSET_FILL);
     gl.PolygonOffset(1.0f, 1.0f);
     gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     gl.Disable(GL_POLYGON_OFFSET_FILL);
+    // Contact shadows multiply the ground's colour, each on its own square (the ground's depth
+    // sits behind them by the polygon offset).
+    const std::vector<ContactShadow> merged = mergeShadows(scene.shadows, kShadowBudget);
+    if (!merged.empty()) {
+      gl.UseProgram(m.shadow.id);
+      gl.UniformMatrix4fv(m.shadow.uniforms["uViewProj"], 1, GL_FALSE, vp.data());
+      gl.Uniform1f(m.shadow.uniforms["uHeight"], g.height);
+      gl.DepthMask(GL_FALSE);
+      gl.BlendFuncSeparate(GL_ZERO, GL_SRC_COLOR, GL_ZERO, GL_ONE);
+      for (const auto& sh : merged) {
+        const float v[4] = {sh.x, sh.z, std::max(1e-3f, sh.radius), sh.strength};
+        gl.Uniform4fv(m.shadow.uniforms["uShadow"], 1, v);
+        gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+      }
+      gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      gl.DepthMask(GL_TRUE);
+    }
   }
 
   // Bodies: opaque first, then transparent ones back to front, each with a depth pre-pass so a
@@ -287,28 +351,53 @@ RenderStats Renderer::render(const Scene& scene, int width, int height) {
   gl.UseProgram(m.body.id);
   gl.UniformMatrix4fv(m.body.uniforms["uViewProj"], 1, GL_FALSE, vp.data());
   gl.Uniform3fv(m.body.uniforms["uEye"], 1, eye.data());
+  auto meshOf = [&](const BodyInstance& b) -> const GpuMesh& {
+    const MeshBuffers& mb = m.meshes[b.mesh];
+    return b.coarse ? mb.coarse : mb.full;
+  };
   auto drawBody = [&](const BodyInstance& b) {
     const MeshBuffers& mb = m.meshes[b.mesh];
+    const GpuMesh& g = meshOf(b);
     gl.Uniform4fv(m.body.uniforms["uBones"], 3 * mb.joints, b.bones.data());
     const bool error_map = b.truth_bones.size() == b.bones.size();
     gl.Uniform1i(m.body.uniforms["uErrorMap"], error_map ? 1 : 0);
     if (error_map)
       gl.Uniform4fv(m.body.uniforms["uTruthBones"], 3 * mb.joints, b.truth_bones.data());
     gl.Uniform4fv(m.body.uniforms["uColor"], 1, b.color.data());
-    gl.BindVertexArray(mb.vao);
-    gl.DrawElements(GL_TRIANGLES, mb.index_count, GL_UNSIGNED_INT, nullptr);
-    stats.triangles += mb.index_count / 3;
+    gl.BindVertexArray(g.vao);
+    gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+    stats.triangles += g.index_count / 3;
   };
+  // The depth pre-pass of a see-through body: positions only, colour writes off.
+  auto drawDepth = [&](const BodyInstance& b) {
+    const GpuMesh& g = meshOf(b);
+    gl.UseProgram(m.body_depth.id);
+    gl.UniformMatrix4fv(m.body_depth.uniforms["uViewProj"], 1, GL_FALSE, vp.data());
+    gl.Uniform4fv(m.body_depth.uniforms["uBones"], 3 * m.meshes[b.mesh].joints, b.bones.data());
+    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    gl.BindVertexArray(g.vao);
+    gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.UseProgram(m.body.id);
+  };
+  // Back faces culled: the body meshes are closed and wound counter-clockwise seen from
+  // outside, so a back face is hidden by a front one in both passes anyway; culling halves the
+  // triangles a software rasteriser sets up and shades.
+  gl.Enable(GL_CULL_FACE);
+  gl.CullFace(GL_BACK);  // front faces are counter-clockwise, OpenGL's default
   for (const auto* b : opaque) drawBody(*b), ++stats.bodies;
   for (const auto* b : transparent) {
-    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    drawBody(*b);
-    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    // Coarse bodies (several overlaid samples, none in focus) skip the pre-pass: with back faces
+    // culled only a limb in front of the same body's torso blends twice, and the pre-pass cost
+    // as much as the colour pass on a software rasteriser.
+    if (!b->coarse) drawDepth(*b);
     gl.DepthMask(GL_FALSE);
     drawBody(*b);
     gl.DepthMask(GL_TRUE);
     ++stats.bodies;
   }
+
+  gl.Disable(GL_CULL_FACE);
 
   // Marker spheres, instanced.
   if (!scene.spheres.empty()) {

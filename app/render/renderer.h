@@ -12,6 +12,7 @@
 #include "app/render/gl_functions.h"
 #include "app/render/scene.h"
 #include "engine/body/skinned_mesh.h"
+#include "engine/body/skinned_mesh_lod.h"
 #include "engine/io/error.h"
 
 namespace mojo::app {
@@ -33,8 +34,11 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Uploads a body mesh (at most 64 joints); returns its handle for BodyInstance::mesh.
-  engine::Expected<int> addBodyMesh(const engine::SkinnedMesh& mesh);
+  // Uploads a body mesh (at most 64 joints) and, with a plan, its coarse display version
+  // (BodyInstance::coarse; without one the coarse version is the mesh itself); returns its
+  // handle for BodyInstance::mesh.
+  engine::Expected<int> addBodyMesh(const engine::SkinnedMesh& mesh,
+                                    const engine::MeshLod* lod = nullptr);
   void removeBodyMeshes();
 
   // Draws into the framebuffer bound now, viewport (0, 0, width, height).

@@ -18,6 +18,9 @@ struct BodyInstance {
   int mesh = 0;              // Renderer::addBodyMesh handle
   std::vector<float> bones;  // [J * 12] row-major 3x4 skinning transforms (skinned_mesh.h)
   Rgba color = {0.8f, 0.8f, 0.8f, 1.0f};
+  // Draw the mesh's coarse display version (engine/body/skinned_mesh_lod.h: about a sixth of
+  // the vertices), for bodies that are not the focus of the view.
+  bool coarse = false;
   // Optional: the ground truth's bones ([J * 12]); the body is then coloured by each vertex's
   // distance to the same vertex in that pose (the error colour map).
   std::vector<float> truth_bones;

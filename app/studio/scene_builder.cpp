@@ -253,6 +253,7 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
       Rgba c = kHistoryColor;
       c[3] = 0.25f;
       addBody(&scene, &box, body, truth_mesh, bodyAt(P - 1), origin, c, false);
+      scene.bodies.back().coarse = in.coarse_samples && shown > 1;  // a faint ghost
     }
     // The recorded future.
     if (s.show_ground_truth && frame >= P) {
@@ -271,6 +272,8 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
       const int i0 = clampF(f0), i1 = clampF(f1);
       const bool bodies = r->hasBodies() && in.prediction_mesh >= 0;
       const float alpha = overlay && shown > 1 ? s.overlay_alpha : 1.0f;
+      // Several samples in the viewport: none is the focus, each drawn with the coarse mesh.
+      const bool coarse = in.coarse_samples && shown > 1;
       const Eigen::Vector3d pelvis_rest =
           s.trails && bodies ? body.restJoints(r->betas)[0] : Eigen::Vector3d::Zero();
       for (int n = 0; n < shown; ++n) {
@@ -294,6 +297,7 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
           const engine::BodyPose truth = error_map ? truthPose(frame) : engine::BodyPose();
           addBody(&scene, &box, body, in.prediction_mesh, pose, off, col, true,
                   error_map ? &truth : nullptr);
+          scene.bodies.back().coarse = coarse;
         }
         if (s.show_skeleton && bodies) {
           Rgba c = col;
@@ -313,6 +317,7 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
             c[3] = alpha * 0.35f * (1.0f - float(g) / (s.ghost_count + 1));
             addBody(&scene, &box, body, in.prediction_mesh, predictedPose(*r, k, gi), off, c,
                     false);
+            scene.bodies.back().coarse = coarse;
           }
         }
         if (s.trails && bodies) {

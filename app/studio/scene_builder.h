@@ -28,6 +28,9 @@ struct SceneInputs {
   const std::vector<float>* history_markers =
       nullptr;         // edited history [P * M * 3]; null: the clip's
   int bands_used = 0;  // L of the prediction (the model's when the settings say -1), for text
+  // With more than one sample shown, draw the samples with the mesh's coarse display version
+  // (the interactive viewport; renders and exports keep the full meshes).
+  bool coarse_samples = false;
 };
 
 struct SceneSummary {

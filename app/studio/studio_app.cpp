@@ -25,6 +25,8 @@ namespace mojo::app {
 namespace {
 
 constexpr double kSpeeds[] = {0.1, 0.25, 0.5, 1.0, 2.0, 4.0};
+constexpr double kIdleFps = 60;  // the viewport's frame cap (a display's refresh)
+constexpr double kBusyFps = 24;  // ... while a prediction runs (StudioApp::run's pacing)
 
 StudioApp* appOf(GLFWwindow* w) { return static_cast<StudioApp*>(glfwGetWindowUserPointer(w)); }
 
@@ -505,11 +507,13 @@ void StudioApp::drawFrame(int width, int height) {
     truth_mesh_ = prediction_mesh_ = -1;
     if (document_) {
       auto h = renderer_->addBodyMesh(
-          engine::makeSkinnedMesh(model_->body, document_->bodyAt(window_index_, 0).betas));
+          engine::makeSkinnedMesh(model_->body, document_->bodyAt(window_index_, 0).betas),
+          &model_->display_lod);
       if (h.ok()) truth_mesh_ = *h;
     }
     if (prediction_ && prediction_->hasBodies()) {
-      auto h = renderer_->addBodyMesh(engine::makeSkinnedMesh(model_->body, prediction_->betas));
+      auto h = renderer_->addBodyMesh(engine::makeSkinnedMesh(model_->body, prediction_->betas),
+                                      &model_->display_lod);
       if (h.ok()) prediction_mesh_ = *h;
     }
     meshes_dirty_ = false;
@@ -530,6 +534,7 @@ void StudioApp::drawFrame(int width, int height) {
     in.history_markers = &edited;
   }
   in.bands_used = model_ ? (!s_.dlow ? 0 : s_.bands < 0 ? model_->info().dlow_bands : s_.bands) : 0;
+  in.coarse_samples = window_ != nullptr;  // the interactive viewport; headless renders full
   // The subject centred in the part of the window the panels leave free: the lens shift, and
   // framing to that part's aspect.
   const bool panels = free_view_[2] > free_view_[0] && free_view_[3] > free_view_[1] && window_;
@@ -728,6 +733,12 @@ int StudioApp::run() {
       glfwSwapBuffers(window_);
       if (o_.frame_delay_ms > 0)
         std::this_thread::sleep_for(std::chrono::milliseconds(o_.frame_delay_ms));
+      // Frame pacing: at most kIdleFps frames a second, and kBusyFps while the worker computes
+      // futures, so that on a software rasteriser its fitting threads get the cores between
+      // frames (the first partial future comes sooner, the viewport stays fluid).
+      std::this_thread::sleep_until(
+          now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(1.0 / (worker_.busy() ? kBusyFps : kIdleFps))));
       const double elapsed = std::chrono::duration<double>(now - headless_start).count();
       if (o_.quit_after > 0 && elapsed >= o_.quit_after) {
         if (!o_.screenshot.empty()) screenshot(o_.screenshot), screenshot_done = true;

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "engine/body/body_model_file.h"
+#include "engine/body/skinned_mesh.h"
 #include "engine/io/file_io.h"
 #include "engine/motion/motion_dataset.h"
 #include "engine/util/assets.h"
@@ -57,6 +58,9 @@ engine::Expected<std::shared_ptr<const StudioModel>> StudioModel::load(
   }
   MOJO_ASSIGN_OR_RETURN(m->predictor,
                         model::Predictor::load(m->model_path, m->body, m->body_hash, m->layout));
+  MOJO_ASSIGN_OR_RETURN(m->display_lod,
+                        engine::planMeshLod(engine::makeSkinnedMesh(
+                            m->body, std::vector<double>(m->body.numShapes(), 0.0))));
   return std::shared_ptr<const StudioModel>(std::move(m));
 }
 

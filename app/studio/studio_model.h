@@ -8,6 +8,7 @@
 
 #include "engine/body/body_model.h"
 #include "engine/body/marker_layout.h"
+#include "engine/body/skinned_mesh_lod.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/io/error.h"
 #include "model/predictor.h"
@@ -30,6 +31,9 @@ struct StudioModel {
   engine::PosePrior prior;  // empty when prior_path is "none"
   bool has_prior = false;
   std::unique_ptr<model::Predictor> predictor;
+  // The coarse display mesh of the body (skinned_mesh_lod.h), planned once at load on the mean
+  // shape and applied to every shape's mesh: the viewport's overlaid samples.
+  engine::MeshLod display_lod;
   const model::ModelInfo& info() const { return predictor->info(); }
   // The projection options of `mojo predict` (learned prior at weight 1e-3, limits 0.1).
   model::PredictOptions predictOptions() const;
