@@ -55,6 +55,25 @@ SkinnedMesh makeSkinnedMesh(const BodyModel& model, const std::vector<double>& b
     }
     if (n == 0) m.weights[4 * v] = 1.0f;  // unskinned vertex: follows the root
   }
+  std::size_t most = 0;
+  for (int v = 0; v < V; ++v) most = std::max(most, model.vertexWeights(v).size());
+  if (most > 4) {
+    m.joints8.assign(8 * static_cast<std::size_t>(V), 0);
+    m.weights8.assign(8 * static_cast<std::size_t>(V), 0.0f);
+    for (int v = 0; v < V; ++v) {
+      auto w = model.vertexWeights(v);
+      std::sort(w.begin(), w.end(),
+                [](const auto& x, const auto& y) { return x.second > y.second; });
+      const int n = std::min<int>(8, static_cast<int>(w.size()));
+      double sum = 0;
+      for (int i = 0; i < n; ++i) sum += w[i].second;
+      for (int i = 0; i < n; ++i) {
+        m.joints8[8 * v + i] = static_cast<std::uint16_t>(w[i].first);
+        m.weights8[8 * v + i] = static_cast<float>(sum > 0 ? w[i].second / sum : 0.0);
+      }
+      if (n == 0) m.weights8[8 * v] = 1.0f;
+    }
+  }
   m.rest_joints = model.restJoints(betas);
   m.parents = a.parents;
   return m;

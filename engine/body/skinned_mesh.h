@@ -18,6 +18,11 @@ struct SkinnedMesh {
   std::vector<std::uint32_t> indices;  // [F, 3] counter-clockwise seen from outside
   std::vector<std::uint16_t> joints;   // [V, 4] influence joints (unused slots: 0 with weight 0)
   std::vector<float> weights;          // [V, 4] the four largest weights, renormalised to sum 1
+  // Where some vertex has more than four influences (the MakeHuman body: up to 6): all of them,
+  // [V, 8], largest first, the model's own weights (summing to 1 over the 8; unused slots 0 with
+  // weight 0), for consumers that carry 8 (glTF's JOINTS_1 / WEIGHTS_1). Empty otherwise.
+  std::vector<std::uint16_t> joints8;
+  std::vector<float> weights8;
   std::vector<Eigen::Vector3d> rest_joints;  // [J] J(beta)
   std::vector<int> parents;                  // [J]
 };

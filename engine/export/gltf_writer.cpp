@@ -176,6 +176,7 @@ SkinnedMesh withTexcoords(const BodyModel& model, SkinnedMesh mesh, std::vector<
   std::map<std::pair<std::uint32_t, std::int32_t>, std::uint32_t> index;
   SkinnedMesh out = mesh;
   out.positions.clear(), out.normals.clear(), out.joints.clear(), out.weights.clear();
+  out.joints8.clear(), out.weights8.clear();
   for (std::size_t c = 0; c < mesh.indices.size(); ++c) {
     const std::uint32_t v = mesh.indices[c];
     const auto key = std::make_pair(v, ft[c]);
@@ -185,6 +186,10 @@ SkinnedMesh withTexcoords(const BodyModel& model, SkinnedMesh mesh, std::vector<
       for (int k = 0; k < 3; ++k) out.normals.push_back(mesh.normals[3 * v + k]);
       for (int k = 0; k < 4; ++k) out.joints.push_back(mesh.joints[4 * v + k]);
       for (int k = 0; k < 4; ++k) out.weights.push_back(mesh.weights[4 * v + k]);
+      if (!mesh.weights8.empty()) {
+        for (int k = 0; k < 8; ++k) out.joints8.push_back(mesh.joints8[8 * v + k]);
+        for (int k = 0; k < 8; ++k) out.weights8.push_back(mesh.weights8[8 * v + k]);
+      }
       texcoords->push_back(static_cast<float>(uvs[2 * ft[c]]));
       texcoords->push_back(static_cast<float>(1.0 - uvs[2 * ft[c] + 1]));
     }
@@ -284,13 +289,32 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
   prim.attributes["NORMAL"] = addAccessor(
       &m, addView(&m, mesh.normals.data(), mesh.normals.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
       TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V);
-  prim.attributes["JOINTS_0"] = addAccessor(
-      &m, addView(&m, mesh.joints.data(), mesh.joints.size() * 2, TINYGLTF_TARGET_ARRAY_BUFFER),
-      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, V);
-  // Weights: unused slots are 0 and their joint index 0 (allowed); sums are 1 in float.
-  prim.attributes["WEIGHTS_0"] = addAccessor(
-      &m, addView(&m, mesh.weights.data(), mesh.weights.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, V);
+  // Skin: 4 influences per vertex, or 8 in two sets (JOINTS_0/1, WEIGHTS_0/1) where the body has
+  // vertices with more than 4 (glTF's weights then sum to 1 over both sets). Unused slots are 0
+  // with joint index 0 (allowed).
+  std::vector<std::uint16_t> joint_sets[2];
+  std::vector<float> weight_sets[2];
+  const int sets = mesh.weights8.empty() ? 1 : 2;
+  if (sets == 1) {
+    joint_sets[0] = mesh.joints, weight_sets[0] = mesh.weights;
+  } else {
+    for (std::size_t v = 0; v < V; ++v)
+      for (int s = 0; s < 2; ++s)
+        for (int k = 0; k < 4; ++k) {
+          joint_sets[s].push_back(mesh.joints8[8 * v + 4 * s + k]);
+          weight_sets[s].push_back(mesh.weights8[8 * v + 4 * s + k]);
+        }
+  }
+  for (int s = 0; s < sets; ++s) {
+    prim.attributes["JOINTS_" + std::to_string(s)] = addAccessor(
+        &m,
+        addView(&m, joint_sets[s].data(), joint_sets[s].size() * 2, TINYGLTF_TARGET_ARRAY_BUFFER),
+        TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, V);
+    prim.attributes["WEIGHTS_" + std::to_string(s)] = addAccessor(
+        &m,
+        addView(&m, weight_sets[s].data(), weight_sets[s].size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, V);
+  }
   if (!texcoords.empty()) {
     prim.attributes["TEXCOORD_0"] = addAccessor(
         &m, addView(&m, texcoords.data(), texcoords.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),

@@ -67,7 +67,11 @@ TEST(BlenderImport, ExportsShowTheEngineBodiesInBlender) {
   if (exe.empty()) GTEST_SKIP() << "Blender is not installed (apt-get install blender)";
   mojo::test::TempDir dir;
   const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
-  Result r = run("predict " + demo + " --frame 46 --samples 2 --out " + dir.file("p.npz"));
+  // MOJO_BLENDER_TEST_MODEL: another trained model (and so its body, e.g. a MakeHuman-body
+  // model from runs/) instead of the shipped one.
+  const char* model = std::getenv("MOJO_BLENDER_TEST_MODEL");
+  Result r = run("predict " + demo + " --frame 46 --samples 2 --out " + dir.file("p.npz") +
+                 (model ? std::string(" --model ") + model : std::string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(run("export " + dir.file("p.npz") + " --out " + dir.file("a.glb")).exit_code, 0);
   r = run("export " + dir.file("p.npz") + " --layout side-by-side --spacing 1.5 --face-z --out " +
