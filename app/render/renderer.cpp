@@ -135,7 +135,7 @@ void icosphere(std::vector<float>* pos, std::vector<std::uint32_t>* idx) {
 }  // namespace
 
 struct Renderer::Impl {
-  ShaderProgram body, body_depth, sphere, line, ground, shadow, overlay;
+  ShaderProgram body, body_coarse, body_depth, sphere, line, ground, shadow, overlay;
   std::vector<MeshBuffers> meshes;
   GLuint sphere_vao = 0, sphere_vbo = 0, sphere_ibo = 0, sphere_instances = 0;
   GLsizei sphere_index_count = 0;
@@ -168,6 +168,9 @@ engine::Expected<std::unique_ptr<Renderer>> Renderer::create(const GlFunctions& 
   MOJO_ASSIGN_OR_RETURN(m.body, linkShaderProgram(gl, "body.vert", "body.frag",
                                                   {"uBones", "uTruthBones", "uErrorMap",
                                                    "uViewProj", "uColor", "uEye"}));
+  MOJO_ASSIGN_OR_RETURN(m.body_coarse, linkShaderProgram(gl, "body_coarse.vert", "body_coarse.frag",
+                                                         {"uBones", "uTruthBones", "uErrorMap",
+                                                          "uViewProj", "uColor", "uEye"}));
   MOJO_ASSIGN_OR_RETURN(m.body_depth, linkShaderProgram(gl, "body_depth.vert", "body_depth.frag",
                                                         {"uBones", "uViewProj"}));
   MOJO_ASSIGN_OR_RETURN(m.sphere,
@@ -348,22 +351,26 @@ RenderStats Renderer::render(const Scene& scene, int width, int height) {
   };
   std::sort(transparent.begin(), transparent.end(),
             [&](auto* a, auto* b) { return depthOf(a) > depthOf(b); });
-  gl.UseProgram(m.body.id);
-  gl.UniformMatrix4fv(m.body.uniforms["uViewProj"], 1, GL_FALSE, vp.data());
-  gl.Uniform3fv(m.body.uniforms["uEye"], 1, eye.data());
+  for (ShaderProgram* p : {&m.body, &m.body_coarse}) {
+    gl.UseProgram(p->id);
+    gl.UniformMatrix4fv(p->uniforms["uViewProj"], 1, GL_FALSE, vp.data());
+    gl.Uniform3fv(p->uniforms["uEye"], 1, eye.data());
+  }
   auto meshOf = [&](const BodyInstance& b) -> const GpuMesh& {
     const MeshBuffers& mb = m.meshes[b.mesh];
     return b.coarse ? mb.coarse : mb.full;
   };
+  // Coarse bodies are lit per vertex (body_coarse.vert), the others per pixel (body.frag).
   auto drawBody = [&](const BodyInstance& b) {
     const MeshBuffers& mb = m.meshes[b.mesh];
     const GpuMesh& g = meshOf(b);
-    gl.Uniform4fv(m.body.uniforms["uBones"], 3 * mb.joints, b.bones.data());
+    ShaderProgram& p = b.coarse ? m.body_coarse : m.body;
+    gl.UseProgram(p.id);
+    gl.Uniform4fv(p.uniforms["uBones"], 3 * mb.joints, b.bones.data());
     const bool error_map = b.truth_bones.size() == b.bones.size();
-    gl.Uniform1i(m.body.uniforms["uErrorMap"], error_map ? 1 : 0);
-    if (error_map)
-      gl.Uniform4fv(m.body.uniforms["uTruthBones"], 3 * mb.joints, b.truth_bones.data());
-    gl.Uniform4fv(m.body.uniforms["uColor"], 1, b.color.data());
+    gl.Uniform1i(p.uniforms["uErrorMap"], error_map ? 1 : 0);
+    if (error_map) gl.Uniform4fv(p.uniforms["uTruthBones"], 3 * mb.joints, b.truth_bones.data());
+    gl.Uniform4fv(p.uniforms["uColor"], 1, b.color.data());
     gl.BindVertexArray(g.vao);
     gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
     stats.triangles += g.index_count / 3;
@@ -378,7 +385,6 @@ RenderStats Renderer::render(const Scene& scene, int width, int height) {
     gl.BindVertexArray(g.vao);
     gl.DrawElements(GL_TRIANGLES, g.index_count, GL_UNSIGNED_INT, nullptr);
     gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    gl.UseProgram(m.body.id);
   };
   // Back faces culled: the body meshes are closed and wound counter-clockwise seen from
   // outside, so a back face is hidden by a front one in both passes anyway; culling halves the
