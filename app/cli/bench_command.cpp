@@ -97,10 +97,7 @@ std::string beside(double ours_ms, const std::map<std::string, double>& ref,
 }  // namespace
 
 int runBenchCommand(const std::vector<std::string>& args) {
-  auto fail = [](const std::string& m, int code) {
-    std::fprintf(stderr, "mojo bench: %s\n", m.c_str());
-    return code;
-  };
+  const CommandFailure fail{"bench"};
   CommandLine cl(
       "mojo bench [options]",
       "Times the projection fit, full predictions with and without recursive projection,\n"

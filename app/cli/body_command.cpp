@@ -61,10 +61,7 @@ engine::Status applyPoseSpec(const engine::BodyModel& model, const std::string& 
   return engine::Status::Ok();
 }
 
-int fail(const std::string& message, int code = 1) {
-  std::fprintf(stderr, "mojo body: %s\n", message.c_str());
-  return code;
-}
+const CommandFailure fail{"body"};
 
 int runBodyInfo(const std::vector<std::string>& args) {
   CommandLine cl("mojo body info [options] MODEL.npz",

@@ -1,5 +1,6 @@
 #include "app/cli/command_line.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "engine/io/text_parser.h"
@@ -8,6 +9,11 @@ namespace mojo::app {
 
 using engine::Error;
 using engine::Status;
+
+int CommandFailure::operator()(const std::string& message, int code) const {
+  std::fprintf(stderr, "mojo %s: %s\n", command, message.c_str());
+  return code;
+}
 
 const OptionSpec* CommandLine::find(const std::string& name) const {
   for (const auto& s : specs_) {

@@ -10,6 +10,14 @@
 
 namespace mojo::app {
 
+// How every `mojo` command reports a failure: "mojo COMMAND: message" on stderr, and the exit
+// code it returns (1: the input or the work failed, 2: the command line is wrong). Each command
+// declares one: `const CommandFailure fail{"export"};` ... `return fail(message, 2);`.
+struct CommandFailure {
+  const char* command;
+  int operator()(const std::string& message, int code = 1) const;
+};
+
 struct OptionSpec {
   std::string name;        // "units" for --units
   std::string value_name;  // "UNIT"; empty for a flag

@@ -37,10 +37,7 @@ namespace {
 
 using Json = nlohmann::json;
 
-int fail(const std::string& m, int code) {
-  std::fprintf(stderr, "mojo eval: %s\n", m.c_str());
-  return code;
-}
+const CommandFailure fail{"eval"};
 
 std::vector<std::vector<Eigen::Vector3d>> framesOf(const float* v, int T, int M) {
   std::vector<std::vector<Eigen::Vector3d>> f(T);

@@ -22,10 +22,7 @@
 namespace mojo::app {
 namespace {
 
-int fail(const std::string& m, int code) {
-  std::fprintf(stderr, "mojo export: %s\n", m.c_str());
-  return code;
-}
+const CommandFailure fail{"export"};
 
 }  // namespace
 

@@ -22,10 +22,7 @@
 namespace mojo::app {
 namespace {
 
-int fail(const std::string& m, int code = 1) {
-  std::fprintf(stderr, "mojo fit: %s\n", m.c_str());
-  return code;
-}
+const CommandFailure fail{"fit"};
 
 }  // namespace
 

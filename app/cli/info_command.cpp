@@ -14,6 +14,7 @@
 
 namespace mojo::app {
 namespace {
+const CommandFailure fail{"info"};
 
 using nlohmann::json;
 
@@ -136,24 +137,21 @@ int runInfoCommand(const std::vector<std::string>& args) {
         "body model for AMASS files (SMPL-H/SMPL-X npz): their stature for the betas", ""},
        {"json", "", "print one JSON object per line instead of text", ""}});
   if (auto st = cl.parse(args); !st.ok()) {
-    std::fprintf(stderr, "mojo info: %s\n", st.error().message().c_str());
-    return 2;
+    return fail(st.error().message(), 2);
   }
   if (cl.helpRequested()) {
     std::printf("%s", cl.helpText().c_str());
     return 0;
   }
   if (cl.positional().empty()) {
-    std::fprintf(stderr, "mojo info: no input files (see mojo info --help)\n");
-    return 2;
+    return fail("no input files (see mojo info --help)", 2);
   }
   engine::ClipLoadOptions options;
   options.read.units = cl.get("units");
   if (cl.has("fps")) {
     auto fps = cl.getDouble("fps");
     if (!fps.ok()) {
-      std::fprintf(stderr, "mojo info: %s\n", fps.error().message().c_str());
-      return 2;
+      return fail(fps.error().message(), 2);
     }
     options.read.fps = *fps;
   }
@@ -161,16 +159,14 @@ int runInfoCommand(const std::vector<std::string>& args) {
   options.read.cmu_index = cl.get("cmu-index");
   options.read.look_up_true_fps = !cl.has("no-fps-lookup");
   if (auto st = options.validate(); !st.ok()) {
-    std::fprintf(stderr, "mojo info: %s\n", st.error().message().c_str());
-    return 2;
+    return fail(st.error().message(), 2);
   }
   bool as_json = cl.has("json");
   std::optional<engine::BodyModel> model;
   if (cl.has("model")) {
     auto loaded = engine::loadBodyModel(cl.get("model"));
     if (!loaded.ok()) {
-      std::fprintf(stderr, "mojo info: %s\n", loaded.error().message().c_str());
-      return 2;
+      return fail(loaded.error().message(), 2);
     }
     model = std::move(loaded).value();
   }
@@ -180,7 +176,7 @@ int runInfoCommand(const std::vector<std::string>& args) {
     if (engine::formatExtension(path) == "npz") {
       auto motion = engine::readAmass(path);
       if (!motion.ok()) {
-        std::fprintf(stderr, "mojo info: %s\n", motion.error().message().c_str());
+        fail(motion.error().message());
         ++failures;
         continue;
       }
@@ -201,7 +197,7 @@ int runInfoCommand(const std::vector<std::string>& args) {
     } else {
       auto loaded = engine::loadClip(path, options);
       if (!loaded.ok()) {
-        std::fprintf(stderr, "mojo info: %s\n", loaded.error().message().c_str());
+        fail(loaded.error().message());
         ++failures;
         continue;
       }

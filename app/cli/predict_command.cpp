@@ -32,10 +32,7 @@ namespace {
 std::atomic<bool> g_cancel{false};
 extern "C" void onPredictInterrupt(int) { g_cancel.store(true); }
 
-int fail(const std::string& m, int code) {
-  std::fprintf(stderr, "mojo predict: %s\n", m.c_str());
-  return code;
-}
+const CommandFailure fail{"predict"};
 
 }  // namespace
 

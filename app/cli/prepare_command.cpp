@@ -37,10 +37,7 @@ extern "C" void onInterrupt(int) {
   engine::installTempFileCleanup();  // a second Ctrl-C ends the program at once
 }
 
-int fail(const std::string& m, int code = 1) {
-  std::fprintf(stderr, "mojo prepare: %s\n", m.c_str());
-  return code;
-}
+const CommandFailure fail{"prepare"};
 
 std::vector<std::string> splitComma(const std::string& s) {
   std::vector<std::string> out;

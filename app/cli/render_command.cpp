@@ -4,16 +4,14 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "app/studio/render_job.h"
 
 namespace mojo::app {
 namespace {
 
-int fail(const std::string& m, int code) {
-  std::fprintf(stderr, "mojo render: %s\n", m.c_str());
-  return code;
-}
+const CommandFailure fail{"render"};
 
 const char* kUsage =
     "usage: mojo render CLIP [--settings FILE] [settings flags] --out FILE\n"

@@ -45,10 +45,7 @@ engine::Expected<std::vector<float>> windowValues(const engine::MotionDataset& d
 }  // namespace
 
 int runSampleCommand(const std::vector<std::string>& args) {
-  auto fail = [](const std::string& m, int code) {
-    std::fprintf(stderr, "mojo sample: %s\n", m.c_str());
-    return code;
-  };
+  const CommandFailure fail{"sample"};
   CommandLine cl("mojo sample [options] MODEL.pt --dataset D.npz --window I --out FUTURES.npz",
                  "Samples K futures of a trained CVAE or DLow model for the history of a dataset\n"
                  "window (its first past_frames frames), without projection. Writes futures\n"
@@ -145,10 +142,7 @@ int runSampleCommand(const std::vector<std::string>& args) {
 namespace {
 
 int diagnoseModel(const model::Sampler& sampler, const CommandLine& cl) {
-  auto fail = [](const std::string& m, int code) {
-    std::fprintf(stderr, "mojo model-info: %s\n", m.c_str());
-    return code;
-  };
+  const CommandFailure fail{"model-info"};
   const auto& info = sampler.info();
   auto samples = cl.getDouble("samples"), max_windows = cl.getDouble("max-windows"),
        seed = cl.getDouble("seed");
@@ -209,10 +203,7 @@ int diagnoseModel(const model::Sampler& sampler, const CommandLine& cl) {
 }  // namespace
 
 int runModelInfoCommand(const std::vector<std::string>& args) {
-  auto fail = [](const std::string& m, int code) {
-    std::fprintf(stderr, "mojo model-info: %s\n", m.c_str());
-    return code;
-  };
+  const CommandFailure fail{"model-info"};
   CommandLine cl(
       "mojo model-info [options] MODEL.pt",
       "Prints a trained model's metadata; with --spectrum, the mean |mu| per latent band\n"

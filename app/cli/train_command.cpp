@@ -113,10 +113,7 @@ int launchWorkers(const std::vector<std::string>& args, int workers, std::string
 
 int runTraining(const std::vector<std::string>& args, const std::string& kind) {
   const std::string name = kind == "cvae" ? "train" : "train-dlow";
-  auto fail = [&](const std::string& m, int code) {
-    std::fprintf(stderr, "mojo %s: %s\n", name.c_str(), m.c_str());
-    return code;
-  };
+  const CommandFailure fail{name.c_str()};
   CommandLine cl(
       "mojo " + name + " [options] CONFIG.json",
       std::string(
