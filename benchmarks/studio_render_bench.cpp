@@ -16,7 +16,6 @@
 #include "app/studio/render_job.h"
 #include "app/studio/scene_builder.h"
 #include "engine/body/skinned_mesh.h"
-#include "engine/util/thread_priority.h"
 
 namespace {
 
@@ -120,10 +119,10 @@ BENCHMARK(BM_StudioFrame)
     ->UseRealTime();
 
 // K = 10 overlaid, as the Studio's viewport draws them, while predictions run one after another
-// on another thread at the prediction worker's lower priority (the Studio's settings: K = 10
-// with projection, fitting on all cores), the frames paced at the Studio's 24 per second while
-// it predicts (StudioApp::run). Counters: fps, and the median time from a prediction's start to
-// its first partial future (what a slider change waits for).
+// on another thread as the prediction worker runs them (the Studio's settings: K = 10 with
+// projection, fitting on all cores, the extra fitting threads at nice +10), the frames paced at the
+// Studio's 24 per second while it predicts (StudioApp::run). Counters: fps, and the median time
+// from a prediction's start to its first partial future (what a slider change waits for).
 void BM_StudioFramePredicting(benchmark::State& state) {
   Setup& s = setup();
   StudioSettings st;
@@ -142,12 +141,13 @@ void BM_StudioFramePredicting(benchmark::State& state) {
   std::mutex mutex;
   std::vector<double> first_partial;
   std::thread worker([&] {
-    mojo::engine::lowerThreadPriority(10);
     while (!stop) {
       const auto t0 = std::chrono::steady_clock::now();
       double first = -1;
+      auto options = predictOptionsFor(st, *s.model);
+      options.fit_thread_nice = 10;  // as StudioApp asks
       auto r = s.model->predictor->predict(
-          s.doc->history(31), predictOptionsFor(st, *s.model), nullptr, nullptr,
+          s.doc->history(31), options, nullptr, nullptr,
           [&](std::shared_ptr<const mojo::model::PredictionResult>) {
             if (first < 0)
               first = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,4 +1,4 @@
-// The CVAE of every MOJO variant (options in cvae_options.h; mojo-method.md section 3). Shapes
+// The CVAE of every MOJO variant (options in cvae_options.h; docs/method.md section 3). Shapes
 // are time-major: past x [P, B, D], future y [F, B, D]; latents z [S, B, L] with S = F bands or
 // frames (sequence mode) or 1 (global mode). Coordinates are metres in the canonical frame.
 #pragma once

@@ -1,4 +1,4 @@
-// The options of every CVAE variant of the MOJO paper, one code base (mojo-method.md sections
+// The options of every CVAE variant of the MOJO paper, one code base (docs/method.md sections
 // 3-4). Presets: "mojo" (latent DCT space, robust KLD, residual decoder, velocity loss),
 // "mojo_dct" (the same without the DCT: per-frame latents), "vae_dct" (DLow's CVAE with the latent
 // DCT space and robust KLD, no residual, first-frame loss instead of velocity), "vanilla" (DLow-

@@ -1,4 +1,4 @@
-// The orthonormal DCT-II basis of MOJO's latent space (mojo-method.md section 3).
+// The orthonormal DCT-II basis of MOJO's latent space (docs/method.md section 3).
 // D[k, n] = c_k cos(pi (2n + 1) k / (2N)), c_0 = sqrt(1/N), c_k = sqrt(2/N); rows are frequency
 // bands, columns time steps. Forward: X = D x (time -> bands); inverse: x = D^T X.
 #pragma once

@@ -1,4 +1,4 @@
-// DLow's diverse sampling on the lowest L latent bands (mojo-method.md section 5): a Q network
+// DLow's diverse sampling on the lowest L latent bands (docs/method.md section 5): a Q network
 // (its own GRU over the past -> MLP 256 -> 1024 -> 512, tanh) with, per band l < L, two heads
 // Linear(512 -> 16 K) giving the log-variance a and mean b of K samples. One eps ~ N(0, I) per band
 // and input is shared by the K samples: z_lk = exp(a_lk / 2) eps_l + b_lk; bands L.. are N(0, I)

@@ -1,4 +1,4 @@
-// Options of the DLow Q network and its losses (mojo-method.md section 5). Torch-free.
+// Options of the DLow Q network and its losses (docs/method.md section 5). Torch-free.
 #pragma once
 
 #include <string>

@@ -70,6 +70,8 @@ engine::Status PredictOptions::validate(const ModelInfo& info) const {
   s.samples = samples, s.bands = bands, s.dlow = dlow;
   MOJO_RETURN_IF_ERROR(s.validate(info));
   if (threads < 0 || threads > 1024) return Error("predict: threads must be 0 to 1024");
+  if (fit_thread_nice < 0 || fit_thread_nice > 19)
+    return Error("predict: fit_thread_nice must be 0 to 19");
   if (shape_frames < 1 || shape_frames > info.past_frames)
     return Error("predict: shape_frames must be 1 to " + std::to_string(info.past_frames));
   if (partial_every < 0) return Error("predict: partial_every must be >= 0 (0: never)");
@@ -260,7 +262,7 @@ engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
   std::vector<engine::BodyPose> poses(K, last_pose);
   for (auto& p : poses) p.betas = result->betas;
   std::vector<bool> projecting(K, fitting_on);
-  engine::ThreadPool pool(o.threads);
+  engine::ThreadPool pool(o.threads, o.fit_thread_nice);
   double network = 0, fitting = 0;
   for (int i = 0; i < F; ++i) {
     if (cancel && cancel->load()) return Error("predict: cancelled");

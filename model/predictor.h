@@ -1,11 +1,11 @@
-// MOJO end to end (mojo-method.md section 6): K futures of a marker history with recursive
+// MOJO end to end (docs/method.md section 6): K futures of a marker history with recursive
 // projection. The body shape is estimated from the observed frames (engine/fit/
 // marker_shape_fit.h), the network runs step by step, and with projection on, after every step
 // the body is fitted to every sample's predicted markers (all samples on a thread pool, warm-
 // started from the sample's previous fit) and the fitted body's markers are fed back as the next
 // step's input. Deterministic for a seed; a progress callback per step; cooperative cancellation;
 // a fit that fails for one sample is reported for that sample (it continues unprojected).
-// Joints models (representation "joints", mojo-method.md Table 5) are projected the same way:
+// Joints models (representation "joints", docs/method.md section 8) are projected the same way:
 // the body is fitted to the 22 predicted joints (the body's joints 0..21) and its joints are fed
 // back; their "markers" below are then the 22 joints. Torch-free interface.
 #pragma once
@@ -35,7 +35,10 @@ struct PredictOptions {
   // Call `partial` (predict's argument) with the result so far every this many decoder steps.
   int partial_every = 5;
   unsigned long seed = 0;
-  int threads = 0;       // fitting threads (0 = all cores)
+  int threads = 0;  // fitting threads (0 = all cores)
+  // Nice increment (0..19) of the fitting threads other than the calling one: the Studio uses
+  // 10, so its viewport keeps the cores while futures are fitted on them between frames.
+  int fit_thread_nice = 0;
   int shape_frames = 8;  // observed frames used to estimate the shape (spread, the last included)
   // The projection fit (also used for the shape estimate on the observed frames). `mojo predict`
   // sets the learned prior (assets/prior) with weight 1e-3 and limit weight 0.1.
@@ -72,7 +75,10 @@ engine::Expected<std::string> modelLayoutName(const std::string& model_path);
 class Predictor {
  public:
   // The body model and layout must be the ones the model was trained with (hash and name); a
-  // joints model needs no layout (`layout` is not used).
+  // joints model needs no layout (`layout` is not used). Ownership: the layout is copied; the
+  // body is not (a 13,380-vertex model): the caller keeps it alive as long as the Predictor, as
+  // StudioModel does by owning both. PredictOptions::fit.pose_prior likewise points at a prior
+  // the caller owns for the duration of predict().
   static engine::Expected<std::unique_ptr<Predictor>> load(const std::string& model_path,
                                                            const engine::BodyModel& body,
                                                            const std::string& body_hash,

@@ -583,7 +583,7 @@ engine::Expected<TrainSummary> runTraining(
         stop_requested = all[at].item<float>() > 0;
       }
       if (!finite) {
-        ++skipped_nan;  // NaN batches are skipped (mojo-method.md section 3)
+        ++skipped_nan;  // NaN batches are skipped (docs/method.md section 3)
       } else {
         optimizer.step();
         for (const auto& [k, v] : terms) sums[k] += v;

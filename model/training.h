@@ -1,5 +1,5 @@
 // Training the CVAE (`mojo train`) and the DLow Q network (`mojo train-dlow`) on a dataset made by
-// `mojo prepare` (mojo-method.md sections 3-5). Torch-free interface: the app includes this, the
+// `mojo prepare` (docs/method.md sections 3-5). Torch-free interface: the app includes this, the
 // LibTorch code lives in trainer.cpp.
 //
 // A run writes into its folder: config.json (the resolved config and a summary of the data),

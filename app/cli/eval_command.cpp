@@ -1,4 +1,4 @@
-// `mojo eval CONFIG.json --out DIR`: the evaluation protocols of mojo-method.md section 7 on a
+// `mojo eval CONFIG.json --out DIR`: the evaluation protocols of docs/method.md section 7 on a
 // dataset split: every configured run (a model, projection on/off, DLow or N(0, I), L) predicts K
 // futures for every window, and the report gives Diversity, ADE, FDE, MMADE, MMFDE, FSE, body
 // deformation (head / upper / lower torso), foot skating and bone deformation (joints of the

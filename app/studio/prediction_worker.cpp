@@ -3,8 +3,6 @@
 #include <chrono>
 #include <exception>
 
-#include "engine/util/thread_priority.h"
-
 namespace mojo::app {
 
 PredictionWorker::PredictionWorker() : thread_([this] { loop(); }) {}
@@ -72,9 +70,6 @@ bool PredictionWorker::busy() const {
 }
 
 void PredictionWorker::loop() {
-  // Below the viewport: on a software rasteriser the fitting threads (created by this thread,
-  // so they inherit its priority) would otherwise take the cores the frames are drawn on.
-  engine::lowerThreadPriority(10);
   for (;;) {
     Job job;
     {

@@ -377,6 +377,7 @@ void StudioApp::maybeRequestPrediction(bool force) {
   const std::string key = predictionKey();
   if (!force && key == requested_key_) return;
   auto opts = predictOptionsFor(s_, *model_);
+  opts.fit_thread_nice = 10;  // the viewport first (frames are also paced while predicting)
   if (auto st = opts.validate(model_->info()); !st.ok()) {
     if (key != requested_key_) logMessage(LogEntry::kWarning, st.error().message());
     requested_key_ = key;

@@ -216,7 +216,7 @@ void StudioApp::drawUi(int width, int height) {
         ImGui::Text("diversity %.3f   ADE %.3f   FDE %.3f", m.diversity, m.ade, m.fde);
         if (ImGui::IsItemHovered())
           ImGui::SetTooltip(
-              "metres over all markers (mojo-method.md section 7); against the recorded future");
+              "metres over all markers (docs/method.md section 7); against the recorded future");
         if (ImGui::BeginTable("per sample", 4, ImGuiTableFlags_ScrollY | ImGuiTableFlags_RowBg,
                               ImVec2(0, 140 * io.FontGlobalScale))) {
           ImGui::TableSetupColumn("sample");

@@ -1,4 +1,4 @@
-// Fitting a body model to markers of one frame (MOJO's "projection", mojo-method.md section 6)
+// Fitting a body model to markers of one frame (MOJO's "projection", docs/method.md section 6)
 // with Ceres Levenberg-Marquardt: squared marker residuals plus Gaussian priors on the body and
 // hand joint rotations, in three stages: (1) translation and global orientation; (2) + body
 // joints; (3) + hand joints. Shape is fixed; every call builds a fresh problem (no solver state

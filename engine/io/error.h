@@ -30,7 +30,7 @@ Error fileError(const std::string& file, long line, const std::string& message);
 
 // A value or an Error. Accessing the wrong alternative is a bug and aborts.
 template <typename T>
-class Expected {
+class [[nodiscard]] Expected {
  public:
   Expected(T value) : v_(std::move(value)) {}      // NOLINT: implicit by design
   Expected(Error error) : v_(std::move(error)) {}  // NOLINT
@@ -74,7 +74,7 @@ class Expected {
 };
 
 // Success or an Error.
-class Status {
+class [[nodiscard]] Status {
  public:
   Status() = default;
   Status(Error error) : error_(std::move(error)), ok_(false) {}  // NOLINT: implicit by design

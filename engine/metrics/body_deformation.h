@@ -1,4 +1,4 @@
-// Body deformation of a marker sequence (mojo-method.md section 7, the reference's definition):
+// Body deformation of a marker sequence (docs/method.md section 7, the reference's definition):
 // for each rigid-ish marker group (head {RFHD, LFHD, RBHD, LBHD}, upper torso {RSHO, LSHO, CLAV,
 // C7}, lower torso {RFWT, LFWT, LBWT, RBWT}), the sum over the group's 6 marker pairs of the
 // standard deviation over frames (ddof 0) of the pair distance. Metres.

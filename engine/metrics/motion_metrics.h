@@ -1,4 +1,4 @@
-// The remaining metrics of mojo-method.md section 7 (the reference's definitions): multimodal
+// The remaining metrics of docs/method.md section 7 (the reference's definitions): multimodal
 // ADE/FDE, frequency spectra entropy, foot skating and bone deformation. Sequences are frame-major
 // float arrays ([T * D] or [K * T * D]), metres.
 #pragma once

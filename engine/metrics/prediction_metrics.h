@@ -1,4 +1,4 @@
-// Sample-set metrics of one test sequence (mojo-method.md section 7, the reference's exact
+// Sample-set metrics of one test sequence (docs/method.md section 7, the reference's exact
 // definitions). pred: K samples of T frames of D values ([K * T * D], sample-major, metres,
 // canonical frame); gt: [T * D].
 //   Diversity (APD): mean over the K(K-1)/2 pairs of |pred_i - pred_j| over the whole flattened

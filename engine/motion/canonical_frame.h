@@ -1,4 +1,4 @@
-// The canonical frame of a MOJO window (mojo-method.md section 2), from its first frame:
+// The canonical frame of a MOJO window (docs/method.md section 2), from its first frame:
 // x = the horizontal part of (right hip - left hip), normalised; z = up; y = z x x (the body
 // faces +y); origin = the pelvis at frame 0 projected onto the ground plane z = ground, so
 // canonical heights are heights above the ground. canonical = rotation * (world - origin), world

@@ -1,5 +1,12 @@
 #include "engine/util/thread_pool.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+
 namespace mojo::engine {
 
 int ThreadPool::defaultThreads() {
@@ -7,9 +14,23 @@ int ThreadPool::defaultThreads() {
   return n == 0 ? 1 : static_cast<int>(n);
 }
 
-ThreadPool::ThreadPool(int threads) {
+ThreadPool::ThreadPool(int threads, int nice_increment) {
   if (threads <= 0) threads = defaultThreads();
-  for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { workerLoop(); });
+  nice_increment = std::clamp(nice_increment, 0, 19);
+  for (int t = 1; t < threads; ++t)
+    workers_.emplace_back([this, nice_increment] {
+#if defined(__linux__)
+      // Per thread on Linux; failing (not permitted) keeps the priority, which is harmless.
+      if (nice_increment > 0) {
+        const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+        errno = 0;
+        const int now = getpriority(PRIO_PROCESS, tid);
+        if (!(now == -1 && errno != 0))
+          (void)setpriority(PRIO_PROCESS, tid, std::min(19, now + nice_increment));
+      }
+#endif
+      workerLoop();
+    });
 }
 
 ThreadPool::~ThreadPool() {

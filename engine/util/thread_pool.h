@@ -19,7 +19,10 @@ namespace mojo::engine {
 class ThreadPool {
  public:
   // threads <= 0: std::thread::hardware_concurrency(). Counts the calling thread.
-  explicit ThreadPool(int threads = 0);
+  // nice_increment (0..19, Linux): added to the pool's own threads' nice value (the calling
+  // thread keeps its priority), so that work spread over the pool yields the other cores to
+  // interactive threads (the Studio's viewport) while it still uses them when they are idle.
+  explicit ThreadPool(int threads = 0, int nice_increment = 0);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;

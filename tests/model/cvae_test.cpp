@@ -12,7 +12,7 @@ namespace mojo::model {
 namespace {
 
 TEST(Cvae, ParameterCountsOfEveryVariant) {
-  // MOJO with D = 123, H = 256: about 1.66 M (mojo-method.md section 3).
+  // MOJO with D = 123, H = 256: about 1.66 M (docs/method.md section 3).
   auto mojo = CvaeOptions::preset("mojo", 123);
   ASSERT_TRUE(mojo.ok());
   EXPECT_EQ(parameterCount(*Cvae(*mojo)), 1658031);
