@@ -12,7 +12,7 @@ import time
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from python_train_step import Mojo  # noqa: E402
+from python_train_step import Mojo, train_step  # noqa: E402
 
 
 def median_ms(fn, repeats):
@@ -46,17 +46,7 @@ def main():
     opt = torch.optim.Adam(m.parameters(), lr=1e-3)
     x, y = 0.3 * torch.randn(15, 64, 123), 0.3 * torch.randn(45, 64, 123)
 
-    def step():
-        opt.zero_grad()
-        yr, mu, logvar = m(x, y)
-        rec = (y - yr).abs().mean()
-        vel = ((y[1:] - y[:-1]) - (yr[1:] - yr[:-1])).abs().mean()
-        kld = 0.5 * (-1 - logvar + mu.pow(2) + logvar.exp()).mean()
-        loss = rec + 3 * vel + torch.sqrt(1 + kld ** 2) - 1
-        loss.backward()
-        opt.step()
-
-    print(f"train_step_b64_ms: {median_ms(step, max(1, repeats // 2)):.0f}")
+    print(f"train_step_b64_ms: {median_ms(lambda: train_step(m, opt, x, y), max(1, repeats // 2)):.0f}")
 
 
 if __name__ == "__main__":

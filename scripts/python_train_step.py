@@ -67,6 +67,18 @@ class Mojo(nn.Module):
         return torch.stack(ys)
 
 
+def train_step(m, opt, x, y):
+    """One Adam step of the MOJO loss (L1 + 3 x velocity L1 + robust KLD) on windows x, y."""
+    opt.zero_grad()
+    yr, mu, logvar = m(x, y)
+    rec = (y - yr).abs().mean()
+    vel = ((y[1:] - y[:-1]) - (yr[1:] - yr[:-1])).abs().mean()
+    kld = 0.5 * (-1 - logvar + mu.pow(2) + logvar.exp()).mean()
+    loss = rec + 3 * vel + torch.sqrt(1 + kld ** 2) - 1
+    loss.backward()
+    opt.step()
+
+
 def main():
     threads = int(sys.argv[1]) if len(sys.argv) > 1 else 1
     steps = int(sys.argv[2]) if len(sys.argv) > 2 else 6
@@ -79,14 +91,7 @@ def main():
     times = []
     for s in range(steps + 1):
         t0 = time.perf_counter()
-        opt.zero_grad()
-        yr, mu, logvar = m(x, y)
-        rec = (y - yr).abs().mean()
-        vel = ((y[1:] - y[:-1]) - (yr[1:] - yr[:-1])).abs().mean()
-        kld = 0.5 * (-1 - logvar + mu.pow(2) + logvar.exp()).mean()
-        loss = rec + 3 * vel + torch.sqrt(1 + kld ** 2) - 1
-        loss.backward()
-        opt.step()
+        train_step(m, opt, x, y)
         if s > 0:
             times.append(time.perf_counter() - t0)
     times.sort()
