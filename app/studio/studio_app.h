@@ -77,7 +77,29 @@ class StudioApp {
   void advancePlayback(double dt);
   void frameSubject();
   void drawFrame(int width, int height);
+  // The panels (studio_ui.cpp, ui_controls.cpp, ui_timeline.cpp), pixels.
+  struct UiLayout {
+    float menu_h = 0;    // the main menu bar's height
+    float panel_w = 0;   // the Controls panel's first width
+    float bottom_h = 0;  // the timeline's and the log's height
+  };
   void drawUi(int width, int height);
+  float drawMenuBar();
+  void drawControlsPanel(int width, int height, const UiLayout& layout);
+  void drawWindowChoice();
+  void drawPredictionControls();
+  void drawViewControls();
+  void drawHistoryEditControls();
+  void updateMetricsCache();
+  void drawMetricsReadout();
+  void drawMetricsTable();
+  void drawTimeline(int width, int height, const UiLayout& layout);
+  void drawTimelineBar(int T, int P);
+  void drawStatusBar();
+  void drawLogPanel(int width, int height, const UiLayout& layout);
+  void drawHelpWindow();
+  void drawPopups();
+  void drawGotoFramePopup();
   void handleViewportMouse();
   void screenshot(const std::string& path);
   void drawExportDialog();
