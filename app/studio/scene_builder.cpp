@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "engine/body/skinned_mesh.h"
 
@@ -194,6 +195,228 @@ Rgba errorColor(double metres) {
   return c;
 }
 
+namespace {
+
+// The shown frame of one buildScene call and what every step draws from. Frames are window
+// frames at 15 fps: 0..P-1 observed, P..T-1 the future.
+struct FrameView {
+  const SceneInputs& in;
+  const StudioSettings& s;
+  const ClipDocument& d;
+  const engine::BodyModel& body;
+  const model::PredictionResult* r;  // may be null
+  int P, T, M;                       // observed frames, window frames, markers
+  double frame;                      // the shown frame, clamped to [0, T - 1]
+  int f0, f1;                        // the frames either side of it
+  double t;                          // frame - f0, in [0, 1)
+  Placement pl;
+  bool overlay;
+  // From the last observed frame on, futures show; overlaid, only after it: at that frame every
+  // sample and the observed body are the same body (they would z-fight).
+  bool in_future;
+  std::vector<int> samples;  // the shown samples (0-based), solo respected
+  int slots;                 // slot 0 holds the observed body and the recorded future
+  Vec3 origin;               // slot 0's offset
+
+  explicit FrameView(const SceneInputs& inputs)
+      : in(inputs),
+        s(*inputs.settings),
+        d(*inputs.document),
+        body(*inputs.body),
+        r(inputs.prediction.get()),
+        P(d.pastFrames()),
+        T(d.windowFrames()),
+        M(d.markers()),
+        frame(std::clamp(inputs.frame, 0.0, double(T - 1))),
+        f0(static_cast<int>(std::floor(frame))),
+        f1(std::min(T - 1, f0 + 1)),
+        t(frame - f0),
+        pl(placementFor(inputs)),
+        overlay(s.layout == SampleLayout::kOverlay),
+        in_future(overlay ? frame >= P : frame >= P - 1) {
+    if (r && in_future) {
+      for (int k = 0; k < r->samples; ++k)
+        if (s.solo == 0 || s.solo == k + 1) samples.push_back(k);
+    }
+    slots = 1 + shown();
+    origin = overlay ? Vec3{0, 0, 0} : offsetFor(s, pl, 0, slots);
+  }
+  int shown() const { return static_cast<int>(samples.size()); }
+  // The observed (edited) body of window frame f.
+  engine::BodyPose bodyAt(int f) const {
+    auto p = d.bodyAt(in.window, f);
+    return in.edits && f < P ? applyEdits(*in.edits, p) : p;
+  }
+  // The recorded body at a fractional frame.
+  engine::BodyPose truthPose(double fr) const {
+    const int a = static_cast<int>(std::floor(fr)), b = std::min(T - 1, a + 1);
+    return interpolate(bodyAt(a), bodyAt(b), fr - a);
+  }
+};
+
+// The observed body: solid during the history; a faint ghost of its last frame afterwards.
+void addObserved(const FrameView& v, Scene* scene, Box* box) {
+  const StudioSettings& s = v.s;
+  const int truth_mesh = v.in.truth_mesh;
+  if (!v.in_future || (v.frame < v.P && v.shown() == 0)) {
+    const double shown_frame = std::min(v.frame, double(v.P - 1));
+    if (s.show_body && truth_mesh >= 0)
+      addBody(scene, box, v.body, truth_mesh, v.truthPose(shown_frame), v.origin, kHistoryColor,
+              true);
+    if (s.show_skeleton)
+      addSkeleton(scene, v.body, v.truthPose(shown_frame), v.origin, {0.2f, 0.2f, 0.25f, 1});
+    if (s.show_markers) {
+      const int f = std::min(v.f0, v.P - 1);
+      addMarkers(scene, box,
+                 v.in.history_markers
+                     ? v.in.history_markers->data() + static_cast<std::size_t>(f) * v.M * 3
+                     : v.d.markersAt(v.in.window, f),
+                 nullptr, v.M, v.origin, {0.25f, 0.3f, 0.4f, 1}, false);
+    }
+  } else if (s.show_history && s.show_body && truth_mesh >= 0 && v.shown() > 0) {
+    Rgba c = kHistoryColor;
+    c[3] = 0.25f;
+    addBody(scene, box, v.body, truth_mesh, v.bodyAt(v.P - 1), v.origin, c, false);
+    scene->bodies.back().coarse = v.in.coarse_samples && v.shown() > 1;  // a faint ghost
+  }
+}
+
+// The recorded future (ground truth), in slot 0.
+void addRecordedFuture(const FrameView& v, Scene* scene, Box* box) {
+  const StudioSettings& s = v.s;
+  if (!s.show_ground_truth || v.frame < v.P) return;
+  const int truth_mesh = v.in.truth_mesh;
+  if (s.show_body && truth_mesh >= 0)
+    addBody(scene, box, v.body, truth_mesh, v.truthPose(v.frame), v.origin, kTruthColor, false);
+  if (s.show_markers)
+    addMarkers(scene, box, v.d.markersAt(v.in.window, v.f0), nullptr, v.M, v.origin,
+               {0.2f, 0.6f, 0.25f, 1}, false);
+  if (s.show_skeleton)
+    addSkeleton(scene, v.body, v.truthPose(v.frame), v.origin, {0.15f, 0.5f, 0.2f, 1});
+}
+
+// One shown future and how it is drawn. Prediction frame i = window frame P + i.
+struct ShownSample {
+  int k = 0;                    // the sample (0-based)
+  Vec3 off = {0, 0, 0};         // its slot's offset, metres
+  Rgba col = {1, 1, 1, 1};      // its colour, alpha = the overlay opacity
+  float alpha = 1.0f;           // the overlay opacity
+  int i0 = 0, i1 = 0;           // prediction frames either side of the shown one (computed ones)
+  bool bodies = false;          // the prediction has bodies and a mesh to draw them with
+  bool coarse = false;          // drawn with the coarse mesh
+  Eigen::Vector3d pelvis_rest;  // J_0(beta) of the prediction's shape (trails only)
+};
+
+// The sample's body at the shown frame. Between the last observed frame and the first
+// predicted one: blended from the history.
+engine::BodyPose samplePose(const FrameView& v, const ShownSample& smp) {
+  engine::BodyPose pose;
+  if (!smp.bodies) return pose;
+  const model::PredictionResult& r = *v.r;
+  if (v.frame < v.P) {
+    pose = interpolate(v.bodyAt(v.P - 1), predictedPose(r, smp.k, 0), v.frame - (v.P - 1));
+    pose.betas = r.betas;
+  } else {
+    pose = interpolate(predictedPose(r, smp.k, smp.i0), predictedPose(r, smp.k, smp.i1),
+                       smp.i1 > smp.i0 ? v.t : 0.0);
+  }
+  return pose;
+}
+
+// Fading copies of the sample's body every ghost_step frames back.
+void addGhosts(const FrameView& v, const ShownSample& smp, Scene* scene, Box* box) {
+  const StudioSettings& s = v.s;
+  for (int g = 1; g <= s.ghost_count; ++g) {
+    const int gi = smp.i0 - g * s.ghost_step;
+    if (gi < 0) break;
+    Rgba c = smp.col;
+    c[3] = smp.alpha * 0.35f * (1.0f - float(g) / (s.ghost_count + 1));
+    addBody(scene, box, v.body, v.in.prediction_mesh, predictedPose(*v.r, smp.k, gi), smp.off, c,
+            false);
+    scene->bodies.back().coarse = smp.coarse;
+  }
+}
+
+// The pelvis on the floor: J_0(beta) + translation of each predicted frame up to the shown one.
+void addTrail(const FrameView& v, const ShownSample& smp, Scene* scene) {
+  const model::PredictionResult& r = *v.r;
+  Rgba c = smp.col;
+  c[3] = 1;
+  auto pelvis = [&](int i) {
+    const float* t = r.translations.data() + (static_cast<std::size_t>(smp.k) * r.frames + i) * 3;
+    return Vec3{float(t[0] + smp.pelvis_rest[0] + smp.off[0]), 0.01f,
+                float(t[2] + smp.pelvis_rest[2] + smp.off[2])};
+  };
+  for (int i = 1; i <= smp.i0; ++i) {
+    scene->lines.push_back({pelvis(i - 1), c});
+    scene->lines.push_back({pelvis(i), c});
+  }
+}
+
+// One future: body (error-coloured against the recorded future if asked), skeleton, markers,
+// ghosts and trail.
+void addSample(const FrameView& v, const ShownSample& smp, Scene* scene, Box* box) {
+  const StudioSettings& s = v.s;
+  const engine::BodyPose pose = samplePose(v, smp);
+  if (s.show_body && smp.bodies) {
+    const bool error_map = s.error_colors && v.frame >= v.P;
+    const engine::BodyPose truth = error_map ? v.truthPose(v.frame) : engine::BodyPose();
+    addBody(scene, box, v.body, v.in.prediction_mesh, pose, smp.off, smp.col, true,
+            error_map ? &truth : nullptr);
+    scene->bodies.back().coarse = smp.coarse;
+  }
+  if (s.show_skeleton && smp.bodies) {
+    Rgba c = smp.col;
+    c[0] *= 0.6f, c[1] *= 0.6f, c[2] *= 0.6f, c[3] = 1;
+    addSkeleton(scene, v.body, pose, smp.off, c);
+  }
+  if (s.show_markers || !smp.bodies) {
+    const float* truth = v.frame >= v.P ? v.d.markersAt(v.in.window, v.P + smp.i0) : nullptr;
+    addMarkers(scene, box, predictedMarkers(*v.r, smp.k, smp.i0), truth, v.r->markers, smp.off,
+               smp.col, s.error_colors);
+  }
+  if (s.ghosts && smp.bodies && s.show_body) addGhosts(v, smp, scene, box);
+  if (s.trails && smp.bodies) addTrail(v, smp, scene);
+}
+
+// The futures, one slot each after slot 0; frames not computed yet hold the last computed one.
+void addFutures(const FrameView& v, Scene* scene, Box* box) {
+  if (!v.r || v.shown() == 0) return;
+  const model::PredictionResult& r = *v.r;
+  const StudioSettings& s = v.s;
+  const int ready = std::max(1, r.frames_ready);
+  auto clampF = [&](int wf) { return std::clamp(wf - v.P, 0, ready - 1); };
+  ShownSample smp;
+  smp.i0 = clampF(v.f0), smp.i1 = clampF(v.f1);
+  smp.bodies = r.hasBodies() && v.in.prediction_mesh >= 0;
+  smp.alpha = v.overlay && v.shown() > 1 ? s.overlay_alpha : 1.0f;
+  // Several samples in the viewport: none is the focus, each drawn with the coarse mesh.
+  smp.coarse = v.in.coarse_samples && v.shown() > 1;
+  smp.pelvis_rest =
+      s.trails && smp.bodies ? v.body.restJoints(r.betas)[0] : Eigen::Vector3d::Zero();
+  for (int n = 0; n < v.shown(); ++n) {
+    smp.k = v.samples[n];
+    smp.off = v.overlay ? Vec3{0, 0, 0} : offsetFor(s, v.pl, n + 1, v.slots);
+    smp.col = sampleColor(smp.k);
+    smp.col[3] = smp.alpha;
+    addSample(v, smp, scene, box);
+  }
+}
+
+// The readout at the top left: frame, seconds from the last observed frame, K, L, seed.
+void addFrameText(const FrameView& v, Scene* scene) {
+  const StudioSettings& s = v.s;
+  char text[256];
+  const double sec = (v.frame - (v.P - 1)) / v.d.data.fps;
+  std::snprintf(text, sizeof text,
+                "frame %.1f / %d   %s %+.2f s   K %d  L %d  seed %d  projection %s", v.frame,
+                v.T - 1, v.frame < v.P ? "history" : "future", sec, v.r ? v.r->samples : s.samples,
+                v.in.bands_used, s.seed, s.projection ? "on" : "off");
+  scene->texts.push_back({8, 8, text, {0.1f, 0.1f, 0.12f, 1}, 1.0f});
+}
+
+}  // namespace
+
 Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
   const StudioSettings& s = *in.settings;
   Scene scene;
@@ -203,150 +426,14 @@ Scene buildScene(const SceneInputs& in, SceneSummary* summary) {
   Box box;
   int shown = 0;
   if (in.document && in.body) {
-    const ClipDocument& d = *in.document;
-    const engine::BodyModel& body = *in.body;
-    const int P = d.pastFrames(), T = d.windowFrames(), M = d.markers();
-    const double frame = std::clamp(in.frame, 0.0, double(T - 1));
-    const int f0 = static_cast<int>(std::floor(frame));
-    const int f1 = std::min(T - 1, f0 + 1);
-    const double t = frame - f0;
-    const Placement pl = placementFor(in);
-    const auto* r = in.prediction.get();
-    // From the last observed frame on, futures show; overlaid, only after it: at that frame
-    // every sample and the observed body are the same body (they would z-fight).
-    const bool in_future = s.layout == SampleLayout::kOverlay ? frame >= P : frame >= P - 1;
-    // Samples shown.
-    std::vector<int> samples;
-    if (r && in_future) {
-      for (int k = 0; k < r->samples; ++k)
-        if (s.solo == 0 || s.solo == k + 1) samples.push_back(k);
-    }
-    shown = static_cast<int>(samples.size());
-    // Slot 0 holds the observed body and the recorded future; samples follow.
-    const int slots = 1 + shown;
-    const bool overlay = s.layout == SampleLayout::kOverlay;
-    const Vec3 origin = overlay ? Vec3{0, 0, 0} : offsetFor(s, pl, 0, slots);
-    auto bodyAt = [&](int f) {
-      auto p = d.bodyAt(in.window, f);
-      return in.edits && f < P ? applyEdits(*in.edits, p) : p;
-    };
-    auto truthPose = [&](double fr) {
-      const int a = static_cast<int>(std::floor(fr)), b = std::min(T - 1, a + 1);
-      return interpolate(bodyAt(a), bodyAt(b), fr - a);
-    };
-    const int truth_mesh = in.truth_mesh;
-    // The observed body: solid during the history; a faint ghost of its last frame afterwards.
-    if (!in_future || (frame < P && shown == 0)) {
-      if (s.show_body && truth_mesh >= 0)
-        addBody(&scene, &box, body, truth_mesh, truthPose(std::min(frame, double(P - 1))), origin,
-                kHistoryColor, true);
-      if (s.show_skeleton)
-        addSkeleton(&scene, body, truthPose(std::min(frame, double(P - 1))), origin,
-                    {0.2f, 0.2f, 0.25f, 1});
-      if (s.show_markers)
-        addMarkers(&scene, &box,
-                   in.history_markers ? in.history_markers->data() +
-                                            static_cast<std::size_t>(std::min(f0, P - 1)) * M * 3
-                                      : d.markersAt(in.window, std::min(f0, P - 1)),
-                   nullptr, M, origin, {0.25f, 0.3f, 0.4f, 1}, false);
-    } else if (s.show_history && s.show_body && truth_mesh >= 0 && shown > 0) {
-      Rgba c = kHistoryColor;
-      c[3] = 0.25f;
-      addBody(&scene, &box, body, truth_mesh, bodyAt(P - 1), origin, c, false);
-      scene.bodies.back().coarse = in.coarse_samples && shown > 1;  // a faint ghost
-    }
-    // The recorded future.
-    if (s.show_ground_truth && frame >= P) {
-      if (s.show_body && truth_mesh >= 0)
-        addBody(&scene, &box, body, truth_mesh, truthPose(frame), origin, kTruthColor, false);
-      if (s.show_markers)
-        addMarkers(&scene, &box, d.markersAt(in.window, f0), nullptr, M, origin,
-                   {0.2f, 0.6f, 0.25f, 1}, false);
-      if (s.show_skeleton)
-        addSkeleton(&scene, body, truthPose(frame), origin, {0.15f, 0.5f, 0.2f, 1});
-    }
-    // The futures: prediction frame i = window frame P + i; frames not computed yet hold.
-    if (r && shown > 0) {
-      const int ready = std::max(1, r->frames_ready);
-      auto clampF = [&](int wf) { return std::clamp(wf - P, 0, ready - 1); };
-      const int i0 = clampF(f0), i1 = clampF(f1);
-      const bool bodies = r->hasBodies() && in.prediction_mesh >= 0;
-      const float alpha = overlay && shown > 1 ? s.overlay_alpha : 1.0f;
-      // Several samples in the viewport: none is the focus, each drawn with the coarse mesh.
-      const bool coarse = in.coarse_samples && shown > 1;
-      const Eigen::Vector3d pelvis_rest =
-          s.trails && bodies ? body.restJoints(r->betas)[0] : Eigen::Vector3d::Zero();
-      for (int n = 0; n < shown; ++n) {
-        const int k = samples[n];
-        const Vec3 off = overlay ? Vec3{0, 0, 0} : offsetFor(s, pl, n + 1, slots);
-        Rgba col = sampleColor(k);
-        col[3] = alpha;
-        // Between the last observed frame and the first predicted one: blend from the history.
-        engine::BodyPose pose;
-        if (bodies) {
-          if (frame < P) {
-            pose = interpolate(bodyAt(P - 1), predictedPose(*r, k, 0), frame - (P - 1));
-            pose.betas = r->betas;
-          } else {
-            pose =
-                interpolate(predictedPose(*r, k, i0), predictedPose(*r, k, i1), i1 > i0 ? t : 0.0);
-          }
-        }
-        if (s.show_body && bodies) {
-          const bool error_map = s.error_colors && frame >= P;
-          const engine::BodyPose truth = error_map ? truthPose(frame) : engine::BodyPose();
-          addBody(&scene, &box, body, in.prediction_mesh, pose, off, col, true,
-                  error_map ? &truth : nullptr);
-          scene.bodies.back().coarse = coarse;
-        }
-        if (s.show_skeleton && bodies) {
-          Rgba c = col;
-          c[0] *= 0.6f, c[1] *= 0.6f, c[2] *= 0.6f, c[3] = 1;
-          addSkeleton(&scene, body, pose, off, c);
-        }
-        if (s.show_markers || !bodies) {
-          const float* truth = frame >= P ? d.markersAt(in.window, P + i0) : nullptr;
-          addMarkers(&scene, &box, predictedMarkers(*r, k, i0), truth, r->markers, off, col,
-                     s.error_colors);
-        }
-        if (s.ghosts && bodies && s.show_body) {
-          for (int g = 1; g <= s.ghost_count; ++g) {
-            const int gi = i0 - g * s.ghost_step;
-            if (gi < 0) break;
-            Rgba c = col;
-            c[3] = alpha * 0.35f * (1.0f - float(g) / (s.ghost_count + 1));
-            addBody(&scene, &box, body, in.prediction_mesh, predictedPose(*r, k, gi), off, c,
-                    false);
-            scene.bodies.back().coarse = coarse;
-          }
-        }
-        if (s.trails && bodies) {
-          Rgba c = col;
-          c[3] = 1;
-          // The pelvis on the floor: J_0(beta) + translation of each predicted frame.
-          auto pelvis = [&](int i) {
-            const float* t =
-                r->translations.data() + (static_cast<std::size_t>(k) * r->frames + i) * 3;
-            return Vec3{float(t[0] + pelvis_rest[0] + off[0]), 0.01f,
-                        float(t[2] + pelvis_rest[2] + off[2])};
-          };
-          for (int i = 1; i <= i0; ++i) {
-            scene.lines.push_back({pelvis(i - 1), c});
-            scene.lines.push_back({pelvis(i), c});
-          }
-        }
-      }
-    }
-    if (s.show_text) {
-      char text[256];
-      const double sec = (frame - (P - 1)) / d.data.fps;
-      std::snprintf(text, sizeof text,
-                    "frame %.1f / %d   %s %+.2f s   K %d  L %d  seed %d  projection %s", frame,
-                    T - 1, frame < P ? "history" : "future", sec, r ? r->samples : s.samples,
-                    in.bands_used, s.seed, s.projection ? "on" : "off");
-      scene.texts.push_back({8, 8, text, {0.1f, 0.1f, 0.12f, 1}, 1.0f});
-    }
+    const FrameView v(in);
+    shown = v.shown();
+    addObserved(v, &scene, &box);
+    addRecordedFuture(v, &scene, &box);
+    addFutures(v, &scene, &box);
+    if (s.show_text) addFrameText(v, &scene);
   }
+  // The floor under everything drawn (metres), at least 4 m across.
   if (!box.empty()) {
     scene.ground.center = {0.5f * (box.lo[0] + box.hi[0]), 0, 0.5f * (box.lo[2] + box.hi[2])};
     scene.ground.extent =
