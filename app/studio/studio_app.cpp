@@ -10,8 +10,6 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <thread>
 
 #include "app/render/headless_context.h"
 #include "app/render/image_file.h"
@@ -23,10 +21,6 @@
 
 namespace mojo::app {
 namespace {
-
-constexpr double kSpeeds[] = {0.1, 0.25, 0.5, 1.0, 2.0, 4.0};
-constexpr double kIdleFps = 60;  // the viewport's frame cap (a display's refresh)
-constexpr double kBusyFps = 24;  // ... while a prediction runs (StudioApp::run's pacing)
 
 StudioApp* appOf(GLFWwindow* w) { return static_cast<StudioApp*>(glfwGetWindowUserPointer(w)); }
 
@@ -162,193 +156,6 @@ void StudioApp::onKey(int key, int mods, bool auto_repeat) {
   commands_.dispatch(key, mods, auto_repeat);
 }
 
-void StudioApp::registerCommands() {
-  auto add = [&](const char* id, const char* menu, const char* label, const char* help,
-                 std::vector<Shortcut> keys, std::function<void()> run,
-                 std::function<bool()> checked = {}, std::function<bool()> enabled = {}) {
-    commands_.add({id, menu, label, help, std::move(keys), std::move(run), std::move(checked),
-                   std::move(enabled)});
-  };
-  auto toggle = [&](const char* id, const char* menu, const char* label, const char* help,
-                    std::vector<Shortcut> keys, bool* flag) {
-    add(
-        id, menu, label, help, std::move(keys), [flag] { *flag = !*flag; },
-        [flag] { return *flag; });
-  };
-  const int C = kModCtrl, S = kModShift;
-  add("file.open", "File", "Open clip...",
-      "open a BVH, ASF/AMC or dataset file (or drop one on the window)", {{GLFW_KEY_O, C}},
-      [this] { open_popup_ = true; });
-  add(
-      "file.export", "File", "Export...",
-      "the futures as glTF (an animation per sample or side by side), a sample as BVH, a video "
-      "or a filmstrip",
-      {{GLFW_KEY_E, C}}, [this] { export_popup_ = true; }, {},
-      [this] {
-        return prediction_ && prediction_->hasBodies() &&
-               prediction_->frames_ready == prediction_->frames;
-      });
-  add(
-      "file.save_edit", "File", "Save edited clip...", "the window with the edited history as BVH",
-      {{GLFW_KEY_S, C}}, [this] { save_popup_ = true; }, {},
-      [this] { return document_ != nullptr; });
-  add("file.screenshot", "File", "Screenshot", "the viewport as a PNG in the current folder",
-      {{GLFW_KEY_P, 0}}, [this] { screenshot(""); });
-  add("file.quit", "File", "Quit", "", {{GLFW_KEY_Q, C}}, [this] { quit_ = true; });
-
-  add(
-      "edit.undo", "Edit", "Undo", "undo the last history edit", {{GLFW_KEY_Z, C}},
-      [this] { editor_.undo(); }, {}, [this] { return editor_.canUndo(); });
-  add(
-      "edit.redo", "Edit", "Redo", "redo", {{GLFW_KEY_Y, C}, {GLFW_KEY_Z, C | S}},
-      [this] { editor_.redo(); }, {}, [this] { return editor_.canRedo(); });
-  add("edit.reset", "Edit", "Reset all edits", "back to the recorded history", {},
-      [this] { editor_.resetAll(); });
-
-  add(
-      "play.toggle", "Playback", "Play / pause", "", {{GLFW_KEY_SPACE, 0}},
-      [this] { s_.playing = !s_.playing; }, [this] { return s_.playing; });
-  add("play.prev", "Playback", "Previous frame", "", {{GLFW_KEY_LEFT, 0}, {GLFW_KEY_COMMA, 0}},
-      [this] { stepFrames(-1); });
-  add("play.next", "Playback", "Next frame", "", {{GLFW_KEY_RIGHT, 0}, {GLFW_KEY_PERIOD, 0}},
-      [this] { stepFrames(1); });
-  add("play.back10", "Playback", "Back 10 frames", "", {{GLFW_KEY_LEFT, C}},
-      [this] { stepFrames(-10); });
-  add("play.fwd10", "Playback", "Forward 10 frames", "", {{GLFW_KEY_RIGHT, C}},
-      [this] { stepFrames(10); });
-  // Holding a frame-stepping key steps on; every other shortcut fires once per press.
-  for (const char* id : {"play.prev", "play.next", "play.back10", "play.fwd10"})
-    commands_.setRepeats(id, true);
-  add("play.start", "Playback", "Go to start", "", {{GLFW_KEY_LEFT, S}, {GLFW_KEY_HOME, 0}},
-      [this] { s_.frame = 0, s_.playing = false; });
-  add("play.end", "Playback", "Go to end", "", {{GLFW_KEY_RIGHT, S}, {GLFW_KEY_END, 0}},
-      [this] { s_.frame = document_ ? document_->windowFrames() - 1 : 59, s_.playing = false; });
-  add("play.history_end", "Playback", "Jump to the history end", "the last observed frame",
-      {{GLFW_KEY_UP, 0}}, [this] { s_.frame = document_ ? document_->pastFrames() - 1 : 14; });
-  add("play.sample_end", "Playback", "Jump to the samples' end", "the last predicted frame",
-      {{GLFW_KEY_DOWN, 0}}, [this] { s_.frame = document_ ? document_->windowFrames() - 1 : 59; });
-  add("play.slower", "Playback", "Slower", "speed presets 0.1x to 4x", {{GLFW_KEY_MINUS, 0}},
-      [this] {
-        for (int i = 5; i >= 0; --i)
-          if (kSpeeds[i] < s_.speed - 1e-6) return void(s_.speed = float(kSpeeds[i]));
-      });
-  add("play.faster", "Playback", "Faster", "", {{GLFW_KEY_EQUAL, 0}}, [this] {
-    for (double v : kSpeeds)
-      if (v > s_.speed + 1e-6) return void(s_.speed = float(v));
-  });
-  add("play.loop", "Playback", "Cycle loop mode", "off, all, the prediction range",
-      {{GLFW_KEY_L, 0}}, [this] { s_.loop = LoopMode((int(s_.loop) + 1) % 3); });
-  add("play.goto", "Playback", "Go to frame...", "", {{GLFW_KEY_G, 0}}, [this] {
-    goto_popup_ = true;
-    goto_frame_ = int(std::lround(s_.frame));
-  });
-
-  add("samples.next", "Samples", "Next sample", "solo the next sample", {{GLFW_KEY_PAGE_DOWN, 0}},
-      [this] { jumpSample(1); });
-  add("samples.prev", "Samples", "Previous sample", "", {{GLFW_KEY_PAGE_UP, 0}},
-      [this] { jumpSample(-1); });
-  for (int k = 1; k <= 9; ++k) {
-    static const char* labels[] = {"",
-                                   "Solo sample 1",
-                                   "Solo sample 2",
-                                   "Solo sample 3",
-                                   "Solo sample 4",
-                                   "Solo sample 5",
-                                   "Solo sample 6",
-                                   "Solo sample 7",
-                                   "Solo sample 8",
-                                   "Solo sample 9"};
-    static const char* ids[] = {"",
-                                "samples.solo1",
-                                "samples.solo2",
-                                "samples.solo3",
-                                "samples.solo4",
-                                "samples.solo5",
-                                "samples.solo6",
-                                "samples.solo7",
-                                "samples.solo8",
-                                "samples.solo9"};
-    add(
-        ids[k], "Samples", labels[k], "", {{GLFW_KEY_0 + k, 0}},
-        [this, k] { s_.solo = std::min(k, s_.samples); }, [this, k] { return s_.solo == k; });
-  }
-  add(
-      "samples.all", "Samples", "Show all samples", "", {{GLFW_KEY_0, 0}}, [this] { s_.solo = 0; },
-      [this] { return s_.solo == 0; });
-  add(
-      "samples.predict_here", "Samples", "Predict from the cursor",
-      "the frame at the play head becomes the last observed frame", {{GLFW_KEY_ENTER, 0}},
-      [this] {
-        if (!document_ || document_->from_dataset) return;
-        const int P = document_->pastFrames();
-        s_.start_frame = document_->predictionStart(window_index_) +
-                         static_cast<int>(std::lround(s_.frame)) - (P - 1);
-        window_index_ = document_->windowForStart(s_.start_frame);
-        s_.start_frame = document_->predictionStart(window_index_);
-        s_.frame = P - 1;
-        meshes_dirty_ = true;
-      },
-      {}, [this] { return document_ && !document_->from_dataset; });
-  add("samples.reseed", "Samples", "New seed", "predict again with the next seed",
-      {{GLFW_KEY_N, 0}}, [this] { ++s_.seed; });
-  add(
-      "samples.projection", "Samples", "Recursive projection", "fit the body after every step",
-      {{GLFW_KEY_P, C}}, [this] { s_.projection = !s_.projection; },
-      [this] { return s_.projection; });
-  add("samples.cancel", "Samples", "Cancel prediction", "", {{GLFW_KEY_ESCAPE, 0}},
-      [this] { worker_.cancel(JobKind::kPredict); });
-  add("samples.layout", "Samples", "Cycle layout", "overlay, line-up, grid", {{GLFW_KEY_TAB, 0}},
-      [this] { s_.layout = SampleLayout((int(s_.layout) + 1) % 3), want_frame_ = true; });
-
-  toggle("view.body", "View", "Bodies", "", {{GLFW_KEY_B, 0}}, &s_.show_body);
-  toggle("view.markers", "View", "Markers", "hover one for its name", {{GLFW_KEY_M, 0}},
-         &s_.show_markers);
-  toggle("view.skeleton", "View", "Skeletons", "", {{GLFW_KEY_K, 0}}, &s_.show_skeleton);
-  toggle("view.truth", "View", "Ground truth", "the recorded future as a ghost", {{GLFW_KEY_G, S}},
-         &s_.show_ground_truth);
-  toggle("view.errors", "View", "Error colours",
-         "markers coloured by their distance to the ground truth", {{GLFW_KEY_E, 0}},
-         &s_.error_colors);
-  toggle("view.ghosts", "View", "Ghosts", "onion skin of earlier frames", {{GLFW_KEY_T, 0}},
-         &s_.ghosts);
-  toggle("view.trails", "View", "Trails", "pelvis paths", {{GLFW_KEY_T, S}}, &s_.trails);
-  toggle("view.ground", "View", "Floor", "", {}, &s_.show_ground);
-  add("view.frame", "View", "Frame subject", "", {{GLFW_KEY_F, 0}}, [this] { want_frame_ = true; });
-  toggle("view.follow", "View", "Follow the body", "the camera tracks the pelvis",
-         {{GLFW_KEY_F, S}}, &follow_);
-  add(
-      "view.ortho", "View", "Orthographic", "", {{GLFW_KEY_O, 0}},
-      [this] { s_.camera.orthographic = !s_.camera.orthographic; },
-      [this] { return s_.camera.orthographic; });
-  add("view.front", "View", "Front view", "", {{GLFW_KEY_KP_1, 0}},
-      [this] { s_.camera = Camera::front(s_.camera); });
-  add("view.side", "View", "Side view", "", {{GLFW_KEY_KP_3, 0}},
-      [this] { s_.camera = Camera::side(s_.camera); });
-  add("view.top", "View", "Top view", "", {{GLFW_KEY_KP_7, 0}},
-      [this] { s_.camera = Camera::top(s_.camera); });
-  add("view.copy_camera", "View", "Copy camera", "the camera as JSON to the clipboard",
-      {{GLFW_KEY_C, C | S}}, [this] { ImGui::SetClipboardText(s_.camera.toJson().c_str()); });
-  add("view.paste_camera", "View", "Paste camera", "a camera JSON from the clipboard",
-      {{GLFW_KEY_V, C | S}}, [this] {
-        const char* t = ImGui::GetClipboardText();
-        auto c = Camera::fromJson(t ? t : "");
-        if (c.ok())
-          s_.camera = *c, s_.auto_frame = false;
-        else
-          logMessage(LogEntry::kWarning, "paste camera: " + c.error().message());
-      });
-  toggle("view.presentation", "View", "Presentation preset", "clean background, larger fonts", {},
-         &s_.presentation);
-  add(
-      "view.hide_ui", "View", "Hide UI", "", {{GLFW_KEY_H, 0}}, [this] { hide_ui_ = !hide_ui_; },
-      [this] { return hide_ui_; });
-  toggle("view.log", "View", "Log panel", "", {{GLFW_KEY_L, C}}, &show_log_);
-  toggle("view.controls", "View", "Controls panel", "", {{GLFW_KEY_U, 0}}, &show_controls_);
-  add(
-      "help.help", "Help", "Keyboard and commands", "", {{GLFW_KEY_F1, 0}},
-      [this] { show_help_ = !show_help_; }, [this] { return show_help_; });
-}
-
 void StudioApp::stepFrames(double n) {
   s_.playing = false;
   const int T = document_ ? document_->windowFrames() : 60;
@@ -404,88 +211,104 @@ void StudioApp::openClip(const std::string& path) {
 }
 
 void StudioApp::pollWorker() {
-  for (auto& e : worker_.poll()) {
+  for (const auto& e : worker_.poll()) {
     switch (e.kind) {
       case JobKind::kLoadModel:
-        if (e.generation != model_gen_ || !e.done) break;
-        if (!e.error.empty()) {
-          model_failed_ = true;
-          logMessage(LogEntry::kError, "model: " + e.error);
-          progress_what_.clear();
-          break;
-        }
-        model_ = e.model;
-        logMessage(LogEntry::kInfo,
-                   "model " + model_->model_path + " (" + model_->info().kind + ", " +
-                       model_->info().layout + ", " + std::to_string(model_->info().dlow_bands) +
-                       " DLow bands) loaded in " + std::to_string(e.seconds).substr(0, 4) + " s");
-        if (!s_.clip.empty())
-          openClip(s_.clip);
-        else
-          progress_what_.clear();
+        onModelEvent(e);
         break;
       case JobKind::kLoadClip:
-        if (e.generation != clip_gen_) break;
-        if (!e.done) {
-          progress_step_ = e.step, progress_steps_ = e.steps;
-          break;
-        }
-        progress_what_.clear();
-        if (!e.error.empty()) {
-          logMessage(LogEntry::kError, e.error);  // the app keeps running with what it had
-          s_.clip = opened_clip_;
-          break;
-        }
-        opened_clip_ = s_.clip;
-        document_ = e.document;
-        window_index_ = document_->from_dataset
-                            ? std::clamp(s_.window, 0, document_->numWindows() - 1)
-                            : document_->windowForStart(s_.start_frame);
-        if (!document_->from_dataset) s_.start_frame = document_->predictionStart(window_index_);
-        editor_ = HistoryEditor();
-        prediction_.reset();
-        meshes_dirty_ = true;
-        want_frame_ = s_.auto_frame;
-        logMessage(LogEntry::kInfo, document_->summary);
+        onClipEvent(e);
         break;
       case JobKind::kPredict:
-        if (e.generation != predict_gen_) break;  // stale: a newer request replaced it
-        if (!e.done) {
-          progress_step_ = e.step, progress_steps_ = e.steps;
-          if (e.prediction) {
-            if (!prediction_ || prediction_->betas != e.prediction->betas) meshes_dirty_ = true;
-            prediction_ = e.prediction;
-            if (first_future_seconds_ < 0)
-              first_future_seconds_ =
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-          }
-          break;
-        }
-        progress_what_.clear();
-        if (!e.error.empty()) {
-          if (e.error.find("cancelled") == std::string::npos) logMessage(LogEntry::kError, e.error);
-          break;
-        }
-        if (!prediction_ || prediction_->betas != e.prediction->betas) meshes_dirty_ = true;
-        prediction_ = e.prediction;
-        predict_seconds_ = e.seconds;
-        if (first_future_seconds_ < 0)
-          first_future_seconds_ =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-        {
-          int failed = 0;
-          for (const auto& m : prediction_->sample_errors) failed += !m.empty();
-          char buf[200];
-          std::snprintf(buf, sizeof buf,
-                        "%d futures in %.2f s (shape %.2f s, network %.2f s, fitting %.2f s)%s",
-                        prediction_->samples, e.seconds, prediction_->seconds_shape,
-                        prediction_->seconds_network, prediction_->seconds_fitting,
-                        failed ? (", " + std::to_string(failed) + " fit(s) failed").c_str() : "");
-          logMessage(LogEntry::kInfo, buf);
-        }
+        onPredictEvent(e);
         break;
     }
   }
+}
+
+// The model loaded (then the clip of the settings opens) or failed.
+void StudioApp::onModelEvent(const WorkerEvent& e) {
+  if (e.generation != model_gen_ || !e.done) return;
+  if (!e.error.empty()) {
+    model_failed_ = true;
+    logMessage(LogEntry::kError, "model: " + e.error);
+    progress_what_.clear();
+    return;
+  }
+  model_ = e.model;
+  logMessage(LogEntry::kInfo,
+             "model " + model_->model_path + " (" + model_->info().kind + ", " +
+                 model_->info().layout + ", " + std::to_string(model_->info().dlow_bands) +
+                 " DLow bands) loaded in " + std::to_string(e.seconds).substr(0, 4) + " s");
+  if (!s_.clip.empty())
+    openClip(s_.clip);
+  else
+    progress_what_.clear();
+}
+
+// The clip's progress, or the document: the window of the settings, fresh edits, no prediction.
+void StudioApp::onClipEvent(const WorkerEvent& e) {
+  if (e.generation != clip_gen_) return;
+  if (!e.done) {
+    progress_step_ = e.step, progress_steps_ = e.steps;
+    return;
+  }
+  progress_what_.clear();
+  if (!e.error.empty()) {
+    logMessage(LogEntry::kError, e.error);  // the app keeps running with what it had
+    s_.clip = opened_clip_;
+    return;
+  }
+  opened_clip_ = s_.clip;
+  document_ = e.document;
+  window_index_ = document_->from_dataset ? std::clamp(s_.window, 0, document_->numWindows() - 1)
+                                          : document_->windowForStart(s_.start_frame);
+  if (!document_->from_dataset) s_.start_frame = document_->predictionStart(window_index_);
+  editor_ = HistoryEditor();
+  prediction_.reset();
+  meshes_dirty_ = true;
+  want_frame_ = s_.auto_frame;
+  logMessage(LogEntry::kInfo, document_->summary);
+}
+
+// A partial or the complete prediction replaces the shown one (new meshes when the shape
+// changed); a stale one (a newer request replaced it) is dropped.
+void StudioApp::onPredictEvent(const WorkerEvent& e) {
+  if (e.generation != predict_gen_) return;
+  if (!e.done) {
+    progress_step_ = e.step, progress_steps_ = e.steps;
+    if (e.prediction) {
+      if (!prediction_ || prediction_->betas != e.prediction->betas) meshes_dirty_ = true;
+      prediction_ = e.prediction;
+      noteFirstFuture();
+    }
+    return;
+  }
+  progress_what_.clear();
+  if (!e.error.empty()) {
+    if (e.error.find("cancelled") == std::string::npos) logMessage(LogEntry::kError, e.error);
+    return;
+  }
+  if (!prediction_ || prediction_->betas != e.prediction->betas) meshes_dirty_ = true;
+  prediction_ = e.prediction;
+  predict_seconds_ = e.seconds;
+  noteFirstFuture();
+  int failed = 0;
+  for (const auto& m : prediction_->sample_errors) failed += !m.empty();
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "%d futures in %.2f s (shape %.2f s, network %.2f s, fitting %.2f s)%s",
+                prediction_->samples, e.seconds, prediction_->seconds_shape,
+                prediction_->seconds_network, prediction_->seconds_fitting,
+                failed ? (", " + std::to_string(failed) + " fit(s) failed").c_str() : "");
+  logMessage(LogEntry::kInfo, buf);
+}
+
+// Seconds from launch to the first future on screen (logged at exit).
+void StudioApp::noteFirstFuture() {
+  if (first_future_seconds_ < 0)
+    first_future_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
 void StudioApp::advancePlayback(double dt) {
@@ -673,162 +496,6 @@ void StudioApp::saveEditedClip(const std::string& path) {
   logMessage(LogEntry::kInfo, "save: wrote " + path + " (the window's " +
                                   std::to_string(document_->windowFrames()) +
                                   " frames, history edited)");
-}
-
-int StudioApp::run() {
-  std::string why;
-  if (!initGraphics(&why)) {
-    std::fprintf(stderr, "mojo-studio: %s\n", why.c_str());
-    return 1;
-  }
-  if (auto st = s_.validate(); !st.ok()) {
-    logMessage(LogEntry::kError, "settings: " + st.error().message());
-    s_ = StudioSettings();
-  }
-  model_gen_ = worker_.loadModel({s_.model, s_.body, s_.prior});
-  progress_what_ = "loading the model";
-  auto last = std::chrono::steady_clock::now();
-  double fps_time = 0;
-  int fps_frames = 0;
-  const auto headless_start = last;
-  bool screenshot_done = false, export_done = false;
-  while (!quit_) {
-    const auto now = std::chrono::steady_clock::now();
-    const double dt = std::chrono::duration<double>(now - last).count();
-    last = now;
-    fps_time += dt, ++fps_frames;
-    if (fps_time >= 0.5) fps_measured_ = fps_frames / fps_time, fps_time = 0, fps_frames = 0;
-    int w = s_.width, h = s_.height, fw = w, fh = h;
-    if (window_) {
-      ImGuiIO& keys = ImGui::GetIO();
-      for (int k : release_now_)  // held one frame: released now, unless pressed again below
-        if (k >= 0 && k < IM_ARRAYSIZE(keys.KeysDown)) keys.KeysDown[k] = false;
-      release_now_.clear();
-      pressed_in_poll_.clear();
-      glfwPollEvents();
-      for (int k : held_release_)
-        if (k >= 0 && k < IM_ARRAYSIZE(keys.KeysDown)) keys.KeysDown[k] = true;
-      release_now_.swap(held_release_);
-      held_release_.clear();
-      if (glfwWindowShouldClose(window_)) quit_ = true;
-      glfwGetWindowSize(window_, &w, &h);
-      glfwGetFramebufferSize(window_, &fw, &fh);
-      ImGui_ImplGlfw_NewFrame();
-    } else {
-      ImGuiIO& io = ImGui::GetIO();
-      io.DisplaySize = ImVec2(float(w), float(h));
-      io.DeltaTime = float(std::max(dt, 1e-4));
-    }
-    ImGui::GetIO().FontGlobalScale = s_.presentation ? 1.4f * s_.ui_scale : s_.ui_scale;
-    ImGui::NewFrame();
-    pollWorker();
-    pollExport();
-    maybeRequestPrediction();
-    advancePlayback(dt);
-    handleViewportMouse();
-    drawUi(w, h);
-    ImGui::Render();
-    if (window_) {
-      drawFrame(fw, fh);
-      imgui_renderer_->render(ImGui::GetDrawData());
-      glfwSwapBuffers(window_);
-      if (o_.frame_delay_ms > 0)
-        std::this_thread::sleep_for(std::chrono::milliseconds(o_.frame_delay_ms));
-      // Frame pacing: at most kIdleFps frames a second, and kBusyFps while the worker computes
-      // futures, so that on a software rasteriser its fitting threads get the cores between
-      // frames (the first partial future comes sooner, the viewport stays fluid).
-      std::this_thread::sleep_until(
-          now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(1.0 / (worker_.busy() ? kBusyFps : kIdleFps))));
-      const double elapsed = std::chrono::duration<double>(now - headless_start).count();
-      if (o_.quit_after > 0 && elapsed >= o_.quit_after) {
-        if (!o_.screenshot.empty()) screenshot(o_.screenshot), screenshot_done = true;
-        quit_ = true;
-      }
-    } else {
-      // Headless: run until the prediction is complete (or failed), then write the screenshot.
-      const double elapsed = std::chrono::duration<double>(now - headless_start).count();
-      // Settled: nothing queued or running and every event handled (a failed load counts).
-      const bool settled = !worker_.busy() && progress_what_.empty();
-      const bool enough = settled && frames_drawn_ + 1 >= std::max(2, o_.headless_frames);
-      if (enough || elapsed > o_.headless_timeout) {
-        if (elapsed > o_.headless_timeout)
-          logMessage(LogEntry::kWarning, "headless: timed out waiting for the prediction");
-        if (!o_.export_path.empty()) {
-          ExportRequest request;
-          request.path = o_.export_path;
-          request.face_z = o_.export_face_z;
-          request.layout = s_.layout == SampleLayout::kOverlay
-                               ? engine::GltfLayout::kAnimationPerSample
-                               : engine::GltfLayout::kSideBySide;
-          request.sample = s_.solo > 0 ? s_.solo : 1;
-          auto format = exportFormatForPath(request.path);
-          if (!format.ok()) {
-            logMessage(LogEntry::kError, format.error().message());
-          } else if (!prediction_ || !model_) {
-            logMessage(LogEntry::kError, "export: nothing was predicted");
-          } else {
-            request.format = *format;
-            auto r = writeExport(request, *model_, *prediction_, s_);
-            if (r.ok())
-              logMessage(LogEntry::kInfo, "export: " + *r), export_done = true;
-            else
-              logMessage(LogEntry::kError, r.error().message());
-          }
-        }
-        if (!o_.screenshot.empty()) {
-          auto img = renderer_->capture(w, h, 4, [&] {
-            drawFrame(w, h);
-            if (o_.screenshot_ui) imgui_renderer_->render(ImGui::GetDrawData());
-          });
-          if (!img.ok())
-            logMessage(LogEntry::kError, "screenshot: " + img.error().message());
-          else if (auto st = writeImage(o_.screenshot, *img); !st.ok())
-            logMessage(LogEntry::kError, st.error().message());
-          else
-            logMessage(LogEntry::kInfo, "wrote " + o_.screenshot), screenshot_done = true;
-        }
-        quit_ = true;
-      } else {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-    }
-    ++frames_drawn_;
-  }
-  if (export_job_.valid()) {  // a video or filmstrip still rendering: finish it
-    export_job_.wait();
-    pollExport();
-  }
-  const double run_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - headless_start).count();
-  if (window_ && run_seconds > 0)
-    logMessage(LogEntry::kInfo, "drew " + std::to_string(frames_drawn_) + " frames in " +
-                                    std::to_string(run_seconds).substr(0, 5) + " s (" +
-                                    std::to_string(frames_drawn_ / run_seconds).substr(0, 5) +
-                                    " fps on average, last " +
-                                    std::to_string(fps_measured_).substr(0, 5) + " fps)");
-  if (first_future_seconds_ >= 0)
-    logMessage(LogEntry::kInfo, "first future on screen " +
-                                    std::to_string(first_future_seconds_).substr(0, 4) +
-                                    " s after launch");
-  if (!o_.settings_path.empty() && o_.save_settings && !o_.headless) {
-    std::error_code ec;
-    std::filesystem::create_directories(std::filesystem::path(o_.settings_path).parent_path(), ec);
-    if (auto st = saveSettingsFile(o_.settings_path, s_); !st.ok())
-      std::fprintf(stderr, "mojo-studio: %s\n", st.error().message().c_str());
-  }
-  if (!o_.log_path.empty()) {
-    std::ofstream out(o_.log_path);
-    for (const auto& e : log_)
-      out << (e.level == LogEntry::kError     ? "error: "
-              : e.level == LogEntry::kWarning ? "warning: "
-                                              : "")
-          << e.text << (e.repeats > 1 ? " (x" + std::to_string(e.repeats) + ")" : "") << "\n";
-  }
-  const bool screenshot_failed =
-      !o_.screenshot.empty() && !screenshot_done && (o_.headless || o_.quit_after > 0);
-  const bool export_failed = o_.headless && !o_.export_path.empty() && !export_done;
-  return screenshot_failed || export_failed ? 1 : 0;
 }
 
 }  // namespace mojo::app

@@ -69,9 +69,28 @@ class StudioApp {
  private:
   friend struct StudioCallbacks;
   bool initGraphics(std::string* why);
-  void registerCommands();
+  void registerCommands();  // studio_commands.cpp, one function per menu
+  void registerFileCommands();
+  void registerEditCommands();
+  void registerPlaybackCommands();
+  void registerSamplesCommands();
+  void registerViewCommands();
+  void registerHelpCommands();
   void onKey(int key, int mods, bool auto_repeat = false);
   void pollWorker();
+  void onModelEvent(const WorkerEvent& e);
+  void onClipEvent(const WorkerEvent& e);
+  void onPredictEvent(const WorkerEvent& e);
+  void noteFirstFuture();
+  // The app loop's steps (studio_run.cpp).
+  void runFrame();
+  void pollWindowEvents();
+  void presentWindowFrame(std::chrono::steady_clock::time_point now, int fw, int fh);
+  void headlessStep(std::chrono::steady_clock::time_point now, int w, int h);
+  void headlessExport();
+  void headlessScreenshot(int w, int h);
+  int finishRun();
+  void writeLogFile(const std::string& path) const;
   void openClip(const std::string& path);
   void maybeRequestPrediction(bool force = false);
   void advancePlayback(double dt);
@@ -148,6 +167,13 @@ class StudioApp {
   // lens shift centres the subject there).
   std::array<float, 4> free_view_ = {0, 0, 0, 0};
   int frames_drawn_ = 0;
+  // The app loop's clock and what it wrote (studio_run.cpp).
+  struct RunLoop {
+    std::chrono::steady_clock::time_point start, last;  // the loop's start, the last frame's
+    double fps_time = 0;  // seconds and frames since fps_measured_ was last set
+    int fps_frames = 0;
+    bool screenshot_done = false, export_done = false;
+  } loop_;
   bool hide_ui_ = false, show_help_ = false, show_log_ = true, show_controls_ = true;
   bool follow_ = false, want_frame_ = true, quit_ = false;
   bool open_popup_ = false, goto_popup_ = false, export_popup_ = false, save_popup_ = false;
