@@ -27,7 +27,13 @@ engine::Status checkClaims(const Json& claims, const std::set<std::string>& run_
                                                 "travel_median",
                                                 "travel_correlation",
                                                 "moving_travel_median",
-                                                "moving_travel_ratio"};
+                                                "moving_travel_ratio",
+                                                "cmd",
+                                                "apd_truth",
+                                                "apde",
+                                                "self_penetration",
+                                                "ground_penetration",
+                                                "ground_depth"};
   for (const auto& c : claims) {
     if (!c.is_object()) return Error("claims: every claim must be an object");
     const std::string text = c.value("claim", std::string("?"));
@@ -39,7 +45,8 @@ engine::Status checkClaims(const Json& claims, const std::set<std::string>& run_
                    " metric (diversity, ade, fde, mmade, mmfde, fse, def_head, def_upper, "
                    "def_lower, skating, bdf, ade_vs_zero_velocity, fde_vs_zero_velocity, "
                    "travel_median, travel_correlation, moving_travel_median, "
-                   "moving_travel_ratio)");
+                   "moving_travel_ratio, cmd, apd_truth, apde, self_penetration, "
+                   "ground_penetration, ground_depth)");
     for (const char* side : {"a", "b"}) {
       const std::string r = c.value(side, std::string());
       if (r != "ground truth" && !run_names.count(r))

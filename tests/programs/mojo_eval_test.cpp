@@ -56,6 +56,15 @@ TEST(MojoEval, BaselinesAndTravel) {
   // Walking on at the history's velocity travels about as far as the recording.
   EXPECT_NEAR(by["rigid_velocity"]["moving_travel_ratio"].get<double>(), 1.0, 0.25);
   EXPECT_LT(by["rigid_velocity"]["ade"].get<double>(), 0.7 * zero["ade"].get<double>());
+  // CMD: the demo is one category (a walk); zero velocity does not move, so its CMD is the
+  // recording's mean motion per frame times sum_{t=1}^{44} (45 - t) = 990.
+  ASSERT_TRUE(zero["categories"].contains("walk")) << zero["categories"].dump();
+  const auto& walk = zero["categories"]["walk"];
+  EXPECT_EQ(walk["motion"].get<double>(), 0.0);
+  EXPECT_NEAR(walk["motion_truth"].get<double>(), 1.3 / 15, 0.03);  // m per frame at 15 fps
+  EXPECT_NEAR(zero["cmd"].get<double>(), 990 * walk["motion_truth"].get<double>(), 1e-9);
+  EXPECT_LT(by["rigid_velocity"]["cmd"].get<double>(), 0.5 * zero["cmd"].get<double>());
+  EXPECT_EQ(zero["travel"][0]["category"], "walk");
   // Standing still is one of the 50 translations: never worse than zero velocity.
   EXPECT_LE(by["rigid_translations"]["ade"].get<double>(), zero["ade"].get<double>() + 1e-9);
   EXPECT_GT(by["rigid_translations"]["diversity"].get<double>(), 1.0);
@@ -143,6 +152,16 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
   for (const char* key : {"\"ade\"", "\"mmade\"", "\"fse\"", "\"def_upper\"", "\"skating\"",
                           "\"bdf\"", "\"ground_truth\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
+  {
+    // Penetration is measured on fitted bodies only: the projected run and the ground truth.
+    auto results = nlohmann::json::parse(json);
+    EXPECT_FALSE(results["runs"][0].contains("self_penetration"));
+    const double self = results["runs"][1]["self_penetration"].get<double>();
+    EXPECT_GE(self, 0.0);
+    EXPECT_LE(self, 1.0);
+    EXPECT_GE(results["ground_truth"]["ground_penetration"].get<double>(), 0.0);
+    EXPECT_LT(results["ground_truth"]["ground_depth"].get<double>(), 0.05);  // feet on the floor
+  }
   // The claims: checked on the numbers, "no" where they do not hold.
   auto claims = nlohmann::json::parse(json)["claims"];
   ASSERT_EQ(claims.size(), 3u);

@@ -1,0 +1,134 @@
+#include "engine/metrics/body_penetration.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace mojo::engine {
+namespace {
+
+// A body made by the test: a torso sphere (radius 0.15 m at (0, 1, 0), skinned to spine2) and a
+// forearm of 5 vertices along +x from the left elbow at (0.3, 1, 0) to (0.5, 1, 0) (skinned to
+// left_elbow). Joints: pelvis, spine1, spine2, spine3, left/right elbow, left/right wrist, head;
+// each joint is regressed from one helper vertex at its position (skinned to the head, in no
+// face).
+BodyModel sphereBody() {
+  BodyModelArrays a;
+  a.name = "sphere-body";
+  a.joint_names = {"pelvis",      "spine1",     "spine2",      "spine3", "left_elbow",
+                   "right_elbow", "left_wrist", "right_wrist", "head"};
+  a.parents = {-1, 0, 1, 2, 3, 3, 4, 5, 3};
+  const int J = 9;
+  const double joints[J][3] = {{0, 0.9, 0},  {0, 1, 0},    {0, 1.05, 0},  {0, 1.1, 0}, {0.3, 1, 0},
+                               {-0.3, 1, 0}, {0.55, 1, 0}, {-0.55, 1, 0}, {0, 1.2, 0}};
+  const Eigen::Vector3d centre(0, 1, 0);
+  const int rings = 12, segments = 16;
+  std::vector<Eigen::Vector3d> v;
+  v.push_back(centre + Eigen::Vector3d(0, 0.15, 0));
+  for (int r = 1; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double th = M_PI * r / rings, ph = 2 * M_PI * s / segments;
+      v.push_back(centre + 0.15 * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::cos(th),
+                                                  std::sin(th) * std::sin(ph)));
+    }
+  v.push_back(centre - Eigen::Vector3d(0, 0.15, 0));
+  const int sphere = static_cast<int>(v.size());
+  auto ring = [&](int r, int s) { return 1 + (r - 1) * segments + (s % segments); };
+  std::vector<std::array<int, 3>> faces;
+  for (int s = 0; s < segments; ++s) {
+    faces.push_back({0, ring(1, s), ring(1, s + 1)});
+    faces.push_back({sphere - 1, ring(rings - 1, s), ring(rings - 1, s + 1)});
+    for (int r = 1; r + 1 < rings; ++r) {
+      faces.push_back({ring(r, s), ring(r + 1, s), ring(r + 1, s + 1)});
+      faces.push_back({ring(r, s), ring(r + 1, s + 1), ring(r, s + 1)});
+    }
+  }
+  for (auto& f : faces) {  // outward (counter-clockwise seen from outside)
+    const Eigen::Vector3d n = (v[f[1]] - v[f[0]]).cross(v[f[2]] - v[f[0]]);
+    if (n.dot(v[f[0]] - centre) < 0) std::swap(f[1], f[2]);
+    a.faces.insert(a.faces.end(), f.begin(), f.end());
+  }
+  for (int k = 0; k < 5; ++k) v.emplace_back(0.3 + 0.05 * k, 1, 0);
+  const int helpers = static_cast<int>(v.size());
+  for (const auto& j : joints) v.emplace_back(j[0], j[1], j[2]);
+  a.num_vertices = static_cast<int>(v.size());
+  a.num_joints = J;
+  for (const auto& p : v) a.v_template.insert(a.v_template.end(), {p.x(), p.y(), p.z()});
+  a.weights.assign(static_cast<std::size_t>(a.num_vertices) * J, 0.0);
+  for (int i = 0; i < a.num_vertices; ++i)
+    a.weights[i * J + (i < sphere ? 2 : i < helpers ? 4 : 8)] = 1.0;
+  a.j_regressor.assign(static_cast<std::size_t>(J) * a.num_vertices, 0.0);
+  for (int j = 0; j < J; ++j) a.j_regressor[j * a.num_vertices + helpers + j] = 1.0;
+  auto m = BodyModel::fromArrays(a);
+  EXPECT_TRUE(m.ok()) << (m.ok() ? "" : m.error().message());
+  return std::move(*m);
+}
+
+std::vector<Eigen::Vector3d> posed(const BodyModel& body, const PenetrationProbe& probe,
+                                   double elbow_angle_about_y, double lift = 0) {
+  BodyPose pose = body.restPose();
+  pose.axis_angles[3 * 4 + 1] = elbow_angle_about_y;  // left_elbow about +y
+  pose.translation.y() = lift;
+  auto out = body.evaluateSubset(pose, probe.vertexIds());
+  EXPECT_TRUE(out.ok());
+  return out->vertices;
+}
+
+TEST(BodyPenetration, ForearmSwungIntoTheTorsoIsInside) {
+  const BodyModel body = sphereBody();
+  PenetrationOptions o;
+  o.ground_stride = 1;
+  auto probe = PenetrationProbe::make(body, o);
+  ASSERT_TRUE(probe.ok()) << probe.error().message();
+  EXPECT_EQ(probe->limbVertices(), 5);
+  EXPECT_EQ(probe->torsoVertices(), 12 * 16 - 16 + 2);
+  // Rest: the forearm (x 0.3-0.5) is outside the sphere (radius 0.15).
+  EXPECT_EQ(probe->measure(posed(body, *probe, 0), 0.0).limb_vertices_inside, 0);
+  // Swung half a turn about the elbow: the vertices go to x = 0.3 - 0.05 k, k = 0..4; those at
+  // x = 0.1 and 0.15 are within the search radius of the surface and 5 cm / 0 cm deep: only
+  // x = 0.1 is inside by more than 1 cm (x = 0.15 is on the surface; x = 0.2 ... outside).
+  const auto swung = probe->measure(posed(body, *probe, M_PI), 0.0);
+  EXPECT_EQ(swung.limb_vertices_inside, 1);
+  EXPECT_NEAR(swung.deepest_inside, 0.05, 0.005);  // the polygon's facets sit inside the sphere
+  EXPECT_TRUE(swung.selfPenetrating());
+  // A quarter turn: the forearm points along -z or +z from the elbow, 0.3 m from the centre.
+  EXPECT_EQ(probe->measure(posed(body, *probe, M_PI / 2), 0.0).limb_vertices_inside, 0);
+}
+
+TEST(BodyPenetration, DepthBelowTheFloor) {
+  const BodyModel body = sphereBody();
+  PenetrationOptions o;
+  o.ground_stride = 1;
+  auto probe = PenetrationProbe::make(body, o);
+  ASSERT_TRUE(probe.ok());
+  // The lowest vertex is the sphere's bottom pole at y = 0.85.
+  EXPECT_NEAR(probe->measure(posed(body, *probe, 0), 0.9).below_floor, 0.05, 1e-9);
+  EXPECT_EQ(probe->measure(posed(body, *probe, 0), 0.8).below_floor, 0.0);
+  EXPECT_NEAR(probe->measure(posed(body, *probe, 0, -0.1), 0.8).below_floor, 0.05, 1e-9);
+}
+
+TEST(BodyPenetration, RefusesBodiesWithoutTheJointsAndBadOptions) {
+  PenetrationOptions bad;
+  bad.search_radius = 0.005;  // below inside_depth
+  EXPECT_FALSE(bad.validate().ok());
+  bad = PenetrationOptions();
+  bad.ground_stride = 0;
+  EXPECT_FALSE(bad.validate().ok());
+  BodyModelArrays a;
+  a.name = "two";
+  a.num_vertices = 3, a.num_joints = 1;
+  a.v_template = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  a.faces = {0, 1, 2};
+  a.weights = {1, 1, 1};
+  a.j_regressor = {1, 0, 0};
+  a.parents = {-1};
+  a.joint_names = {"root"};
+  auto m = BodyModel::fromArrays(a);
+  ASSERT_TRUE(m.ok()) << m.error().message();
+  auto p = PenetrationProbe::make(*m, PenetrationOptions());
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.error().message().find("spine1"), std::string::npos) << p.error().message();
+}
+
+}  // namespace
+}  // namespace mojo::engine
