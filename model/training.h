@@ -1,6 +1,6 @@
 // Training the CVAE (`mojo train`) and the DLow Q network (`mojo train-dlow`) on a dataset made by
 // `mojo prepare` (docs/method.md sections 3-5). Torch-free interface: the app includes this, the
-// LibTorch code lives in trainer.cpp.
+// LibTorch code lives in trainer.cpp; the configuration in train_config.h.
 //
 // A run writes into its folder: config.json (the resolved config and a summary of the data),
 // log.csv (one row per epoch), loss.svg (the curves), checkpoint.pt + checkpoint.json (the latest
@@ -18,57 +18,9 @@
 #include <vector>
 
 #include "engine/io/error.h"
-#include "model/cvae_options.h"
-#include "model/dlow_options.h"
+#include "model/train_config.h"
 
 namespace mojo::model {
-
-struct TrainConfig {
-  std::string kind = "cvae";  // "cvae" or "dlow"
-  std::string dataset;        // a `mojo prepare` .npz
-  std::string representation =
-      "CMU41";  // a marker layout of the dataset, "joints", or "joints+LAYOUT"
-  std::string train_split = "train", validation_split = "validation";
-  bool use_mirrored = true;  // mirrored windows of the dataset, if any
-  // Training windows: "random" = drawn anew every epoch at random start frames (and time
-  // scales) from the dataset's sequences; "fixed" = the dataset's windows; "auto" = random when
-  // the dataset holds sequences. Validation always uses the dataset's fixed windows.
-  std::string windows = "auto";
-  int windows_per_epoch = 0;  // random: windows per epoch (0 = as many as the fixed ones)
-  double time_scale_min = 1, time_scale_max = 1;  // random: time-scale augmentation range
-  std::string variant = "mojo";       // CVAE preset (cvae_options.h); `cvae` overrides fields
-  std::string cvae_overrides = "{}";  // JSON object of CvaeOptions fields
-  DlowOptions dlow;                   // kind "dlow"
-  std::string cvae_model;             // kind "dlow": the trained CVAE (model.pt), frozen
-  int epochs = 500;
-  int batch = 64;
-  double lr = 1e-3;           // 1e-4 for DLow (the paper)
-  int lr_fixed_epochs = 100;  // constant, then linear decay to lr / (epochs - fixed + 1)
-  unsigned long seed = 1;
-  int threads = 0;             // 0 = all cores
-  std::string device = "cpu";  // "cpu" or "cuda" (a CUDA build of LibTorch)
-  int checkpoint_every = 10;   // epochs
-  int metrics_every = 10;      // epochs between validation sampling metrics (0 = never)
-  int metrics_samples = 50;    // K of those metrics
-  long max_steps = 0;  // stop (checkpointed, resumable) after this many steps in total; 0 = none
-  // Data-parallel training (model/distributed.h): this process is `rank` of `world_size`, the
-  // group meets at `master` ("HOST:PORT", served by rank 0). Each global batch of `batch`
-  // windows is split over the processes; rank 0 validates, logs and writes the files. Not part
-  // of the resume key: a run may resume with another number of processes.
-  int world_size = 1, rank = 0;
-  std::string master = "127.0.0.1:29500";
-  std::string out;  // the run folder
-  // Replace the files of a finished or foreign run in `out` (mojo train --force); a checkpoint of
-  // the same configuration is resumed either way. Not a config field.
-  bool force = false;
-
-  engine::Status validate() const;
-  std::string toJson() const;
-  // A JSON config file: every field optional except dataset (and cvae_model for dlow); unknown
-  // fields are errors naming them.
-  static engine::Expected<TrainConfig> fromJson(const std::string& text, const std::string& name);
-  static engine::Expected<TrainConfig> load(const std::string& path);
-};
 
 struct TrainProgress {
   int epoch = 0, epochs = 0;  // epoch is 1-based while running
