@@ -1,13 +1,22 @@
 // `mojo predict`: K futures with recursive projection (model/predictor.h) for the history of a
 // clip at a frame, or of a dataset window; writes a prediction file (docs/prediction.md) and
 // prints timings, fitting residuals and the metrics against the recorded future.
+//
+// The steps, in runPredictCommand's order: the command line checked (checkRequest,
+// readPredictOptions), the model, its body and the projection's prior loaded (loadSetup), the
+// window taken from a dataset or a clip (datasetWindow, clipWindow, takeHistory), the
+// prediction run (predictWindow), the file written (predictionFile) and the summary printed
+// (printPredictionSummary). Each step returns 0 to go on, or the exit code once `fail` has
+// reported why.
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
@@ -34,10 +43,8 @@ extern "C" void onPredictInterrupt(int) { g_cancel.store(true); }
 
 const CommandFailure fail{"predict"};
 
-}  // namespace
-
-int runPredictCommand(const std::vector<std::string>& args) {
-  CommandLine cl(
+CommandLine predictCommandLine() {
+  return CommandLine(
       "mojo predict [options] (CLIP --frame N | --dataset D.npz --window I) --out PRED.npz",
       "Predicts K futures of 45 frames with MOJO and recursive projection: the body shape is\n"
       "estimated from the 15 observed frames, the body is fitted to every sample's markers after\n"
@@ -69,8 +76,37 @@ int runPredictCommand(const std::vector<std::string>& args) {
         ""},
        {"out", "FILE", "the prediction (npz, atomically)", ""},
        forceOption()});
-  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
-  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+}
+
+// The model, its body and the projection's prior, loaded. The Predictor points at `body` and
+// options.fit.pose_prior at `prior`: a PredictSetup stays where it was made (no copy, no move).
+struct PredictSetup {
+  PredictSetup() = default;
+  PredictSetup(const PredictSetup&) = delete;
+  PredictSetup& operator=(const PredictSetup&) = delete;
+
+  model::PredictOptions options;
+  std::string body_path, body_hash;  // the body file and the FNV-1a hash of its bytes
+  std::string layout_name;           // the model's marker layout ("CMU41", ...)
+  std::string prior_path;            // "none": the isotropic prior
+  engine::PosePrior prior;
+  std::optional<engine::BodyModel> body;
+  engine::MarkerLayout layout;
+  std::unique_ptr<model::Predictor> predictor;
+};
+
+// One window to predict from: the dataset it belongs to (read from a file, or the clip
+// prepared in memory), its index and a human description of where it comes from.
+struct PredictWindow {
+  engine::MotionDataset d;
+  int window = 0;
+  std::string source;          // "clip.bvh frame 40", "clip.bvh (dataset window 3)"
+  std::vector<float> history;  // [P, M, 3] markers, the window's canonical frame, metres
+  std::vector<float> truth;    // [F, M, 3] the recorded future, same frame
+};
+
+// What is asked: an output that may be written, and a clip with --frame or a dataset window.
+int checkRequest(const CommandLine& cl) {
   if (!cl.has("out")) return fail("--out PRED.npz is required (see --help)", 2);
   if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
     return fail(why, 2);
@@ -78,117 +114,144 @@ int runPredictCommand(const std::vector<std::string>& args) {
   if (from_dataset == (cl.positional().size() == 1))
     return fail("give either a CLIP with --frame, or --dataset with --window", 2);
   if (!from_dataset && !cl.has("frame")) return fail("a CLIP needs --frame N", 2);
-  model::PredictOptions o;
+  return 0;
+}
+
+// --samples, --bands, --seed, --threads, --no-dlow and --projection into `o`.
+int readPredictOptions(const CommandLine& cl, model::PredictOptions* o) {
   auto k = cl.getInt("samples"), l = cl.getInt("bands"), seed = cl.getInt("seed"),
        threads = cl.getInt("threads");
   if (!k.ok() || !l.ok() || !seed.ok() || *seed < 0 || !threads.ok())
     return fail("--samples, --bands, --seed and --threads take whole numbers", 2);
-  o.samples = static_cast<int>(*k), o.bands = static_cast<int>(*l), o.seed = *seed;
-  o.threads = static_cast<int>(*threads), o.dlow = !cl.has("no-dlow");
+  o->samples = static_cast<int>(*k), o->bands = static_cast<int>(*l), o->seed = *seed;
+  o->threads = static_cast<int>(*threads), o->dlow = !cl.has("no-dlow");
   const std::string proj = cl.get("projection");
   if (proj != "on" && proj != "off") return fail("--projection: expected on or off", 2);
-  o.projection = proj == "on";
+  o->projection = proj == "on";
+  return 0;
+}
 
+// The learned pose prior of --prior (default: the body's, if there is one) and its weights.
+int loadPrior(const CommandLine& cl, PredictSetup& s) {
+  s.prior_path = cl.get("prior");
+  if (s.prior_path.empty()) {
+    s.prior_path = engine::posePriorPath(s.body_path);
+    if (!std::ifstream(s.prior_path).good()) s.prior_path = "none";
+  }
+  if (s.prior_path == "none") return 0;
+  auto loaded = engine::loadPosePrior(s.prior_path);
+  if (!loaded.ok()) return fail(loaded.error().message(), 1);
+  s.prior = std::move(*loaded);
+  auto pw = cl.getDouble("prior-weight"), lw = cl.getDouble("limit-weight");
+  if (!pw.ok() || !lw.ok() || *pw < 0 || *lw < 0)
+    return fail("--prior-weight and --limit-weight take numbers >= 0", 2);
+  s.options.fit.pose_prior = &s.prior;
+  s.options.fit.learned_prior_weight = *pw;
+  s.options.fit.joint_limit_weight = *lw;
+  return 0;
+}
+
+// The body the model records (or --body), the prior, the model's layout and the predictor;
+// the options checked against the model.
+int loadSetup(const CommandLine& cl, PredictSetup& s) {
   auto meta_probe = model::Sampler::load(cl.get("model"));
   if (!meta_probe.ok()) return fail(meta_probe.error().message(), 1);
   auto body_path = engine::bodyFor(cl.get("body"), (*meta_probe)->info().body_model_hash);
   if (!body_path.ok()) return fail(cl.get("model") + ": " + body_path.error().message(), 1);
-  std::string prior_path = cl.get("prior");
-  if (prior_path.empty()) {
-    prior_path = engine::posePriorPath(*body_path);
-    if (!std::ifstream(prior_path).good()) prior_path = "none";
-  }
-  engine::PosePrior prior;
-  if (prior_path != "none") {
-    auto loaded = engine::loadPosePrior(prior_path);
-    if (!loaded.ok()) return fail(loaded.error().message(), 1);
-    prior = std::move(*loaded);
-    auto pw = cl.getDouble("prior-weight"), lw = cl.getDouble("limit-weight");
-    if (!pw.ok() || !lw.ok() || *pw < 0 || *lw < 0)
-      return fail("--prior-weight and --limit-weight take numbers >= 0", 2);
-    o.fit.pose_prior = &prior;
-    o.fit.learned_prior_weight = *pw;
-    o.fit.joint_limit_weight = *lw;
-  }
-  auto body_bytes = engine::readFile(*body_path);
+  s.body_path = *body_path;
+  if (int rc = loadPrior(cl, s)) return rc;
+  auto body_bytes = engine::readFile(s.body_path);
   if (!body_bytes.ok()) return fail(body_bytes.error().message(), 1);
-  const std::string body_hash = engine::fnv1a64Hex(*body_bytes);
-  auto body = engine::loadBodyModel(*body_path);
+  s.body_hash = engine::fnv1a64Hex(*body_bytes);
+  auto body = engine::loadBodyModel(s.body_path);
   if (!body.ok()) return fail(body.error().message(), 1);
+  s.body.emplace(std::move(*body));
   auto layout_found = model::modelLayoutName(cl.get("model"));
   if (!layout_found.ok()) return fail(layout_found.error().message(), 2);
-  const std::string layout_name = *layout_found;
-  auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(*body_path, layout_name));
+  s.layout_name = *layout_found;
+  auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(s.body_path, s.layout_name));
   if (!layout.ok()) return fail(layout.error().message(), 1);
-  auto predictor = model::Predictor::load(cl.get("model"), *body, body_hash, *layout);
+  s.layout = std::move(*layout);
+  auto predictor = model::Predictor::load(cl.get("model"), *s.body, s.body_hash, s.layout);
   if (!predictor.ok()) return fail(predictor.error().message(), 1);
-  const auto& info = (*predictor)->info();
-  if (auto st = o.validate(info); !st.ok()) return fail(st.error().message(), 2);
-  if (o.fit.pose_prior && !prior.body_model.empty() && prior.body_model != body_hash)
-    return fail(prior_path + ": learned for another body model (" + prior.body_model + ")", 1);
+  s.predictor = std::move(*predictor);
+  if (auto st = s.options.validate(s.predictor->info()); !st.ok())
+    return fail(st.error().message(), 2);
+  if (s.options.fit.pose_prior && !s.prior.body_model.empty() && s.prior.body_model != s.body_hash)
+    return fail(s.prior_path + ": learned for another body model (" + s.prior.body_model + ")", 1);
+  return 0;
+}
 
-  // The window: from the dataset, or the clip prepared in memory (every start frame).
-  engine::MotionDataset d;
-  int window = 0;
-  std::string source;
-  if (from_dataset) {
-    auto read = engine::readMotionDataset(cl.get("dataset"));
-    if (!read.ok()) return fail(read.error().message(), 1);
-    d = std::move(*read);
-    auto w = cl.getInt("window");
-    if (!w.ok() || *w < 0 || *w >= d.numWindows())
-      return fail("--window: the dataset has windows 0 to " + std::to_string(d.numWindows() - 1),
-                  2);
-    window = static_cast<int>(*w);
-    source =
-        d.clips[d.window_clip[window]].path + " (dataset window " + std::to_string(window) + ")";
-    if (!d.body_model_hash.empty() && d.body_model_hash != body_hash)
-      return fail("the dataset was made with another body model (" + d.body_model_hash + ")", 1);
-  } else {
-    auto frame = cl.getInt("frame");
-    if (!frame.ok() || *frame < info.past_frames)
-      return fail("--frame: expected a frame >= " + std::to_string(info.past_frames), 2);
-    engine::ClipWindowsInputs in;
-    in.model = &*body;
-    in.model_path = *body_path;
-    in.model_hash = body_hash;
-    in.layouts = {&*layout};
-    engine::PrepareOptions po;
-    po.fps = info.fps;
-    po.past_frames = info.past_frames;
-    po.future_frames = info.future_frames;
-    po.units = cl.get("units");
-    if (cl.has("source-fps")) {
-      auto f = cl.getDouble("source-fps");
-      if (!f.ok() || !(*f >= 1 && *f <= 10000)) return fail("--source-fps: expected 1 to 10000", 2);
-      po.source_fps = *f;
-    }
-    if (auto st = po.validate(); !st.ok()) return fail(st.error().message(), 2);
-    auto prepared = engine::prepareClipWindows(cl.positional()[0], in, po);
-    if (!prepared.ok()) return fail(prepared.error().message(), 1);
-    d = std::move(*prepared);
-    window = engine::windowStartingPredictionAt(d, static_cast<int>(*frame));
-    if (window < 0)
-      return fail("--frame " + std::to_string(*frame) + ": the clip has " +
-                      std::to_string(d.clips[0].frames) + " frames at " +
-                      std::to_string(int(info.fps)) + " fps; a prediction needs frames " +
-                      std::to_string(info.past_frames) + " to " +
-                      std::to_string(d.clips[0].frames - info.future_frames),
-                  2);
-    source = cl.positional()[0] + " frame " + std::to_string(*frame);
+// Window --window of the dataset --dataset, which must have been made with the same body.
+int datasetWindow(const CommandLine& cl, const PredictSetup& s, PredictWindow* w) {
+  auto read = engine::readMotionDataset(cl.get("dataset"));
+  if (!read.ok()) return fail(read.error().message(), 1);
+  w->d = std::move(*read);
+  auto index = cl.getInt("window");
+  if (!index.ok() || *index < 0 || *index >= w->d.numWindows())
+    return fail("--window: the dataset has windows 0 to " + std::to_string(w->d.numWindows() - 1),
+                2);
+  w->window = static_cast<int>(*index);
+  w->source = w->d.clips[w->d.window_clip[w->window]].path + " (dataset window " +
+              std::to_string(w->window) + ")";
+  if (!w->d.body_model_hash.empty() && w->d.body_model_hash != s.body_hash)
+    return fail("the dataset was made with another body model (" + w->d.body_model_hash + ")", 1);
+  return 0;
+}
+
+// The clip retargeted onto the body in memory (every start frame, as mojo prepare does), and
+// the window whose prediction starts at --frame (15 fps).
+int clipWindow(const CommandLine& cl, const PredictSetup& s, PredictWindow* w) {
+  const auto& info = s.predictor->info();
+  auto frame = cl.getInt("frame");
+  if (!frame.ok() || *frame < info.past_frames)
+    return fail("--frame: expected a frame >= " + std::to_string(info.past_frames), 2);
+  engine::ClipWindowsInputs in;
+  in.model = &*s.body;
+  in.model_path = s.body_path;
+  in.model_hash = s.body_hash;
+  in.layouts = {&s.layout};
+  engine::PrepareOptions po;
+  po.fps = info.fps;
+  po.past_frames = info.past_frames;
+  po.future_frames = info.future_frames;
+  po.units = cl.get("units");
+  if (cl.has("source-fps")) {
+    auto f = cl.getDouble("source-fps");
+    if (!f.ok() || !(*f >= 1 && *f <= 10000)) return fail("--source-fps: expected 1 to 10000", 2);
+    po.source_fps = *f;
   }
-  const int li = d.layoutIndex(layout_name);
-  if (li < 0) return fail("the dataset has no " + layout_name + " markers", 1);
-  const int T = d.windowFrames(), P = info.past_frames, F = info.future_frames, M = layout->size();
-  // The dataset's windows and markers must be the model's (a shorter window would be read past
-  // its end).
+  if (auto st = po.validate(); !st.ok()) return fail(st.error().message(), 2);
+  auto prepared = engine::prepareClipWindows(cl.positional()[0], in, po);
+  if (!prepared.ok()) return fail(prepared.error().message(), 1);
+  w->d = std::move(*prepared);
+  w->window = engine::windowStartingPredictionAt(w->d, static_cast<int>(*frame));
+  if (w->window < 0)
+    return fail("--frame " + std::to_string(*frame) + ": the clip has " +
+                    std::to_string(w->d.clips[0].frames) + " frames at " +
+                    std::to_string(int(info.fps)) + " fps; a prediction needs frames " +
+                    std::to_string(info.past_frames) + " to " +
+                    std::to_string(w->d.clips[0].frames - info.future_frames),
+                2);
+  w->source = cl.positional()[0] + " frame " + std::to_string(*frame);
+  return 0;
+}
+
+// The window's markers split into history and truth, once its frames, markers and frame rate
+// are checked to be the model's (a shorter window would be read past its end).
+int takeHistory(const CommandLine& cl, const PredictSetup& s, PredictWindow* w) {
+  const auto& info = s.predictor->info();
+  const engine::MotionDataset& d = w->d;
+  const int li = d.layoutIndex(s.layout_name);
+  if (li < 0) return fail("the dataset has no " + s.layout_name + " markers", 1);
+  const int T = d.windowFrames(), P = info.past_frames, F = info.future_frames, M = s.layout.size();
   if (d.past_frames != P || d.future_frames != F)
     return fail(cl.get("dataset") + ": windows of " + std::to_string(d.past_frames) + " + " +
                     std::to_string(d.future_frames) + " frames; the model needs " +
                     std::to_string(P) + " + " + std::to_string(F),
                 1);
   if (static_cast<int>(d.layouts[li].markers.size()) != M)
-    return fail("the dataset's " + layout_name + " layout has " +
+    return fail("the dataset's " + s.layout_name + " layout has " +
                     std::to_string(d.layouts[li].markers.size()) + " markers; the model's has " +
                     std::to_string(M),
                 1);
@@ -196,26 +259,40 @@ int runPredictCommand(const std::vector<std::string>& args) {
     return fail("the dataset is at " + std::to_string(d.fps) + " fps; the model at " +
                     std::to_string(info.fps),
                 1);
-  const float* wv = d.markers[li].data() + static_cast<std::size_t>(window) * T * M * 3;
-  std::vector<float> history(wv, wv + P * M * 3), truth(wv + P * M * 3, wv + T * M * 3);
+  const float* wv = d.markers[li].data() + static_cast<std::size_t>(w->window) * T * M * 3;
+  w->history.assign(wv, wv + P * M * 3);
+  w->truth.assign(wv + P * M * 3, wv + T * M * 3);
+  return 0;
+}
 
+// The prediction, cancelled by SIGINT (exit 130); `seconds` its wall time.
+int predictWindow(const PredictSetup& s, const PredictWindow& w,
+                  std::shared_ptr<const model::PredictionResult>* result, double* seconds) {
   std::signal(SIGINT, onPredictInterrupt);
   const auto start = std::chrono::steady_clock::now();
-  auto result = (*predictor)->predict(history, o, {}, &g_cancel);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  auto r = s.predictor->predict(w.history, s.options, {}, &g_cancel);
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   engine::installTempFileCleanup();
-  if (!result.ok()) return fail(result.error().message(), g_cancel.load() ? 130 : 1);
-  const auto& r = **result;
-  const std::int64_t K = r.samples;
-  engine::NpzFile npz;
+  if (!r.ok()) return fail(r.error().message(), g_cancel.load() ? 130 : 1);
+  *result = std::move(*r);
+  return 0;
+}
+
+// The prediction file of docs/prediction.md: its metadata, the markers, the history and the
+// truth, the window's canonical frame and, with projection, the fitted bodies.
+engine::NpzFile predictionFile(const CommandLine& cl, const PredictSetup& s, const PredictWindow& w,
+                               const model::PredictionResult& r, double seconds) {
+  const auto& info = s.predictor->info();
+  const model::PredictOptions& o = s.options;
+  const std::int64_t K = r.samples, P = info.past_frames, F = info.future_frames,
+                     M = s.layout.size();
   nlohmann::json meta = {{"format", "mojo-prediction"},
                          {"version", 1},
                          {"model", cl.get("model")},
-                         {"body_model", *body_path},
-                         {"body_model_hash", body_hash},
-                         {"layout", layout_name},
-                         {"source", source},
+                         {"body_model", s.body_path},
+                         {"body_model_hash", s.body_hash},
+                         {"layout", s.layout_name},
+                         {"source", w.source},
                          {"samples", K},
                          {"bands", !o.dlow       ? 0
                                    : o.bands < 0 ? info.dlow_bands
@@ -230,16 +307,17 @@ int runPredictCommand(const std::vector<std::string>& args) {
                            {"network", r.seconds_network},
                            {"fitting", r.seconds_fitting}}},
                          {"sample_errors", r.sample_errors}};
+  engine::NpzFile npz;
   npz.set("meta", engine::makeNpyString(
                       meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
   npz.set("markers", engine::makeNpyArray(r.marker_positions, {K, F, M, 3}));
-  npz.set("history", engine::makeNpyArray(history, {P, M, 3}));
-  npz.set("ground_truth", engine::makeNpyArray(truth, {F, M, 3}));
-  npz.set("marker_names", engine::makeNpyStrings(layout->names));
-  std::vector<double> rot(d.canonical_rotation.begin() + 9 * window,
-                          d.canonical_rotation.begin() + 9 * window + 9);
-  std::vector<double> org(d.canonical_origin.begin() + 3 * window,
-                          d.canonical_origin.begin() + 3 * window + 3);
+  npz.set("history", engine::makeNpyArray(w.history, {P, M, 3}));
+  npz.set("ground_truth", engine::makeNpyArray(w.truth, {F, M, 3}));
+  npz.set("marker_names", engine::makeNpyStrings(s.layout.names));
+  const auto& rotations = w.d.canonical_rotation;  // [N, 3, 3]
+  const auto& origins = w.d.canonical_origin;      // [N, 3] metres
+  std::vector<double> rot(rotations.begin() + 9 * w.window, rotations.begin() + 9 * w.window + 9);
+  std::vector<double> org(origins.begin() + 3 * w.window, origins.begin() + 3 * w.window + 3);
   npz.set("canonical_rotation", engine::makeNpyArray(rot, {3, 3}));
   npz.set("canonical_origin", engine::makeNpyArray(org, {3}));
   if (o.projection) {
@@ -252,35 +330,50 @@ int runPredictCommand(const std::vector<std::string>& args) {
     npz.set("history_poses", engine::makeNpyArray(r.history_poses, {P, 3L * r.body_joints}));
     npz.set("history_trans", engine::makeNpyArray(r.history_translations, {P, 3}));
   }
-  if (auto st = npz.write(cl.get("out"), true); !st.ok()) return fail(st.error().message(), 1);
+  return npz;
+}
 
-  auto m = engine::sampleSetMetrics(r.marker_positions.data(), truth.data(), r.samples, F, M * 3);
+// The body deformation of the futures' markers (engine/metrics/body_deformation.h), the mean
+// over the samples, in mm; nothing when the layout lacks the groups' markers.
+void printBodyDeformation(const model::PredictionResult& r, int F,
+                          const engine::MarkerLayout& layout) {
+  auto groups = engine::deformationGroups(layout.names);
+  if (!groups.ok()) return;
+  const int M = layout.size();
+  double def[3] = {0, 0, 0};  // metres: head, upper torso, lower torso
+  for (int s = 0; s < r.samples; ++s) {
+    std::vector<std::vector<Eigen::Vector3d>> frames(F);  // [F][M]
+    for (int t = 0; t < F; ++t)
+      for (int q = 0; q < M; ++q) {
+        const float* v =
+            r.marker_positions.data() + ((static_cast<std::size_t>(s) * F + t) * M + q) * 3;
+        frames[t].emplace_back(v[0], v[1], v[2]);
+      }
+    auto b = engine::bodyDeformation(frames, *groups);
+    def[0] += b.head, def[1] += b.upper_torso, def[2] += b.lower_torso;
+  }
+  std::printf("  body deformation (mm, head / upper / lower torso): %.1f / %.1f / %.1f\n",
+              1e3 * def[0] / r.samples, 1e3 * def[1] / r.samples, 1e3 * def[2] / r.samples);
+}
+
+// Timings, the metrics against the recorded future, the body deformation and, with
+// projection, the fitting residuals.
+void printPredictionSummary(const PredictSetup& s, const PredictWindow& w,
+                            const model::PredictionResult& r, double seconds) {
+  const auto& info = s.predictor->info();
+  const model::PredictOptions& o = s.options;
+  const int F = info.future_frames, M = s.layout.size();
+  auto m = engine::sampleSetMetrics(r.marker_positions.data(), w.truth.data(), r.samples, F, M * 3);
   std::printf(
       "%s: %d futures of %d frames, %s, projection %s, in %.2f s (shape %.2f s, network %.2f s,"
       " fitting %.2f s)\n",
-      source.c_str(), r.samples, F, o.dlow && info.dlow_bands > 0 ? "DLow" : "N(0, I)",
+      w.source.c_str(), r.samples, F, o.dlow && info.dlow_bands > 0 ? "DLow" : "N(0, I)",
       o.projection ? "on" : "off", seconds, r.seconds_shape, r.seconds_network, r.seconds_fitting);
   std::printf("  against the recorded future: diversity %.3f, ADE %.3f, FDE %.3f (metres)\n",
               m.diversity, m.ade, m.fde);
-  auto groups = engine::deformationGroups(layout->names);
-  if (groups.ok()) {
-    double def[3] = {0, 0, 0};
-    for (int s = 0; s < r.samples; ++s) {
-      std::vector<std::vector<Eigen::Vector3d>> frames(F);
-      for (int t = 0; t < F; ++t)
-        for (int q = 0; q < M; ++q) {
-          const float* v =
-              r.marker_positions.data() + ((static_cast<std::size_t>(s) * F + t) * M + q) * 3;
-          frames[t].emplace_back(v[0], v[1], v[2]);
-        }
-      auto b = engine::bodyDeformation(frames, *groups);
-      def[0] += b.head, def[1] += b.upper_torso, def[2] += b.lower_torso;
-    }
-    std::printf("  body deformation (mm, head / upper / lower torso): %.1f / %.1f / %.1f\n",
-                1e3 * def[0] / r.samples, 1e3 * def[1] / r.samples, 1e3 * def[2] / r.samples);
-  }
+  printBodyDeformation(r, F, s.layout);
   if (o.projection) {
-    double sum = 0, worst = 0;
+    double sum = 0, worst = 0;  // metres
     for (float e : r.residuals) sum += e, worst = std::max(worst, double(e));
     int failed = 0;
     for (const auto& e : r.sample_errors) failed += !e.empty();
@@ -290,6 +383,30 @@ int runPredictCommand(const std::vector<std::string>& args) {
         1e3 * r.history_fit_rmse, 1e3 * sum / std::max<std::size_t>(1, r.residuals.size()),
         1e3 * worst, failed);
   }
+}
+
+}  // namespace
+
+int runPredictCommand(const std::vector<std::string>& args) {
+  CommandLine cl = predictCommandLine();
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (int rc = checkRequest(cl)) return rc;
+  PredictSetup setup;
+  if (int rc = readPredictOptions(cl, &setup.options)) return rc;
+  if (int rc = loadSetup(cl, setup)) return rc;
+
+  PredictWindow w;
+  if (int rc = cl.has("dataset") ? datasetWindow(cl, setup, &w) : clipWindow(cl, setup, &w))
+    return rc;
+  if (int rc = takeHistory(cl, setup, &w)) return rc;
+
+  std::shared_ptr<const model::PredictionResult> result;
+  double seconds = 0;
+  if (int rc = predictWindow(setup, w, &result, &seconds)) return rc;
+  if (auto st = predictionFile(cl, setup, w, *result, seconds).write(cl.get("out"), true); !st.ok())
+    return fail(st.error().message(), 1);
+  printPredictionSummary(setup, w, *result, seconds);
   std::printf("wrote %s\n", cl.get("out").c_str());
   return 0;
 }
