@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
+#include <optional>
 #include <random>
 
 #include "app/cli/command_line.h"
@@ -35,6 +37,8 @@
 
 namespace mojo::app {
 namespace {
+
+const CommandFailure fail{"bench"};
 
 double medianSeconds(int repeats, const std::function<bool()>& fn) {
   std::vector<double> t;
@@ -94,11 +98,8 @@ std::string beside(double ours_ms, const std::map<std::string, double>& ref,
   return b;
 }
 
-}  // namespace
-
-int runBenchCommand(const std::vector<std::string>& args) {
-  const CommandFailure fail{"bench"};
-  CommandLine cl(
+CommandLine benchCommandLine() {
+  return CommandLine(
       "mojo bench [options]",
       "Times the projection fit, full predictions with and without recursive projection,\n"
       "sampling only, and a training step; prints medians (seconds, milliseconds).",
@@ -111,175 +112,232 @@ int runBenchCommand(const std::vector<std::string>& args) {
        {"reference", "PYTHON",
         "the Python with python3-torch that runs scripts/python_reference.py ('none': skip)",
         "/usr/bin/python3"}});
-  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
-  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+}
+
+// What is timed, from the command line, checked.
+struct BenchOptions {
+  int samples = 50;  // K
+  int threads = 0;   // fitting threads (0 = all cores)
+  int repeats = 3;   // runs per figure
+};
+
+engine::Expected<BenchOptions> readBenchOptions(const CommandLine& cl) {
   auto k = cl.getInt("samples"), threads = cl.getInt("threads"), repeats = cl.getInt("repeats");
   if (!k.ok() || *k < 1 || *k > 1000 || !threads.ok() || *threads < 0 || !repeats.ok() ||
       *repeats < 1 || *repeats > 100)
-    return fail("--samples 1-1000, --threads >= 0 and --repeats 1-100 expected", 2);
-  const std::string body_path = cl.get("body");
-  auto body = engine::loadBodyModel(body_path);
-  if (!body.ok()) return fail(body.error().message(), 1);
-  auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(body_path, "CMU41"));
-  if (!layout.ok()) return fail(layout.error().message(), 1);
-  const std::string hash = engine::fnv1a64Hex(*engine::readFile(body_path));
+    return engine::Error("--samples 1-1000, --threads >= 0 and --repeats 1-100 expected");
+  BenchOptions o;
+  o.samples = static_cast<int>(*k), o.threads = static_cast<int>(*threads);
+  o.repeats = static_cast<int>(*repeats);
+  return o;
+}
 
-  // A history: the body walking in place (a slow turn and arm swing), canonical frame.
+// The body, its CMU-41 layout and the history every figure is timed on. The Predictor points
+// at `body`: a BenchInputs stays where it was made.
+struct BenchInputs {
+  BenchInputs() = default;
+  BenchInputs(const BenchInputs&) = delete;
+  BenchInputs& operator=(const BenchInputs&) = delete;
+
+  std::string body_path, hash;  // hash: FNV-1a of the body file's bytes
+  std::optional<engine::BodyModel> body;
+  engine::MarkerLayout layout;
+  std::vector<float> history;                        // [15, M, 3] canonical frame, metres
+  std::vector<std::vector<Eigen::Vector3d>> frames;  // [15][M] the same markers, body frame
+};
+
+// The body walking in place (a slow turn and arm swing) for 15 frames: its markers in the body
+// frame (`frames`) and in the canonical frame, Z up (`history`).
+void walkInPlace(BenchInputs& in) {
   const Eigen::Matrix3d to_canonical =
       Eigen::Matrix3d((Eigen::Matrix3d() << 1, 0, 0, 0, 0, -1, 0, 1, 0).finished());
-  std::vector<float> history;
-  std::vector<std::vector<Eigen::Vector3d>> frames;
   for (int f = 0; f < 15; ++f) {
-    engine::BodyPose p = body->restPose();
+    engine::BodyPose p = in.body->restPose();
     p.axis_angles[1] = 0.02 * f;
     p.axis_angles[3 * 1] = 0.3 * std::sin(0.4 * f), p.axis_angles[3 * 2] = -0.3 * std::sin(0.4 * f);
     p.axis_angles[3 * 16 + 2] = -1.2, p.axis_angles[3 * 17 + 2] = 1.2;
-    auto out = body->evaluateSubset(p, layout->vertex_ids);
-    frames.push_back(out->vertices);
+    auto out = in.body->evaluateSubset(p, in.layout.vertex_ids);
+    in.frames.push_back(out->vertices);
     for (const auto& v : out->vertices) {
       const Eigen::Vector3d c = to_canonical * v;
-      history.insert(history.end(), {float(c.x()), float(c.y()), float(c.z())});
+      in.history.insert(in.history.end(), {float(c.x()), float(c.y()), float(c.z())});
     }
   }
-  // The model: given, or a fresh MOJO CVAE trained for one step on a tiny dataset in a temp dir.
-  std::string model_path = cl.get("model");
-  std::string temp_dir;
-  std::shared_ptr<void> cleanup;  // removes temp_dir on every return
-  if (model_path.empty()) {
-    temp_dir = std::filesystem::temp_directory_path() /
-               ("mojo_bench_" + std::to_string(std::random_device{}()));
-    std::filesystem::create_directories(temp_dir);
-    cleanup = std::shared_ptr<void>(nullptr, [temp_dir](void*) {
-      std::error_code ec;
-      std::filesystem::remove_all(temp_dir, ec);
-    });
-    engine::MotionDataset d;
-    d.body_model = body_path, d.body_model_hash = hash;
-    d.num_joints = body->numJoints(), d.num_shapes = body->numShapes();
-    d.layouts = {{layout->name, layout->names}};
-    for (int j = 0; j < 22; ++j) d.joint_names.push_back(body->arrays().joint_names[j]);
-    d.clips.resize(1);
-    d.clips[0].path = "bench", d.clips[0].split = "train";
-    const int N = 64, T = 60;
-    d.markers.resize(1);
-    for (int w = 0; w < N; ++w) {
-      for (int t = 0; t < T; ++t) {
-        const float* h = history.data() + (t % 15) * 123;
-        d.markers[0].insert(d.markers[0].end(), h, h + 123);
-        d.joints.insert(d.joints.end(), 66, 0.f);
-        d.trans.insert(d.trans.end(), 3, 0.f);
-        d.poses.insert(d.poses.end(), 3 * body->numJoints(), 0.f);
-      }
-      d.canonical_rotation.insert(d.canonical_rotation.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
-      d.canonical_origin.insert(d.canonical_origin.end(), {0, 0, 0});
-      d.betas.insert(d.betas.end(), body->numShapes(), 0.f);
-      d.window_clip.push_back(0), d.window_start.push_back(0), d.window_split.push_back(0);
-      d.window_source_frames.insert(d.window_source_frames.end(), {0, 0});
-      d.window_mirrored.push_back(0), d.window_max_jump.push_back(0),
-          d.window_max_accel.push_back(0);
+}
+
+int loadBenchInputs(const CommandLine& cl, BenchInputs& in) {
+  in.body_path = cl.get("body");
+  auto body = engine::loadBodyModel(in.body_path);
+  if (!body.ok()) return fail(body.error().message(), 1);
+  in.body.emplace(std::move(*body));
+  auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(in.body_path, "CMU41"));
+  if (!layout.ok()) return fail(layout.error().message(), 1);
+  in.layout = std::move(*layout);
+  in.hash = engine::fnv1a64Hex(*engine::readFile(in.body_path));
+  walkInPlace(in);
+  return 0;
+}
+
+// A tiny training set: 64 windows of 60 frames repeating the history (CMU-41: 123 values a
+// frame), zero joints, poses and translations, identity canonical frames.
+engine::MotionDataset benchDataset(const BenchInputs& in) {
+  const engine::BodyModel& body = *in.body;
+  engine::MotionDataset d;
+  d.body_model = in.body_path, d.body_model_hash = in.hash;
+  d.num_joints = body.numJoints(), d.num_shapes = body.numShapes();
+  d.layouts = {{in.layout.name, in.layout.names}};
+  for (int j = 0; j < 22; ++j) d.joint_names.push_back(body.arrays().joint_names[j]);
+  d.clips.resize(1);
+  d.clips[0].path = "bench", d.clips[0].split = "train";
+  const int N = 64, T = 60;
+  d.markers.resize(1);
+  for (int w = 0; w < N; ++w) {
+    for (int t = 0; t < T; ++t) {
+      const float* h = in.history.data() + (t % 15) * 123;
+      d.markers[0].insert(d.markers[0].end(), h, h + 123);
+      d.joints.insert(d.joints.end(), 66, 0.f);
+      d.trans.insert(d.trans.end(), 3, 0.f);
+      d.poses.insert(d.poses.end(), 3 * body.numJoints(), 0.f);
     }
-    if (auto st = engine::writeMotionDataset(d, temp_dir + "/bench.npz"); !st.ok())
-      return fail(st.error().message(), 1);
-    model::TrainConfig c;
-    c.dataset = temp_dir + "/bench.npz";
-    c.epochs = 1, c.lr_fixed_epochs = 1, c.threads = 1, c.metrics_every = 0;
-    c.out = temp_dir + "/run";
-    const auto a = std::chrono::steady_clock::now();
-    auto s = model::runTraining(c);
-    if (!s.ok()) return fail(s.error().message(), 1);
-    std::printf(
-        "training: one Adam step of MOJO (CMU-41, batch 64, 1 thread), set-up included: %.0f ms\n",
-        1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-    model_path = c.out + "/model.pt";
+    d.canonical_rotation.insert(d.canonical_rotation.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
+    d.canonical_origin.insert(d.canonical_origin.end(), {0, 0, 0});
+    d.betas.insert(d.betas.end(), body.numShapes(), 0.f);
+    d.window_clip.push_back(0), d.window_start.push_back(0), d.window_split.push_back(0);
+    d.window_source_frames.insert(d.window_source_frames.end(), {0, 0});
+    d.window_mirrored.push_back(0), d.window_max_jump.push_back(0), d.window_max_accel.push_back(0);
   }
-  auto predictor = model::Predictor::load(model_path, *body, hash, *layout);
-  if (!predictor.ok()) return fail(predictor.error().message(), 1);
-  const int R = static_cast<int>(*repeats);
-  // Projection fit of one frame, warm-started from the previous frame.
-  {
-    std::vector<engine::BodyPose> inits(frames.size());
-    engine::BodyPose p = body->restPose();
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      auto fit = engine::fitMarkers(*body, *layout, frames[f], p);
-      if (!fit.ok()) return fail(fit.error().message(), 1);
-      inits[f] = p;
-      p = fit->pose;
+  return d;
+}
+
+// The model timed: --model, or a fresh MOJO CVAE trained for one step on benchDataset in a
+// temporary folder, which `cleanup` removes when the last copy of it goes.
+struct BenchModel {
+  std::string path;
+  std::shared_ptr<void> cleanup;
+};
+
+int freshModel(const BenchInputs& in, BenchModel* m) {
+  const std::string temp_dir = std::filesystem::temp_directory_path() /
+                               ("mojo_bench_" + std::to_string(std::random_device{}()));
+  std::filesystem::create_directories(temp_dir);
+  m->cleanup = std::shared_ptr<void>(nullptr, [temp_dir](void*) {
+    std::error_code ec;
+    std::filesystem::remove_all(temp_dir, ec);
+  });
+  if (auto st = engine::writeMotionDataset(benchDataset(in), temp_dir + "/bench.npz"); !st.ok())
+    return fail(st.error().message(), 1);
+  model::TrainConfig c;
+  c.dataset = temp_dir + "/bench.npz";
+  c.epochs = 1, c.lr_fixed_epochs = 1, c.threads = 1, c.metrics_every = 0;
+  c.out = temp_dir + "/run";
+  const auto a = std::chrono::steady_clock::now();
+  auto s = model::runTraining(c);
+  if (!s.ok()) return fail(s.error().message(), 1);
+  std::printf(
+      "training: one Adam step of MOJO (CMU-41, batch 64, 1 thread), set-up included: %.0f ms\n",
+      1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+  m->path = c.out + "/model.pt";
+  return 0;
+}
+
+// Projection fit of one frame, warm-started from the previous frame's fit.
+int timeProjectionFit(const BenchInputs& in, int R) {
+  const auto& frames = in.frames;
+  std::vector<engine::BodyPose> inits(frames.size());
+  engine::BodyPose p = in.body->restPose();
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    auto fit = engine::fitMarkers(*in.body, in.layout, frames[f], p);
+    if (!fit.ok()) return fail(fit.error().message(), 1);
+    inits[f] = p;
+    p = fit->pose;
+  }
+  const double s = medianSeconds(R, [&] {
+    for (std::size_t f = 1; f < frames.size(); ++f) {
+      if (!engine::fitMarkers(*in.body, in.layout, frames[f], inits[f]).ok()) return false;
     }
-    const double s = medianSeconds(R, [&] {
-      for (std::size_t f = 1; f < frames.size(); ++f) {
-        if (!engine::fitMarkers(*body, *layout, frames[f], inits[f]).ok()) return false;
-      }
-      return true;
-    });
-    std::printf(
-        "projection fit, warm start from the previous frame: %.3f ms per frame per sample\n",
-        1e3 * s / (frames.size() - 1));
-  }
-  model::PredictOptions o;
-  o.samples = static_cast<int>(*k);
-  o.threads = static_cast<int>(*threads);
-  if (auto st = o.validate((*predictor)->info()); !st.ok()) return fail(st.error().message(), 2);
-  auto timePrediction = [&](model::PredictOptions po, double* fit_s) {
-    return medianSeconds(R, [&] {
-      auto r = (*predictor)->predict(history, po);
-      if (r.ok() && fit_s) *fit_s = (*r)->seconds_fitting;
-      return r.ok();
-    });
-  };
+    return true;
+  });
+  std::printf("projection fit, warm start from the previous frame: %.3f ms per frame per sample\n",
+              1e3 * s / (frames.size() - 1));
+  return 0;
+}
+
+// Seconds of one whole prediction (median), -1 when it failed; `fit_s`: its fitting seconds.
+double timePrediction(const model::Predictor& predictor, const std::vector<float>& history,
+                      const model::PredictOptions& po, int R, double* fit_s) {
+  return medianSeconds(R, [&] {
+    auto r = predictor.predict(history, po);
+    if (r.ok() && fit_s) *fit_s = (*r)->seconds_fitting;
+    return r.ok();
+  });
+}
+
+// K futures with projection off and on, then the Studio's defaults (K = 10 with projection, a
+// partial result every 5 frames) when K differs; `studio` is set to those.
+int timePredictions(const model::Predictor& predictor, const std::vector<float>& history,
+                    model::PredictOptions o, int R, model::PredictOptions* studio) {
   for (bool projection : {false, true}) {
     o.projection = projection;
     double fit_s = 0;
-    const double s = timePrediction(o, &fit_s);
+    const double s = timePrediction(predictor, history, o, R, &fit_s);
     if (s < 0) return fail("prediction failed", 1);
     std::printf(
         "prediction K = %d x 45 frames, projection %s: %.3f s%s\n", o.samples,
         projection ? "on " : "off", s,
         projection ? (" (fitting " + std::to_string(fit_s).substr(0, 5) + " s)").c_str() : "");
   }
-  // The Studio's defaults: K = 10 with projection, a partial result every 5 frames.
-  model::PredictOptions studio = o;
-  studio.samples =
-      std::min(10, (*predictor)->info().dlow_bands > 0 ? (*predictor)->info().dlow_samples : 10);
-  studio.projection = true;
-  if (o.samples != studio.samples) {
-    const double s = timePrediction(studio, nullptr);
+  *studio = o;
+  studio->samples =
+      std::min(10, predictor.info().dlow_bands > 0 ? predictor.info().dlow_samples : 10);
+  studio->projection = true;
+  if (o.samples != studio->samples) {
+    const double s = timePrediction(predictor, history, *studio, R, nullptr);
     if (s < 0) return fail("prediction failed", 1);
-    std::printf("prediction K = %d x 45 frames, projection on : %.3f s\n", studio.samples, s);
+    std::printf("prediction K = %d x 45 frames, projection on : %.3f s\n", studio->samples, s);
   }
-  {
-    std::vector<double> first;
-    for (int r = 0; r < R; ++r) {
-      const auto a = std::chrono::steady_clock::now();
-      double t = -1;
-      auto res =
-          (*predictor)
-              ->predict(history, studio, nullptr, nullptr,
-                        [&](std::shared_ptr<const model::PredictionResult>) {
-                          if (t < 0)
-                            t = std::chrono::duration<double>(std::chrono::steady_clock::now() - a)
-                                    .count();
-                        });
-      if (!res.ok() || t < 0) return fail("prediction failed or gave no partial result", 1);
-      first.push_back(t);
-    }
-    std::sort(first.begin(), first.end());
-    std::printf(
-        "first partial future (the Studio's: K = %d, projection on, %d of 45 frames): %.3f s\n",
-        studio.samples, studio.partial_every, first[first.size() / 2]);
+  return 0;
+}
+
+// Seconds until the first partial result of the Studio's prediction (median of R).
+int timeFirstPartial(const model::Predictor& predictor, const std::vector<float>& history,
+                     const model::PredictOptions& studio, int R) {
+  std::vector<double> first;
+  for (int r = 0; r < R; ++r) {
+    const auto a = std::chrono::steady_clock::now();
+    double t = -1;
+    auto res = predictor.predict(
+        history, studio, nullptr, nullptr, [&](std::shared_ptr<const model::PredictionResult>) {
+          if (t < 0)
+            t = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+        });
+    if (!res.ok() || t < 0) return fail("prediction failed or gave no partial result", 1);
+    first.push_back(t);
   }
-  std::map<std::string, double> ref;
-  if (cl.get("reference") != "none") {
-    auto r = pythonReference(cl.get("reference"), std::max(3, R));
-    if (r.ok())
-      ref = *r;
-    else
-      std::printf("(no Python reference: %s)\n", r.error().message().c_str());
-  }
+  std::sort(first.begin(), first.end());
+  std::printf(
+      "first partial future (the Studio's: K = %d, projection on, %d of 45 frames): %.3f s\n",
+      studio.samples, studio.partial_every, first[first.size() / 2]);
+  return 0;
+}
+
+// The Python reference's figures, or none (with the reason printed) when it cannot run.
+std::map<std::string, double> referenceFigures(const CommandLine& cl, int R) {
+  if (cl.get("reference") == "none") return {};
+  auto r = pythonReference(cl.get("reference"), std::max(3, R));
+  if (r.ok()) return *r;
+  std::printf("(no Python reference: %s)\n", r.error().message().c_str());
+  return {};
+}
+
+// Sampling only (no projection) with the decoder kernel, and one training step at batch 64,
+// each beside the reference's figure.
+void timeSamplingAndTraining(const std::string& model_path, const std::vector<float>& history,
+                             int samples, int R, const std::map<std::string, double>& ref) {
   auto sampler = model::Sampler::load(model_path);
   if (sampler.ok()) {
     model::SampleOptions so;
     so.samples = std::min(
-        o.samples, (*sampler)->info().dlow_bands > 0 ? (*sampler)->info().dlow_samples : o.samples);
+        samples, (*sampler)->info().dlow_bands > 0 ? (*sampler)->info().dlow_samples : samples);
     const double s = medianSeconds(R, [&] { return (*sampler)->sample(history, so).ok(); });
     std::printf("sampling only, K = %d (decoder kernel: %s): %s\n", so.samples,
                 model::DecoderKernel::instructionSet(),
@@ -290,10 +348,39 @@ int runBenchCommand(const std::vector<std::string>& args) {
       "training: one Adam step of MOJO (CMU-41, batch 64, 1 thread): %s\n",
       beside(1e3 * model::medianTrainStepSeconds(64, std::max(1, R)), ref, "train_step_b64_ms")
           .c_str());
+}
+
+}  // namespace
+
+int runBenchCommand(const std::vector<std::string>& args) {
+  CommandLine cl = benchCommandLine();
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  auto opt = readBenchOptions(cl);
+  if (!opt.ok()) return fail(opt.error().message(), 2);
+  BenchInputs in;
+  if (int rc = loadBenchInputs(cl, in)) return rc;
+  BenchModel bench_model{cl.get("model"), nullptr};
+  if (bench_model.path.empty()) {
+    if (int rc = freshModel(in, &bench_model)) return rc;
+  }
+  auto predictor = model::Predictor::load(bench_model.path, *in.body, in.hash, in.layout);
+  if (!predictor.ok()) return fail(predictor.error().message(), 1);
+  const int R = opt->repeats;
+  if (int rc = timeProjectionFit(in, R)) return rc;
+  model::PredictOptions o;
+  o.samples = opt->samples;
+  o.threads = opt->threads;
+  if (auto st = o.validate((*predictor)->info()); !st.ok()) return fail(st.error().message(), 2);
+  model::PredictOptions studio;
+  if (int rc = timePredictions(**predictor, in.history, o, R, &studio)) return rc;
+  if (int rc = timeFirstPartial(**predictor, in.history, studio, R)) return rc;
+  const std::map<std::string, double> ref = referenceFigures(cl, R);
+  timeSamplingAndTraining(bench_model.path, in.history, o.samples, R, ref);
   std::printf(
       "(threads for fitting: %s; body %s; model %s)\n",
-      *threads == 0 ? "all cores" : std::to_string(*threads).c_str(), body_path.c_str(),
-      cl.get("model").empty() ? "fresh MOJO CVAE, 1,658,031 parameters" : model_path.c_str());
+      opt->threads == 0 ? "all cores" : std::to_string(opt->threads).c_str(), in.body_path.c_str(),
+      cl.get("model").empty() ? "fresh MOJO CVAE, 1,658,031 parameters" : bench_model.path.c_str());
   return 0;
 }
 
