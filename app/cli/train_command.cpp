@@ -2,6 +2,11 @@
 // (model/training.h) with a progress bar (loss terms, speed, ETA), a validation pass per epoch,
 // log.csv and loss.svg in the run folder, atomic checkpoints and exact resume. Ctrl-C saves a
 // checkpoint and exits; the same command resumes.
+//
+// The steps, in runTraining's order: the config read with the command line's overrides
+// (readConfig, applyOverrides, applyGroup), `--workers N` handed to launchWorkers, otherwise
+// the training run with a progress display (printProgress) and its summary printed
+// (printTrainSummary).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <spawn.h>
@@ -14,6 +19,8 @@
 #include <csignal>
 #include <cstdio>
 #include <functional>
+#include <map>
+#include <string>
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
@@ -111,10 +118,8 @@ int launchWorkers(const std::vector<std::string>& args, int workers, std::string
   return worst;
 }
 
-int runTraining(const std::vector<std::string>& args, const std::string& kind) {
-  const std::string name = kind == "cvae" ? "train" : "train-dlow";
-  const CommandFailure fail{name.c_str()};
-  CommandLine cl(
+CommandLine trainCommandLine(const std::string& name, const std::string& kind) {
+  return CommandLine(
       "mojo " + name + " [options] CONFIG.json",
       std::string(
           kind == "cvae"
@@ -138,45 +143,124 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
        {"quiet", "", "no progress bar", ""},
        {"force", "", "replace a finished run's files in the folder (a checkpoint resumes anyway)",
         ""}});
-  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
-  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
-  if (cl.positional().size() != 1) return fail("expected one CONFIG.json (see --help)", 2);
+}
+
+// An integer option within [lo, hi] into `out`; absent leaves `out` and is fine.
+bool integerOption(const CommandLine& cl, const char* opt, long lo, long hi, long* out) {
+  if (!cl.has(opt)) return true;
+  auto v = cl.getInt(opt);
+  if (!v.ok() || *v < lo || *v > hi) return false;
+  *out = *v;
+  return true;
+}
+
+// The config file, which must be of this command's kind, with --out and --force.
+engine::Expected<model::TrainConfig> readConfig(const CommandLine& cl, const std::string& kind) {
   auto config = model::TrainConfig::load(cl.positional()[0]);
-  if (!config.ok()) return fail(config.error().message(), 2);
+  if (!config.ok()) return config.error();
   if (config->kind != kind)
-    return fail(cl.positional()[0] + " is a '" + config->kind + "' config; use mojo " +
-                    (config->kind == "cvae" ? "train" : "train-dlow"),
-                2);
+    return engine::Error(cl.positional()[0] + " is a '" + config->kind + "' config; use mojo " +
+                         (config->kind == "cvae" ? "train" : "train-dlow"));
   if (cl.has("out")) config->out = cl.get("out");
   config->force = cl.has("force");
-  auto integer = [&](const char* opt, long lo, long hi, long* out) {
-    if (!cl.has(opt)) return true;
-    auto v = cl.getInt(opt);
-    if (!v.ok() || *v < lo || *v > hi) return false;
-    *out = *v;
-    return true;
-  };
+  return config;
+}
+
+// --epochs (which also caps the epochs at a fixed learning rate), --threads, --max-steps and
+// --device over the config's.
+engine::Status applyOverrides(const CommandLine& cl, model::TrainConfig* config) {
   long epochs = config->epochs, threads = config->threads, max_steps = config->max_steps;
-  if (!integer("epochs", 1, 100000, &epochs)) return fail("--epochs: expected 1 to 100000", 2);
-  if (!integer("threads", 0, 1024, &threads)) return fail("--threads: expected 0 to 1024", 2);
-  if (!integer("max-steps", 0, 1L << 40, &max_steps)) return fail("--max-steps: expected >= 0", 2);
+  if (!integerOption(cl, "epochs", 1, 100000, &epochs))
+    return engine::Error("--epochs: expected 1 to 100000");
+  if (!integerOption(cl, "threads", 0, 1024, &threads))
+    return engine::Error("--threads: expected 0 to 1024");
+  if (!integerOption(cl, "max-steps", 0, 1L << 40, &max_steps))
+    return engine::Error("--max-steps: expected >= 0");
   if (cl.has("epochs"))
     config->lr_fixed_epochs = std::min<int>(config->lr_fixed_epochs, int(epochs));
   config->epochs = static_cast<int>(epochs);
   config->threads = static_cast<int>(threads);
   config->max_steps = max_steps;
   if (cl.has("device")) config->device = cl.get("device");
-  long workers = 1, rank = 0, world = 1;
-  if (!integer("workers", 1, 256, &workers)) return fail("--workers: expected 1 to 256", 2);
+  return {};
+}
+
+// The data-parallel group: --rank, --world-size and --master join one; `workers` gets
+// --workers (processes this command starts itself).
+engine::Status applyGroup(const CommandLine& cl, model::TrainConfig* config, long* workers) {
+  long rank = 0, world = 1;
+  if (!integerOption(cl, "workers", 1, 256, workers))
+    return engine::Error("--workers: expected 1 to 256");
   if (cl.has("workers") && (cl.has("rank") || cl.has("world-size")))
-    return fail("--workers starts the processes itself; --rank and --world-size join a group", 2);
+    return engine::Error(
+        "--workers starts the processes itself; --rank and --world-size join a group");
   if (cl.has("rank") != cl.has("world-size"))
-    return fail("--rank and --world-size go together (and --master)", 2);
-  if (!integer("world-size", 1, 256, &world)) return fail("--world-size: expected 1 to 256", 2);
-  if (!integer("rank", 0, world - 1, &rank))
-    return fail("--rank: expected 0 to world size - 1 (" + std::to_string(world - 1) + ")", 2);
+    return engine::Error("--rank and --world-size go together (and --master)");
+  if (!integerOption(cl, "world-size", 1, 256, &world))
+    return engine::Error("--world-size: expected 1 to 256");
+  if (!integerOption(cl, "rank", 0, world - 1, &rank))
+    return engine::Error("--rank: expected 0 to world size - 1 (" + std::to_string(world - 1) +
+                         ")");
   config->world_size = static_cast<int>(world), config->rank = static_cast<int>(rank);
   if (cl.has("master")) config->master = cl.get("master");
+  return {};
+}
+
+// " name value" for each loss term or validation figure.
+std::string figureText(const std::map<std::string, double>& figures) {
+  std::string text;
+  for (const auto& [k, v] : figures) {
+    char b[64];
+    std::snprintf(b, sizeof b, " %s %.4g", k.c_str(), v);
+    text += b;
+  }
+  return text;
+}
+
+// A line per finished epoch on stdout; on a terminal (`tty`) also a bar on stderr, redrawn
+// after every step.
+void printProgress(const model::TrainProgress& p, bool tty) {
+  const std::string terms = figureText(p.terms);
+  if (p.epoch_done) {
+    const std::string val = figureText(p.validation);
+    if (tty) std::fprintf(stderr, "\r\033[K");
+    std::printf("epoch %d/%d  lr %.3g |%s | validation%s\n", p.epoch, p.epochs, p.lr, terms.c_str(),
+                val.empty() ? " -" : val.c_str());
+    std::fflush(stdout);
+  } else if (tty) {
+    const int width = 24;
+    const int filled = static_cast<int>(width * p.batch_in_epoch / std::max(1L, p.steps_per_epoch));
+    std::fprintf(stderr, "\r\033[K  epoch %d/%d [%s%s]%s | %.0f windows/s, ETA %s", p.epoch,
+                 p.epochs, std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), terms.c_str(), p.windows_per_second,
+                 duration(p.eta_seconds).c_str());
+  }
+}
+
+void printTrainSummary(const model::TrainSummary& summary, const model::TrainConfig& config) {
+  std::printf("%s after %d epoch(s), %ld steps, %s; %d training and %d validation windows%s\n",
+              summary.interrupted ? "stopped (checkpoint saved; run the same command to resume)"
+                                  : "finished",
+              summary.epochs_done, summary.steps, duration(summary.seconds).c_str(),
+              summary.train_windows, summary.validation_windows,
+              summary.resumed ? " (resumed)" : "");
+  std::printf("run folder: %s (config.json, log.csv, loss.svg, checkpoint.pt%s)\n",
+              config.out.c_str(), summary.interrupted ? "" : ", model.pt");
+}
+
+// `kind`: "cvae" (mojo train) or "dlow" (mojo train-dlow).
+int runTraining(const std::vector<std::string>& args, const std::string& kind) {
+  const std::string name = kind == "cvae" ? "train" : "train-dlow";
+  const CommandFailure fail{name.c_str()};
+  CommandLine cl = trainCommandLine(name, kind);
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1) return fail("expected one CONFIG.json (see --help)", 2);
+  auto config = readConfig(cl, kind);
+  if (!config.ok()) return fail(config.error().message(), 2);
+  long workers = 1;
+  if (auto st = applyOverrides(cl, &*config); !st.ok()) return fail(st.error().message(), 2);
+  if (auto st = applyGroup(cl, &*config, &workers); !st.ok()) return fail(st.error().message(), 2);
   if (workers > 1) {
     config->world_size = static_cast<int>(workers);
     if (auto st = config->validate(); !st.ok()) return fail(st.error().message(), 2);
@@ -189,34 +273,7 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
               config->toJson().c_str());
   std::fflush(stdout);
   const bool tty = isatty(fileno(stderr)) && !cl.has("quiet");
-  auto progress = [&](const model::TrainProgress& p) {
-    std::string terms;
-    for (const auto& [k, v] : p.terms) {
-      char b[64];
-      std::snprintf(b, sizeof b, " %s %.4g", k.c_str(), v);
-      terms += b;
-    }
-    if (p.epoch_done) {
-      std::string val;
-      for (const auto& [k, v] : p.validation) {
-        char b[64];
-        std::snprintf(b, sizeof b, " %s %.4g", k.c_str(), v);
-        val += b;
-      }
-      if (tty) std::fprintf(stderr, "\r\033[K");
-      std::printf("epoch %d/%d  lr %.3g |%s | validation%s\n", p.epoch, p.epochs, p.lr,
-                  terms.c_str(), val.empty() ? " -" : val.c_str());
-      std::fflush(stdout);
-    } else if (tty) {
-      const int width = 24;
-      const int filled =
-          static_cast<int>(width * p.batch_in_epoch / std::max(1L, p.steps_per_epoch));
-      std::fprintf(stderr, "\r\033[K  epoch %d/%d [%s%s]%s | %.0f windows/s, ETA %s", p.epoch,
-                   p.epochs, std::string(filled, '#').c_str(),
-                   std::string(width - filled, '.').c_str(), terms.c_str(), p.windows_per_second,
-                   duration(p.eta_seconds).c_str());
-    }
-  };
+  auto progress = [tty](const model::TrainProgress& p) { printProgress(p, tty); };
   std::signal(SIGINT, onTrainInterrupt);
   auto summary = model::runTraining(
       *config,
@@ -225,14 +282,7 @@ int runTraining(const std::vector<std::string>& args, const std::string& kind) {
   engine::installTempFileCleanup();
   if (!summary.ok()) return fail(summary.error().message(), 1);
   if (config->rank != 0) return g_stop.load() ? 130 : 0;
-  std::printf("%s after %d epoch(s), %ld steps, %s; %d training and %d validation windows%s\n",
-              summary->interrupted ? "stopped (checkpoint saved; run the same command to resume)"
-                                   : "finished",
-              summary->epochs_done, summary->steps, duration(summary->seconds).c_str(),
-              summary->train_windows, summary->validation_windows,
-              summary->resumed ? " (resumed)" : "");
-  std::printf("run folder: %s (config.json, log.csv, loss.svg, checkpoint.pt%s)\n",
-              config->out.c_str(), summary->interrupted ? "" : ", model.pt");
+  printTrainSummary(*summary, *config);
   return g_stop.load() ? 130 : 0;
 }
 
