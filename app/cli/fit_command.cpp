@@ -1,9 +1,14 @@
 // `mojo fit CLIP`: retargets a skeleton clip onto a body model (the built-in body by default):
 // one shape from a window of frames, then every frame's pose warm-started from the previous one;
 // writes the body parameters, joints and markers per frame and prints the joint residuals.
+//
+// The steps, in runFitCommand's order: the options checked (readFitOptions), the body and
+// layout loaded (loadBody), the clip loaded, repaired and resampled (loadFitClip), retargeted
+// (retargetClip), the result written (fittedFile) and summarised (printFitSummary).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
@@ -24,10 +29,8 @@ namespace {
 
 const CommandFailure fail{"fit"};
 
-}  // namespace
-
-int runFitCommand(const std::vector<std::string>& args) {
-  CommandLine cl(
+CommandLine fitCommandLine() {
+  return CommandLine(
       "mojo fit [options] CLIP --out FITTED.npz",
       "Retargets a BVH or ASF/AMC clip onto a body model: the shape from --shape-frames\n"
       "frames spread over the clip, then each frame's pose (warm start from the previous\n"
@@ -44,93 +47,129 @@ int runFitCommand(const std::vector<std::string>& args) {
        {"fps", "FPS", "resample to this rate first (0 = keep the clip's)", "0"},
        {"shape-frames", "N", "frames used to fit the shape", "30"},
        {"units", "UNIT", "length unit of the clip (see mojo info)", "auto"}});
-  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
-  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
-  if (cl.positional().size() != 1 || !cl.has("out"))
-    return fail("expected CLIP and --out FITTED.npz (see --help)", 2);
-  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
-    return fail(why, 2);
+}
+
+struct FitOptions {
+  double fps = 0;         // resample to this rate first (0: keep the clip's)
+  int shape_frames = 30;  // frames the shape is fitted on
+};
+
+engine::Expected<FitOptions> readFitOptions(const CommandLine& cl) {
   auto fps = cl.getDouble("fps");
   auto shape_frames = cl.getInt("shape-frames");
-  if (!fps.ok() || *fps < 0) return fail("--fps: expected a rate >= 0", 2);
+  if (!fps.ok() || *fps < 0) return engine::Error("--fps: expected a rate >= 0");
   if (!shape_frames.ok() || *shape_frames < 1 || *shape_frames > 1000)
-    return fail("--shape-frames: expected 1 to 1000", 2);
-  auto model = engine::loadBodyModel(cl.get("model"));
-  if (!model.ok()) return fail(model.error().message());
-  auto layout =
-      engine::loadMarkerLayout(engine::markerLayoutPath(cl.get("model"), cl.get("markers")));
-  if (!layout.ok()) return fail(layout.error().message());
-  if (auto st = layout->validateFor(*model); !st.ok()) return fail(st.error().message());
+    return engine::Error("--shape-frames: expected 1 to 1000");
+  return FitOptions{*fps, static_cast<int>(*shape_frames)};
+}
 
+// The body model and the --markers layout, checked against it.
+int loadBody(const CommandLine& cl, std::optional<engine::BodyModel>* model,
+             engine::MarkerLayout* layout) {
+  auto m = engine::loadBodyModel(cl.get("model"));
+  if (!m.ok()) return fail(m.error().message());
+  model->emplace(std::move(*m));
+  auto l = engine::loadMarkerLayout(engine::markerLayoutPath(cl.get("model"), cl.get("markers")));
+  if (!l.ok()) return fail(l.error().message());
+  if (auto st = l->validateFor(**model); !st.ok()) return fail(st.error().message());
+  *layout = std::move(*l);
+  return 0;
+}
+
+// The clip, its glitches repaired (each repair printed as a note), resampled to `fps` (> 0).
+int loadFitClip(const CommandLine& cl, double fps, engine::Clip* clip) {
   engine::ClipLoadOptions load;
   load.read.units = cl.get("units");
   load.repair = true;
   auto loaded = engine::loadClip(cl.positional()[0], load);
   if (!loaded.ok()) return fail(loaded.error().message());
-  engine::Clip clip = loaded->clip;
+  *clip = loaded->clip;
   for (const auto& n : loaded->notes) std::printf("note: %s\n", n.c_str());
-  if (*fps > 0) {
-    auto resampled = engine::resampleClip(clip, {*fps});
+  if (fps > 0) {
+    auto resampled = engine::resampleClip(*clip, {fps});
     if (!resampled.ok()) return fail(resampled.error().message());
-    clip = *resampled;
+    *clip = *resampled;
   }
-  auto targets = engine::retargetTargets(clip, *model);
+  return 0;
+}
+
+// The clip retargeted: its joint targets, the shape and bone scales, every frame's pose, and
+// how long the shape and the poses took.
+struct Retargeted {
+  std::optional<engine::RetargetTargets> targets;
+  std::optional<engine::RetargetShape> shape;
+  std::optional<engine::RetargetResult> frames;
+  double shape_seconds = 0, frame_seconds = 0;
+};
+
+int retargetClip(const CommandLine& cl, const engine::BodyModel& model, const engine::Clip& clip,
+                 int shape_frames, Retargeted* r) {
+  auto targets = engine::retargetTargets(clip, model);
   if (!targets.ok()) return fail(cl.positional()[0] + ": " + targets.error().message());
-  const int F = clip.numFrames(), C = static_cast<int>(targets->pairs.size());
-  if (F < 1) return fail("the clip has no frames");
+  r->targets.emplace(std::move(*targets));
+  if (clip.numFrames() < 1) return fail("the clip has no frames");
   const auto start = std::chrono::steady_clock::now();
   engine::RetargetOptions options;
-  options.shape_frames = static_cast<int>(*shape_frames);
-  auto shape_fit = engine::fitRetargetShapeAndScales(*model, {&*targets}, options);
+  options.shape_frames = shape_frames;
+  auto shape_fit = engine::fitRetargetShapeAndScales(model, {&*r->targets}, options);
   if (!shape_fit.ok()) return fail(shape_fit.error().message());
-  const std::vector<double>* betas = &shape_fit->betas;
+  r->shape.emplace(std::move(*shape_fit));
   const auto shape_done = std::chrono::steady_clock::now();
-  auto fitted = engine::retargetFrames(*model, *targets, *betas, options);
+  auto fitted = engine::retargetFrames(model, *r->targets, r->shape->betas, options);
   if (!fitted.ok()) return fail(fitted.error().message());
+  r->frames.emplace(std::move(*fitted));
   const auto end = std::chrono::steady_clock::now();
-  const double shape_seconds = std::chrono::duration<double>(shape_done - start).count();
-  const double frame_seconds = std::chrono::duration<double>(end - shape_done).count();
-  const std::vector<engine::BodyPose>& poses = fitted->poses;
-  const std::vector<double>& errors = fitted->joint_errors;
-  const std::string& family = targets->family;
-  auto shape = &*fitted;
+  r->shape_seconds = std::chrono::duration<double>(shape_done - start).count();
+  r->frame_seconds = std::chrono::duration<double>(end - shape_done).count();
+  return 0;
+}
 
-  const int J = model->numJoints(), M = layout->size();
+// The file --help describes: betas, trans [F, 3], poses [F, 3J] axis-angle, joints [F, J, 3],
+// markers [F, M, 3], joint_errors [F, C] (metres), fps and the marker names.
+int fittedFile(const engine::BodyModel& model, const engine::MarkerLayout& layout,
+               const engine::Clip& clip, const Retargeted& r, engine::NpzFile* npz) {
+  const int F = clip.numFrames(), C = static_cast<int>(r.targets->pairs.size());
+  const int J = model.numJoints(), M = layout.size();
   std::vector<double> trans, axis, joints, markers;
-  for (const auto& p : poses) {
+  for (const auto& p : r.frames->poses) {
     trans.insert(trans.end(), p.translation.data(), p.translation.data() + 3);
     axis.insert(axis.end(), p.axis_angles.begin(), p.axis_angles.end());
-    auto out = model->evaluateSubset(p, layout->vertex_ids);
+    auto out = model.evaluateSubset(p, layout.vertex_ids);
     if (!out.ok()) return fail(out.error().message());
     for (const auto& v : out->joints) joints.insert(joints.end(), {v.x(), v.y(), v.z()});
     for (const auto& v : out->vertices) markers.insert(markers.end(), {v.x(), v.y(), v.z()});
   }
-  engine::NpzFile npz;
-  npz.set("betas",
-          engine::makeNpyArray(shape->betas, {static_cast<std::int64_t>(shape->betas.size())}));
-  npz.set("trans", engine::makeNpyArray(trans, {F, 3}));
-  npz.set("poses", engine::makeNpyArray(axis, {F, 3 * J}));
-  npz.set("joints", engine::makeNpyArray(joints, {F, J, 3}));
-  npz.set("markers", engine::makeNpyArray(markers, {F, M, 3}));
-  npz.set("joint_errors", engine::makeNpyArray(errors, {F, C}));
-  npz.set("fps", engine::makeNpyArray(std::vector<double>{clip.fps}, {}));
-  npz.set("marker_names", engine::makeNpyStrings(layout->names));
-  if (auto st = npz.write(cl.get("out"), true); !st.ok()) return fail(st.error().message());
+  const std::vector<double>& betas = r.frames->betas;
+  npz->set("betas", engine::makeNpyArray(betas, {static_cast<std::int64_t>(betas.size())}));
+  npz->set("trans", engine::makeNpyArray(trans, {F, 3}));
+  npz->set("poses", engine::makeNpyArray(axis, {F, 3 * J}));
+  npz->set("joints", engine::makeNpyArray(joints, {F, J, 3}));
+  npz->set("markers", engine::makeNpyArray(markers, {F, M, 3}));
+  npz->set("joint_errors", engine::makeNpyArray(r.frames->joint_errors, {F, C}));
+  npz->set("fps", engine::makeNpyArray(std::vector<double>{clip.fps}, {}));
+  npz->set("marker_names", engine::makeNpyStrings(layout.names));
+  return 0;
+}
 
-  std::vector<double> sorted = errors;
+// The clip, the bone scales, the joint residuals (mm), the fitted body's stature (m), the
+// timings and the spine and neck bends (degrees).
+void printFitSummary(const CommandLine& cl, const engine::BodyModel& model,
+                     const engine::Clip& clip, const Retargeted& r) {
+  const int F = clip.numFrames(), C = static_cast<int>(r.targets->pairs.size());
+  std::vector<double> sorted = r.frames->joint_errors;
   std::sort(sorted.begin(), sorted.end());
   double sum = 0;
   for (double e : sorted) sum += e;
-  engine::BodyPose rest = model->restPose();
-  rest.betas = shape->betas;
-  auto body = model->evaluate(rest);
-  double lo = 1e9, hi = -1e9;
+  engine::BodyPose rest = model.restPose();
+  rest.betas = r.frames->betas;
+  auto body = model.evaluate(rest);
+  double lo = 1e9, hi = -1e9;  // the rest body's lowest and highest vertex, Y up, metres
   for (const auto& v : body->vertices) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
   std::printf("%s: %d frames at %.6g fps, %s, %d joint correspondences\n",
-              cl.positional()[0].c_str(), F, clip.fps, family.c_str(), C);
+              cl.positional()[0].c_str(), F, clip.fps, r.targets->family.c_str(), C);
   std::printf("  source bones scaled to the body's proportions:");
   for (int g = 0; g < engine::kRetargetBoneGroups; ++g)
-    std::printf(" %s %.3f%s", engine::retargetBoneGroupName(g), shape_fit->scales[g],
+    std::printf(" %s %.3f%s", engine::retargetBoneGroupName(g), r.shape->scales[g],
                 g + 1 < engine::kRetargetBoneGroups ? "," : "\n");
   std::printf(
       "  joint residuals: mean %.1f mm, median %.1f mm, 95th percentile %.1f mm, max %.1f mm\n",
@@ -139,14 +178,40 @@ int runFitCommand(const std::vector<std::string>& args) {
   std::printf(
       "  stature of the fitted body %.3f m; shape fit %.2f s, poses %.2f ms per frame"
       " (%d re-solved from a torso alignment)\n",
-      hi - lo, shape_seconds, 1e3 * frame_seconds / F, fitted->refits);
+      hi - lo, r.shape_seconds, 1e3 * r.frame_seconds / F, r.frames->refits);
   std::printf(
       "  spine and neck bend from rest (degrees, median / 95th percentile / max, share > 35 while "
       "the source bends less):");
-  for (const auto& b : engine::spineBendStats(poses, targets->source_spine_bend))
+  for (const auto& b : engine::spineBendStats(r.frames->poses, r.targets->source_spine_bend))
     std::printf(" %s %.0f / %.0f / %.0f, %.0f %%;", b.joint.c_str(), b.p50, b.p95, b.max,
                 100 * b.share_over);
   std::printf("\n");
+}
+
+}  // namespace
+
+int runFitCommand(const std::vector<std::string>& args) {
+  CommandLine cl = fitCommandLine();
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1 || !cl.has("out"))
+    return fail("expected CLIP and --out FITTED.npz (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
+  auto options = readFitOptions(cl);
+  if (!options.ok()) return fail(options.error().message(), 2);
+  std::optional<engine::BodyModel> model;
+  engine::MarkerLayout layout;
+  if (int rc = loadBody(cl, &model, &layout)) return rc;
+
+  engine::Clip clip;
+  if (int rc = loadFitClip(cl, options->fps, &clip)) return rc;
+  Retargeted r;
+  if (int rc = retargetClip(cl, *model, clip, options->shape_frames, &r)) return rc;
+  engine::NpzFile npz;
+  if (int rc = fittedFile(*model, layout, clip, r, &npz)) return rc;
+  if (auto st = npz.write(cl.get("out"), true); !st.ok()) return fail(st.error().message());
+  printFitSummary(cl, *model, clip, r);
   std::printf("wrote %s\n", cl.get("out").c_str());
   return 0;
 }
