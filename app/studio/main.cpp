@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,13 +44,20 @@ const char* kUsage =
 
 namespace {
 
-int studioMain(int argc, char** argv) {
-  using namespace mojo::app;
-  std::vector<std::string> args(argv + 1, argv + argc), rest;
+using mojo::app::StudioRunOptions;
+using mojo::app::StudioSettings;
+
+// The app's own options; the settings flags are left in `rest` for applySettingsFlags.
+struct AppOptions {
   StudioRunOptions run;
   bool defaults = false;
-  const char* home = std::getenv("HOME");
-  run.settings_path = home ? std::string(home) + "/.config/mojo-studio/settings.json" : "";
+  std::vector<std::string> rest;
+};
+
+// Reads the app options of `args` into *o. Returns an exit code when the program should stop
+// there (--help: 0; a bad value: 2), nothing to go on. A flag without its value exits 2.
+std::optional<int> parseAppOptions(const std::vector<std::string>& args, AppOptions* o) {
+  StudioRunOptions& run = o->run;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto next = [&](std::string* out) {
@@ -61,7 +69,7 @@ int studioMain(int argc, char** argv) {
     };
     std::string v;
     if (a == "--help" || a == "-h") {
-      std::printf("%s%s", kUsage, settingsFlagsHelp().c_str());
+      std::printf("%s%s", kUsage, mojo::app::settingsFlagsHelp().c_str());
       return 0;
     } else if (a == "--headless") {
       run.headless = true;
@@ -96,20 +104,27 @@ int studioMain(int argc, char** argv) {
     } else if (a == "--no-save") {
       run.save_settings = false;
     } else if (a == "--defaults") {
-      defaults = true;
+      o->defaults = true;
     } else {
-      rest.push_back(a);
-      for (const auto& f : settingsFields())
+      o->rest.push_back(a);
+      for (const auto& f : mojo::app::settingsFields())
         if (a == "--" + f.key && !f.value_name.empty() && i + 1 < args.size())
-          rest.push_back(args[++i]);
+          o->rest.push_back(args[++i]);
     }
   }
+  return std::nullopt;
+}
+
+// The settings file's settings, or the defaults: headless runs are reproducible, they start
+// from the defaults unless --settings is given. A file that cannot be read is left as it is and
+// this session's settings are not saved.
+StudioSettings startingSettings(const std::vector<std::string>& args, AppOptions* o) {
   StudioSettings s;
-  // Headless runs are reproducible: they start from the defaults unless --settings is given.
+  StudioRunOptions& run = o->run;
   const bool explicit_settings = std::find(args.begin(), args.end(), "--settings") != args.end();
-  if (!defaults && !run.settings_path.empty() && std::filesystem::exists(run.settings_path) &&
+  if (!o->defaults && !run.settings_path.empty() && std::filesystem::exists(run.settings_path) &&
       (!run.headless || explicit_settings)) {
-    auto loaded = loadSettingsFile(run.settings_path);
+    auto loaded = mojo::app::loadSettingsFile(run.settings_path);
     if (loaded.ok()) {
       s = *loaded;
     } else {
@@ -121,9 +136,13 @@ int studioMain(int argc, char** argv) {
       run.save_settings = false;
     }
   }
-  s.playing = false;
+  return s;
+}
+
+// The settings flags and the CLIP (the demo clip without one) over *s; 2 on a bad one.
+std::optional<int> applyFlagsAndClip(const std::vector<std::string>& rest, StudioSettings* s) {
   std::vector<std::string> positional;
-  if (auto st = applySettingsFlags(rest, &s, &positional); !st.ok()) {
+  if (auto st = mojo::app::applySettingsFlags(rest, s, &positional); !st.ok()) {
     std::fprintf(stderr, "mojo-studio: %s\n", st.error().message().c_str());
     return 2;
   }
@@ -131,22 +150,40 @@ int studioMain(int argc, char** argv) {
     std::fprintf(stderr, "mojo-studio: expected at most one CLIP (see --help)\n");
     return 2;
   }
-  if (!positional.empty()) s.clip = positional[0];
-  if (s.clip.empty()) s.clip = assetsDir() + "/demo/demo_walk.bvh";
-  if (auto st = s.validate(); !st.ok()) {
+  if (!positional.empty()) s->clip = positional[0];
+  if (s->clip.empty()) s->clip = mojo::app::assetsDir() + "/demo/demo_walk.bvh";
+  if (auto st = s->validate(); !st.ok()) {
     std::fprintf(stderr, "mojo-studio: %s\n", st.error().message().c_str());
     return 2;
   }
-  if (!run.headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+  return std::nullopt;
+}
+
+// Without a display the same state renders headless; headless defaults (the screenshot's name,
+// the timeout in seconds) and never saves the settings.
+void settleHeadless(StudioRunOptions* run) {
+  if (!run->headless && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
     std::printf(
         "mojo-studio: no display (DISPLAY is not set): rendering the same state headless\n");
-    run.headless = true;
+    run->headless = true;
   }
-  if (run.headless && run.screenshot.empty() && run.export_path.empty())
-    run.screenshot = "mojo-studio-headless.png";
-  if (run.headless && run.headless_timeout <= 0) run.headless_timeout = 120;
-  if (run.headless) run.save_settings = false;
-  StudioApp app(s, run);
+  if (run->headless && run->screenshot.empty() && run->export_path.empty())
+    run->screenshot = "mojo-studio-headless.png";
+  if (run->headless && run->headless_timeout <= 0) run->headless_timeout = 120;
+  if (run->headless) run->save_settings = false;
+}
+
+int studioMain(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  AppOptions o;
+  const char* home = std::getenv("HOME");
+  o.run.settings_path = home ? std::string(home) + "/.config/mojo-studio/settings.json" : "";
+  if (auto code = parseAppOptions(args, &o)) return *code;
+  StudioSettings s = startingSettings(args, &o);
+  s.playing = false;
+  if (auto code = applyFlagsAndClip(o.rest, &s)) return *code;
+  settleHeadless(&o.run);
+  mojo::app::StudioApp app(s, o.run);
   return app.run();
 }
 
