@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "engine/fit/clip_windows.h"
 #include "engine/motion/canonical_frame.h"
@@ -55,60 +57,73 @@ engine::BodyPose ClipDocument::bodyAt(int window, int frame) const {
   return p;
 }
 
-engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
+namespace {
+
+// A .npz is a prepared dataset when it reads as one (read once); otherwise an AMASS clip. False
+// with the reason in *why when it is not a dataset.
+bool readAsDataset(const std::string& path, ClipDocument* doc, std::string* why) {
+  if (path.size() <= 4 || path.substr(path.size() - 4) != ".npz") return false;
+  auto read = engine::readMotionDataset(path);
+  if (!read.ok()) {
+    *why = read.error().message();
+    return false;
+  }
+  doc->data = std::move(*read);
+  return true;
+}
+
+// A dataset's summary line; refused when it was made with another body model.
+engine::Expected<std::string> datasetSummary(const std::string& path, const ClipDocument& doc,
+                                             const StudioModel& model) {
+  if (!doc.data.body_model_hash.empty() && doc.data.body_model_hash != model.body_hash)
+    return engine::Error(path + ": the dataset was made with another body model (" +
+                         doc.data.body_model_hash + ")");
+  char line[512];
+  std::snprintf(line, sizeof line, "%s: dataset, %d windows of %d frames at %g fps", path.c_str(),
+                doc.numWindows(), doc.windowFrames(), doc.data.fps);
+  return std::string(line);
+}
+
+// A mocap clip read, retargeted and cut into the model's windows (every start frame); returns
+// its summary line. dataset_error: why a .npz did not read as a dataset ("" otherwise).
+engine::Expected<std::string> loadClipWindows(
     const std::string& path, const StudioModel& model, const engine::PrepareOptions& options,
     const std::function<void(const engine::PrepareProgress&)>& progress,
-    const std::atomic<bool>* cancel) {
-  auto doc = std::make_shared<ClipDocument>();
-  doc->path = path;
+    const std::atomic<bool>* cancel, const std::string& dataset_error, ClipDocument* doc) {
   const auto& info = model.info();
+  engine::ClipWindowsInputs in;
+  in.model = &model.body;
+  in.model_path = model.body_path;
+  in.model_hash = model.body_hash;
+  in.layouts = {&model.layout};
+  engine::PrepareOptions o = options;
+  o.fps = info.fps, o.past_frames = info.past_frames, o.future_frames = info.future_frames;
+  auto windows = engine::prepareClipWindows(path, in, o, progress, cancel);
+  if (!windows.ok() && !dataset_error.empty())
+    return engine::Error(windows.error().message() + " (as a dataset: " + dataset_error + ")");
+  if (!windows.ok()) return windows.error();
+  doc->data = std::move(*windows);
+  const auto& c = doc->data.clips[0];
+  // The source's skeleton and units (skeleton formats; AMASS clips have a body instead).
+  std::string source = std::to_string(c.source_frames) + " source frames at " +
+                       std::to_string(c.source_fps).substr(0, 5) + " fps";
+  if (auto loaded = engine::loadClip(path); loaded.ok()) {
+    source += ", " + std::to_string(loaded->clip.skeleton.numArticulated()) + " joints, " +
+              loaded->clip.source.units;
+  }
   char line[512];
-  // A .npz is a prepared dataset when it reads as one (read once); otherwise an AMASS clip.
-  std::string dataset_error;
-  bool is_dataset = false;
-  if (path.size() > 4 && path.substr(path.size() - 4) == ".npz") {
-    auto read = engine::readMotionDataset(path);
-    if (read.ok())
-      doc->data = std::move(*read), is_dataset = true;
-    else
-      dataset_error = read.error().message();
-  }
-  if (is_dataset) {
-    doc->from_dataset = true;
-    if (!doc->data.body_model_hash.empty() && doc->data.body_model_hash != model.body_hash)
-      return engine::Error(path + ": the dataset was made with another body model (" +
-                           doc->data.body_model_hash + ")");
-    std::snprintf(line, sizeof line, "%s: dataset, %d windows of %d frames at %g fps", path.c_str(),
-                  doc->numWindows(), doc->windowFrames(), doc->data.fps);
-  } else {
-    engine::ClipWindowsInputs in;
-    in.model = &model.body;
-    in.model_path = model.body_path;
-    in.model_hash = model.body_hash;
-    in.layouts = {&model.layout};
-    engine::PrepareOptions o = options;
-    o.fps = info.fps, o.past_frames = info.past_frames, o.future_frames = info.future_frames;
-    auto windows = engine::prepareClipWindows(path, in, o, progress, cancel);
-    if (!windows.ok() && !dataset_error.empty())
-      return engine::Error(windows.error().message() + " (as a dataset: " + dataset_error + ")");
-    if (!windows.ok()) return windows.error();
-    doc->data = std::move(*windows);
-    const auto& c = doc->data.clips[0];
-    // The source's skeleton and units (skeleton formats; AMASS clips have a body instead).
-    std::string source = std::to_string(c.source_frames) + " source frames at " +
-                         std::to_string(c.source_fps).substr(0, 5) + " fps";
-    if (auto loaded = engine::loadClip(path); loaded.ok()) {
-      source += ", " + std::to_string(loaded->clip.skeleton.numArticulated()) + " joints, " +
-                loaded->clip.source.units;
-    }
-    std::snprintf(line, sizeof line,
-                  "%s: %d frames at %g fps (%s), retargeted with %.1f mm mean joint error, %d "
-                  "prediction start frames (%d to %d)",
-                  path.c_str(), c.frames, doc->data.fps, source.c_str(), 1e3 * c.mean_error,
-                  doc->numWindows(), doc->predictionStart(0),
-                  doc->predictionStart(doc->numWindows() - 1));
-  }
-  doc->summary = line;
+  std::snprintf(line, sizeof line,
+                "%s: %d frames at %g fps (%s), retargeted with %.1f mm mean joint error, %d "
+                "prediction start frames (%d to %d)",
+                path.c_str(), c.frames, doc->data.fps, source.c_str(), 1e3 * c.mean_error,
+                doc->numWindows(), doc->predictionStart(0),
+                doc->predictionStart(doc->numWindows() - 1));
+  return std::string(line);
+}
+
+// The windows fit the model: its past + future frames, its marker layout, at least one.
+engine::Status checkWindows(const std::string& path, const model::ModelInfo& info,
+                            ClipDocument* doc) {
   if (doc->data.past_frames != info.past_frames || doc->data.future_frames != info.future_frames)
     return engine::Error(path + ": windows of " + std::to_string(doc->data.past_frames) + " + " +
                          std::to_string(doc->data.future_frames) + " frames; the model needs " +
@@ -117,9 +132,14 @@ engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
   doc->layout_index = doc->data.layoutIndex(info.layout);
   if (doc->layout_index < 0) return engine::Error(path + ": no " + info.layout + " markers");
   if (doc->numWindows() == 0) return engine::Error(path + ": no windows");
-  // World (model frame, Y up) -> the window's canonical frame turned Y up: with Y = yUpToZUp and
-  // canonical = R (world_z_up - origin), a point moves by A = Y^T R Y, b = -Y^T R origin. The
-  // body's root turns about its pelvis J0: root' = A root, t' = A (J0 + t) + b - J0.
+  return engine::Status();
+}
+
+// World (model frame, Y up) -> the window's canonical frame turned Y up: with Y = yUpToZUp and
+// canonical = R (world_z_up - origin), a point moves by A = Y^T R Y, b = -Y^T R origin. The
+// body's root turns about its pelvis J0: root' = A root, t' = A (J0 + t) + b - J0. Fills
+// canonical_trans and canonical_root, [N, T, 3] each (metres, axis-angle radians).
+void computeCanonicalBodies(const engine::BodyModel& body, ClipDocument* doc) {
   const auto& d = doc->data;
   const int T = d.windowFrames(), J3 = 3 * d.num_joints, S = d.num_shapes;
   const Eigen::Matrix3d Y = engine::yUpToZUp();
@@ -135,7 +155,7 @@ engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
     const Eigen::Vector3d b = -(Y.transpose() * R * o);
     std::vector<double> betas(d.betas.begin() + static_cast<std::size_t>(w) * S,
                               d.betas.begin() + static_cast<std::size_t>(w + 1) * S);
-    const Eigen::Vector3d j0 = model.body.restJoints(betas)[0];
+    const Eigen::Vector3d j0 = body.restJoints(betas)[0];
     for (int f = 0; f < T; ++f) {
       const std::size_t wf = static_cast<std::size_t>(w) * T + f;
       const Eigen::Vector3d t(d.trans[wf * 3], d.trans[wf * 3 + 1], d.trans[wf * 3 + 2]);
@@ -153,6 +173,26 @@ engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
       }
     }
   }
+}
+
+}  // namespace
+
+engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
+    const std::string& path, const StudioModel& model, const engine::PrepareOptions& options,
+    const std::function<void(const engine::PrepareProgress&)>& progress,
+    const std::atomic<bool>* cancel) {
+  auto doc = std::make_shared<ClipDocument>();
+  doc->path = path;
+  std::string dataset_error;
+  if (readAsDataset(path, doc.get(), &dataset_error)) {
+    doc->from_dataset = true;
+    MOJO_ASSIGN_OR_RETURN(doc->summary, datasetSummary(path, *doc, model));
+  } else {
+    MOJO_ASSIGN_OR_RETURN(doc->summary, loadClipWindows(path, model, options, progress, cancel,
+                                                        dataset_error, doc.get()));
+  }
+  MOJO_RETURN_IF_ERROR(checkWindows(path, model.info(), doc.get()));
+  computeCanonicalBodies(model.body, doc.get());
   return std::shared_ptr<const ClipDocument>(std::move(doc));
 }
 
