@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/file_io.h"
@@ -74,9 +75,10 @@ SettingsField cameraFloat(const char* key, const char* help, float Camera::*m) {
           [m](const StudioSettings& s) { return num(s.camera.*m); }};
 }
 
-std::vector<SettingsField> makeFields() {
+// The clip and how it is read (units, frame rate), the window or start frame (15 fps).
+std::vector<SettingsField> clipFields() {
   using S = StudioSettings;
-  std::vector<SettingsField> f = {
+  return {
       stringField("clip", "FILE", "mocap clip (BVH, ASF/AMC: the .amc, AMASS .npz) or dataset .npz",
                   &S::clip),
       stringField("amass-model", "FILE", "your SMPL-H/SMPL-X model file for AMASS .npz clips",
@@ -88,6 +90,13 @@ std::vector<SettingsField> makeFields() {
       intField("window", "I", "dataset window (when the clip is a dataset)", &S::window),
       intField("start-frame", "N", "first predicted frame of the clip at 15 fps (-1: middle)",
                &S::start_frame),
+  };
+}
+
+// The model, the body, the prior and the prediction's options.
+std::vector<SettingsField> predictionFields() {
+  using S = StudioSettings;
+  return {
       stringField("model", "FILE", "trained model (default: the shipped DLow model)", &S::model),
       stringField("body", "FILE", "body model (default: the built-in body)", &S::body),
       stringField("prior", "FILE", "projection pose prior (default: shipped; none)", &S::prior),
@@ -105,6 +114,13 @@ std::vector<SettingsField> makeFields() {
          return Status(Error("layout: expected overlay, lineup or grid, got \"" + v + "\""));
        },
        [](const S& s) { return std::string(kLayouts[int(s.layout)]); }},
+  };
+}
+
+// What is drawn, and how the samples are laid out.
+std::vector<SettingsField> viewFields() {
+  using S = StudioSettings;
+  return {
       intField("solo", "K", "show only sample K (0: all)", &S::solo),
       floatField("frame", "F", "display frame in the window, 0 to 59 (history 0 to 14)", &S::frame),
       boolField("body-mesh", "draw bodies", &S::show_body),
@@ -123,6 +139,13 @@ std::vector<SettingsField> makeFields() {
                  &S::overlay_alpha),
       floatField("spacing", "M", "metres between samples (line-up, grid)", &S::spacing),
       boolField("auto-frame", "frame the camera on the subject", &S::auto_frame),
+  };
+}
+
+// The camera (degrees, metres).
+std::vector<SettingsField> cameraFields() {
+  using S = StudioSettings;
+  return {
       cameraFloat("camera-yaw", "orbit yaw, degrees", &Camera::yaw_degrees),
       cameraFloat("camera-pitch", "orbit pitch, degrees", &Camera::pitch_degrees),
       {"camera-distance", "M", "orbit distance, metres",
@@ -153,6 +176,13 @@ std::vector<SettingsField> makeFields() {
       {"ortho", "", "orthographic camera",
        [](S* s, const std::string& v) { return parseBool("ortho", v, &s->camera.orthographic); },
        [](const S& s) { return std::string(s.camera.orthographic ? "true" : "false"); }},
+  };
+}
+
+// Text, playback, the window or image size (pixels) and the UI.
+std::vector<SettingsField> playbackFields() {
+  using S = StudioSettings;
+  return {
       boolField("text", "settings text in headless renders", &S::show_text),
       floatField("speed", "X", "playback speed ratio, 0.05 to 8", &S::speed),
       {"loop", "off|all|range", "loop mode",
@@ -171,6 +201,15 @@ std::vector<SettingsField> makeFields() {
       intField("msaa", "N", "window multisampling: 0, 2, 4, 8 (-1: 4 on a GPU, 0 on llvmpipe)",
                &S::msaa),
   };
+}
+
+// Every field, in the order of the help text and the JSON file.
+std::vector<SettingsField> makeFields() {
+  std::vector<SettingsField> f;
+  for (auto group : {&clipFields, &predictionFields, &viewFields, &cameraFields, &playbackFields}) {
+    std::vector<SettingsField> g = group();
+    f.insert(f.end(), std::make_move_iterator(g.begin()), std::make_move_iterator(g.end()));
+  }
   return f;
 }
 
