@@ -115,227 +115,296 @@ engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& 
   return p;
 }
 
+namespace {
+
+// One predict() call (docs/method.md section 6), as its steps: the shape from the history, every
+// history frame fitted with it, then the decoder step by step with every sample projected onto
+// the body between steps. Canonical frame (Z up) outside, the body model frame (Y up) inside.
+class PredictionRun {
+ public:
+  PredictionRun(Predictor::Impl& impl, const std::vector<float>& history, const PredictOptions& o)
+      : impl_(impl),
+        body_(*impl.body),
+        layout_(impl.layout),
+        history_(history),
+        o_(o),
+        info_(impl.model.info),
+        P_(info_.past_frames),
+        F_(info_.future_frames),
+        D_(info_.dims),
+        M_(D_ / 3),
+        K_(o.samples),
+        fitting_on_(o.projection || o.fit_unprojected) {
+    joint_fit_.fit_shape = false;
+  }
+
+  engine::Status checkHistory() const;
+  engine::Expected<std::shared_ptr<const PredictionResult>> run(
+      const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel,
+      const Predictor::PartialCallback& partial);
+
+ private:
+  std::vector<Eigen::Vector3d> historyFrame(int f) const;  // model frame
+  engine::Expected<FrameFit> fitFrame(const std::vector<Eigen::Vector3d>& targets,
+                                      const engine::BodyPose& init) const;
+  engine::Status fitShapeOfJoints(const std::vector<std::vector<Eigen::Vector3d>>& observed);
+  engine::Status fitShapeOfMarkers(const std::vector<std::vector<Eigen::Vector3d>>& observed);
+  engine::Status fitHistory();
+  void allocateOutputs();
+  void projectSample(int k, int i, const float* y, float* fed);
+  float* frameOf(std::vector<float>& v, int k, int i) const {
+    return v.data() + (static_cast<std::size_t>(k) * F_ + i) * 3 * M_;
+  }
+
+  Predictor::Impl& impl_;  // not const: LibTorch modules run through non-const calls
+  const engine::BodyModel& body_;
+  const engine::MarkerLayout& layout_;
+  const std::vector<float>& history_;  // [P * D] canonical frame
+  const PredictOptions& o_;
+  const ModelInfo& info_;
+  const int P_, F_, D_, M_, K_;
+  const bool fitting_on_;
+  // Canonical (Z up) -> body model frame (Y up).
+  const Eigen::Matrix3d to_model_ = engine::yUpToZUp().transpose();
+  engine::JointFitOptions joint_fit_;  // joints models: per-frame fits with the shape fixed
+  std::shared_ptr<PredictionResult> result_ = std::make_shared<PredictionResult>();
+  engine::BodyPose first_pose_, last_pose_;  // of the observed frames, with the fitted shape
+  std::vector<engine::BodyPose> poses_;      // [K] each sample's last fit (its warm start)
+  std::vector<bool> projecting_;             // [K] false once a sample's fit failed
+};
+
+engine::Status PredictionRun::checkHistory() const {
+  MOJO_RETURN_IF_ERROR(o_.validate(info_));
+  if (static_cast<int>(history_.size()) != P_ * D_)
+    return Error("predict: the history holds " + std::to_string(history_.size()) +
+                 " values, expected " + std::to_string(P_) + " frames x " + std::to_string(M_) +
+                 " markers x 3 (a history shorter than " + std::to_string(P_) + " frames?)");
+  for (float v : history_) {
+    if (!std::isfinite(v)) return Error("predict: the history holds a non-finite marker position");
+  }
+  return engine::Status::Ok();
+}
+
+std::vector<Eigen::Vector3d> PredictionRun::historyFrame(int f) const {
+  std::vector<Eigen::Vector3d> frame(M_);
+  for (int m = 0; m < M_; ++m) {
+    const float* v = history_.data() + (static_cast<std::size_t>(f) * M_ + m) * 3;
+    frame[m] = to_model_ * Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  return frame;
+}
+
+// One frame's fit to `targets` (model frame) from `init` (which carries the shape).
+engine::Expected<FrameFit> PredictionRun::fitFrame(const std::vector<Eigen::Vector3d>& targets,
+                                                   const engine::BodyPose& init) const {
+  FrameFit ff;
+  if (impl_.joints) {
+    MOJO_ASSIGN_OR_RETURN(auto fit,
+                          engine::fitJointsFrame(body_, impl_.pairs, targets, init, joint_fit_));
+    ff.pose = std::move(fit.poses.front());
+  } else {
+    MOJO_ASSIGN_OR_RETURN(auto fit, engine::fitMarkers(body_, layout_, targets, init, o_.fit));
+    ff.pose = std::move(fit.pose);
+  }
+  MOJO_ASSIGN_OR_RETURN(auto out, body_.evaluateSubset(ff.pose, impl_.joints ? std::vector<int>{}
+                                                                             : layout_.vertex_ids));
+  ff.joints.assign(out.joints.begin(), out.joints.begin() + 22);
+  ff.points = impl_.joints ? ff.joints : std::move(out.vertices);
+  ff.rmse = rmseOf(ff.points, targets);
+  if (!std::isfinite(ff.rmse)) return Error("the fitted body is not finite");
+  return ff;
+}
+
+// Joints models: per-frame fits with the mean shape (the first from a rigid alignment of the rest
+// body's joints), then the shape and the poses of the observed frames together.
+engine::Status PredictionRun::fitShapeOfJoints(
+    const std::vector<std::vector<Eigen::Vector3d>>& observed) {
+  engine::BodyPose warm = body_.restPose();
+  MOJO_ASSIGN_OR_RETURN(auto rest, body_.evaluateSubset(warm, {}));
+  engine::alignRigidly(std::vector<Eigen::Vector3d>(rest.joints.begin(), rest.joints.begin() + 22),
+                       observed[0], rest.joints[0], &warm);
+  std::vector<engine::BodyPose> inits;
+  for (const auto& frame : observed) {
+    MOJO_ASSIGN_OR_RETURN(auto fit,
+                          engine::fitJointsFrame(body_, impl_.pairs, frame, warm, joint_fit_));
+    warm = fit.poses.front();
+    inits.push_back(warm);
+  }
+  engine::JointFitOptions window;
+  window.fit_shape = true;
+  MOJO_ASSIGN_OR_RETURN(auto shape,
+                        engine::fitJointsWindow(body_, impl_.pairs, observed, inits, window));
+  result_->betas = shape.betas;
+  double sq = 0;
+  for (double e : shape.joint_errors) sq += e * e;
+  result_->history_fit_rmse = std::sqrt(sq / std::max<std::size_t>(1, shape.joint_errors.size()));
+  first_pose_ = shape.poses.front(), last_pose_ = shape.poses.back();
+  return engine::Status::Ok();
+}
+
+engine::Status PredictionRun::fitShapeOfMarkers(
+    const std::vector<std::vector<Eigen::Vector3d>>& observed) {
+  engine::MarkerShapeFitOptions so;
+  so.pose = o_.fit;  // the same prior as the projection: one body space for history and future
+  MOJO_ASSIGN_OR_RETURN(auto shape, engine::fitMarkerShape(body_, layout_, observed, so));
+  result_->betas = shape.betas;
+  result_->history_fit_rmse = shape.rmse;
+  first_pose_ = shape.poses.front(), last_pose_ = shape.poses.back();
+  return engine::Status::Ok();
+}
+
+// The shape (and the last observed pose) from shape_frames observed frames spread over the
+// history (the last included), then every history frame with that shape, warm-started frame to
+// frame (for display and export).
+engine::Status PredictionRun::fitHistory() {
+  const int n = o_.shape_frames;
+  std::vector<std::vector<Eigen::Vector3d>> observed;
+  for (int k = 0; k < n; ++k)
+    observed.push_back(historyFrame(n == 1 ? P_ - 1 : (P_ - 1) - (n - 1 - k) * (P_ - 1) / (n - 1)));
+  MOJO_RETURN_IF_ERROR(impl_.joints ? fitShapeOfJoints(observed) : fitShapeOfMarkers(observed));
+  first_pose_.betas = last_pose_.betas = result_->betas;
+  const int J = body_.numJoints();
+  result_->history_poses.assign(static_cast<std::size_t>(P_) * 3 * J, 0.f);
+  result_->history_translations.assign(static_cast<std::size_t>(P_) * 3, 0.f);
+  engine::BodyPose warm = first_pose_;
+  for (int f = 0; f < P_; ++f) {
+    auto fit = fitFrame(historyFrame(f), warm);
+    if (fit.ok()) warm = fit->pose;
+    for (int q = 0; q < 3 * J; ++q)
+      result_->history_poses[f * 3 * J + q] = float(warm.axis_angles[q]);
+    for (int a = 0; a < 3; ++a)
+      result_->history_translations[f * 3 + a] = float(warm.translation[a]);
+  }
+  return engine::Status::Ok();
+}
+
+void PredictionRun::allocateOutputs() {
+  result_->marker_positions.assign(static_cast<std::size_t>(K_) * F_ * M_ * 3, 0.f);
+  result_->sample_errors.assign(K_, "");
+  if (fitting_on_) {
+    result_->raw_markers.assign(result_->marker_positions.size(), 0.f);
+    result_->joint_positions.assign(static_cast<std::size_t>(K_) * F_ * 22 * 3, 0.f);
+    result_->poses.assign(static_cast<std::size_t>(K_) * F_ * 3 * body_.numJoints(), 0.f);
+    result_->translations.assign(static_cast<std::size_t>(K_) * F_ * 3, 0.f);
+    result_->residuals.assign(static_cast<std::size_t>(K_) * F_, 0.f);
+  }
+  poses_.assign(K_, last_pose_);
+  for (auto& p : poses_) p.betas = result_->betas;
+  projecting_.assign(K_, fitting_on_);
+}
+
+// Sample k at future frame i: the network's output y [K * D] fitted (warm-started from the
+// sample's previous fit); with projection on, the fitted body's points replace the sample's in
+// `fed` (the next step's input) and in the output.
+void PredictionRun::projectSample(int k, int i, const float* yv, float* fv) {
+  const int D = D_, M = M_, F = F_, J = body_.numJoints();
+  std::copy(yv + k * D, yv + (k + 1) * D, frameOf(result_->raw_markers, k, i));
+  if (!projecting_[k]) {
+    std::copy(yv + k * D, yv + (k + 1) * D, frameOf(result_->marker_positions, k, i));
+    return;
+  }
+  std::vector<Eigen::Vector3d> targets(M);
+  for (int m = 0; m < M; ++m) {
+    const float* v = yv + k * D + 3 * m;
+    targets[m] = to_model_ * Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  auto fit = fitFrame(targets, poses_[k]);
+  if (!fit.ok()) {
+    projecting_[k] = false;  // reported; the sample goes on unprojected
+    result_->sample_errors[k] = "frame " + std::to_string(i) + ": " + fit.error().message();
+    std::copy(yv + k * D, yv + (k + 1) * D, frameOf(result_->marker_positions, k, i));
+    return;
+  }
+  poses_[k] = fit->pose;
+  const Eigen::Matrix3d to_canonical = to_model_.transpose();
+  float* dst = frameOf(result_->marker_positions, k, i);
+  if (o_.projection) {
+    for (int m = 0; m < M; ++m) {
+      const Eigen::Vector3d c = to_canonical * fit->points[m];
+      for (int a = 0; a < 3; ++a) dst[3 * m + a] = fv[k * D + 3 * m + a] = float(c[a]);
+    }
+  } else {
+    std::copy(yv + k * D, yv + (k + 1) * D, dst);  // fitted for display, not fed back
+  }
+  const std::size_t kf = static_cast<std::size_t>(k) * F + i;
+  float* jd = result_->joint_positions.data() + kf * 66;
+  for (int j = 0; j < 22; ++j) {
+    const Eigen::Vector3d c = to_canonical * fit->joints[j];
+    for (int a = 0; a < 3; ++a) jd[3 * j + a] = float(c[a]);
+  }
+  float* pd = result_->poses.data() + kf * 3 * J;
+  for (int q = 0; q < 3 * J; ++q) pd[q] = float(fit->pose.axis_angles[q]);
+  float* td = result_->translations.data() + kf * 3;
+  for (int a = 0; a < 3; ++a) td[a] = float(fit->pose.translation[a]);
+  result_->residuals[kf] = float(fit->rmse);
+}
+
+engine::Expected<std::shared_ptr<const PredictionResult>> PredictionRun::run(
+    const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel,
+    const Predictor::PartialCallback& partial) {
+  using clock = std::chrono::steady_clock;
+  result_->options = o_;
+  result_->samples = K_, result_->frames = F_, result_->markers = M_;
+  result_->body_joints = body_.numJoints(), result_->shapes = body_.numShapes();
+  const auto t0 = clock::now();
+  if (fitting_on_) MOJO_RETURN_IF_ERROR(fitHistory());
+  result_->seconds_shape = std::chrono::duration<double>(clock::now() - t0).count();
+  // The network, step by step (the Eigen recurrence), with the projection in between.
+  torch::NoGradGuard no_grad;
+  auto gen = at::detail::createCPUGenerator(o_.seed);
+  auto x1 =
+      torch::from_blob(const_cast<float*>(history_.data()), {P_, 1, D_}, torch::kFloat32).clone();
+  auto& cvae = impl_.model.cvae;
+  SampleOptions so;
+  so.samples = K_, so.bands = o_.bands, so.dlow = o_.dlow;
+  const auto z = drawLatents(impl_.model, x1, so, gen);
+  const auto h = cvae->encodePast(x1).expand({K_, -1}).contiguous();
+  auto decoder = cvae->startKernel(*impl_.model.kernel, h, z);
+  std::vector<float> y_prev(static_cast<std::size_t>(K_) * D_), y(y_prev.size());  // [K, D]
+  for (int k = 0; k < K_; ++k)
+    std::copy_n(history_.data() + (P_ - 1) * D_, D_, y_prev.data() + k * D_);
+  allocateOutputs();
+  engine::ThreadPool pool(o_.threads, o_.fit_thread_nice);
+  double network = 0, fitting = 0;
+  for (int i = 0; i < F_; ++i) {
+    if (cancel && cancel->load()) return Error("predict: cancelled");
+    const auto s0 = clock::now();
+    decoder.step(i, y_prev.data(), y.data());
+    const auto s1 = clock::now();
+    network += std::chrono::duration<double>(s1 - s0).count();
+    if (!fitting_on_) {
+      for (int k = 0; k < K_; ++k)
+        std::copy(y.data() + k * D_, y.data() + (k + 1) * D_,
+                  frameOf(result_->marker_positions, k, i));
+      y_prev = y;
+    } else {
+      std::vector<float> fed = y;  // what the next step sees: the fitted body's markers
+      pool.parallelFor(
+          K_, [&](std::size_t k) { projectSample(static_cast<int>(k), i, y.data(), fed.data()); });
+      y_prev = fed;
+      fitting += std::chrono::duration<double>(clock::now() - s1).count();
+    }
+    result_->frames_ready = i + 1;
+    if (progress) progress(i + 1, F_);
+    if (partial && i + 1 < F_ && o_.partial_every > 0 && (i + 1) % o_.partial_every == 0) {
+      result_->seconds_network = network, result_->seconds_fitting = fitting;
+      partial(std::make_shared<const PredictionResult>(*result_));
+    }
+  }
+  result_->seconds_network = network;
+  result_->seconds_fitting = fitting;
+  return std::shared_ptr<const PredictionResult>(std::move(result_));
+}
+
+}  // namespace
+
 engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
     const std::vector<float>& history, const PredictOptions& o,
     const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel,
     const PartialCallback& partial) const {
-  const ModelInfo& info = impl_->model.info;
-  MOJO_RETURN_IF_ERROR(o.validate(info));
-  const int P = info.past_frames, F = info.future_frames, D = info.dims, M = D / 3, K = o.samples;
-  if (static_cast<int>(history.size()) != P * D)
-    return Error("predict: the history holds " + std::to_string(history.size()) +
-                 " values, expected " + std::to_string(P) + " frames x " + std::to_string(M) +
-                 " markers x 3 (a history shorter than " + std::to_string(P) + " frames?)");
-  for (float v : history) {
-    if (!std::isfinite(v)) return Error("predict: the history holds a non-finite marker position");
-  }
-  const engine::BodyModel& body = *impl_->body;
-  const engine::MarkerLayout& layout = impl_->layout;
-  // Canonical (Z up) <-> body model frame (Y up).
-  const Eigen::Matrix3d to_model = engine::yUpToZUp().transpose();
-  auto result = std::make_shared<PredictionResult>();
-  result->options = o;
-  result->samples = K, result->frames = F, result->markers = M;
-  result->body_joints = body.numJoints(), result->shapes = body.numShapes();
-  using clock = std::chrono::steady_clock;
-  auto t0 = clock::now();
-
-  // 1. The shape (and the last observed pose) from the history.
-  std::vector<std::vector<Eigen::Vector3d>> observed;
-  const int n = o.shape_frames;
-  std::vector<int> picks;
-  for (int k = 0; k < n; ++k)
-    picks.push_back(n == 1 ? P - 1 : (P - 1) - (n - 1 - k) * (P - 1) / (n - 1));
-  for (int f : picks) {
-    std::vector<Eigen::Vector3d> frame;
-    for (int m = 0; m < M; ++m) {
-      const float* v = history.data() + (static_cast<std::size_t>(f) * M + m) * 3;
-      frame.push_back(to_model * Eigen::Vector3d(v[0], v[1], v[2]));
-    }
-    observed.push_back(frame);
-  }
-  const bool fitting_on = o.projection || o.fit_unprojected;
-  const bool joints_model = impl_->joints;
-  engine::JointFitOptions joint_fit;  // joints models: per-frame fits with the shape fixed
-  joint_fit.fit_shape = false;
-  // One frame's fit to `targets` (model frame) from `init` (which carries the shape).
-  auto fitFrame = [&](const std::vector<Eigen::Vector3d>& targets,
-                      const engine::BodyPose& init) -> engine::Expected<FrameFit> {
-    FrameFit ff;
-    if (joints_model) {
-      MOJO_ASSIGN_OR_RETURN(auto fit,
-                            engine::fitJointsFrame(body, impl_->pairs, targets, init, joint_fit));
-      ff.pose = std::move(fit.poses.front());
-    } else {
-      MOJO_ASSIGN_OR_RETURN(auto fit, engine::fitMarkers(body, layout, targets, init, o.fit));
-      ff.pose = std::move(fit.pose);
-    }
-    MOJO_ASSIGN_OR_RETURN(auto out, body.evaluateSubset(ff.pose, joints_model ? std::vector<int>{}
-                                                                              : layout.vertex_ids));
-    ff.joints.assign(out.joints.begin(), out.joints.begin() + 22);
-    ff.points = joints_model ? ff.joints : std::move(out.vertices);
-    ff.rmse = rmseOf(ff.points, targets);
-    if (!std::isfinite(ff.rmse)) return Error("the fitted body is not finite");
-    return ff;
-  };
-  engine::BodyPose last_pose, first_pose;
-  if (fitting_on) {
-    if (joints_model) {
-      // Per-frame fits with the mean shape (the first from a rigid alignment of the rest body's
-      // joints), then the shape and the poses of the observed frames together.
-      engine::BodyPose warm = body.restPose();
-      MOJO_ASSIGN_OR_RETURN(auto rest, body.evaluateSubset(warm, {}));
-      engine::alignRigidly(
-          std::vector<Eigen::Vector3d>(rest.joints.begin(), rest.joints.begin() + 22), observed[0],
-          rest.joints[0], &warm);
-      std::vector<engine::BodyPose> inits;
-      for (const auto& frame : observed) {
-        MOJO_ASSIGN_OR_RETURN(auto fit,
-                              engine::fitJointsFrame(body, impl_->pairs, frame, warm, joint_fit));
-        warm = fit.poses.front();
-        inits.push_back(warm);
-      }
-      engine::JointFitOptions window;
-      window.fit_shape = true;
-      MOJO_ASSIGN_OR_RETURN(auto shape,
-                            engine::fitJointsWindow(body, impl_->pairs, observed, inits, window));
-      result->betas = shape.betas;
-      double sq = 0;
-      for (double e : shape.joint_errors) sq += e * e;
-      result->history_fit_rmse =
-          std::sqrt(sq / std::max<std::size_t>(1, shape.joint_errors.size()));
-      first_pose = shape.poses.front(), last_pose = shape.poses.back();
-    } else {
-      engine::MarkerShapeFitOptions so;
-      so.pose = o.fit;  // the same prior as the projection: one body space for history and future
-      MOJO_ASSIGN_OR_RETURN(auto shape, engine::fitMarkerShape(body, layout, observed, so));
-      result->betas = shape.betas;
-      result->history_fit_rmse = shape.rmse;
-      first_pose = shape.poses.front(), last_pose = shape.poses.back();
-    }
-    first_pose.betas = last_pose.betas = result->betas;
-    // Every history frame with that shape, warm-started frame to frame (for display and export).
-    const int J = body.numJoints();
-    result->history_poses.assign(static_cast<std::size_t>(P) * 3 * J, 0.f);
-    result->history_translations.assign(static_cast<std::size_t>(P) * 3, 0.f);
-    engine::BodyPose warm = first_pose;
-    for (int f = 0; f < P; ++f) {
-      std::vector<Eigen::Vector3d> targets(M);
-      for (int m = 0; m < M; ++m) {
-        const float* v = history.data() + (static_cast<std::size_t>(f) * M + m) * 3;
-        targets[m] = to_model * Eigen::Vector3d(v[0], v[1], v[2]);
-      }
-      auto fit = fitFrame(targets, warm);
-      if (fit.ok()) warm = fit->pose;
-      for (int q = 0; q < 3 * J; ++q)
-        result->history_poses[f * 3 * J + q] = float(warm.axis_angles[q]);
-      for (int a = 0; a < 3; ++a)
-        result->history_translations[f * 3 + a] = float(warm.translation[a]);
-    }
-  }
-  auto t1 = clock::now();
-  result->seconds_shape = std::chrono::duration<double>(t1 - t0).count();
-
-  // 2. The network, step by step, with the projection in between.
-  torch::NoGradGuard no_grad;
-  auto gen = at::detail::createCPUGenerator(o.seed);
-  auto x1 =
-      torch::from_blob(const_cast<float*>(history.data()), {P, 1, D}, torch::kFloat32).clone();
-  auto& cvae = impl_->model.cvae;
-  SampleOptions so;
-  so.samples = K, so.bands = o.bands, so.dlow = o.dlow;
-  const auto z = drawLatents(impl_->model, x1, so, gen);
-  const auto h = cvae->encodePast(x1).expand({K, -1}).contiguous();
-  auto decoder = cvae->startKernel(*impl_->model.kernel, h, z);  // the Eigen recurrence
-  std::vector<float> y_prev(static_cast<std::size_t>(K) * D), y(y_prev.size());  // [K, D]
-  for (int k = 0; k < K; ++k) std::copy_n(history.data() + (P - 1) * D, D, y_prev.data() + k * D);
-  const std::size_t frame_values = static_cast<std::size_t>(M) * 3;
-  result->marker_positions.assign(static_cast<std::size_t>(K) * F * frame_values, 0.f);
-  result->sample_errors.assign(K, "");
-  if (fitting_on) {
-    result->raw_markers.assign(result->marker_positions.size(), 0.f);
-    result->joint_positions.assign(static_cast<std::size_t>(K) * F * 22 * 3, 0.f);
-    result->poses.assign(static_cast<std::size_t>(K) * F * 3 * body.numJoints(), 0.f);
-    result->translations.assign(static_cast<std::size_t>(K) * F * 3, 0.f);
-    result->residuals.assign(static_cast<std::size_t>(K) * F, 0.f);
-  }
-  std::vector<engine::BodyPose> poses(K, last_pose);
-  for (auto& p : poses) p.betas = result->betas;
-  std::vector<bool> projecting(K, fitting_on);
-  engine::ThreadPool pool(o.threads, o.fit_thread_nice);
-  double network = 0, fitting = 0;
-  for (int i = 0; i < F; ++i) {
-    if (cancel && cancel->load()) return Error("predict: cancelled");
-    auto s0 = clock::now();
-    decoder.step(i, y_prev.data(), y.data());
-    auto s1 = clock::now();
-    network += std::chrono::duration<double>(s1 - s0).count();
-    const float* yv = y.data();
-    auto out = [&](std::vector<float>& v, int k) {
-      return v.data() + (static_cast<std::size_t>(k) * F + i) * frame_values;
-    };
-    if (!fitting_on) {
-      for (int k = 0; k < K; ++k)
-        std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
-      y_prev = y;
-    } else {
-      std::vector<float> fed = y;  // what the next step sees: the fitted body's markers
-      float* fv = fed.data();
-      pool.parallelFor(K, [&](std::size_t kk) {
-        const int k = static_cast<int>(kk);
-        std::copy(yv + k * D, yv + (k + 1) * D, out(result->raw_markers, k));
-        if (!projecting[k]) {
-          std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
-          return;
-        }
-        std::vector<Eigen::Vector3d> targets(M);
-        for (int m = 0; m < M; ++m) {
-          const float* v = yv + k * D + 3 * m;
-          targets[m] = to_model * Eigen::Vector3d(v[0], v[1], v[2]);
-        }
-        auto fit = fitFrame(targets, poses[k]);
-        if (!fit.ok()) {
-          projecting[k] = false;  // reported; the sample goes on unprojected
-          result->sample_errors[k] = "frame " + std::to_string(i) + ": " + fit.error().message();
-          std::copy(yv + k * D, yv + (k + 1) * D, out(result->marker_positions, k));
-          return;
-        }
-        poses[k] = fit->pose;
-        const Eigen::Matrix3d to_canonical = to_model.transpose();
-        float* dst = out(result->marker_positions, k);
-        if (o.projection) {
-          for (int m = 0; m < M; ++m) {
-            const Eigen::Vector3d c = to_canonical * fit->points[m];
-            for (int a = 0; a < 3; ++a) dst[3 * m + a] = fv[k * D + 3 * m + a] = float(c[a]);
-          }
-        } else {
-          std::copy(yv + k * D, yv + (k + 1) * D, dst);  // fitted for display, not fed back
-        }
-        float* jd = result->joint_positions.data() + (static_cast<std::size_t>(k) * F + i) * 66;
-        for (int j = 0; j < 22; ++j) {
-          const Eigen::Vector3d c = to_canonical * fit->joints[j];
-          for (int a = 0; a < 3; ++a) jd[3 * j + a] = float(c[a]);
-        }
-        float* pd =
-            result->poses.data() + (static_cast<std::size_t>(k) * F + i) * 3 * body.numJoints();
-        for (int q = 0; q < 3 * body.numJoints(); ++q) pd[q] = float(fit->pose.axis_angles[q]);
-        float* td = result->translations.data() + (static_cast<std::size_t>(k) * F + i) * 3;
-        for (int a = 0; a < 3; ++a) td[a] = float(fit->pose.translation[a]);
-        result->residuals[static_cast<std::size_t>(k) * F + i] = float(fit->rmse);
-      });
-      y_prev = fed;
-      fitting += std::chrono::duration<double>(clock::now() - s1).count();
-    }
-    result->frames_ready = i + 1;
-    if (progress) progress(i + 1, F);
-    if (partial && i + 1 < F && o.partial_every > 0 && (i + 1) % o.partial_every == 0) {
-      result->seconds_network = network, result->seconds_fitting = fitting;
-      partial(std::make_shared<const PredictionResult>(*result));
-    }
-  }
-  result->seconds_network = network;
-  result->seconds_fitting = fitting;
-  return std::shared_ptr<const PredictionResult>(std::move(result));
+  PredictionRun run(*impl_, history, o);
+  MOJO_RETURN_IF_ERROR(run.checkHistory());
+  return run.run(progress, cancel, partial);
 }
 
 }  // namespace mojo::model

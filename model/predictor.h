@@ -93,9 +93,11 @@ class Predictor {
       const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr,
       const PartialCallback& partial = {}) const;
 
+ public:
+  struct Impl;  // model/predictor.cpp
+
  private:
   Predictor();
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
