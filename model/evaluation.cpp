@@ -17,6 +17,7 @@
 #include "engine/metrics/motion_metrics.h"
 #include "engine/metrics/motion_realism.h"
 #include "engine/metrics/prediction_metrics.h"
+#include "engine/motion/representation.h"
 #include "engine/util/assets.h"
 #include "model/evaluation_impl.h"
 #include "model/predictor.h"
@@ -105,7 +106,7 @@ engine::Status Evaluation::Impl::checkAgainstDataset() const {
     if (std::abs(info.fps - d.fps) > 1e-6)
       return engine::Error(ds + ": " + std::to_string(d.fps) + " fps; " + info.path +
                            " was trained at " + std::to_string(info.fps));
-    if (info.representation.rfind("joints", 0) == 0) continue;
+    if (engine::Representation::named(info.representation).joints) continue;
     const int li = d.layoutIndex(info.layout);
     if (li >= 0 && 3 * static_cast<int>(d.layouts[li].markers.size()) != info.dims)
       return engine::Error(ds + ": its " + info.layout + " layout has " +
@@ -121,7 +122,7 @@ engine::Status Evaluation::Impl::checkRun(std::size_t ri) const {
   const ModelInfo& info = infos[ri];
   if (run.isBaseline() && !o.measure_joints && d.layoutIndex(info.layout) < 0)
     return engine::Error("baseline run: the dataset has no '" + info.layout + "' markers");
-  const bool joints_model = info.representation == "joints";
+  const bool joints_model = engine::Representation::named(info.representation).jointsOnly();
   if (!joints_model && info.representation != info.layout)
     return engine::Error(run.name + ": representation '" + info.representation +
                          "': mojo eval measures marker models and joints models");

@@ -10,6 +10,7 @@
 #include "engine/metrics/motion_metrics.h"
 #include "engine/metrics/motion_realism.h"
 #include "engine/metrics/prediction_metrics.h"
+#include "engine/motion/representation.h"
 #include "engine/util/assets.h"
 #include "model/evaluation.h"
 #include "model/evaluation_impl.h"
@@ -68,7 +69,7 @@ class RunEvaluator {
 };
 
 engine::Status RunEvaluator::setUp() {
-  joints_model_ = info_.representation == "joints";
+  joints_model_ = engine::Representation::named(info_.representation).jointsOnly();
   const auto& d = e_.d;
   if (!joints_model_) {
     const int li = d.layoutIndex(info_.layout);

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/motion/representation.h"
+
 namespace mojo::model {
 
 using engine::Error;
@@ -42,7 +44,7 @@ engine::Expected<ModelMeta> parse(const std::string& text, const std::string& pa
                  std::to_string(info.past_frames) + " + " + std::to_string(info.future_frames) +
                  ", the network's " + std::to_string(cvae.past_frames) + " + " +
                  std::to_string(cvae.future_frames));
-  if (!info.marker_names.empty() && info.representation.rfind("joints", 0) != 0 &&
+  if (!info.marker_names.empty() && !engine::Representation::named(info.representation).joints &&
       static_cast<int>(3 * info.marker_names.size()) != cvae.input_dims)
     return Error(path + ": metadata disagrees: " + std::to_string(info.marker_names.size()) +
                  " markers, the network reads " + std::to_string(cvae.input_dims) + " values");

@@ -11,6 +11,7 @@
 #include "engine/fit/marker_shape_fit.h"
 #include "engine/fit/rigid_alignment.h"
 #include "engine/motion/canonical_frame.h"
+#include "engine/motion/representation.h"
 #include "engine/util/thread_pool.h"
 #include "model/checkpoint.h"
 #include "model/loaded_model.h"
@@ -84,8 +85,10 @@ engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& 
                                                              const engine::MarkerLayout& layout) {
   MOJO_ASSIGN_OR_RETURN(LoadedModel lm, loadTrainedModel(path));
   const ModelInfo& info = lm.info;
-  const bool joints = info.representation == "joints";
-  if (!joints && (info.layout.empty() || info.representation != info.layout))
+  const auto representation = engine::Representation::named(info.representation);
+  const bool joints = representation.jointsOnly();
+  if (!joints && (info.layout.empty() || !representation.markersOnly() ||
+                  representation.layout != info.layout))
     return Error(path +
                  ": recursive projection needs a marker or a joints model; this one "
                  "predicts '" +

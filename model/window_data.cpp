@@ -5,44 +5,31 @@
 #include <random>
 #include <set>
 
+#include "engine/motion/representation.h"
+
 namespace mojo::model {
 
 using engine::Error;
 
 namespace {
 
+// The representation and its layout's index in the dataset (-1 for joints only).
 struct Parts {
   bool joints = false;
   int layout = -1;
 };
 
 engine::Expected<Parts> parse(const engine::MotionDataset& d, const std::string& rep) {
-  Parts p;
-  std::string rest = rep;
-  if (rep == "joints") {
-    p.joints = true;
-    return p;
-  }
-  if (rep.rfind("joints+", 0) == 0) {
-    p.joints = true;
-    rest = rep.substr(7);
-  }
-  p.layout = d.layoutIndex(rest);
-  if (p.layout < 0) {
-    std::string have;
-    for (const auto& l : d.layouts) have += (have.empty() ? "" : ", ") + l.name;
-    return Error("representation '" + rep + "': the dataset has no marker layout '" + rest +
-                 "' (it has " + have + "; or use joints, joints+LAYOUT)");
-  }
-  return p;
+  MOJO_ASSIGN_OR_RETURN(auto r, engine::Representation::parse(rep));
+  MOJO_ASSIGN_OR_RETURN(int layout, r.layoutIn(d));
+  return Parts{r.joints, layout};
 }
 
 }  // namespace
 
 engine::Expected<int> representationDims(const engine::MotionDataset& d, const std::string& rep) {
-  MOJO_ASSIGN_OR_RETURN(Parts p, parse(d, rep));
-  return (p.joints ? 66 : 0) +
-         (p.layout >= 0 ? 3 * static_cast<int>(d.layouts[p.layout].markers.size()) : 0);
+  MOJO_ASSIGN_OR_RETURN(auto r, engine::Representation::parse(rep));
+  return r.dims(d);
 }
 
 engine::Expected<WindowData> windowData(const engine::MotionDataset& d, const std::string& rep,

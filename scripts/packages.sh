@@ -5,10 +5,10 @@
 set -euo pipefail
 PACKAGES=(
   cmake ninja-build g++ pkg-config ccache git
-  zlib1g-dev libeigen3-dev nlohmann-json3-dev libzip-dev
+  zlib1g-dev libeigen3-dev nlohmann-json3-dev
   libtorch-dev libgloo-dev libceres-dev
   libglfw3-dev libglm-dev libosmesa6-dev libimgui-dev libtinygltf-dev libopenimageio-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libbenchmark-dev
 )
 if [ "${1:-build}" = "test" ]; then
   PACKAGES+=(clang-14 libclang-rt-14-dev clang-format python3-numpy chromium xvfb xauth libgl1-mesa-dri ffmpeg blender xdotool)
