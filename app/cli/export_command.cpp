@@ -1,9 +1,14 @@
 // `mojo export`: a prediction file (mojo predict) -> glTF 2.0 binary with a skinned body of the
 // fitted shape (one animation per sample, or all samples side by side), or one sample's body as
 // BVH. The prediction's settings go into the glTF asset's extras.
+//
+// The steps, in runExportCommand's order: the command line checked (readExportRequest), the
+// prediction's bodies and the body model loaded (loadExportInputs), then one sample written as
+// BVH (writeBvhSample) or every sample as glTF (writeGltfFile).
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
@@ -24,10 +29,8 @@ namespace {
 
 const CommandFailure fail{"export"};
 
-}  // namespace
-
-int runExportCommand(const std::vector<std::string>& args) {
-  CommandLine cl(
+CommandLine exportCommandLine() {
+  return CommandLine(
       "mojo export PRED.npz --out FILE.glb [--layout animations|side-by-side] | --bvh FILE",
       "Exports a prediction (mojo predict, recursive projection on) as glTF 2.0 binary:\n"
       "a skinned mesh of the fitted body shape with the body model's skeleton; either\n"
@@ -48,81 +51,131 @@ int runExportCommand(const std::vector<std::string>& args) {
        {"face-z", "",
         "turn and move everything so the last observed body faces +Z above the origin", ""},
        {"force", "", "overwrite an existing output", ""}});
-  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
-  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
-  if (cl.positional().size() != 1) return fail("expected one PRED.npz (see --help)", 2);
-  if (cl.has("out") == cl.has("bvh")) return fail("give --out FILE.glb or --bvh FILE.bvh", 2);
-  const std::string out = cl.has("out") ? cl.get("out") : cl.get("bvh");
-  if (std::filesystem::exists(out) && !cl.has("force"))
-    return fail(out + " exists (use --force to overwrite)", 2);
-  engine::GltfExportOptions o;
-  const std::string layout = cl.get("layout");
-  if (layout == "animations")
-    o.layout = engine::GltfLayout::kAnimationPerSample;
-  else if (layout == "side-by-side")
-    o.layout = engine::GltfLayout::kSideBySide;
-  else
-    return fail("--layout: expected animations or side-by-side, got \"" + layout + "\"", 2);
-  auto spacing = cl.getDouble("spacing");
-  if (!spacing.ok()) return fail("--spacing: expected metres", 2);
-  o.spacing = *spacing;
-  if (cl.has("name")) {
-    o.name = cl.get("name");
-    if (auto st = o.validate(); !st.ok()) return fail("--name: " + st.error().message(), 2);
-  }
+}
 
-  const std::string path = cl.positional()[0];
-  // The prediction's bodies, every array checked (engine/export/prediction_file.h).
+// What to write and where: the output (--out or --bvh) and the glTF options of the command line.
+struct ExportRequest {
+  std::string out;
+  std::string layout;  // "animations" or "side-by-side"
+  engine::GltfExportOptions gltf;
+};
+
+engine::Expected<ExportRequest> readExportRequest(const CommandLine& cl) {
+  using engine::Error;
+  if (cl.positional().size() != 1) return Error("expected one PRED.npz (see --help)");
+  if (cl.has("out") == cl.has("bvh")) return Error("give --out FILE.glb or --bvh FILE.bvh");
+  ExportRequest r;
+  r.out = cl.has("out") ? cl.get("out") : cl.get("bvh");
+  if (std::filesystem::exists(r.out) && !cl.has("force"))
+    return Error(r.out + " exists (use --force to overwrite)");
+  r.layout = cl.get("layout");
+  if (r.layout == "animations")
+    r.gltf.layout = engine::GltfLayout::kAnimationPerSample;
+  else if (r.layout == "side-by-side")
+    r.gltf.layout = engine::GltfLayout::kSideBySide;
+  else
+    return Error("--layout: expected animations or side-by-side, got \"" + r.layout + "\"");
+  auto spacing = cl.getDouble("spacing");
+  if (!spacing.ok()) return Error("--spacing: expected metres");
+  r.gltf.spacing = *spacing;  // metres
+  if (cl.has("name")) {
+    r.gltf.name = cl.get("name");
+    if (auto st = r.gltf.validate(); !st.ok()) return Error("--name: " + st.error().message());
+  }
+  return r;
+}
+
+// The prediction's bodies (every array checked, engine/export/prediction_file.h), its metadata,
+// and the body model it records (or --body), which must have its joints and enough shapes.
+struct ExportInputs {
+  std::string path;  // the prediction file
+  std::optional<engine::PredictionBodies> pred;
+  nlohmann::json meta;  // the prediction's metadata; not an object if it does not parse
+  std::string body_path;
+  std::optional<engine::BodyModel> body;
+  engine::GltfMotion motion;  // the body poses to export, turned with --face-z
+};
+
+int loadExportInputs(const CommandLine& cl, ExportInputs* in) {
+  const std::string& path = in->path;
   auto pred = engine::readPredictionBodies(path);
   if (!pred.ok()) return fail(pred.error().message(), 1);
-  const auto meta = nlohmann::json::parse(pred->meta_json, nullptr, false);
-  auto body_path = engine::bodyFor(cl.get("body"), pred->body_model_hash);
+  in->pred.emplace(std::move(*pred));
+  in->meta = nlohmann::json::parse(in->pred->meta_json, nullptr, false);
+  auto body_path = engine::bodyFor(cl.get("body"), in->pred->body_model_hash);
   if (!body_path.ok()) return fail(path + ": " + body_path.error().message(), 1);
-  auto body = engine::loadBodyModel(*body_path);
+  in->body_path = *body_path;
+  auto body = engine::loadBodyModel(in->body_path);
   if (!body.ok()) return fail(body.error().message(), 1);
-  if (pred->joints != body->numJoints())
-    return fail(path + ": poses have " + std::to_string(pred->joints) + " joints; the body model " +
-                    *body_path + " has " + std::to_string(body->numJoints()),
+  in->body.emplace(std::move(*body));
+  const engine::PredictionBodies& p = *in->pred;
+  if (p.joints != in->body->numJoints())
+    return fail(path + ": poses have " + std::to_string(p.joints) + " joints; the body model " +
+                    in->body_path + " has " + std::to_string(in->body->numJoints()),
                 1);
-  if (pred->betas.size() > std::size_t(body->numShapes()))
-    return fail(path + ": betas has " + std::to_string(pred->betas.size()) + " values; the body " +
-                    *body_path + " has " + std::to_string(body->numShapes()) + " shape components",
+  if (p.betas.size() > std::size_t(in->body->numShapes()))
+    return fail(path + ": betas has " + std::to_string(p.betas.size()) + " values; the body " +
+                    in->body_path + " has " + std::to_string(in->body->numShapes()) +
+                    " shape components",
                 1);
-  const int K = pred->samples, F = pred->frames, P = pred->history_frames;
-  const auto& b = pred->betas;
-  engine::GltfMotion motion = pred->motion();
-  if (!cl.has("name")) o.name = engine::gltfName(engine::bodyStem(*body_path));
-  if (cl.has("face-z"))
-    if (auto st = engine::faceForward(*body, &motion); !st.ok())
-      return fail(path + ": " + st.error().message(), 1);
-  o.fps = pred->fps;
-  if (cl.has("bvh")) {
-    auto s = cl.getInt("sample");
-    if (!s.ok() || *s < 1 || *s > K) return fail("--sample: expected 1 to " + std::to_string(K), 2);
-    auto frames = motion.history;
-    frames.insert(frames.end(), motion.samples[*s - 1].begin(), motion.samples[*s - 1].end());
-    auto clip = engine::bodyPosesToClip(*body, b, frames, o.fps);
-    if (!clip.ok()) return fail(clip.error().message(), 1);
-    engine::BvhWriteOptions bo;
-    if (cl.get("units") == "cm")
-      bo.metres_per_unit = 0.01;
-    else if (cl.get("units") == "m")
-      bo.metres_per_unit = 1.0;
-    else
-      return fail("--units: expected m or cm, not '" + cl.get("units") + "'", 2);
-    if (auto st = engine::writeBvh(*clip, out, bo); !st.ok()) return fail(st.error().message(), 1);
-    std::printf("wrote %s: sample %ld, %zu frames at %g fps, %d joints\n", out.c_str(), *s,
-                frames.size(), o.fps, body->numJoints());
-    return 0;
-  }
-  nlohmann::json extras = {{"mojo", meta.is_object() ? meta : nlohmann::json::object()}};
-  extras["mojo"]["exported_from"] = path;
-  o.extras_json = extras.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  if (auto st = engine::writeGltf(out, *body, motion, o); !st.ok())
+  in->motion = p.motion();
+  return 0;
+}
+
+// Sample --sample (1-based) after the history, as one BVH clip of the body in --units.
+int writeBvhSample(const CommandLine& cl, const ExportInputs& in, const ExportRequest& r) {
+  const engine::BodyModel& body = *in.body;
+  const int K = in.pred->samples;
+  auto s = cl.getInt("sample");
+  if (!s.ok() || *s < 1 || *s > K) return fail("--sample: expected 1 to " + std::to_string(K), 2);
+  auto frames = in.motion.history;
+  frames.insert(frames.end(), in.motion.samples[*s - 1].begin(), in.motion.samples[*s - 1].end());
+  auto clip = engine::bodyPosesToClip(body, in.pred->betas, frames, r.gltf.fps);
+  if (!clip.ok()) return fail(clip.error().message(), 1);
+  engine::BvhWriteOptions bo;
+  if (cl.get("units") == "cm")
+    bo.metres_per_unit = 0.01;
+  else if (cl.get("units") == "m")
+    bo.metres_per_unit = 1.0;
+  else
+    return fail("--units: expected m or cm, not '" + cl.get("units") + "'", 2);
+  if (auto st = engine::writeBvh(*clip, r.out, bo); !st.ok()) return fail(st.error().message(), 1);
+  std::printf("wrote %s: sample %ld, %zu frames at %g fps, %d joints\n", r.out.c_str(), *s,
+              frames.size(), r.gltf.fps, body.numJoints());
+  return 0;
+}
+
+// Every sample as glTF, the prediction's metadata in the asset's extras ("mojo").
+int writeGltfFile(const ExportInputs& in, ExportRequest r) {
+  nlohmann::json extras = {{"mojo", in.meta.is_object() ? in.meta : nlohmann::json::object()}};
+  extras["mojo"]["exported_from"] = in.path;
+  r.gltf.extras_json = extras.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  if (auto st = engine::writeGltf(r.out, *in.body, in.motion, r.gltf); !st.ok())
     return fail(st.error().message(), 1);
   std::printf("wrote %s: %s, %d samples of %d + %d frames at %g fps, %d joints, %d vertices\n",
-              out.c_str(), layout.c_str(), K, P, F, o.fps, body->numJoints(), body->numVertices());
+              r.out.c_str(), r.layout.c_str(), in.pred->samples, in.pred->history_frames,
+              in.pred->frames, r.gltf.fps, in.body->numJoints(), in.body->numVertices());
   return 0;
+}
+
+}  // namespace
+
+int runExportCommand(const std::vector<std::string>& args) {
+  CommandLine cl = exportCommandLine();
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  auto request = readExportRequest(cl);
+  if (!request.ok()) return fail(request.error().message(), 2);
+  ExportInputs in;
+  in.path = cl.positional()[0];
+  if (int rc = loadExportInputs(cl, &in)) return rc;
+  if (!cl.has("name")) request->gltf.name = engine::gltfName(engine::bodyStem(in.body_path));
+  if (cl.has("face-z"))
+    if (auto st = engine::faceForward(*in.body, &in.motion); !st.ok())
+      return fail(in.path + ": " + st.error().message(), 1);
+  request->gltf.fps = in.pred->fps;
+  if (cl.has("bvh")) return writeBvhSample(cl, in, *request);
+  return writeGltfFile(in, *request);
 }
 
 }  // namespace mojo::app
