@@ -241,8 +241,8 @@ int writeBuiltBody(const engine::BodyModelArrays& arrays,
   return 0;
 }
 
-int runBodyBuild(const std::vector<std::string>& args) {
-  CommandLine cl(
+CommandLine bodyBuildCommandLine() {
+  return CommandLine(
       "mojo body build [options] --out BODY.npz",
       "Generates a body model in the SMPL npz layout and its CMU-41 and SSM2-67 marker\n"
       "layouts beside it (BODY_CMU41.json, BODY_SSM2_67.json, or in --markers-dir):\n"
@@ -265,77 +265,104 @@ int runBodyBuild(const std::vector<std::string>& args) {
         "128"},
        {"grid", "M", "built-in: surface-net cell size in metres (vertex spacing)", "0.013"},
        {"smoothing", "N", "built-in: Taubin smoothing passes", "6"}});
-  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
-  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
-  if (!cl.has("out") || !cl.positional().empty())
-    return fail("expected --out BODY.npz (see --help)", 2);
-  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
-    return fail(why, 2);
-  if (cl.has("makehuman")) {
-    engine::MakeHumanBuildOptions options;
-    auto shapes = cl.getInt("shapes");
-    auto samples = cl.getInt("samples");
-    auto seed = cl.getInt("seed");
-    auto regressor = cl.getInt("regressor-vertices");
-    for (const auto* v : {&shapes, &samples, &seed, &regressor}) {
-      if (!v->ok()) return fail(v->error().message(), 2);
-    }
-    if (*seed < 0) return fail("--seed must be >= 0", 2);
-    options.num_shapes = static_cast<int>(*shapes);
-    options.samples = static_cast<int>(*samples);
-    options.seed = static_cast<std::uint64_t>(*seed);
-    options.regressor_vertices = static_cast<int>(*regressor);
-    if (auto st = options.validate(); !st.ok()) return fail(st.error().message(), 2);
-    auto body = engine::buildMakeHumanBody(cl.get("makehuman"), options);
-    if (!body.ok()) return fail(body.error().message());
-    std::vector<engine::MarkerLayout> layouts;
-    if (cl.has("markers-from")) {
-      auto model = engine::BodyModel::fromArrays(body->arrays);
-      if (!model.ok())
-        return fail("internal: the converted body is invalid: " + model.error().message());
-      auto mesh = engine::readObj(cl.get("markers-from"));
-      if (!mesh.ok()) return fail(mesh.error().message());
-      for (const char* name : {"CMU41", "SSM2_67"}) {
-        auto src = engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/smplx_" +
-                                            name + ".json");
-        if (!src.ok()) return fail(src.error().message());
-        auto moved = engine::transferMarkers(mesh->vertices, *src, *model);
-        if (!moved.ok()) return fail(cl.get("markers-from") + ": " + moved.error().message());
-        moved->layout.name = name;
-        double mean = 0, worst = 0;
-        std::string worst_name;
-        for (int m = 0; m < moved->layout.size(); ++m) {
-          mean += moved->residuals[m] / moved->layout.size();
-          if (moved->residuals[m] > worst)
-            worst = moved->residuals[m], worst_name = moved->layout.names[m];
-        }
-        char line[200];
-        std::snprintf(line, sizeof line,
-                      "%s markers from %s: alignment RMS %.1f mm, marker residuals mean %.1f mm, "
-                      "max %.1f mm (%s)",
-                      name, engine::baseNameWithoutGz(cl.get("markers-from")).c_str(),
-                      1000 * moved->icp_rms, 1000 * mean, 1000 * worst, worst_name.c_str());
-        body->report.push_back(line);
-        layouts.push_back(std::move(moved->layout));
-      }
-    }
-    std::vector<const engine::MarkerLayout*> pointers;
-    for (const auto& l : layouts) pointers.push_back(&l);
-    return writeBuiltBody(body->arrays, pointers, body->report, cl.get("out"),
-                          cl.get("markers-dir"), cl.has("force"));
+}
+
+// --shapes, --samples, --seed and --regressor-vertices of the MakeHuman conversion.
+engine::Expected<engine::MakeHumanBuildOptions> readMakeHumanOptions(const CommandLine& cl) {
+  engine::MakeHumanBuildOptions options;
+  auto shapes = cl.getInt("shapes");
+  auto samples = cl.getInt("samples");
+  auto seed = cl.getInt("seed");
+  auto regressor = cl.getInt("regressor-vertices");
+  for (const auto* v : {&shapes, &samples, &seed, &regressor}) {
+    if (!v->ok()) return v->error();
   }
+  if (*seed < 0) return Error("--seed must be >= 0");
+  options.num_shapes = static_cast<int>(*shapes);
+  options.samples = static_cast<int>(*samples);
+  options.seed = static_cast<std::uint64_t>(*seed);
+  options.regressor_vertices = static_cast<int>(*regressor);
+  if (auto st = options.validate(); !st.ok()) return st.error();
+  return options;
+}
+
+// The SMPL-X layout `name` (assets/markers/smplx_NAME.json) moved onto `model` from the SMPL-X
+// rest mesh `mesh` (--markers-from); `report` gets a line with the residuals in mm.
+int transferLayout(const CommandLine& cl, const engine::TriangleMesh& mesh, const char* name,
+                   const engine::BodyModel& model, std::vector<std::string>* report,
+                   std::vector<engine::MarkerLayout>* layouts) {
+  auto src =
+      engine::loadMarkerLayout(std::string(MOJO_ASSETS_DIR) + "/markers/smplx_" + name + ".json");
+  if (!src.ok()) return fail(src.error().message());
+  auto moved = engine::transferMarkers(mesh.vertices, *src, model);
+  if (!moved.ok()) return fail(cl.get("markers-from") + ": " + moved.error().message());
+  moved->layout.name = name;
+  double mean = 0, worst = 0;  // metres
+  std::string worst_name;
+  for (int m = 0; m < moved->layout.size(); ++m) {
+    mean += moved->residuals[m] / moved->layout.size();
+    if (moved->residuals[m] > worst)
+      worst = moved->residuals[m], worst_name = moved->layout.names[m];
+  }
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "%s markers from %s: alignment RMS %.1f mm, marker residuals mean %.1f mm, "
+                "max %.1f mm (%s)",
+                name, engine::baseNameWithoutGz(cl.get("markers-from")).c_str(),
+                1000 * moved->icp_rms, 1000 * mean, 1000 * worst, worst_name.c_str());
+  report->push_back(line);
+  layouts->push_back(std::move(moved->layout));
+  return 0;
+}
+
+// --makehuman DIR: the MakeHuman body converted, with --markers-from its two layouts.
+int buildMakeHuman(const CommandLine& cl) {
+  auto options = readMakeHumanOptions(cl);
+  if (!options.ok()) return fail(options.error().message(), 2);
+  auto body = engine::buildMakeHumanBody(cl.get("makehuman"), *options);
+  if (!body.ok()) return fail(body.error().message());
+  std::vector<engine::MarkerLayout> layouts;
+  if (cl.has("markers-from")) {
+    auto model = engine::BodyModel::fromArrays(body->arrays);
+    if (!model.ok())
+      return fail("internal: the converted body is invalid: " + model.error().message());
+    auto mesh = engine::readObj(cl.get("markers-from"));
+    if (!mesh.ok()) return fail(mesh.error().message());
+    for (const char* name : {"CMU41", "SSM2_67"}) {
+      if (int rc = transferLayout(cl, *mesh, name, *model, &body->report, &layouts)) return rc;
+    }
+  }
+  std::vector<const engine::MarkerLayout*> pointers;
+  for (const auto& l : layouts) pointers.push_back(&l);
+  return writeBuiltBody(body->arrays, pointers, body->report, cl.get("out"), cl.get("markers-dir"),
+                        cl.has("force"));
+}
+
+// The implicit built-in body of --grid and --smoothing, with its two layouts.
+int buildBuiltin(const CommandLine& cl) {
   engine::BuiltinBodyOptions options;
   auto grid = cl.getDouble("grid");
   auto smoothing = cl.getInt("smoothing");
   if (!grid.ok()) return fail(grid.error().message(), 2);
   if (!smoothing.ok()) return fail(smoothing.error().message(), 2);
-  options.grid = *grid;
+  options.grid = *grid;  // metres
   options.smoothing_iterations = static_cast<int>(*smoothing);
   if (auto st = options.validate(); !st.ok()) return fail(st.error().message(), 2);
   auto body = engine::buildBuiltinBody(options);
   if (!body.ok()) return fail(body.error().message());
   return writeBuiltBody(body->arrays, {&body->cmu41, &body->ssm2_67}, body->report, cl.get("out"),
                         cl.get("markers-dir"), cl.has("force"));
+}
+
+int runBodyBuild(const std::vector<std::string>& args) {
+  CommandLine cl = bodyBuildCommandLine();
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (!cl.has("out") || !cl.positional().empty())
+    return fail("expected --out BODY.npz (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
+  return cl.has("makehuman") ? buildMakeHuman(cl) : buildBuiltin(cl);
 }
 
 }  // namespace
