@@ -1,10 +1,16 @@
 // `mojo sample MODEL.pt --dataset D.npz --window I --out FUTURES.npz`: K futures of a trained model
 // for one history (no projection), with DLow or plain N(0, I) sampling; and `mojo model-info
 // MODEL.pt [--spectrum D.npz]`: a model's metadata and its latent spectrum (mean |mu| per band).
+//
+// mojo sample's steps, in runSampleCommand's order: the numbers of the command line
+// (readSampleNumbers), the model loaded and the options checked against it (sampleOptions),
+// the window read from the dataset (readSampleWindow), the futures sampled, written
+// (futuresFile) and summarised (printSampleSummary).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
@@ -42,91 +48,112 @@ engine::Expected<std::vector<float>> windowValues(const engine::MotionDataset& d
   return v;
 }
 
-}  // namespace
+const CommandFailure fail{"sample"};
 
-int runSampleCommand(const std::vector<std::string>& args) {
-  const CommandFailure fail{"sample"};
-  CommandLine cl("mojo sample [options] MODEL.pt --dataset D.npz --window I --out FUTURES.npz",
-                 "Samples K futures of a trained CVAE or DLow model for the history of a dataset\n"
-                 "window (its first past_frames frames), without projection. Writes futures\n"
-                 "(K, F, M, 3) for markers or (K, F, D) otherwise, history, ground_truth, names,\n"
-                 "the window's canonical transform, and prints Diversity, ADE and FDE (metres).",
-                 {{"dataset", "D.npz", "a dataset made by mojo prepare", ""},
-                  {"window", "I", "the window index", "0"},
-                  {"samples", "K", "number of futures", "50"},
-                  {"bands", "L", "bands driven by DLow (-1: the model's; 0: plain N(0, I))", "-1"},
-                  {"no-dlow", "", "sample every band from N(0, I) even with a DLow model", ""},
-                  {"seed", "S", "random seed", "0"},
-                  {"out", "FILE", "the futures (npz, atomically)", ""},
-                  forceOption()});
-  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
-  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
-  if (cl.positional().size() != 1 || !cl.has("dataset") || !cl.has("out"))
-    return fail("expected MODEL.pt, --dataset and --out (see --help)", 2);
-  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
-    return fail(why, 2);
+CommandLine sampleCommandLine() {
+  return CommandLine(
+      "mojo sample [options] MODEL.pt --dataset D.npz --window I --out FUTURES.npz",
+      "Samples K futures of a trained CVAE or DLow model for the history of a dataset\n"
+      "window (its first past_frames frames), without projection. Writes futures\n"
+      "(K, F, M, 3) for markers or (K, F, D) otherwise, history, ground_truth, names,\n"
+      "the window's canonical transform, and prints Diversity, ADE and FDE (metres).",
+      {{"dataset", "D.npz", "a dataset made by mojo prepare", ""},
+       {"window", "I", "the window index", "0"},
+       {"samples", "K", "number of futures", "50"},
+       {"bands", "L", "bands driven by DLow (-1: the model's; 0: plain N(0, I))", "-1"},
+       {"no-dlow", "", "sample every band from N(0, I) even with a DLow model", ""},
+       {"seed", "S", "random seed", "0"},
+       {"out", "FILE", "the futures (npz, atomically)", ""},
+       forceOption()});
+}
+
+// The whole numbers of the command line, unchecked against the model yet.
+struct SampleNumbers {
+  long samples = 50, bands = -1, window = 0, seed = 0;
+};
+
+engine::Expected<SampleNumbers> readSampleNumbers(const CommandLine& cl) {
   auto k = cl.getInt("samples"), l = cl.getInt("bands"), w = cl.getInt("window"),
        seed = cl.getInt("seed");
   if (!k.ok() || !l.ok() || !w.ok() || !seed.ok() || *seed < 0)
-    return fail("--samples, --bands, --window and --seed take whole numbers", 2);
-  auto sampler = model::Sampler::load(cl.positional()[0]);
-  if (!sampler.ok()) return fail(sampler.error().message(), 1);
-  const auto& info = (*sampler)->info();
+    return engine::Error("--samples, --bands, --window and --seed take whole numbers");
+  return SampleNumbers{*k, *l, *w, *seed};
+}
+
+// The sampling options, checked against the model.
+engine::Expected<model::SampleOptions> sampleOptions(const CommandLine& cl, const SampleNumbers& n,
+                                                     const model::ModelInfo& info) {
   model::SampleOptions o;
-  o.samples = static_cast<int>(*k);
-  o.bands = static_cast<int>(*l);
+  o.samples = static_cast<int>(n.samples);
+  o.bands = static_cast<int>(n.bands);
   o.dlow = !cl.has("no-dlow");
-  o.seed = static_cast<unsigned long>(*seed);
-  if (auto st = o.validate(info); !st.ok()) return fail(st.error().message(), 2);
+  o.seed = static_cast<unsigned long>(n.seed);
+  if (auto st = o.validate(info); !st.ok()) return st.error();
+  return o;
+}
+
+// The dataset (made with the model's body, windows of the model's frames) and the values of
+// window `w`: [T, D] in the model's representation.
+int readSampleWindow(const CommandLine& cl, const model::Sampler& sampler, long w,
+                     std::optional<engine::MotionDataset>* dataset, std::vector<float>* values) {
+  const auto& info = sampler.info();
   auto d = engine::readMotionDataset(cl.get("dataset"));
   if (!d.ok()) return fail(d.error().message(), 1);
-  if (auto st = (*sampler)->checkCompatible(d->body_model_hash, ""); !st.ok())
+  if (auto st = sampler.checkCompatible(d->body_model_hash, ""); !st.ok())
     return fail(st.error().message(), 1);
   if (d->past_frames != info.past_frames || d->future_frames != info.future_frames)
     return fail("the dataset's windows are " + std::to_string(d->past_frames) + " + " +
                     std::to_string(d->future_frames) + " frames, the model's " +
                     std::to_string(info.past_frames) + " + " + std::to_string(info.future_frames),
                 1);
-  if (*w < 0 || *w >= d->numWindows())
+  if (w < 0 || w >= d->numWindows())
     return fail("--window: the dataset has windows 0 to " + std::to_string(d->numWindows() - 1), 2);
-  auto values = windowValues(*d, static_cast<int>(*w), info);
-  if (!values.ok()) return fail(values.error().message(), 1);
-  const int P = info.past_frames, F = info.future_frames, D = info.dims;
-  std::vector<float> history(values->begin(), values->begin() + P * D);
-  std::vector<float> truth(values->begin() + P * D, values->end());
-  const auto start = std::chrono::steady_clock::now();
-  auto set = (*sampler)->sample(history, o);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  if (!set.ok()) return fail(set.error().message(), 1);
-  auto m = engine::sampleSetMetrics(set->futures.data(), truth.data(), o.samples, F, D);
+  auto v = windowValues(*d, static_cast<int>(w), info);
+  if (!v.ok()) return fail(v.error().message(), 1);
+  *values = std::move(*v);
+  dataset->emplace(std::move(*d));
+  return 0;
+}
+
+// The file --help describes: futures [K, F, M, 3] for markers ([K, F, D] otherwise), history,
+// ground_truth, marker names, the window's canonical transform, fps and the representation.
+engine::NpzFile futuresFile(const model::ModelInfo& info, const engine::MotionDataset& d, long w,
+                            const std::vector<float>& futures, const std::vector<float>& history,
+                            const std::vector<float>& truth, int samples) {
+  const std::int64_t K = samples, P = info.past_frames, F = info.future_frames, D = info.dims;
   const bool markers = info.representation == info.layout;
-  const std::int64_t K = o.samples;
   engine::NpzFile npz;
   if (markers) {
     const std::int64_t M = D / 3;
-    npz.set("futures", engine::makeNpyArray(set->futures, {K, F, M, 3}));
+    npz.set("futures", engine::makeNpyArray(futures, {K, F, M, 3}));
     npz.set("history", engine::makeNpyArray(history, {P, M, 3}));
     npz.set("ground_truth", engine::makeNpyArray(truth, {F, M, 3}));
     npz.set("marker_names", engine::makeNpyStrings(info.marker_names));
   } else {
-    npz.set("futures", engine::makeNpyArray(set->futures, {K, F, D}));
+    npz.set("futures", engine::makeNpyArray(futures, {K, F, D}));
     npz.set("history", engine::makeNpyArray(history, {P, D}));
     npz.set("ground_truth", engine::makeNpyArray(truth, {F, D}));
   }
-  std::vector<double> rot(d->canonical_rotation.begin() + 9 * *w,
-                          d->canonical_rotation.begin() + 9 * *w + 9);
-  std::vector<double> org(d->canonical_origin.begin() + 3 * *w,
-                          d->canonical_origin.begin() + 3 * *w + 3);
+  std::vector<double> rot(d.canonical_rotation.begin() + 9 * w,
+                          d.canonical_rotation.begin() + 9 * w + 9);  // [3, 3]
+  std::vector<double> org(d.canonical_origin.begin() + 3 * w,
+                          d.canonical_origin.begin() + 3 * w + 3);  // [3] metres
   npz.set("canonical_rotation", engine::makeNpyArray(rot, {3, 3}));
   npz.set("canonical_origin", engine::makeNpyArray(org, {3}));
   npz.set("fps", engine::makeNpyArray(std::vector<double>{info.fps}, {}));
   npz.set("representation", engine::makeNpyString(info.representation));
-  if (auto st = npz.write(cl.get("out"), true); !st.ok()) return fail(st.error().message(), 1);
+  return npz;
+}
+
+// The model, the window, the time taken and the metrics against the recorded future.
+void printSampleSummary(const CommandLine& cl, const model::ModelInfo& info,
+                        const model::SampleOptions& o, const engine::MotionDataset& d, long w,
+                        double ms, const engine::SampleSetMetrics& m) {
   std::printf(
       "%s (%s %s, %s): %d futures of %d frames for window %ld (%s) in %.1f ms, %s\n",
       cl.positional()[0].c_str(), info.kind.c_str(), info.variant.c_str(),
-      info.representation.c_str(), o.samples, F, *w, d->clips[d->window_clip[*w]].path.c_str(), ms,
+      info.representation.c_str(), o.samples, info.future_frames, w,
+      d.clips[d.window_clip[w]].path.c_str(), ms,
       o.dlow && info.dlow_bands > 0
           ? ("DLow on " + std::to_string(o.bands < 0 ? info.dlow_bands : o.bands) + " bands")
                 .c_str()
@@ -135,6 +162,44 @@ int runSampleCommand(const std::vector<std::string>& args) {
       "  against the recorded future: diversity %.3f, ADE %.3f, FDE %.3f (metres, whole-frame "
       "norms)\n",
       m.diversity, m.ade, m.fde);
+}
+
+}  // namespace
+
+int runSampleCommand(const std::vector<std::string>& args) {
+  CommandLine cl = sampleCommandLine();
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().size() != 1 || !cl.has("dataset") || !cl.has("out"))
+    return fail("expected MODEL.pt, --dataset and --out (see --help)", 2);
+  if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
+    return fail(why, 2);
+  auto numbers = readSampleNumbers(cl);
+  if (!numbers.ok()) return fail(numbers.error().message(), 2);
+  auto sampler = model::Sampler::load(cl.positional()[0]);
+  if (!sampler.ok()) return fail(sampler.error().message(), 1);
+  const auto& info = (*sampler)->info();
+  auto o = sampleOptions(cl, *numbers, info);
+  if (!o.ok()) return fail(o.error().message(), 2);
+  const long w = numbers->window;
+  std::optional<engine::MotionDataset> d;
+  std::vector<float> values;  // [T, D]
+  if (int rc = readSampleWindow(cl, **sampler, w, &d, &values)) return rc;
+
+  const int P = info.past_frames, F = info.future_frames, D = info.dims;
+  std::vector<float> history(values.begin(), values.begin() + P * D);  // [P, D]
+  std::vector<float> truth(values.begin() + P * D, values.end());      // [F, D]
+  const auto start = std::chrono::steady_clock::now();
+  auto set = (*sampler)->sample(history, *o);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (!set.ok()) return fail(set.error().message(), 1);
+  auto m = engine::sampleSetMetrics(set->futures.data(), truth.data(), o->samples, F, D);
+  if (auto st = futuresFile(info, *d, w, set->futures, history, truth, o->samples)
+                    .write(cl.get("out"), true);
+      !st.ok())
+    return fail(st.error().message(), 1);
+  printSampleSummary(cl, info, *o, *d, w, ms, m);
   std::printf("wrote %s\n", cl.get("out").c_str());
   return 0;
 }
