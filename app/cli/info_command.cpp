@@ -1,4 +1,8 @@
 // `mojo info FILE...`: a summary of each motion file, or a readable error for a bad one.
+//
+// The steps: the reading options (readInfoOptions) and the body model of --model, then per
+// file its summary (fileSummary: amassSummary with amassStature, or clipSummary) printed as
+// JSON or text (printText).
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -119,10 +123,8 @@ void printText(const json& j) {
   for (const auto& n : j["notes"]) row("note", n.get<std::string>());
 }
 
-}  // namespace
-
-int runInfoCommand(const std::vector<std::string>& args) {
-  CommandLine cl(
+CommandLine infoCommandLine() {
+  return CommandLine(
       "mojo info [options] FILE...",
       "Prints each motion file's format, joints, frames, true frame rate, duration,\n"
       "units, skeleton height in metres and detected glitches (BVH, ASF/AMC, AMASS npz;\n"
@@ -136,78 +138,83 @@ int runInfoCommand(const std::vector<std::string>& args) {
        {"model", "MODEL.npz",
         "body model for AMASS files (SMPL-H/SMPL-X npz): their stature for the betas", ""},
        {"json", "", "print one JSON object per line instead of text", ""}});
-  if (auto st = cl.parse(args); !st.ok()) {
-    return fail(st.error().message(), 2);
-  }
-  if (cl.helpRequested()) {
-    std::printf("%s", cl.helpText().c_str());
-    return 0;
-  }
-  if (cl.positional().empty()) {
-    return fail("no input files (see mojo info --help)", 2);
-  }
+}
+
+// How the clips are read: --units, --fps, --asf, --cmu-index, --no-fps-lookup.
+engine::Expected<engine::ClipLoadOptions> readInfoOptions(const CommandLine& cl) {
   engine::ClipLoadOptions options;
   options.read.units = cl.get("units");
   if (cl.has("fps")) {
     auto fps = cl.getDouble("fps");
-    if (!fps.ok()) {
-      return fail(fps.error().message(), 2);
-    }
+    if (!fps.ok()) return fps.error();
     options.read.fps = *fps;
   }
   options.read.asf = cl.get("asf");
   options.read.cmu_index = cl.get("cmu-index");
   options.read.look_up_true_fps = !cl.has("no-fps-lookup");
-  if (auto st = options.validate(); !st.ok()) {
-    return fail(st.error().message(), 2);
+  if (auto st = options.validate(); !st.ok()) return st.error();
+  return options;
+}
+
+// The stature of `model` shaped by the motion's betas (feet to the top of the head, model
+// frame +Y, metres) into the summary, with the model file as its source.
+void amassStature(const engine::BodyModel& model, const engine::AmassMotion& motion,
+                  const std::string& model_path, json* summary) {
+  engine::BodyPose rest = model.restPose();
+  for (std::size_t b = 0; b < rest.betas.size() && b < motion.betas.size(); ++b)
+    rest.betas[b] = motion.betas[b];
+  auto body = model.evaluate(rest);
+  if (!body.ok()) return;
+  double lo = 1e9, hi = -1e9;
+  for (const auto& v : body->vertices) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
+  (*summary)["height_m"] = hi - lo;
+  (*summary)["height_source"] = model_path;
+}
+
+// The summary of one file (an AMASS .npz or a skeleton clip), or the error reading it.
+engine::Expected<json> fileSummary(const CommandLine& cl, const std::string& path,
+                                   const engine::ClipLoadOptions& options,
+                                   const std::optional<engine::BodyModel>& model) {
+  if (engine::formatExtension(path) == "npz") {
+    auto motion = engine::readAmass(path);
+    if (!motion.ok()) return motion.error();
+    json summary = amassSummary(*motion);
+    if (model) amassStature(*model, *motion, cl.get("model"), &summary);
+    return summary;
   }
-  bool as_json = cl.has("json");
+  auto loaded = engine::loadClip(path, options);
+  if (!loaded.ok()) return loaded.error();
+  return clipSummary(*loaded);
+}
+
+}  // namespace
+
+int runInfoCommand(const std::vector<std::string>& args) {
+  CommandLine cl = infoCommandLine();
+  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
+  if (cl.positional().empty()) return fail("no input files (see mojo info --help)", 2);
+  auto options = readInfoOptions(cl);
+  if (!options.ok()) return fail(options.error().message(), 2);
   std::optional<engine::BodyModel> model;
   if (cl.has("model")) {
     auto loaded = engine::loadBodyModel(cl.get("model"));
-    if (!loaded.ok()) {
-      return fail(loaded.error().message(), 2);
-    }
+    if (!loaded.ok()) return fail(loaded.error().message(), 2);
     model = std::move(loaded).value();
   }
-  int failures = 0;
+  int failures = 0;  // files that could not be read: each reported, then exit 1
   for (const std::string& path : cl.positional()) {
-    json summary;
-    if (engine::formatExtension(path) == "npz") {
-      auto motion = engine::readAmass(path);
-      if (!motion.ok()) {
-        fail(motion.error().message());
-        ++failures;
-        continue;
-      }
-      summary = amassSummary(*motion);
-      if (model) {
-        // Stature of the shaped template (feet to the top of the head, model frame +Y).
-        engine::BodyPose rest = model->restPose();
-        for (std::size_t b = 0; b < rest.betas.size() && b < motion->betas.size(); ++b)
-          rest.betas[b] = motion->betas[b];
-        auto body = model->evaluate(rest);
-        if (body.ok()) {
-          double lo = 1e9, hi = -1e9;
-          for (const auto& v : body->vertices) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
-          summary["height_m"] = hi - lo;
-          summary["height_source"] = cl.get("model");
-        }
-      }
-    } else {
-      auto loaded = engine::loadClip(path, options);
-      if (!loaded.ok()) {
-        fail(loaded.error().message());
-        ++failures;
-        continue;
-      }
-      summary = clipSummary(*loaded);
+    auto summary = fileSummary(cl, path, *options, model);
+    if (!summary.ok()) {
+      fail(summary.error().message());
+      ++failures;
+      continue;
     }
-    if (as_json) {
+    if (cl.has("json")) {
       std::printf("%s\n",
-                  summary.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+                  summary->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     } else {
-      printText(summary);
+      printText(*summary);
     }
   }
   return failures ? 1 : 0;
