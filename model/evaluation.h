@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/fit/marker_fit.h"
 #include "engine/io/error.h"
 #include "engine/motion/motion_dataset.h"
 #include "model/sampler.h"
@@ -31,7 +32,7 @@ struct EvalRun {
   bool dlow = true;
   int bands = -1;  // -1 = the model's L
   bool prior = true;
-  double prior_weight = 1e-3;
+  double prior_weight = engine::kLearnedPriorWeight;
   bool isBaseline() const { return !baseline.empty(); }
 };
 

@@ -71,7 +71,7 @@ model::EvalRun runOf(const Json& run) {
   r.dlow = run.value("dlow", true);
   r.bands = run.value("bands", -1);
   r.prior = run.value("prior", true);
-  r.prior_weight = run.value("prior_weight", 1e-3);
+  r.prior_weight = run.value("prior_weight", r.prior_weight);
   return r;
 }
 

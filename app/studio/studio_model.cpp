@@ -22,7 +22,7 @@ model::PredictOptions StudioModel::predictOptions() const {
   model::PredictOptions o;
   if (has_prior) {
     o.fit.pose_prior = &prior;
-    o.fit.learned_prior_weight = 1e-3;
+    o.fit.learned_prior_weight = engine::kLearnedPriorWeight;
     o.fit.joint_limit_weight = 0.1;
   }
   return o;

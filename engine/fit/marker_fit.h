@@ -16,6 +16,11 @@
 
 namespace mojo::engine {
 
+// The learned prior's weight (squared Mahalanobis distance against m^2) that mojo predict, mojo
+// eval and the Studio give their projection fits (MarkerFitOptions' own default, 1e-6, is the
+// engine's weak prior for single fits without a chosen weight).
+inline constexpr double kLearnedPriorWeight = 1e-3;
+
 struct MarkerFitOptions {
   double pose_prior_weight = 1e-5;  // lambda_1 on |theta_body|^2 (rad^2; markers in m^2)
   double hand_prior_weight = 1e-5;  // lambda_2 on |theta_hand|^2
