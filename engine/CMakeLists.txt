@@ -6,7 +6,8 @@ file(GLOB MOJO_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/body/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/export/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/metrics/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/dataset/*.cpp)
 add_library(mojo_engine STATIC ${MOJO_ENGINE_SOURCES})
 target_include_directories(mojo_engine PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
