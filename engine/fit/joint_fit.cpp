@@ -345,13 +345,11 @@ Status JointFitOptions::validate() const {
   return Status::Ok();
 }
 
-Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
-                                         const std::vector<JointCorrespondence>& pairs,
-                                         const std::vector<std::vector<Eigen::Vector3d>>& targets,
-                                         const std::vector<BodyPose>& init,
-                                         const JointFitOptions& options,
-                                         const ScaledTargets* scaled) {
-  MOJO_RETURN_IF_ERROR(options.validate());
+namespace {
+
+Status checkWindowInputs(const std::vector<JointCorrespondence>& pairs,
+                         const std::vector<std::vector<Eigen::Vector3d>>& targets,
+                         const std::vector<BodyPose>& init) {
   if (targets.empty()) return Error("joint fit: no frames");
   if (!init.empty() && init.size() != targets.size())
     return Error("joint fit: one initial pose per frame expected");
@@ -362,32 +360,45 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
       if (!p.allFinite()) return Error("joint fit: a target joint position is not finite");
     }
   }
-  const int J = model.numJoints(), S = model.numShapes(), F = static_cast<int>(targets.size());
-  JointFitResult result;
-  result.betas.assign(S, 0.0);
-  result.poses.resize(F);
-  std::vector<std::vector<double>> trans(F, std::vector<double>(3)),
-      pose(F, std::vector<double>(3 * J, 0.0));
+  return Status::Ok();
+}
+
+// The window's parameter blocks as Ceres sees them.
+struct WindowParameters {
+  std::vector<std::vector<double>> trans, pose;  // per frame [3], [3 J]
+  std::vector<double> betas;                     // [max(S, 1)]
+  std::vector<double> deltas;                    // [max(G, 1)] bone-group scale deltas
+  int G = 0;                                     // bone groups of the scaled targets
+};
+
+// Per frame the initial pose, or the rest pose placed so the pelvis correspondence (or the
+// first) lands on its target.
+Status initialPoses(const BodyModel& model, const std::vector<JointCorrespondence>& pairs,
+                    const std::vector<std::vector<Eigen::Vector3d>>& targets,
+                    const std::vector<BodyPose>& init, WindowParameters* w) {
+  const int J = model.numJoints(), F = static_cast<int>(targets.size());
+  w->trans.assign(F, std::vector<double>(3));
+  w->pose.assign(F, std::vector<double>(3 * J, 0.0));
   for (int f = 0; f < F; ++f) {
     if (!init.empty()) {
       MOJO_RETURN_IF_ERROR(model.checkPose(init[f]));
-      for (int k = 0; k < 3; ++k) trans[f][k] = init[f].translation[k];
-      pose[f] = init[f].axis_angles;
+      for (int k = 0; k < 3; ++k) w->trans[f][k] = init[f].translation[k];
+      w->pose[f] = init[f].axis_angles;
     } else {
-      // Rest pose placed so the pelvis correspondence (or the first) lands on its target.
       auto rest = model.restJoints({});
       int c0 = 0;
       for (std::size_t c = 0; c < pairs.size(); ++c) {
         if (pairs[c].body_joint == 0) c0 = static_cast<int>(c);
       }
       Eigen::Vector3d t = targets[f][c0] - correspondencePoint(pairs[c0], rest);
-      for (int k = 0; k < 3; ++k) trans[f][k] = t[k];
+      for (int k = 0; k < 3; ++k) w->trans[f][k] = t[k];
     }
   }
-  ceres::Problem problem;
-  std::vector<double> betas(std::max(S, 1), 0.0);
-  for (std::size_t k = 0; k < options.betas.size() && static_cast<int>(k) < S; ++k)
-    betas[k] = options.betas[k];
+  return Status::Ok();
+}
+
+// The scaled targets' bone-group count G (0 without) and the deltas' start, checked.
+Status scaleDeltas(const ScaledTargets* scaled, int F, std::size_t pairs, WindowParameters* w) {
   int G = 0;
   if (scaled) {
     if (static_cast<int>(scaled->parts.size()) != F)
@@ -396,7 +407,7 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
             ? 0
             : static_cast<int>(scaled->parts[0][0].size());
     for (const auto& frame : scaled->parts) {
-      if (frame.size() != pairs.size())
+      if (frame.size() != pairs)
         return Error("joint fit: one part list per correspondence expected");
       for (const auto& c : frame) {
         if (static_cast<int>(c.size()) != G)
@@ -404,12 +415,24 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
       }
     }
   }
-  std::vector<double> deltas(std::max(G, 1), 0.0);
+  w->G = G;
+  w->deltas.assign(std::max(G, 1), 0.0);
   if (scaled && !scaled->start.empty()) {
     if (static_cast<int>(scaled->start.size()) != G)
       return Error("joint fit: start needs G values");
-    std::copy(scaled->start.begin(), scaled->start.end(), deltas.begin());
+    std::copy(scaled->start.begin(), scaled->start.end(), w->deltas.begin());
   }
+  return Status::Ok();
+}
+
+// Per frame the joint residuals and the pose and spine priors; the shape prior, the scale
+// deltas' prior and bounds.
+void addWindowResiduals(const BodyModel& model, const std::vector<JointCorrespondence>& pairs,
+                        const std::vector<std::vector<Eigen::Vector3d>>& targets,
+                        const JointFitOptions& options, const ScaledTargets* scaled,
+                        WindowParameters* w, ceres::Problem* problem) {
+  const int J = model.numJoints(), S = model.numShapes(), F = static_cast<int>(targets.size());
+  const int G = w->G;
   for (int f = 0; f < F; ++f) {
     auto* functor = new JointResidual{&model, pairs, targets[f], {}};
     for (std::size_t c = 0; c < pairs.size(); ++c) functor->weights.push_back(pairs[c].weight);
@@ -420,31 +443,34 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
     cost->AddParameterBlock(std::max(S, 1));
     if (G > 0) cost->AddParameterBlock(G);
     cost->SetNumResiduals(3 * static_cast<int>(pairs.size()));
-    std::vector<double*> blocks = {trans[f].data(), pose[f].data(), betas.data()};
-    if (G > 0) blocks.push_back(deltas.data());
-    problem.AddResidualBlock(cost, nullptr, blocks);
+    std::vector<double*> blocks = {w->trans[f].data(), w->pose[f].data(), w->betas.data()};
+    if (G > 0) blocks.push_back(w->deltas.data());
+    problem->AddResidualBlock(cost, nullptr, blocks);
     if (options.pose_prior_weight > 0) {
-      problem.AddResidualBlock(new ScaledIdentity(3 * J, options.pose_prior_weight, 3), nullptr,
-                               pose[f].data());
+      problem->AddResidualBlock(new ScaledIdentity(3 * J, options.pose_prior_weight, 3), nullptr,
+                                w->pose[f].data());
     }
     if (options.spine_prior_weight > 0 || options.spine_limit > 0) {
-      problem.AddResidualBlock(new SpinePrior(3 * J, options), nullptr, pose[f].data());
+      problem->AddResidualBlock(new SpinePrior(3 * J, options), nullptr, w->pose[f].data());
     }
   }
   if (S > 0 && options.shape_prior_weight > 0 && options.fit_shape) {
-    problem.AddResidualBlock(new ScaledIdentity(S, options.shape_prior_weight * F, 0), nullptr,
-                             betas.data());
+    problem->AddResidualBlock(new ScaledIdentity(S, options.shape_prior_weight * F, 0), nullptr,
+                              w->betas.data());
   }
-  if (S == 0 || !options.fit_shape) problem.SetParameterBlockConstant(betas.data());
+  if (S == 0 || !options.fit_shape) problem->SetParameterBlockConstant(w->betas.data());
   if (G > 0) {
     if (scaled->prior_weight > 0)
-      problem.AddResidualBlock(new ScaledIdentity(G, scaled->prior_weight * F, 0), nullptr,
-                               deltas.data());
+      problem->AddResidualBlock(new ScaledIdentity(G, scaled->prior_weight * F, 0), nullptr,
+                                w->deltas.data());
     for (int g = 0; g < G; ++g) {
-      problem.SetParameterLowerBound(deltas.data(), g, scaled->min_delta);
-      problem.SetParameterUpperBound(deltas.data(), g, scaled->max_delta);
+      problem->SetParameterLowerBound(w->deltas.data(), g, scaled->min_delta);
+      problem->SetParameterUpperBound(w->deltas.data(), g, scaled->max_delta);
     }
   }
+}
+
+Status solveWindow(int F, const JointFitOptions& options, ceres::Problem* problem) {
   ceres::Solver::Options so;
   so.linear_solver_type = F > 4 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
   if (!ceres::IsSparseLinearAlgebraLibraryTypeAvailable(so.sparse_linear_algebra_library_type)) {
@@ -454,28 +480,64 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
   so.num_threads = 2;
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  ceres::Solve(so, problem, &summary);
   if (summary.termination_type == ceres::FAILURE) return Error("joint fit: " + summary.message);
-  result.betas.assign(betas.begin(), betas.begin() + S);
-  result.scale_deltas.assign(deltas.begin(), deltas.begin() + G);
+  return Status::Ok();
+}
+
+// The fitted poses and every correspondence's error (metres) against its (scaled) target.
+Status windowResult(const BodyModel& model, const std::vector<JointCorrespondence>& pairs,
+                    const std::vector<std::vector<Eigen::Vector3d>>& targets,
+                    const ScaledTargets* scaled, const WindowParameters& w,
+                    JointFitResult* result) {
+  const int S = model.numShapes(), F = static_cast<int>(targets.size()), G = w.G;
+  result->betas.assign(w.betas.begin(), w.betas.begin() + S);
+  result->scale_deltas.assign(w.deltas.begin(), w.deltas.begin() + G);
   for (int f = 0; f < F; ++f) {
-    BodyPose& p = result.poses[f];
-    p.translation = Eigen::Vector3d(trans[f][0], trans[f][1], trans[f][2]);
-    p.axis_angles = pose[f];
-    p.betas = result.betas;
+    BodyPose& p = result->poses[f];
+    p.translation = Eigen::Vector3d(w.trans[f][0], w.trans[f][1], w.trans[f][2]);
+    p.axis_angles = w.pose[f];
+    p.betas = result->betas;
     MOJO_ASSIGN_OR_RETURN(auto out, model.evaluateSubset(p, {}));
     for (std::size_t c = 0; c < pairs.size(); ++c) {
       Eigen::Vector3d target = targets[f][c];
-      for (int g = 0; g < G; ++g) target += deltas[g] * scaled->parts[f][c][g];
-      result.joint_errors.push_back((correspondencePoint(pairs[c], out.joints) - target).norm());
+      for (int g = 0; g < G; ++g) target += w.deltas[g] * scaled->parts[f][c][g];
+      result->joint_errors.push_back((correspondencePoint(pairs[c], out.joints) - target).norm());
     }
   }
-  std::vector<double> sorted = result.joint_errors;
+  std::vector<double> sorted = result->joint_errors;
   std::sort(sorted.begin(), sorted.end());
   double sum = 0;
   for (double e : sorted) sum += e;
-  result.mean_error = sum / sorted.size();
-  result.p95_error = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+  result->mean_error = sum / sorted.size();
+  result->p95_error = sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+  return Status::Ok();
+}
+
+}  // namespace
+
+Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
+                                         const std::vector<JointCorrespondence>& pairs,
+                                         const std::vector<std::vector<Eigen::Vector3d>>& targets,
+                                         const std::vector<BodyPose>& init,
+                                         const JointFitOptions& options,
+                                         const ScaledTargets* scaled) {
+  MOJO_RETURN_IF_ERROR(options.validate());
+  MOJO_RETURN_IF_ERROR(checkWindowInputs(pairs, targets, init));
+  const int S = model.numShapes(), F = static_cast<int>(targets.size());
+  JointFitResult result;
+  result.betas.assign(S, 0.0);
+  result.poses.resize(F);
+  WindowParameters w;
+  MOJO_RETURN_IF_ERROR(initialPoses(model, pairs, targets, init, &w));
+  ceres::Problem problem;
+  w.betas.assign(std::max(S, 1), 0.0);
+  for (std::size_t k = 0; k < options.betas.size() && static_cast<int>(k) < S; ++k)
+    w.betas[k] = options.betas[k];
+  MOJO_RETURN_IF_ERROR(scaleDeltas(scaled, F, pairs.size(), &w));
+  addWindowResiduals(model, pairs, targets, options, scaled, &w, &problem);
+  MOJO_RETURN_IF_ERROR(solveWindow(F, options, &problem));
+  MOJO_RETURN_IF_ERROR(windowResult(model, pairs, targets, scaled, w, &result));
   return result;
 }
 

@@ -171,6 +171,97 @@ Status measureMarkerErrors(const BodyModel& model, const MarkerLayout& layout,
   return Status::Ok();
 }
 
+// The Ceres path's parameter blocks: translation [3], global orientation [3], body joints 1..21
+// [63], hand joints [3 H] (at least 3).
+struct CeresBlocks {
+  std::vector<double> t, global, body, hand;
+};
+
+CeresBlocks ceresBlocks(const BodyPose& init, const std::vector<int>& hands) {
+  CeresBlocks b;
+  b.t.assign(init.translation.data(), init.translation.data() + 3);
+  b.global.assign(init.axis_angles.begin(), init.axis_angles.begin() + 3);
+  b.body.assign(init.axis_angles.begin() + 3, init.axis_angles.begin() + 66);
+  b.hand.assign(std::max<std::size_t>(3, 3 * hands.size()), 0.0);
+  for (std::size_t h = 0; h < hands.size(); ++h) {
+    for (int k = 0; k < 3; ++k) b.hand[3 * h + k] = init.axis_angles[3 * hands[h] + k];
+  }
+  return b;
+}
+
+// The three stages (root; + body; + hands, skipped without hands or iterations) on one problem;
+// adds to result's iterations and sets converged from the last stage run.
+Status runCeresStages(const MarkerFitOptions& options, bool has_hands, CeresBlocks* b,
+                      ceres::Problem* problem, MarkerFitResult* result) {
+  bool last_converged = true;
+  for (int stage = 0; stage < 3; ++stage) {
+    if (options.stage_iterations[stage] == 0) continue;
+    if (stage == 2 && !has_hands) continue;
+    stage >= 1 ? problem->SetParameterBlockVariable(b->body.data())
+               : problem->SetParameterBlockConstant(b->body.data());
+    stage >= 2 ? problem->SetParameterBlockVariable(b->hand.data())
+               : problem->SetParameterBlockConstant(b->hand.data());
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    so.max_num_iterations = options.stage_iterations[stage];
+    so.function_tolerance = options.function_tolerance;
+    so.gradient_tolerance = 1e-14;
+    so.parameter_tolerance = 1e-10;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, problem, &summary);
+    if (summary.termination_type == ceres::FAILURE) {
+      return Error("fit: the solver failed in stage " + std::to_string(stage + 1) + ": " +
+                   summary.message);
+    }
+    result->iterations += static_cast<int>(summary.iterations.size());
+    last_converged = summary.termination_type == ceres::CONVERGENCE;
+  }
+  result->converged = last_converged;
+  return Status::Ok();
+}
+
+// The Ceres path (automatic differentiation): the marker residuals and the priors of the body
+// and hand blocks.
+Expected<MarkerFitResult> fitMarkersCeres(const BodyModel& model, const MarkerLayout& layout,
+                                          const std::vector<Eigen::Vector3d>& targets,
+                                          const BodyPose& init, const MarkerFitOptions& options,
+                                          const std::vector<int>& hands) {
+  CeresBlocks b = ceresBlocks(init, hands);
+  std::vector<int> ids = layout.vertex_ids;
+  MarkerResidual functor{&model, &ids, &targets, &hands, &init};
+
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  auto* cost =
+      new ceres::DynamicAutoDiffCostFunction<MarkerResidual, 8>(new MarkerResidual(functor));
+  for (int size : {3, 3, 63, static_cast<int>(b.hand.size())}) cost->AddParameterBlock(size);
+  cost->SetNumResiduals(3 * layout.size());
+  problem.AddResidualBlock(cost, nullptr,
+                           {b.t.data(), b.global.data(), b.body.data(), b.hand.data()});
+  const std::vector<JointPriorTerm> terms = priorTerms(model, options, hands);
+  problem.AddResidualBlock(
+      priorBlockCost(std::vector<JointPriorTerm>(terms.begin() + 1, terms.begin() + 22)), nullptr,
+      b.body.data());
+  if (!hands.empty()) {
+    std::vector<JointPriorTerm> hand_terms;
+    for (int h : hands) hand_terms.push_back(terms[h]);
+    problem.AddResidualBlock(priorBlockCost(hand_terms), nullptr, b.hand.data());
+  }
+  MarkerFitResult result;
+  MOJO_RETURN_IF_ERROR(runCeresStages(options, !hands.empty(), &b, &problem, &result));
+  result.pose = init;
+  result.pose.translation = Eigen::Vector3d(b.t[0], b.t[1], b.t[2]);
+  for (int k = 0; k < 3; ++k) result.pose.axis_angles[k] = b.global[k];
+  for (int k = 0; k < 63; ++k) result.pose.axis_angles[3 + k] = b.body[k];
+  for (std::size_t h = 0; h < hands.size(); ++h) {
+    for (int k = 0; k < 3; ++k) result.pose.axis_angles[3 * hands[h] + k] = b.hand[3 * h + k];
+  }
+  return result;
+}
+
 }  // namespace
 
 Status MarkerFitOptions::validate() const {
@@ -217,74 +308,10 @@ Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout&
   if (model.numJoints() < 22) return Error("fit: the body model needs the 22 SMPL body joints");
 
   const std::vector<int> hands = handJoints(model);
-  if (options.analytic_jacobian) {
-    MOJO_ASSIGN_OR_RETURN(MarkerFitResult fast,
-                          fitMarkersAnalytic(model, layout, targets, init, options, hands));
-    MOJO_RETURN_IF_ERROR(measureMarkerErrors(model, layout, targets, &fast));
-    return fast;
-  }
-  std::vector<double> t(init.translation.data(), init.translation.data() + 3);
-  std::vector<double> global(init.axis_angles.begin(), init.axis_angles.begin() + 3);
-  std::vector<double> body(init.axis_angles.begin() + 3, init.axis_angles.begin() + 66);
-  std::vector<double> hand(std::max<std::size_t>(3, 3 * hands.size()), 0.0);
-  for (std::size_t h = 0; h < hands.size(); ++h) {
-    for (int k = 0; k < 3; ++k) hand[3 * h + k] = init.axis_angles[3 * hands[h] + k];
-  }
-  std::vector<int> ids = layout.vertex_ids;
-  MarkerResidual functor{&model, &ids, &targets, &hands, &init};
-
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(problem_options);
-  auto* cost =
-      new ceres::DynamicAutoDiffCostFunction<MarkerResidual, 8>(new MarkerResidual(functor));
-  for (int size : {3, 3, 63, static_cast<int>(hand.size())}) cost->AddParameterBlock(size);
-  cost->SetNumResiduals(3 * layout.size());
-  problem.AddResidualBlock(cost, nullptr, {t.data(), global.data(), body.data(), hand.data()});
-  const std::vector<JointPriorTerm> terms = priorTerms(model, options, hands);
-  problem.AddResidualBlock(
-      priorBlockCost(std::vector<JointPriorTerm>(terms.begin() + 1, terms.begin() + 22)), nullptr,
-      body.data());
-  if (!hands.empty()) {
-    std::vector<JointPriorTerm> hand_terms;
-    for (int h : hands) hand_terms.push_back(terms[h]);
-    problem.AddResidualBlock(priorBlockCost(hand_terms), nullptr, hand.data());
-  }
-
-  MarkerFitResult result;
-  bool last_converged = true;
-  for (int stage = 0; stage < 3; ++stage) {
-    if (options.stage_iterations[stage] == 0) continue;
-    if (stage == 2 && hands.empty()) continue;
-    stage >= 1 ? problem.SetParameterBlockVariable(body.data())
-               : problem.SetParameterBlockConstant(body.data());
-    stage >= 2 ? problem.SetParameterBlockVariable(hand.data())
-               : problem.SetParameterBlockConstant(hand.data());
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = options.stage_iterations[stage];
-    so.function_tolerance = options.function_tolerance;
-    so.gradient_tolerance = 1e-14;
-    so.parameter_tolerance = 1e-10;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    if (summary.termination_type == ceres::FAILURE) {
-      return Error("fit: the solver failed in stage " + std::to_string(stage + 1) + ": " +
-                   summary.message);
-    }
-    result.iterations += static_cast<int>(summary.iterations.size());
-    last_converged = summary.termination_type == ceres::CONVERGENCE;
-  }
-  result.converged = last_converged;
-  result.pose = init;
-  result.pose.translation = Eigen::Vector3d(t[0], t[1], t[2]);
-  for (int k = 0; k < 3; ++k) result.pose.axis_angles[k] = global[k];
-  for (int k = 0; k < 63; ++k) result.pose.axis_angles[3 + k] = body[k];
-  for (std::size_t h = 0; h < hands.size(); ++h) {
-    for (int k = 0; k < 3; ++k) result.pose.axis_angles[3 * hands[h] + k] = hand[3 * h + k];
-  }
+  MOJO_ASSIGN_OR_RETURN(MarkerFitResult result,
+                        options.analytic_jacobian
+                            ? fitMarkersAnalytic(model, layout, targets, init, options, hands)
+                            : fitMarkersCeres(model, layout, targets, init, options, hands));
   MOJO_RETURN_IF_ERROR(measureMarkerErrors(model, layout, targets, &result));
   return result;
 }

@@ -24,77 +24,78 @@ BodyPose alignedRestPoseToMarkers(const BodyModel& model, const MarkerLayout& la
   return pose;
 }
 
-Expected<MarkerShapeFitResult> fitMarkerShape(
-    const BodyModel& model, const MarkerLayout& layout,
-    const std::vector<std::vector<Eigen::Vector3d>>& frames, const MarkerShapeFitOptions& options) {
-  MOJO_RETURN_IF_ERROR(options.validate());
-  MOJO_RETURN_IF_ERROR(layout.validateFor(model));
-  if (frames.empty()) return Error("shape fit: no frames");
-  const int M = layout.size(), S = model.numShapes(), F = static_cast<int>(frames.size());
-  for (const auto& f : frames) {
-    if (static_cast<int>(f.size()) != M)
-      return Error("shape fit: every frame needs the layout's " + std::to_string(M) + " markers");
-    for (const auto& p : f) {
-      if (!p.allFinite()) return Error("shape fit: a marker position is not finite");
-    }
-  }
-  MarkerShapeFitResult r;
-  r.betas.assign(S, 0.0);
-  r.poses.resize(F);
-  // 1. Poses with the mean shape, each frame warm-started from the previous one.
-  for (int f = 0; f < F; ++f) {
-    BodyPose init =
-        f > 0 ? r.poses[f - 1] : alignedRestPoseToMarkers(model, layout, frames[0], r.betas);
-    init.betas = r.betas;
-    MOJO_ASSIGN_OR_RETURN(auto fit, fitMarkers(model, layout, frames[f], init, options.pose));
-    r.poses[f] = fit.pose;
-  }
-  // 2. Shape and poses together: Levenberg-Marquardt over [beta, (translation, global orientation,
-  // body joints) per frame], the per-frame blocks eliminated (Schur complement), Jacobians by
-  // forward differences of the marker evaluation (exact in beta: the markers are affine in it).
-  const int Q = 3 + 3 * 22;  // per-frame parameters (hands stay as fitted)
-  auto residuals = [&](const BodyPose& p, int f, Eigen::VectorXd* out) -> Status {
-    MOJO_ASSIGN_OR_RETURN(auto e, model.evaluateSubset(p, layout.vertex_ids));
-    out->resize(3 * M);
-    for (int m = 0; m < M; ++m) out->segment<3>(3 * m) = e.vertices[m] - frames[f][m];
+namespace {
+
+constexpr int kFrameParams = 3 + 3 * 22;  // per-frame parameters (hands stay as fitted)
+
+// A parameter q of the per-frame block: translation (q < 3), then axis-angles.
+void setParam(BodyPose* p, int q, double delta) {
+  if (q < 3)
+    p->translation[q] += delta;
+  else
+    p->axis_angles[q - 3] += delta;
+}
+
+// The joint problem over the shape and every frame's pose: marker residuals (metres), the pose
+// prior on the body joints (wp) and the shape prior (ws, scaled by the frame count).
+class ShapeAndPoses {
+ public:
+  ShapeAndPoses(const BodyModel& model, const MarkerLayout& layout,
+                const std::vector<std::vector<Eigen::Vector3d>>& frames,
+                const MarkerShapeFitOptions& options)
+      : model_(model),
+        layout_(layout),
+        frames_(frames),
+        M_(layout.size()),
+        F_(static_cast<int>(frames.size())),
+        wp_(options.pose.pose_prior_weight),
+        ws_(options.shape_prior_weight * F_) {}
+
+  // Frame f's marker residuals [3 M] under p.
+  Status residuals(const BodyPose& p, int f, Eigen::VectorXd* out) const {
+    MOJO_ASSIGN_OR_RETURN(auto e, model_.evaluateSubset(p, layout_.vertex_ids));
+    out->resize(3 * M_);
+    for (int m = 0; m < M_; ++m) out->segment<3>(3 * m) = e.vertices[m] - frames_[f][m];
     return Status::Ok();
-  };
-  auto setParam = [&](BodyPose* p, int q, double delta) {
-    if (q < 3)
-      p->translation[q] += delta;
-    else
-      p->axis_angles[q - 3] += delta;
-  };
-  const double wp = options.pose.pose_prior_weight, ws = options.shape_prior_weight * F;
-  auto totalCost = [&](const std::vector<BodyPose>& poses, const std::vector<double>& betas,
-                       double* cost) -> Status {
+  }
+
+  Status totalCost(const std::vector<BodyPose>& poses, const std::vector<double>& betas,
+                   double* cost) const {
     double c = 0;
     Eigen::VectorXd res;
-    for (int f = 0; f < F; ++f) {
+    for (int f = 0; f < F_; ++f) {
       BodyPose p = poses[f];
       p.betas = betas;
       MOJO_RETURN_IF_ERROR(residuals(p, f, &res));
       c += res.squaredNorm();
-      for (int k = 6; k < Q; ++k) c += wp * p.axis_angles[k - 3] * p.axis_angles[k - 3];
+      for (int k = 6; k < kFrameParams; ++k) c += wp_ * p.axis_angles[k - 3] * p.axis_angles[k - 3];
     }
-    for (double b : betas) c += ws * b * b;
+    for (double b : betas) c += ws_ * b * b;
     *cost = c;
     return Status::Ok();
+  }
+
+  // The Gauss-Newton normal equations, per-frame blocks apart: Jacobians by forward differences
+  // of the marker evaluation (exact in beta: the markers are affine in it).
+  struct Normal {
+    Eigen::MatrixXd hbb;                    // [S, S]
+    Eigen::VectorXd gb;                     // [S]
+    std::vector<Eigen::MatrixXd> htt, htb;  // per frame [Q, Q], [Q, S]
+    std::vector<Eigen::VectorXd> gt;        // per frame [Q]
   };
-  double cost = 0, lambda = 1e-3;
-  MOJO_RETURN_IF_ERROR(totalCost(r.poses, r.betas, &cost));
-  const int iterations = 6 * options.rounds;
-  for (int it = 0; it < iterations && S > 0; ++it) {
-    Eigen::MatrixXd hbb = Eigen::MatrixXd::Identity(S, S) * ws;
-    Eigen::VectorXd gb = ws * Eigen::Map<const Eigen::VectorXd>(r.betas.data(), S);
-    std::vector<Eigen::MatrixXd> htt(F), htb(F);
-    std::vector<Eigen::VectorXd> gt(F);
-    for (int f = 0; f < F; ++f) {
+
+  Expected<Normal> linearise(const MarkerShapeFitResult& r) const {
+    const int S = static_cast<int>(r.betas.size()), Q = kFrameParams;
+    Normal n;
+    n.hbb = Eigen::MatrixXd::Identity(S, S) * ws_;
+    n.gb = ws_ * Eigen::Map<const Eigen::VectorXd>(r.betas.data(), S);
+    n.htt.resize(F_), n.htb.resize(F_), n.gt.resize(F_);
+    for (int f = 0; f < F_; ++f) {
       BodyPose p = r.poses[f];
       p.betas = r.betas;
       Eigen::VectorXd r0, r1;
       MOJO_RETURN_IF_ERROR(residuals(p, f, &r0));
-      Eigen::MatrixXd jt(3 * M, Q), jb(3 * M, S);
+      Eigen::MatrixXd jt(3 * M_, Q), jb(3 * M_, S);
       const double h = 1e-6;
       for (int q = 0; q < Q; ++q) {
         BodyPose d = p;
@@ -108,39 +109,83 @@ Expected<MarkerShapeFitResult> fitMarkerShape(
         MOJO_RETURN_IF_ERROR(residuals(d, f, &r1));
         jb.col(s2) = r1 - r0;
       }
-      htt[f] = jt.transpose() * jt;
-      gt[f] = jt.transpose() * r0;
-      for (int k = 6; k < Q; ++k) htt[f](k, k) += wp, gt[f][k] += wp * p.axis_angles[k - 3];
-      htb[f] = jt.transpose() * jb;
-      hbb += jb.transpose() * jb;
-      gb += jb.transpose() * r0;
+      n.htt[f] = jt.transpose() * jt;
+      n.gt[f] = jt.transpose() * r0;
+      for (int k = 6; k < Q; ++k) n.htt[f](k, k) += wp_, n.gt[f][k] += wp_ * p.axis_angles[k - 3];
+      n.htb[f] = jt.transpose() * jb;
+      n.hbb += jb.transpose() * jb;
+      n.gb += jb.transpose() * r0;
     }
+    return n;
+  }
+
+  // The damped step with the per-frame blocks eliminated (Schur complement), applied to r's
+  // poses and betas.
+  void dampedStep(const Normal& n, double lambda, const MarkerShapeFitResult& r,
+                  std::vector<BodyPose>* poses, std::vector<double>* betas) const {
+    const int S = static_cast<int>(r.betas.size());
+    Eigen::MatrixXd red = n.hbb;
+    Eigen::VectorXd rhs = n.gb;
+    std::vector<Eigen::LDLT<Eigen::MatrixXd>> inv(F_);
+    for (int f = 0; f < F_; ++f) {
+      Eigen::MatrixXd damped = n.htt[f];
+      damped.diagonal().array() += lambda * (1.0 + n.htt[f].diagonal().array());
+      inv[f].compute(damped);
+      red -= n.htb[f].transpose() * inv[f].solve(n.htb[f]);
+      rhs -= n.htb[f].transpose() * inv[f].solve(n.gt[f]);
+    }
+    red.diagonal().array() += lambda * (1.0 + n.hbb.diagonal().array());
+    const Eigen::VectorXd db = -red.ldlt().solve(rhs);
+    *poses = r.poses;
+    *betas = r.betas;
+    for (int s2 = 0; s2 < S; ++s2) (*betas)[s2] += db[s2];
+    for (int f = 0; f < F_; ++f) {
+      const Eigen::VectorXd dt = -inv[f].solve(n.gt[f] + n.htb[f] * db);
+      for (int q = 0; q < kFrameParams; ++q) setParam(&(*poses)[f], q, dt[q]);
+    }
+  }
+
+ private:
+  const BodyModel& model_;
+  const MarkerLayout& layout_;
+  const std::vector<std::vector<Eigen::Vector3d>>& frames_;
+  const int M_, F_;
+  const double wp_, ws_;
+};
+
+Status checkFrames(const BodyModel& model, const MarkerLayout& layout,
+                   const std::vector<std::vector<Eigen::Vector3d>>& frames) {
+  MOJO_RETURN_IF_ERROR(layout.validateFor(model));
+  if (frames.empty()) return Error("shape fit: no frames");
+  const int M = layout.size();
+  for (const auto& f : frames) {
+    if (static_cast<int>(f.size()) != M)
+      return Error("shape fit: every frame needs the layout's " + std::to_string(M) + " markers");
+    for (const auto& p : f) {
+      if (!p.allFinite()) return Error("shape fit: a marker position is not finite");
+    }
+  }
+  return Status::Ok();
+}
+
+// 2. Shape and poses together: Levenberg-Marquardt over [beta, (translation, global
+// orientation, body joints) per frame]; up to 8 damping increases per iteration.
+Status refineShapeAndPoses(const ShapeAndPoses& problem, int iterations, MarkerShapeFitResult* r) {
+  const int S = static_cast<int>(r->betas.size());
+  double cost = 0, lambda = 1e-3;
+  MOJO_RETURN_IF_ERROR(problem.totalCost(r->poses, r->betas, &cost));
+  for (int it = 0; it < iterations && S > 0; ++it) {
+    MOJO_ASSIGN_OR_RETURN(const ShapeAndPoses::Normal n, problem.linearise(*r));
     bool improved = false;
     for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
-      Eigen::MatrixXd red = hbb;
-      Eigen::VectorXd rhs = gb;
-      std::vector<Eigen::LDLT<Eigen::MatrixXd>> inv(F);
-      for (int f = 0; f < F; ++f) {
-        Eigen::MatrixXd damped = htt[f];
-        damped.diagonal().array() += lambda * (1.0 + htt[f].diagonal().array());
-        inv[f].compute(damped);
-        red -= htb[f].transpose() * inv[f].solve(htb[f]);
-        rhs -= htb[f].transpose() * inv[f].solve(gt[f]);
-      }
-      red.diagonal().array() += lambda * (1.0 + hbb.diagonal().array());
-      const Eigen::VectorXd db = -red.ldlt().solve(rhs);
-      std::vector<BodyPose> poses = r.poses;
-      std::vector<double> betas = r.betas;
-      for (int s2 = 0; s2 < S; ++s2) betas[s2] += db[s2];
-      for (int f = 0; f < F; ++f) {
-        const Eigen::VectorXd dt = -inv[f].solve(gt[f] + htb[f] * db);
-        for (int q = 0; q < Q; ++q) setParam(&poses[f], q, dt[q]);
-      }
+      std::vector<BodyPose> poses;
+      std::vector<double> betas;
+      problem.dampedStep(n, lambda, *r, &poses, &betas);
       double trial = 0;
-      MOJO_RETURN_IF_ERROR(totalCost(poses, betas, &trial));
+      MOJO_RETURN_IF_ERROR(problem.totalCost(poses, betas, &trial));
       if (std::isfinite(trial) && trial < cost) {
         const double gain = (cost - trial) / std::max(cost, 1e-30);
-        r.poses = poses, r.betas = betas, cost = trial;
+        r->poses = poses, r->betas = betas, cost = trial;
         lambda = std::max(lambda / 5, 1e-9);
         improved = true;
         if (gain < 1e-9) it = iterations;
@@ -150,8 +195,32 @@ Expected<MarkerShapeFitResult> fitMarkerShape(
     }
     if (!improved) break;
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Expected<MarkerShapeFitResult> fitMarkerShape(
+    const BodyModel& model, const MarkerLayout& layout,
+    const std::vector<std::vector<Eigen::Vector3d>>& frames, const MarkerShapeFitOptions& options) {
+  MOJO_RETURN_IF_ERROR(options.validate());
+  MOJO_RETURN_IF_ERROR(checkFrames(model, layout, frames));
+  const int M = layout.size(), S = model.numShapes(), F = static_cast<int>(frames.size());
+  MarkerShapeFitResult r;
+  r.betas.assign(S, 0.0);
+  r.poses.resize(F);
+  // 1. Poses with the mean shape, each frame warm-started from the previous one.
+  for (int f = 0; f < F; ++f) {
+    BodyPose init =
+        f > 0 ? r.poses[f - 1] : alignedRestPoseToMarkers(model, layout, frames[0], r.betas);
+    init.betas = r.betas;
+    MOJO_ASSIGN_OR_RETURN(auto fit, fitMarkers(model, layout, frames[f], init, options.pose));
+    r.poses[f] = fit.pose;
+  }
+  const ShapeAndPoses problem(model, layout, frames, options);
+  MOJO_RETURN_IF_ERROR(refineShapeAndPoses(problem, 6 * options.rounds, &r));
   for (auto& p : r.poses) p.betas = r.betas;
-  // Final poses with the final shape (hands included).
+  // 3. Final poses with the final shape (hands included).
   double sum = 0;
   for (int f = 0; f < F; ++f) {
     MOJO_ASSIGN_OR_RETURN(auto fit, fitMarkers(model, layout, frames[f], r.poses[f], options.pose));

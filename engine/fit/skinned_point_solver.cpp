@@ -209,14 +209,9 @@ double decoupledPriorMinimum(const JointPriorTerm& t, Eigen::Vector3d* theta) {
   return c;
 }
 
-}  // namespace
-
-Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& problem,
-                                                const Eigen::Vector3d& translation,
-                                                const std::vector<double>& axis_angles) {
+Status checkProblem(const SkinnedPointProblem& problem, const std::vector<double>& axis_angles) {
   if (!problem.model) return Error("skinned point fit: no body model");
-  const BodyModel& model = *problem.model;
-  const int J = model.numJoints();
+  const int J = problem.model->numJoints();
   if (static_cast<int>(problem.rest_joints.size()) != J ||
       static_cast<int>(problem.stage_of.size()) != J ||
       static_cast<int>(problem.priors.size()) != J || static_cast<int>(axis_angles.size()) != 3 * J)
@@ -238,56 +233,74 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
       return Error("skinned point fit: a point's correctives must be [3, 9 (J - 1)] = " +
                    std::to_string(27 * (J - 1)) + " values");
   }
-  std::vector<PointCost> costs;
-  costs.reserve(problem.points.size());
-  const auto& parents = model.arrays().parents;
-  for (const auto& p : problem.points) costs.emplace_back(parents, problem.rest_joints, p);
-  Kinematics kin;
+  return Status::Ok();
+}
 
-  const int N = 3 + 3 * J;
-  Eigen::VectorXd x(N);
-  x.head<3>() = translation;
-  for (int k = 0; k < 3 * J; ++k) x[3 + k] = axis_angles[k];
-  double jac[1 + kMaxChain][9];
-  bool correctives = false;
-  for (const PointCost& pc : costs) correctives = correctives || pc.hasCorrectives();
+// The objective: sum over points of |residual|^2 plus every joint's prior (joint 0's ignored),
+// with, on request, the normal equations J^T J (lower triangle) and J^T r over the active
+// columns (index: full parameter -> active column, -1 inactive).
+class Objective {
+ public:
+  explicit Objective(const SkinnedPointProblem& problem)
+      : problem_(problem), parents_(problem.model->arrays().parents) {
+    costs_.reserve(problem.points.size());
+    for (const auto& p : problem.points) costs_.emplace_back(parents_, problem.rest_joints, p);
+    for (const PointCost& pc : costs_) correctives_ = correctives_ || pc.hasCorrectives();
+  }
 
-  auto cost = [&](const Eigen::VectorXd& v, Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr,
-                  const std::vector<int>* index) {
+  const std::vector<PointCost>& costs() const { return costs_; }
+
+  // v: [3 + 3 J] translation then axis-angles. jtj, jtr: null for the cost alone.
+  double operator()(const Eigen::VectorXd& v, Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr,
+                    const std::vector<int>* index) {
     double c = 0;
-    kin.compute(parents, problem.rest_joints, v.data(), jtj != nullptr, correctives);
-    for (const PointCost& pc : costs) {
-      const auto& chain = pc.chain();
+    kin_.compute(parents_, problem_.rest_joints, v.data(), jtj != nullptr, correctives_);
+    for (const PointCost& pc : costs_) {
       double r[3];
-      pc.evaluate(kin, v.data(), r, jtj ? jac : nullptr, index);
+      pc.evaluate(kin_, v.data(), r, jtj ? jac_ : nullptr, index);
       c += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-      if (!jtj) continue;
-      // Active columns of this point: translation (always active) and its chain joints.
-      int cols[1 + kMaxChain], count = 0;
-      const double* jb[1 + kMaxChain];
-      cols[count] = 0, jb[count++] = jac[0];
-      for (std::size_t q = 0; q < chain.size(); ++q) {
-        const int idx = (*index)[3 + 3 * chain[q]];
-        if (idx >= 0) cols[count] = idx, jb[count++] = jac[1 + q];
-      }
-      // Only the lower triangle of J^T J is accumulated (the Cholesky reads no other); the
-      // columns ascend along the chain (parents first), so block (b, a) with b > a is below.
-      const Eigen::Vector3d rv(r[0], r[1], r[2]);
-      for (int a = 0; a < count; ++a) {
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> ja(jb[a]);
-        jtr->segment<3>(cols[a]) += ja.transpose() * rv;
-        for (int b = a; b < count; ++b) {
-          Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> jbm(jb[b]);
-          jtj->block<3, 3>(cols[b], cols[a]).noalias() += jbm.transpose() * ja;
-        }
+      if (jtj) accumulatePoint(pc.chain(), r, *index, jtj, jtr);
+    }
+    addPriors(v, jtj, jtr, index, &c);
+    return c;
+  }
+
+ private:
+  // One point's blocks of the normal equations, from jac_.
+  void accumulatePoint(const std::vector<int>& chain, const double* r,
+                       const std::vector<int>& index, Eigen::MatrixXd* jtj,
+                       Eigen::VectorXd* jtr) const {
+    // Active columns of this point: translation (always active) and its chain joints.
+    int cols[1 + kMaxChain], count = 0;
+    const double* jb[1 + kMaxChain];
+    cols[count] = 0, jb[count++] = jac_[0];
+    for (std::size_t q = 0; q < chain.size(); ++q) {
+      const int idx = index[3 + 3 * chain[q]];
+      if (idx >= 0) cols[count] = idx, jb[count++] = jac_[1 + q];
+    }
+    // Only the lower triangle of J^T J is accumulated (the Cholesky reads no other); the
+    // columns ascend along the chain (parents first), so block (b, a) with b > a is below.
+    const Eigen::Vector3d rv(r[0], r[1], r[2]);
+    for (int a = 0; a < count; ++a) {
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> ja(jb[a]);
+      jtr->segment<3>(cols[a]) += ja.transpose() * rv;
+      for (int b = a; b < count; ++b) {
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> jbm(jb[b]);
+        jtj->block<3, 3>(cols[b], cols[a]).noalias() += jbm.transpose() * ja;
       }
     }
+  }
+
+  // The joints' priors (Gaussian and limits) added to *c and, with jtj, to the normal equations.
+  void addPriors(const Eigen::VectorXd& v, Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr,
+                 const std::vector<int>* index, double* c) const {
+    const int J = problem_.model->numJoints();
     for (int j = 1; j < J; ++j) {
-      const JointPriorTerm& t = problem.priors[j];
+      const JointPriorTerm& t = problem_.priors[j];
       const Eigen::Vector3d th = v.segment<3>(3 + 3 * j);
       const Eigen::Vector3d e = th - t.mean;
       const Eigen::Vector3d ae = t.precision * e;
-      c += e.dot(ae);
+      *c += e.dot(ae);
       Eigen::Vector3d g = ae;
       Eigen::Vector3d h = Eigen::Vector3d::Zero();
       if (t.limit_weight > 0) {
@@ -296,7 +309,7 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
                               : th[k] < t.lower[k] ? th[k] - t.lower[k]
                                                    : 0.0;
           if (over != 0) {
-            c += t.limit_weight * over * over;
+            *c += t.limit_weight * over * over;
             g[k] += t.limit_weight * over;
             h[k] = t.limit_weight;
           }
@@ -309,94 +322,158 @@ Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& probl
         jtj->block<3, 3>(idx, idx).diagonal() += h;
       }
     }
-    return c;
-  };
+  }
 
-  // Joints no point depends on (e.g. fingers without markers) are decoupled: only their prior
-  // sees them, so each is solved on its own (decoupledPriorMinimum) instead of widening every
-  // normal matrix of the LM by three columns.
-  std::vector<bool> touched(J, false);
-  for (const PointCost& pc : costs) {
-    for (int j : pc.chain()) touched[j] = true;
+  const SkinnedPointProblem& problem_;
+  const std::vector<int>& parents_;
+  std::vector<PointCost> costs_;
+  bool correctives_ = false;
+  Kinematics kin_;
+  double jac_[1 + kMaxChain][9];
+};
+
+// The active parameters of one stage: the translation and every joint fitted by this stage or an
+// earlier one that some point depends on.
+struct StageColumns {
+  std::vector<int> index;  // [3 + 3 J] full parameter -> active column, -1 inactive
+  int n = 0;               // active columns
+  int new_joints = 0;      // joints whose first stage this is
+};
+
+StageColumns stageColumns(const SkinnedPointProblem& problem, const std::vector<bool>& touched,
+                          int stage) {
+  const int J = static_cast<int>(touched.size());
+  StageColumns s;
+  s.index.assign(3 + 3 * J, -1);
+  for (int k = 0; k < 3; ++k) s.index[k] = s.n++;
+  for (int j = 0; j < J; ++j) {
+    if (problem.stage_of[j] <= stage && touched[j]) {
+      for (int k = 0; k < 3; ++k) s.index[3 + 3 * j + k] = s.n++;
+      if (problem.stage_of[j] == stage) ++s.new_joints;
+    }
   }
-  SkinnedPointResult result;
-  bool converged = true;
+  return s;
+}
+
+// The Levenberg-Marquardt step: (J^T J + lambda diag) step = -J^T r, with damped as workspace.
+inline void dampedStep(const Eigen::MatrixXd& jtj, const Eigen::VectorXd& jtr, double lambda,
+                       Eigen::MatrixXd* damped, Eigen::VectorXd* step) {
+  const int n = static_cast<int>(jtj.rows());
+  *damped = jtj;
+  for (int d = 0; d < n; ++d) (*damped)(d, d) += lambda * std::max(jtj(d, d), 1e-9);
+  // The damped normal matrix is symmetric positive definite (J^T J + priors + lambda diag):
+  // Cholesky (a pivoting LDL^T only if rounding made it indefinite).
+  // Eigen's unblocked factorisation: at n <= ~100 the blocked one spends most of its time
+  // packing blocks for matrix products.
+  if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(*damped) == -1) {
+    *step = -jtr;
+    damped->triangularView<Eigen::Lower>().solveInPlace(*step);
+    damped->triangularView<Eigen::Lower>().transpose().solveInPlace(*step);
+  } else {
+    *damped = jtj;  // not positive definite to rounding: a pivoting LDL^T
+    for (int d = 0; d < n; ++d) (*damped)(d, d) += lambda * std::max(jtj(d, d), 1e-9);
+    *step = damped->ldlt().solve(-jtr);
+  }
+}
+
+// Where the solve stands: the parameters [3 + 3 J], their objective, iterations so far.
+struct SolveState {
+  Eigen::VectorXd x;
   double current = 0;
-  for (int stage = 0; stage < 3; ++stage) {
-    const int max_iterations = problem.stage_iterations[stage];
-    std::vector<int> index(N, -1);  // full parameter -> active parameter
-    int n = 0;
-    for (int k = 0; k < 3; ++k) index[k] = n++;
-    int joints_in_stage = 0;
-    for (int j = 0; j < J; ++j) {
-      if (problem.stage_of[j] <= stage && touched[j]) {
-        for (int k = 0; k < 3; ++k) index[3 + 3 * j + k] = n++;
-        if (problem.stage_of[j] == stage) ++joints_in_stage;
-      }
+  int iterations = 0;
+  bool converged = true;
+};
+
+// One stage's Levenberg-Marquardt iterations over its active columns: a step is accepted when
+// it lowers the cost (lambda / 3), else lambda * 4; converged on a small relative decrease or
+// step, or when lambda exceeds 1e8.
+void runStage(const SkinnedPointProblem& problem, const StageColumns& cols, int max_iterations,
+              Objective* cost, SolveState* s) {
+  const int n = cols.n, N = static_cast<int>(cols.index.size());
+  Eigen::MatrixXd jtj(n, n), damped(n, n);
+  Eigen::VectorXd jtr(n), step(n), candidate(N);
+  double lambda = 1e-4;
+  jtj.setZero();
+  jtr.setZero();
+  s->current = (*cost)(s->x, &jtj, &jtr, &cols.index);
+  s->converged = false;
+  for (int it = 0; it < max_iterations; ++it) {
+    ++s->iterations;
+    dampedStep(jtj, jtr, lambda, &damped, &step);
+    candidate = s->x;
+    for (int k = 0; k < N; ++k) {
+      if (cols.index[k] >= 0) candidate[k] += step[cols.index[k]];
     }
-    if (max_iterations == 0 || (stage > 0 && joints_in_stage == 0)) continue;
-    Eigen::MatrixXd jtj(n, n), damped(n, n);
-    Eigen::VectorXd jtr(n), step(n), candidate(N);
-    double lambda = 1e-4;
-    jtj.setZero();
-    jtr.setZero();
-    current = cost(x, &jtj, &jtr, &index);
-    converged = false;
-    for (int it = 0; it < max_iterations; ++it) {
-      ++result.iterations;
-      damped = jtj;
-      for (int d = 0; d < n; ++d) damped(d, d) += lambda * std::max(jtj(d, d), 1e-9);
-      // The damped normal matrix is symmetric positive definite (J^T J + priors + lambda diag):
-      // Cholesky (a pivoting LDL^T only if rounding made it indefinite).
-      // Eigen's unblocked factorisation: at n <= ~100 the blocked one spends most of its time
-      // packing blocks for matrix products.
-      if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(damped) == -1) {
-        step = -jtr;
-        damped.triangularView<Eigen::Lower>().solveInPlace(step);
-        damped.triangularView<Eigen::Lower>().transpose().solveInPlace(step);
-      } else {
-        damped = jtj;  // not positive definite to rounding: a pivoting LDL^T
-        for (int d = 0; d < n; ++d) damped(d, d) += lambda * std::max(jtj(d, d), 1e-9);
-        step = damped.ldlt().solve(-jtr);
+    const double trial = (*cost)(candidate, nullptr, nullptr, &cols.index);
+    if (trial < s->current) {
+      const double decrease = (s->current - trial) / std::max(s->current, 1e-30);
+      s->x = candidate;
+      s->current = trial;
+      lambda = std::max(lambda / 3, 1e-9);
+      if (decrease < problem.function_tolerance || step.norm() < 1e-10) {
+        s->converged = true;
+        break;
       }
-      candidate = x;
-      for (int k = 0; k < N; ++k) {
-        if (index[k] >= 0) candidate[k] += step[index[k]];
-      }
-      const double trial = cost(candidate, nullptr, nullptr, &index);
-      if (trial < current) {
-        const double decrease = (current - trial) / std::max(current, 1e-30);
-        x = candidate;
-        current = trial;
-        lambda = std::max(lambda / 3, 1e-9);
-        if (decrease < problem.function_tolerance || step.norm() < 1e-10) {
-          converged = true;
-          break;
-        }
-        jtj.setZero();
-        jtr.setZero();
-        current = cost(x, &jtj, &jtr, &index);
-      } else {
-        lambda *= 4;
-        if (lambda > 1e8) {
-          converged = true;  // no further decrease possible: a minimum to working precision
-          break;
-        }
+      jtj.setZero();
+      jtr.setZero();
+      s->current = (*cost)(s->x, &jtj, &jtr, &cols.index);
+    } else {
+      lambda *= 4;
+      if (lambda > 1e8) {
+        s->converged = true;  // no further decrease possible: a minimum to working precision
+        break;
       }
     }
   }
+}
+
+// Joints no point depends on (e.g. fingers without markers) are decoupled: only their prior
+// sees them, so each is solved on its own (decoupledPriorMinimum) instead of widening every
+// normal matrix of the LM by three columns.
+void solveDecoupledJoints(const SkinnedPointProblem& problem, const std::vector<bool>& touched,
+                          SolveState* s) {
+  const int J = static_cast<int>(touched.size());
   for (int j = 1; j < J; ++j) {
     const int stage = problem.stage_of[j];
     if (touched[j] || stage > 2 || problem.stage_iterations[stage] == 0) continue;
-    Eigen::Vector3d th = x.segment<3>(3 + 3 * j);
-    current += decoupledPriorMinimum(problem.priors[j], &th);
-    x.segment<3>(3 + 3 * j) = th;
+    Eigen::Vector3d th = s->x.segment<3>(3 + 3 * j);
+    s->current += decoupledPriorMinimum(problem.priors[j], &th);
+    s->x.segment<3>(3 + 3 * j) = th;
   }
-  if (!x.allFinite()) return Error("skinned point fit: the solution is not finite");
-  result.converged = converged;
-  result.cost = current;
-  result.translation = x.head<3>();
-  result.axis_angles.assign(x.data() + 3, x.data() + N);
+}
+
+}  // namespace
+
+Expected<SkinnedPointResult> solveSkinnedPoints(const SkinnedPointProblem& problem,
+                                                const Eigen::Vector3d& translation,
+                                                const std::vector<double>& axis_angles) {
+  MOJO_RETURN_IF_ERROR(checkProblem(problem, axis_angles));
+  const int J = problem.model->numJoints();
+  const int N = 3 + 3 * J;
+  Objective cost(problem);
+  SolveState s;
+  s.x.resize(N);
+  s.x.head<3>() = translation;
+  for (int k = 0; k < 3 * J; ++k) s.x[3 + k] = axis_angles[k];
+
+  std::vector<bool> touched(J, false);  // joints some point depends on
+  for (const PointCost& pc : cost.costs()) {
+    for (int j : pc.chain()) touched[j] = true;
+  }
+  for (int stage = 0; stage < 3; ++stage) {
+    const int max_iterations = problem.stage_iterations[stage];
+    const StageColumns cols = stageColumns(problem, touched, stage);
+    if (max_iterations == 0 || (stage > 0 && cols.new_joints == 0)) continue;
+    runStage(problem, cols, max_iterations, &cost, &s);
+  }
+  solveDecoupledJoints(problem, touched, &s);
+  if (!s.x.allFinite()) return Error("skinned point fit: the solution is not finite");
+  SkinnedPointResult result;
+  result.iterations = s.iterations;
+  result.converged = s.converged;
+  result.cost = s.current;
+  result.translation = s.x.head<3>();
+  result.axis_angles.assign(s.x.data() + 3, s.x.data() + N);
   return result;
 }
 
