@@ -28,6 +28,136 @@ std::vector<std::string> fingerNames(const std::string& side) {
   return out;
 }
 
+Error modelError(const BodyModelArrays& a, const std::string& what) {
+  return Error(a.name + ": " + what);
+}
+
+// Array `key` holds `want` values (shape: its shape in words).
+Status needSize(const BodyModelArrays& a, const char* key, std::size_t have, std::size_t want,
+                const std::string& shape) {
+  if (have != want) {
+    return modelError(a, std::string("'") + key + "' must have shape " + shape + " (" +
+                             std::to_string(want) + " values), found " + std::to_string(have) +
+                             " values");
+  }
+  return Status::Ok();
+}
+
+// Every array's size against the counts V, J, S.
+Status checkArraySizes(const BodyModelArrays& a) {
+  const long V = a.num_vertices, J = a.num_joints, S = a.num_shapes;
+  auto need = [&](const char* key, std::size_t have, std::size_t want, const std::string& shape) {
+    return needSize(a, key, have, want, shape);
+  };
+  MOJO_RETURN_IF_ERROR(need("v_template", a.v_template.size(), 3 * V, shapeText({V, 3})));
+  if (a.faces.size() % 3 != 0 || a.faces.empty())
+    return modelError(a, "'f' must have shape (F, 3) with F > 0");
+  MOJO_RETURN_IF_ERROR(need("shapedirs", a.shapedirs.size(), 3 * V * S, shapeText({V, 3, S})));
+  if (!a.posedirs.empty()) {
+    MOJO_RETURN_IF_ERROR(
+        need("posedirs", a.posedirs.size(), 3 * V * 9 * (J - 1), shapeText({V, 3, 9 * (J - 1)})));
+  }
+  MOJO_RETURN_IF_ERROR(need("J_regressor", a.j_regressor.size(), J * V, shapeText({J, V})));
+  MOJO_RETURN_IF_ERROR(need("weights", a.weights.size(), V * J, shapeText({V, J})));
+  MOJO_RETURN_IF_ERROR(need("kintree_table", a.parents.size(), J, shapeText({2, J})));
+  return Status::Ok();
+}
+
+// Face indices, the kinematic tree (one root, joint 0, parents before children), finite values
+// and skinning weights (non-negative, each row summing to 1).
+Status checkMeshAndSkin(const BodyModelArrays& a) {
+  const long V = a.num_vertices, J = a.num_joints;
+  for (std::int32_t f : a.faces) {
+    if (f < 0 || f >= V)
+      return modelError(a, "'f' holds vertex index " + std::to_string(f) + ", outside [0, " +
+                               std::to_string(V) + ")");
+  }
+  if (a.parents[0] != -1) return modelError(a, "kintree_table: joint 0 must be the root");
+  for (long j = 1; j < J; ++j) {
+    if (a.parents[j] < 0 || a.parents[j] >= j) {
+      return modelError(a, "kintree_table: joint " + std::to_string(j) + " has parent " +
+                               std::to_string(a.parents[j]) + " (expected a joint before it)");
+    }
+  }
+  for (const auto* arr : {&a.v_template, &a.shapedirs, &a.posedirs, &a.j_regressor, &a.weights}) {
+    for (double x : *arr) {
+      if (!std::isfinite(x)) return modelError(a, "an array holds a non-finite value");
+    }
+  }
+  for (long v = 0; v < V; ++v) {
+    double sum = 0;
+    for (long j = 0; j < J; ++j) {
+      double w = a.weights[v * J + j];
+      if (w < -1e-6)
+        return modelError(a, "'weights' row " + std::to_string(v) + " has a negative weight");
+      sum += w;
+    }
+    if (std::abs(sum - 1.0) > 1e-3) {
+      return modelError(a, "'weights' row " + std::to_string(v) + " sums to " +
+                               std::to_string(sum) + ", expected 1");
+    }
+  }
+  return Status::Ok();
+}
+
+// Texture coordinates (optional) and the hand PCA's shapes.
+Status checkUvsAndHands(const BodyModelArrays& a) {
+  if (!a.uv_faces.empty() || !a.uvs.empty()) {
+    if (a.uvs.size() % 2 != 0 || a.uvs.empty())
+      return modelError(a, "'vt' must have shape (T, 2) with T > 0");
+    MOJO_RETURN_IF_ERROR(needSize(a, "ft", a.uv_faces.size(), a.faces.size(), "(F, 3) like 'f'"));
+    const long T = static_cast<long>(a.uvs.size() / 2);
+    for (std::int32_t t : a.uv_faces) {
+      if (t < 0 || t >= T)
+        return modelError(a, "'ft' holds uv index " + std::to_string(t) + ", outside [0, " +
+                                 std::to_string(T) + ")");
+    }
+    for (double x : a.uvs) {
+      if (!std::isfinite(x)) return modelError(a, "'vt' holds a non-finite value");
+    }
+  }
+  for (const auto* comp : {&a.hands_components_left, &a.hands_components_right}) {
+    if (!comp->empty() && comp->size() % 45 != 0)
+      return modelError(a, "hands_components must have shape (K, 45)");
+  }
+  for (const auto* mean : {&a.hands_mean_left, &a.hands_mean_right}) {
+    if (!mean->empty() && mean->size() != 45)
+      return modelError(a, "hands_mean must have 45 values");
+  }
+  return Status::Ok();
+}
+
+// Without names: SMPL's, SMPL-H's or SMPL-X's by the joint count, else joint0, joint1, ...
+std::vector<std::string> defaultJointNames(long J) {
+  std::vector<std::string> names = smplBodyJointNames();
+  if (J == 24) {
+    names.push_back("left_hand"), names.push_back("right_hand");
+  } else if (J == 52 || J == 55) {
+    if (J == 55) {
+      for (const char* n : {"jaw", "left_eye_smplhf", "right_eye_smplhf"}) names.push_back(n);
+    }
+    for (const auto& n : fingerNames("left")) names.push_back(n);
+    for (const auto& n : fingerNames("right")) names.push_back(n);
+  }
+  if (static_cast<long>(names.size()) != J) {
+    names.clear();
+    for (long j = 0; j < J; ++j) names.push_back("joint" + std::to_string(j));
+  }
+  return names;
+}
+
+// An unnamed kind recognised by its joint and vertex counts.
+BodyKind detectedKind(const BodyModelArrays& a) {
+  const long V = a.num_vertices, J = a.num_joints;
+  BodyKind kind = a.kind;
+  if (kind == BodyKind::kOther) {
+    if (J == 24 && V == 6890) kind = BodyKind::kSmpl;
+    if (J == 52 && V == 6890) kind = BodyKind::kSmplh;
+    if (J == 55 && V == 10475) kind = BodyKind::kSmplx;
+  }
+  return kind;
+}
+
 }  // namespace
 
 void setJointRotation(BodyPose* pose, int joint, const Eigen::Matrix3d& rotation) {
@@ -62,106 +192,20 @@ const char* bodyKindName(BodyKind kind) {
 
 Expected<BodyModel> BodyModel::fromArrays(BodyModelArrays a) {
   const long V = a.num_vertices, J = a.num_joints, S = a.num_shapes;
-  auto bad = [&](const std::string& what) { return Error(a.name + ": " + what); };
-  if (V <= 0 || J <= 0) return bad("the model needs vertices and joints");
-  if (S < 0) return bad("negative shape count");
-  auto need = [&](const char* key, std::size_t have, std::size_t want,
-                  const std::string& shape) -> Status {
-    if (have != want) {
-      return bad(std::string("'") + key + "' must have shape " + shape + " (" +
-                 std::to_string(want) + " values), found " + std::to_string(have) + " values");
-    }
-    return Status::Ok();
-  };
-  MOJO_RETURN_IF_ERROR(need("v_template", a.v_template.size(), 3 * V, shapeText({V, 3})));
-  if (a.faces.size() % 3 != 0 || a.faces.empty())
-    return bad("'f' must have shape (F, 3) with F > 0");
-  MOJO_RETURN_IF_ERROR(need("shapedirs", a.shapedirs.size(), 3 * V * S, shapeText({V, 3, S})));
-  if (!a.posedirs.empty()) {
-    MOJO_RETURN_IF_ERROR(
-        need("posedirs", a.posedirs.size(), 3 * V * 9 * (J - 1), shapeText({V, 3, 9 * (J - 1)})));
-  }
-  MOJO_RETURN_IF_ERROR(need("J_regressor", a.j_regressor.size(), J * V, shapeText({J, V})));
-  MOJO_RETURN_IF_ERROR(need("weights", a.weights.size(), V * J, shapeText({V, J})));
-  MOJO_RETURN_IF_ERROR(need("kintree_table", a.parents.size(), J, shapeText({2, J})));
-  for (std::int32_t f : a.faces) {
-    if (f < 0 || f >= V)
-      return bad("'f' holds vertex index " + std::to_string(f) + ", outside [0, " +
-                 std::to_string(V) + ")");
-  }
-  // Kinematic tree: one root (joint 0), parents before children.
-  if (a.parents[0] != -1) return bad("kintree_table: joint 0 must be the root");
-  for (long j = 1; j < J; ++j) {
-    if (a.parents[j] < 0 || a.parents[j] >= j) {
-      return bad("kintree_table: joint " + std::to_string(j) + " has parent " +
-                 std::to_string(a.parents[j]) + " (expected a joint before it)");
-    }
-  }
-  for (const auto* arr : {&a.v_template, &a.shapedirs, &a.posedirs, &a.j_regressor, &a.weights}) {
-    for (double x : *arr) {
-      if (!std::isfinite(x)) return bad("an array holds a non-finite value");
-    }
-  }
-  for (long v = 0; v < V; ++v) {
-    double sum = 0;
-    for (long j = 0; j < J; ++j) {
-      double w = a.weights[v * J + j];
-      if (w < -1e-6) return bad("'weights' row " + std::to_string(v) + " has a negative weight");
-      sum += w;
-    }
-    if (std::abs(sum - 1.0) > 1e-3) {
-      return bad("'weights' row " + std::to_string(v) + " sums to " + std::to_string(sum) +
-                 ", expected 1");
-    }
-  }
-  if (!a.uv_faces.empty() || !a.uvs.empty()) {
-    if (a.uvs.size() % 2 != 0 || a.uvs.empty())
-      return bad("'vt' must have shape (T, 2) with T > 0");
-    MOJO_RETURN_IF_ERROR(need("ft", a.uv_faces.size(), a.faces.size(), "(F, 3) like 'f'"));
-    const long T = static_cast<long>(a.uvs.size() / 2);
-    for (std::int32_t t : a.uv_faces) {
-      if (t < 0 || t >= T)
-        return bad("'ft' holds uv index " + std::to_string(t) + ", outside [0, " +
-                   std::to_string(T) + ")");
-    }
-    for (double x : a.uvs) {
-      if (!std::isfinite(x)) return bad("'vt' holds a non-finite value");
-    }
-  }
-  for (const auto* comp : {&a.hands_components_left, &a.hands_components_right}) {
-    if (!comp->empty() && comp->size() % 45 != 0)
-      return bad("hands_components must have shape (K, 45)");
-  }
-  for (const auto* mean : {&a.hands_mean_left, &a.hands_mean_right}) {
-    if (!mean->empty() && mean->size() != 45) return bad("hands_mean must have 45 values");
-  }
-  if (a.joint_names.empty()) {
-    a.joint_names = smplBodyJointNames();
-    if (J == 24) {
-      a.joint_names.push_back("left_hand"), a.joint_names.push_back("right_hand");
-    } else if (J == 52 || J == 55) {
-      if (J == 55) {
-        for (const char* n : {"jaw", "left_eye_smplhf", "right_eye_smplhf"})
-          a.joint_names.push_back(n);
-      }
-      for (const auto& n : fingerNames("left")) a.joint_names.push_back(n);
-      for (const auto& n : fingerNames("right")) a.joint_names.push_back(n);
-    }
-    if (static_cast<long>(a.joint_names.size()) != J) {
-      a.joint_names.clear();
-      for (long j = 0; j < J; ++j) a.joint_names.push_back("joint" + std::to_string(j));
-    }
-  }
-  if (static_cast<long>(a.joint_names.size()) != J) return bad("joint_names must name every joint");
-  if (a.kind == BodyKind::kOther) {
-    if (J == 24 && V == 6890) a.kind = BodyKind::kSmpl;
-    if (J == 52 && V == 6890) a.kind = BodyKind::kSmplh;
-    if (J == 55 && V == 10475) a.kind = BodyKind::kSmplx;
-  }
+  if (V <= 0 || J <= 0) return modelError(a, "the model needs vertices and joints");
+  if (S < 0) return modelError(a, "negative shape count");
+  MOJO_RETURN_IF_ERROR(checkArraySizes(a));
+  MOJO_RETURN_IF_ERROR(checkMeshAndSkin(a));
+  MOJO_RETURN_IF_ERROR(checkUvsAndHands(a));
+  if (a.joint_names.empty()) a.joint_names = defaultJointNames(J);
+  if (static_cast<long>(a.joint_names.size()) != J)
+    return modelError(a, "joint_names must name every joint");
+  a.kind = detectedKind(a);
 
   BodyModel m;
   m.a_ = std::move(a);
   const BodyModelArrays& b = m.a_;
+  // The joints' template [3 J] and shape directions [3 J, S] through the regressor.
   m.joint_template_.assign(3 * J, 0.0);
   m.joint_shapedirs_.assign(3 * J * S, 0.0);
   for (long j = 0; j < J; ++j) {

@@ -146,106 +146,136 @@ Vec3 ellipsoidScale(const Prim& prim, const std::array<double, kShapes>& q) {
   return s;
 }
 
-// The mean body: joints and primitives, left side mirrored to the right.
-Anatomy meanAnatomy() {
+// Builds the mean body's joints and primitives (metres, Y up, +X left, +Z forward).
+struct AnatomyBuilder {
   Anatomy a;
-  auto J = [&](int j, double x, double y, double z) { a.joints[j] = Vec3(x, y, z); };
-  J(kPelvis, 0, kPelvisY, 0);
-  J(kSpine1, 0, 1.045, -0.01);
-  J(kSpine2, 0, 1.17, -0.015);
-  J(kSpine3, 0, 1.29, -0.01);
-  J(kNeck, 0, 1.49, -0.02);
-  J(kHead, 0, kHeadY, 0.0);
-  struct Side {
-    int hip, knee, ankle, foot, collar, shoulder, elbow, wrist, thumb1, thumb2, fingers1, fingers2;
-    double s;
-  };
-  const Side sides[2] = {{kLHip, kLKnee, kLAnkle, kLFoot, kLCollar, kLShoulder, kLElbow, kLWrist,
-                          kLThumb1, kLThumb2, kLFingers1, kLFingers2, 1.0},
-                         {kRHip, kRKnee, kRAnkle, kRFoot, kRCollar, kRShoulder, kRElbow, kRWrist,
-                          kRThumb1, kRThumb2, kRFingers1, kRFingers2, -1.0}};
-  auto cone = [&](int owner, Point p, Point q, double r1, double r2, Girth g) {
+  void joint(int j, double x, double y, double z) { a.joints[j] = Vec3(x, y, z); }
+  void cone(int owner, Point p, Point q, double r1, double r2, Girth g) {
     Prim prim;
     prim.cone = true, prim.owner = owner, prim.a = p, prim.b = q, prim.r1 = r1, prim.r2 = r2,
     prim.girth = g;
     a.prims.push_back(prim);
-  };
-  auto ellipsoid = [&](int owner, Point c, Vec3 radii, Girth g) {
+  }
+  void ellipsoid(int owner, Point c, Vec3 radii, Girth g) {
     Prim prim;
     prim.cone = false, prim.owner = owner, prim.a = c, prim.b = c, prim.radii = radii,
     prim.girth = g;
     a.prims.push_back(prim);
-  };
-  auto P = [](double x, double y, double z, Region r, int side) {
-    return Point{Vec3(x, y, z), r, side};
-  };
-  // Torso, neck and head.
-  ellipsoid(kPelvis, P(0, 0.925, -0.01, Region::kPelvis, 0), Vec3(0.160, 0.100, 0.112),
-            Girth::kPelvis);
-  ellipsoid(kSpine1, P(0, 1.07, 0.0, Region::kTorso, 0), Vec3(0.140, 0.150, 0.105),
-            Girth::kAbdomen);
-  ellipsoid(kSpine2, P(0, 1.18, -0.005, Region::kTorso, 0), Vec3(0.148, 0.140, 0.107),
-            Girth::kChest);
-  ellipsoid(kSpine3, P(0, 1.30, 0.0, Region::kTorso, 0), Vec3(0.160, 0.145, 0.112), Girth::kChest);
-  cone(kNeck, P(0, 1.40, -0.025, Region::kNeck, 0), P(0, 1.565, -0.005, Region::kNeck, 0), 0.062,
-       0.052, Girth::kLimb);
-  ellipsoid(kHead, P(0, 1.635, 0.012, Region::kHead, 0), Vec3(0.080, 0.106, 0.097), Girth::kHead);
-  ellipsoid(kHead, P(0, 1.568, 0.040, Region::kHead, 0), Vec3(0.058, 0.048, 0.058),
-            Girth::kHead);  // jaw
-  ellipsoid(kHead, P(0, 1.612, 0.104, Region::kHead, 0), Vec3(0.012, 0.020, 0.018),
-            Girth::kHead);  // nose
-  for (const Side& sd : sides) {
-    const double s = sd.s;
-    const int i = s > 0 ? 1 : -1;
-    J(sd.hip, s * 0.085, kHipY, 0.0);
-    J(sd.knee, s * 0.095, 0.49, 0.01);
-    J(sd.ankle, s * 0.10, kAnkleY, -0.025);
-    J(sd.foot, s * 0.105, 0.025, 0.10);
-    J(sd.collar, s * 0.07, 1.43, -0.01);
-    J(sd.shoulder, s * kShoulderX, kShoulderY, -0.015);
-    J(sd.elbow, s * 0.445, kShoulderY, -0.025);
-    J(sd.wrist, s * kWristX, kShoulderY, -0.015);
-    J(sd.thumb1, s * 0.715, 1.41, 0.02);
-    J(sd.thumb2, s * 0.745, 1.405, 0.045);
-    J(sd.fingers1, s * 0.785, kShoulderY, -0.01);
-    J(sd.fingers2, s * 0.83, kShoulderY, -0.01);
-    auto jp = [&](int j, Region r) { return Point{a.joints[j], r, i}; };
-    // Pelvis sides and buttocks move with the pelvis.
-    ellipsoid(kPelvis, P(s * 0.075, 0.87, -0.045, Region::kPelvis, i), Vec3(0.082, 0.088, 0.085),
-              Girth::kPelvis);
-    // Leg.
-    cone(sd.hip, P(s * 0.088, 0.86, -0.005, Region::kLeg, i), jp(sd.knee, Region::kLeg), 0.080,
-         0.051, Girth::kLimb);
-    cone(sd.knee, jp(sd.knee, Region::kLeg), jp(sd.ankle, Region::kLeg), 0.049, 0.033,
-         Girth::kLimb);
-    ellipsoid(sd.knee, P(s * 0.097, 0.36, -0.025, Region::kLeg, i), Vec3(0.047, 0.10, 0.048),
-              Girth::kLimb);  // calf
-    // Foot: heel to the ball (ankle), ball to the toe tips (foot joint).
-    cone(sd.ankle, P(s * 0.10, 0.040, -0.060, Region::kFoot, i),
-         P(s * 0.105, 0.028, 0.10, Region::kFoot, i), 0.038, 0.030, Girth::kFoot);
-    cone(sd.foot, P(s * 0.105, 0.028, 0.10, Region::kFoot, i),
-         P(s * 0.11, 0.022, 0.175, Region::kFoot, i), 0.028, 0.019, Girth::kFoot);
-    // Shoulder girdle, arm, hand.
-    cone(sd.collar, P(s * 0.05, 1.40, -0.015, Region::kTorso, i),
-         P(s * 0.16, 1.415, -0.015, Region::kArm, i), 0.068, 0.055, Girth::kLimb);
-    ellipsoid(sd.shoulder, P(s * 0.19, 1.425, -0.015, Region::kArm, i), Vec3(0.060, 0.055, 0.055),
-              Girth::kLimb);
-    cone(sd.shoulder, jp(sd.shoulder, Region::kArm), jp(sd.elbow, Region::kArm), 0.050, 0.038,
-         Girth::kLimb);
-    cone(sd.elbow, jp(sd.elbow, Region::kArm), jp(sd.wrist, Region::kArm), 0.037, 0.026,
-         Girth::kLimb);
-    ellipsoid(sd.wrist, P(s * 0.738, kShoulderY, -0.008, Region::kHand, i),
-              Vec3(0.052, 0.016, 0.042), Girth::kHand);
-    ellipsoid(sd.fingers1, P(s * 0.805, kShoulderY, -0.01, Region::kHand, i),
-              Vec3(0.028, 0.0125, 0.038), Girth::kHand);
-    ellipsoid(sd.fingers2, P(s * 0.848, kShoulderY, -0.01, Region::kHand, i),
-              Vec3(0.030, 0.0115, 0.036), Girth::kHand);
-    cone(sd.thumb1, jp(sd.thumb1, Region::kHand), jp(sd.thumb2, Region::kHand), 0.0125, 0.011,
-         Girth::kHand);
-    cone(sd.thumb2, jp(sd.thumb2, Region::kHand), P(s * 0.77, 1.40, 0.062, Region::kHand, i), 0.011,
-         0.009, Girth::kHand);
   }
-  return a;
+  // The point at joint j (set before).
+  Point at(int j, Region r, int side) const { return Point{a.joints[j], r, side}; }
+};
+
+Point P(double x, double y, double z, Region r, int side) { return Point{Vec3(x, y, z), r, side}; }
+
+// One side's joints; s = +1 left, -1 right.
+struct Side {
+  int hip, knee, ankle, foot, collar, shoulder, elbow, wrist, thumb1, thumb2, fingers1, fingers2;
+  double s;
+};
+
+// The spine's joints, then the torso, neck and head primitives.
+void addTrunk(AnatomyBuilder* b) {
+  b->joint(kPelvis, 0, kPelvisY, 0);
+  b->joint(kSpine1, 0, 1.045, -0.01);
+  b->joint(kSpine2, 0, 1.17, -0.015);
+  b->joint(kSpine3, 0, 1.29, -0.01);
+  b->joint(kNeck, 0, 1.49, -0.02);
+  b->joint(kHead, 0, kHeadY, 0.0);
+  // Torso, neck and head.
+  b->ellipsoid(kPelvis, P(0, 0.925, -0.01, Region::kPelvis, 0), Vec3(0.160, 0.100, 0.112),
+               Girth::kPelvis);
+  b->ellipsoid(kSpine1, P(0, 1.07, 0.0, Region::kTorso, 0), Vec3(0.140, 0.150, 0.105),
+               Girth::kAbdomen);
+  b->ellipsoid(kSpine2, P(0, 1.18, -0.005, Region::kTorso, 0), Vec3(0.148, 0.140, 0.107),
+               Girth::kChest);
+  b->ellipsoid(kSpine3, P(0, 1.30, 0.0, Region::kTorso, 0), Vec3(0.160, 0.145, 0.112),
+               Girth::kChest);
+  b->cone(kNeck, P(0, 1.40, -0.025, Region::kNeck, 0), P(0, 1.565, -0.005, Region::kNeck, 0), 0.062,
+          0.052, Girth::kLimb);
+  b->ellipsoid(kHead, P(0, 1.635, 0.012, Region::kHead, 0), Vec3(0.080, 0.106, 0.097),
+               Girth::kHead);
+  b->ellipsoid(kHead, P(0, 1.568, 0.040, Region::kHead, 0), Vec3(0.058, 0.048, 0.058),
+               Girth::kHead);  // jaw
+  b->ellipsoid(kHead, P(0, 1.612, 0.104, Region::kHead, 0), Vec3(0.012, 0.020, 0.018),
+               Girth::kHead);  // nose
+}
+
+void addSideJoints(const Side& sd, AnatomyBuilder* b) {
+  const double s = sd.s;
+  b->joint(sd.hip, s * 0.085, kHipY, 0.0);
+  b->joint(sd.knee, s * 0.095, 0.49, 0.01);
+  b->joint(sd.ankle, s * 0.10, kAnkleY, -0.025);
+  b->joint(sd.foot, s * 0.105, 0.025, 0.10);
+  b->joint(sd.collar, s * 0.07, 1.43, -0.01);
+  b->joint(sd.shoulder, s * kShoulderX, kShoulderY, -0.015);
+  b->joint(sd.elbow, s * 0.445, kShoulderY, -0.025);
+  b->joint(sd.wrist, s * kWristX, kShoulderY, -0.015);
+  b->joint(sd.thumb1, s * 0.715, 1.41, 0.02);
+  b->joint(sd.thumb2, s * 0.745, 1.405, 0.045);
+  b->joint(sd.fingers1, s * 0.785, kShoulderY, -0.01);
+  b->joint(sd.fingers2, s * 0.83, kShoulderY, -0.01);
+}
+
+// The side's pelvis, leg and foot primitives.
+void addLeg(const Side& sd, AnatomyBuilder* b) {
+  const double s = sd.s;
+  const int i = s > 0 ? 1 : -1;
+  // Pelvis sides and buttocks move with the pelvis.
+  b->ellipsoid(kPelvis, P(s * 0.075, 0.87, -0.045, Region::kPelvis, i), Vec3(0.082, 0.088, 0.085),
+               Girth::kPelvis);
+  // Leg.
+  b->cone(sd.hip, P(s * 0.088, 0.86, -0.005, Region::kLeg, i), b->at(sd.knee, Region::kLeg, i),
+          0.080, 0.051, Girth::kLimb);
+  b->cone(sd.knee, b->at(sd.knee, Region::kLeg, i), b->at(sd.ankle, Region::kLeg, i), 0.049, 0.033,
+          Girth::kLimb);
+  b->ellipsoid(sd.knee, P(s * 0.097, 0.36, -0.025, Region::kLeg, i), Vec3(0.047, 0.10, 0.048),
+               Girth::kLimb);  // calf
+  // Foot: heel to the ball (ankle), ball to the toe tips (foot joint).
+  b->cone(sd.ankle, P(s * 0.10, 0.040, -0.060, Region::kFoot, i),
+          P(s * 0.105, 0.028, 0.10, Region::kFoot, i), 0.038, 0.030, Girth::kFoot);
+  b->cone(sd.foot, P(s * 0.105, 0.028, 0.10, Region::kFoot, i),
+          P(s * 0.11, 0.022, 0.175, Region::kFoot, i), 0.028, 0.019, Girth::kFoot);
+}
+
+// The side's shoulder girdle, arm and hand primitives.
+void addArm(const Side& sd, AnatomyBuilder* b) {
+  const double s = sd.s;
+  const int i = s > 0 ? 1 : -1;
+  b->cone(sd.collar, P(s * 0.05, 1.40, -0.015, Region::kTorso, i),
+          P(s * 0.16, 1.415, -0.015, Region::kArm, i), 0.068, 0.055, Girth::kLimb);
+  b->ellipsoid(sd.shoulder, P(s * 0.19, 1.425, -0.015, Region::kArm, i), Vec3(0.060, 0.055, 0.055),
+               Girth::kLimb);
+  b->cone(sd.shoulder, b->at(sd.shoulder, Region::kArm, i), b->at(sd.elbow, Region::kArm, i), 0.050,
+          0.038, Girth::kLimb);
+  b->cone(sd.elbow, b->at(sd.elbow, Region::kArm, i), b->at(sd.wrist, Region::kArm, i), 0.037,
+          0.026, Girth::kLimb);
+  b->ellipsoid(sd.wrist, P(s * 0.738, kShoulderY, -0.008, Region::kHand, i),
+               Vec3(0.052, 0.016, 0.042), Girth::kHand);
+  b->ellipsoid(sd.fingers1, P(s * 0.805, kShoulderY, -0.01, Region::kHand, i),
+               Vec3(0.028, 0.0125, 0.038), Girth::kHand);
+  b->ellipsoid(sd.fingers2, P(s * 0.848, kShoulderY, -0.01, Region::kHand, i),
+               Vec3(0.030, 0.0115, 0.036), Girth::kHand);
+  b->cone(sd.thumb1, b->at(sd.thumb1, Region::kHand, i), b->at(sd.thumb2, Region::kHand, i), 0.0125,
+          0.011, Girth::kHand);
+  b->cone(sd.thumb2, b->at(sd.thumb2, Region::kHand, i), P(s * 0.77, 1.40, 0.062, Region::kHand, i),
+          0.011, 0.009, Girth::kHand);
+}
+
+// The mean body: joints and primitives, left side mirrored to the right.
+Anatomy meanAnatomy() {
+  AnatomyBuilder b;
+  addTrunk(&b);
+  const Side sides[2] = {{kLHip, kLKnee, kLAnkle, kLFoot, kLCollar, kLShoulder, kLElbow, kLWrist,
+                          kLThumb1, kLThumb2, kLFingers1, kLFingers2, 1.0},
+                         {kRHip, kRKnee, kRAnkle, kRFoot, kRCollar, kRShoulder, kRElbow, kRWrist,
+                          kRThumb1, kRThumb2, kRFingers1, kRFingers2, -1.0}};
+  for (const Side& sd : sides) {
+    addSideJoints(sd, &b);
+    addLeg(sd, &b);
+    addArm(sd, &b);
+  }
+  return b.a;
 }
 
 // Signed distance estimate to one primitive (negative inside).
@@ -283,39 +313,48 @@ struct Mesh {
   std::vector<Vec3> cell_lo;  // the grid cell of each vertex
 };
 
-// Surface nets on a regular grid: one vertex per cell crossing the surface, one quad per grid
-// edge crossing it, oriented along the field's gradient (outwards).
-Mesh surfaceNets(const std::vector<Prim>& prims, double h, double blend) {
-  const Vec3 lo(-0.95, -0.03, -0.19), hi(0.95, 1.78, 0.24);
-  const int nx = static_cast<int>(std::ceil((hi.x() - lo.x()) / h)),
-            ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / h)),
-            nz = static_cast<int>(std::ceil((hi.z() - lo.z()) / h));
-  auto node = [&](int i, int j, int k) {
+// The regular grid of surfaceNets: nodes lo + h (i, j, k), i in 0..nx, cells between them.
+struct Grid {
+  Vec3 lo;
+  double h = 0;
+  int nx = 0, ny = 0, nz = 0;  // cells per axis
+  std::size_t node(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * (ny + 1) + j) * (nx + 1) + i;
-  };
+  }
+  std::size_t cell(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * ny + j) * nx + i;
+  }
+};
+
+// A primitive's bounding box.
+Eigen::AlignedBox3d primBox(const Prim& p) {
+  Eigen::AlignedBox3d b;
+  if (p.cone) {
+    double r = std::max(p.r1, p.r2);
+    b.extend(p.a.p - Vec3::Constant(r)).extend(p.a.p + Vec3::Constant(r));
+    b.extend(p.b.p - Vec3::Constant(r)).extend(p.b.p + Vec3::Constant(r));
+  } else {
+    b.extend(p.a.p - p.radii).extend(p.a.p + p.radii);
+  }
+  return b;
+}
+
+// The field at every grid node. Blocks of 8^3 nodes evaluate only the primitives within 15 cm of
+// the block (the others add less than 1 mm to the smooth union); a block far from every
+// primitive is outside.
+std::vector<double> sampleField(const std::vector<Prim>& prims, const Grid& g, double blend) {
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
   std::vector<double> f(static_cast<std::size_t>(nx + 1) * (ny + 1) * (nz + 1));
-  // Blocks of 8^3 nodes evaluate only the primitives within 15 cm of the block (the others add
-  // less than 1 mm to the smooth union); a block far from every primitive is outside.
   constexpr int kBlock = 8;
   constexpr double kMargin = 0.15;
   std::vector<Eigen::AlignedBox3d> boxes;
-  for (const Prim& p : prims) {
-    Eigen::AlignedBox3d b;
-    if (p.cone) {
-      double r = std::max(p.r1, p.r2);
-      b.extend(p.a.p - Vec3::Constant(r)).extend(p.a.p + Vec3::Constant(r));
-      b.extend(p.b.p - Vec3::Constant(r)).extend(p.b.p + Vec3::Constant(r));
-    } else {
-      b.extend(p.a.p - p.radii).extend(p.a.p + p.radii);
-    }
-    boxes.push_back(b);
-  }
+  for (const Prim& p : prims) boxes.push_back(primBox(p));
   std::vector<Prim> local;
   for (int bk = 0; bk <= nz; bk += kBlock) {
     for (int bj = 0; bj <= ny; bj += kBlock) {
       for (int bi = 0; bi <= nx; bi += kBlock) {
-        Eigen::AlignedBox3d block(lo + h * Vec3(bi, bj, bk),
-                                  lo + h * Vec3(bi + kBlock, bj + kBlock, bk + kBlock));
+        Eigen::AlignedBox3d block(g.lo + g.h * Vec3(bi, bj, bk),
+                                  g.lo + g.h * Vec3(bi + kBlock, bj + kBlock, bk + kBlock));
         local.clear();
         for (std::size_t i = 0; i < prims.size(); ++i) {
           if (boxes[i].exteriorDistance(block) < kMargin) local.push_back(prims[i]);
@@ -323,30 +362,34 @@ Mesh surfaceNets(const std::vector<Prim>& prims, double h, double blend) {
         for (int k = bk; k < std::min(bk + kBlock, nz + 1); ++k) {
           for (int j = bj; j < std::min(bj + kBlock, ny + 1); ++j) {
             for (int i = bi; i < std::min(bi + kBlock, nx + 1); ++i) {
-              double v = local.empty() ? 1.0 : field(local, lo + h * Vec3(i, j, k), blend);
-              f[node(i, j, k)] = v == 0.0 ? 1e-12 : v;  // no exact zeros: every crossing is strict
+              double v = local.empty() ? 1.0 : field(local, g.lo + g.h * Vec3(i, j, k), blend);
+              f[g.node(i, j, k)] =
+                  v == 0.0 ? 1e-12 : v;  // no exact zeros: every crossing is strict
             }
           }
         }
       }
     }
   }
-  Mesh mesh;
-  std::unordered_map<std::size_t, int> cell_vertex;
-  auto cellId = [&](int i, int j, int k) {
-    return (static_cast<std::size_t>(k) * ny + j) * nx + i;
-  };
+  return f;
+}
+
+// One vertex per cell crossing the surface, at the mean of its edges' crossings; returns
+// cell -> vertex.
+std::unordered_map<std::size_t, int> placeCellVertices(const std::vector<double>& f, const Grid& g,
+                                                       Mesh* mesh) {
   static const int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0},
                                     {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
   static const int kEdge[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
                                    {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-  for (int k = 0; k < nz; ++k) {
-    for (int j = 0; j < ny; ++j) {
-      for (int i = 0; i < nx; ++i) {
+  std::unordered_map<std::size_t, int> cell_vertex;
+  for (int k = 0; k < g.nz; ++k) {
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
         double c[8];
         int inside = 0;
         for (int n = 0; n < 8; ++n) {
-          c[n] = f[node(i + kCorner[n][0], j + kCorner[n][1], k + kCorner[n][2])];
+          c[n] = f[g.node(i + kCorner[n][0], j + kCorner[n][1], k + kCorner[n][2])];
           inside += c[n] < 0;
         }
         if (inside == 0 || inside == 8) continue;
@@ -360,14 +403,35 @@ Mesh surfaceNets(const std::vector<Prim>& prims, double h, double blend) {
           sum += p0 + t * (p1 - p0);
           ++count;
         }
-        Vec3 cell_lo = lo + h * Vec3(i, j, k);
-        cell_vertex[cellId(i, j, k)] = static_cast<int>(mesh.vertices.size());
-        mesh.vertices.push_back(cell_lo + h * sum / count);
-        mesh.cell_lo.push_back(cell_lo);
+        Vec3 cell_lo = g.lo + g.h * Vec3(i, j, k);
+        cell_vertex[g.cell(i, j, k)] = static_cast<int>(mesh->vertices.size());
+        mesh->vertices.push_back(cell_lo + g.h * sum / count);
+        mesh->cell_lo.push_back(cell_lo);
       }
     }
   }
-  // Quads around every crossing grid edge; the 4 cells sharing the edge exist inside the box.
+  return cell_vertex;
+}
+
+// Two triangles of a quad, split along its shorter diagonal.
+void addQuad(const int quad[4], Mesh* mesh) {
+  const Vec3& a = mesh->vertices[quad[0]];
+  const Vec3& b = mesh->vertices[quad[1]];
+  const Vec3& c = mesh->vertices[quad[2]];
+  const Vec3& d = mesh->vertices[quad[3]];
+  if ((a - c).squaredNorm() <= (b - d).squaredNorm()) {
+    mesh->faces.push_back({quad[0], quad[1], quad[2]});
+    mesh->faces.push_back({quad[0], quad[2], quad[3]});
+  } else {
+    mesh->faces.push_back({quad[0], quad[1], quad[3]});
+    mesh->faces.push_back({quad[1], quad[2], quad[3]});
+  }
+}
+
+// Quads around every crossing grid edge; the 4 cells sharing the edge exist inside the box.
+void addEdgeQuads(const std::vector<double>& f, const Grid& g,
+                  const std::unordered_map<std::size_t, int>& cell_vertex, Mesh* mesh) {
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
   for (int axis = 0; axis < 3; ++axis) {
     const int u = (axis + 1) % 3, w = (axis + 2) % 3;
     for (int k = 1; k < nz; ++k) {
@@ -377,7 +441,7 @@ Mesh surfaceNets(const std::vector<Prim>& prims, double h, double blend) {
           if (idx[axis] >= (axis == 0 ? nx : axis == 1 ? ny : nz)) continue;
           int n1[3] = {i, j, k};
           n1[axis] += 1;
-          double f0 = f[node(i, j, k)], f1 = f[node(n1[0], n1[1], n1[2])];
+          double f0 = f[g.node(i, j, k)], f1 = f[g.node(n1[0], n1[1], n1[2])];
           if ((f0 < 0) == (f1 < 0)) continue;
           int quad[4];
           const int du[4] = {-1, 0, 0, -1}, dw[4] = {-1, -1, 0, 0};
@@ -385,27 +449,33 @@ Mesh surfaceNets(const std::vector<Prim>& prims, double h, double blend) {
             int cidx[3] = {i, j, k};
             cidx[u] += du[q];
             cidx[w] += dw[q];
-            quad[q] = cell_vertex.at(cellId(cidx[0], cidx[1], cidx[2]));
+            quad[q] = cell_vertex.at(g.cell(cidx[0], cidx[1], cidx[2]));
           }
           // Winding (u, w) counter-clockwise gives a normal along +axis; flip when the field
           // decreases along +axis (outside -> inside).
           bool flip = f1 < f0;
           if (flip) std::swap(quad[1], quad[3]);
-          const Vec3& a = mesh.vertices[quad[0]];
-          const Vec3& b = mesh.vertices[quad[1]];
-          const Vec3& c = mesh.vertices[quad[2]];
-          const Vec3& d = mesh.vertices[quad[3]];
-          if ((a - c).squaredNorm() <= (b - d).squaredNorm()) {
-            mesh.faces.push_back({quad[0], quad[1], quad[2]});
-            mesh.faces.push_back({quad[0], quad[2], quad[3]});
-          } else {
-            mesh.faces.push_back({quad[0], quad[1], quad[3]});
-            mesh.faces.push_back({quad[1], quad[2], quad[3]});
-          }
+          addQuad(quad, mesh);
         }
       }
     }
   }
+}
+
+// Surface nets on a regular grid: one vertex per cell crossing the surface, one quad per grid
+// edge crossing it, oriented along the field's gradient (outwards).
+Mesh surfaceNets(const std::vector<Prim>& prims, double h, double blend) {
+  Grid g;
+  const Vec3 lo(-0.95, -0.03, -0.19), hi(0.95, 1.78, 0.24);
+  g.lo = lo;
+  g.h = h;
+  g.nx = static_cast<int>(std::ceil((hi.x() - lo.x()) / h));
+  g.ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / h));
+  g.nz = static_cast<int>(std::ceil((hi.z() - lo.z()) / h));
+  const std::vector<double> f = sampleField(prims, g, blend);
+  Mesh mesh;
+  const auto cell_vertex = placeCellVertices(f, g, &mesh);
+  addEdgeQuads(f, g, cell_vertex, &mesh);
   return mesh;
 }
 
@@ -552,6 +622,210 @@ const std::vector<std::string>& ssm2Order() {
   return k;
 }
 
+// Primitive influences per vertex (soft-min, 8 mm), kept where they matter (> 1e-3), normalised.
+using VertexPrims = std::vector<std::vector<std::pair<int, double>>>;
+
+VertexPrims vertexPrimInfluences(const std::vector<Prim>& prims, const Mesh& mesh) {
+  const int V = static_cast<int>(mesh.vertices.size());
+  VertexPrims vertex_prims(V);
+  std::vector<double> w;
+  for (int v = 0; v < V; ++v) {
+    field(prims, mesh.vertices[v], 0.008, &w);
+    double sum = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (w[i] > 1e-3) vertex_prims[v].emplace_back(static_cast<int>(i), w[i]), sum += w[i];
+    }
+    for (auto& [i, x] : vertex_prims[v]) x /= sum;
+  }
+  return vertex_prims;
+}
+
+// Shape directions [V * 3, kShapes] row-major: central differences of the analytic deformation
+// at +-1 SD, metres per SD.
+std::vector<double> shapeDirections(const Mesh& mesh, const std::vector<Prim>& prims,
+                                    const VertexPrims& vertex_prims) {
+  const int V = static_cast<int>(mesh.vertices.size());
+  std::vector<double> shapedirs(static_cast<std::size_t>(V) * 3 * kShapes, 0.0);
+  for (int s = 0; s < kShapes; ++s) {
+    std::array<double, kShapes> plus{}, minus{};
+    plus[s] = 1, minus[s] = -1;
+    auto vp = deformVertices(mesh, prims, vertex_prims, plus);
+    auto vm = deformVertices(mesh, prims, vertex_prims, minus);
+    for (int v = 0; v < V; ++v) {
+      for (int k = 0; k < 3; ++k)
+        shapedirs[(static_cast<std::size_t>(v) * 3 + k) * kShapes + s] =
+            0.5 * (vp[v][k] - vm[v][k]);
+    }
+  }
+  return shapedirs;
+}
+
+// Skinning weights [V, kJoints] row-major: primitive influences summed per owning joint (wider
+// soft-min, 14 mm), smoothed over the mesh, the four largest kept and normalised.
+std::vector<double> skinningWeights(const std::vector<Prim>& prims, const Mesh& mesh,
+                                    const std::vector<std::vector<int>>& nb, int smoothing) {
+  const int V = static_cast<int>(mesh.vertices.size());
+  std::vector<std::array<double, kJoints>> jw(V);
+  std::vector<double> w;
+  for (int v = 0; v < V; ++v) {
+    jw[v].fill(0.0);
+    field(prims, mesh.vertices[v], 0.014, &w);
+    for (std::size_t i = 0; i < w.size(); ++i) jw[v][prims[i].owner] += w[i];
+  }
+  for (int it = 0; it < smoothing; ++it) {
+    auto next = jw;
+    for (int v = 0; v < V; ++v) {
+      for (int j = 0; j < kJoints; ++j) {
+        double mean = 0;
+        for (int n : nb[v]) mean += jw[n][j];
+        next[v][j] = 0.5 * jw[v][j] + 0.5 * mean / std::max<std::size_t>(1, nb[v].size());
+      }
+    }
+    jw.swap(next);
+  }
+  std::vector<double> weights(static_cast<std::size_t>(V) * kJoints, 0.0);
+  for (int v = 0; v < V; ++v) {
+    std::array<int, kJoints> order;
+    for (int j = 0; j < kJoints; ++j) order[j] = j;
+    std::partial_sort(order.begin(), order.begin() + 4, order.end(),
+                      [&](int x, int y) { return jw[v][x] > jw[v][y]; });
+    double sum = 0;
+    for (int k = 0; k < 4; ++k) sum += jw[v][order[k]];
+    for (int k = 0; k < 4; ++k) {
+      double x = jw[v][order[k]] / sum;
+      if (x > 1e-3) weights[static_cast<std::size_t>(v) * kJoints + order[k]] = x;
+    }
+    double total = 0;
+    for (int j = 0; j < kJoints; ++j) total += weights[static_cast<std::size_t>(v) * kJoints + j];
+    for (int j = 0; j < kJoints; ++j) weights[static_cast<std::size_t>(v) * kJoints + j] /= total;
+  }
+  return weights;
+}
+
+// One joint's ring of vertices: those skinned to the joint, its parent or its children
+// (influence > 0.3), nearest first; at least 8, at most 60. Empty when fewer than 8 exist.
+std::vector<int> jointRing(const BodyModelArrays& a, const Mesh& mesh, const Vec3& c, int j,
+                           double* dmin) {
+  const int V = static_cast<int>(mesh.vertices.size());
+  std::vector<std::pair<double, int>> cand;
+  for (int v = 0; v < V; ++v) {
+    double infl = a.weights[static_cast<std::size_t>(v) * kJoints + j];
+    if (a.parents[j] >= 0) infl += a.weights[static_cast<std::size_t>(v) * kJoints + a.parents[j]];
+    for (int ch = 0; ch < kJoints; ++ch) {
+      if (a.parents[ch] == j) infl += a.weights[static_cast<std::size_t>(v) * kJoints + ch];
+    }
+    if (infl > 0.3) cand.emplace_back((mesh.vertices[v] - c).norm(), v);
+  }
+  std::sort(cand.begin(), cand.end());
+  if (cand.size() < 8) return {};
+  *dmin = cand[0].first;
+  std::vector<int> ring;
+  for (const auto& [d, v] : cand) {
+    if (d < 1.6 * *dmin + 0.015 || ring.size() < 8) ring.push_back(v);
+    if (ring.size() >= 60) break;
+  }
+  return ring;
+}
+
+// Joint regressor [kJoints, V] row-major: per joint Gaussian weights over its ring, corrected to
+// reproduce the joint exactly (and sum to 1).
+Expected<std::vector<double>> jointRegressor(const BodyModelArrays& a, const Mesh& mesh,
+                                             const Anatomy& anatomy) {
+  const int V = static_cast<int>(mesh.vertices.size());
+  std::vector<double> regressor(static_cast<std::size_t>(kJoints) * V, 0.0);
+  for (int j = 0; j < kJoints; ++j) {
+    const Vec3& c = anatomy.joints[j];
+    double dmin = 0;
+    const std::vector<int> ring = jointRing(a, mesh, c, j, &dmin);
+    if (ring.empty())
+      return Error("builtin body: too few vertices around joint " + a.joint_names[j]);
+    const int n = static_cast<int>(ring.size());
+    Eigen::VectorXd w0(n);
+    const double sigma = dmin + 0.01;
+    for (int i = 0; i < n; ++i)
+      w0[i] = std::exp(-std::pow((mesh.vertices[ring[i]] - c).norm() / sigma, 2));
+    w0 /= w0.sum();
+    Eigen::MatrixXd A(4, n);
+    for (int i = 0; i < n; ++i) A.col(i) << mesh.vertices[ring[i]], 1.0;
+    Eigen::Vector4d b(c.x(), c.y(), c.z(), 1.0);
+    Eigen::VectorXd wr = w0 + A.transpose() * (A * A.transpose()).ldlt().solve(b - A * w0);
+    for (int i = 0; i < n; ++i) regressor[static_cast<std::size_t>(j) * V + ring[i]] = wr[i];
+  }
+  return regressor;
+}
+
+int nearestVertex(const Mesh& mesh, const Vec3& target) {
+  int best = 0;
+  double bd = 1e9;
+  for (int v = 0; v < static_cast<int>(mesh.vertices.size()); ++v) {
+    double d = (mesh.vertices[v] - target).squaredNorm();
+    if (d < bd) bd = d, best = v;
+  }
+  return best;
+}
+
+// Markers: the vertex nearest to each landmark target, by marker name (L/R prefixed when
+// mirrored), plus SSM2's RBUSTLO and RFRM2IN.
+std::map<std::string, int> markerVertices(const Mesh& mesh) {
+  std::map<std::string, int> marker_vertex;
+  for (const MarkerTarget& t : markerTargets()) {
+    for (int side : {1, -1}) {
+      if (!t.mirrored && side < 0) continue;
+      Vec3 target(side * t.x, t.y, t.z);
+      std::string name = t.mirrored ? std::string(side > 0 ? "L" : "R") + t.name : t.name;
+      marker_vertex[name] = nearestVertex(mesh, target);
+    }
+  }
+  marker_vertex["RBUSTLO"] = marker_vertex["RBUST"];
+  marker_vertex["RFRM2IN"] = nearestVertex(mesh, Vec3(-0.58, 1.40, 0.03));
+  return marker_vertex;
+}
+
+MarkerLayout makeLayout(const std::map<std::string, int>& marker_vertex, const std::string& name,
+                        const std::vector<std::string>& order) {
+  MarkerLayout l;
+  l.name = name;
+  l.surface_model_type = "mojo-builtin";
+  for (const auto& m : order) {
+    l.names.push_back(m);
+    l.vertex_ids.push_back(marker_vertex.at(m));
+  }
+  return l;
+}
+
+// CMU-41's marker names in alphabetical order.
+std::vector<std::string> cmu41Order() {
+  std::vector<std::string> cmu;
+  for (const MarkerTarget& t : markerTargets()) {
+    if (!t.cmu41) continue;
+    if (t.mirrored) {
+      cmu.push_back(std::string("L") + t.name);
+      cmu.push_back(std::string("R") + t.name);
+    } else {
+      cmu.push_back(t.name);
+    }
+  }
+  cmu.push_back("RBAK");  // CMU-41 has RBAK (the asymmetric back marker) but no LBAK
+  std::sort(cmu.begin(), cmu.end());
+  return cmu;
+}
+
+std::vector<std::string> buildReport(const BuiltinBody& out, const Mesh& mesh,
+                                     const BuiltinBodyOptions& options) {
+  std::vector<std::string> report;
+  char buf[200];
+  std::snprintf(buf, sizeof(buf),
+                "mesh: %d vertices, %zu triangles (grid %.4g m, %d smoothing passes)",
+                static_cast<int>(mesh.vertices.size()), mesh.faces.size(), options.grid,
+                options.smoothing_iterations);
+  report.push_back(buf);
+  report.push_back("joints: " + std::to_string(kJoints) +
+                   " (22 SMPL body joints + thumb1/2, fingers1/2 per hand)");
+  report.push_back("shape directions: " + std::to_string(kShapes) + ", markers: CMU41 " +
+                   std::to_string(out.cmu41.size()) + ", SSM2_67 " +
+                   std::to_string(out.ssm2_67.size()));
+  return report;
+}
 }  // namespace
 
 const std::vector<std::string>& builtinJointNames() {
@@ -602,18 +876,7 @@ Expected<BuiltinBody> buildBuiltinBody(const BuiltinBodyOptions& options) {
   auto nb = neighbours(mesh);
   taubinSmooth(&mesh, nb, options.smoothing_iterations, options.grid);
   const int V = static_cast<int>(mesh.vertices.size());
-
-  // Primitive influences per vertex (soft-min), kept where they matter.
-  std::vector<std::vector<std::pair<int, double>>> vertex_prims(V);
-  std::vector<double> w;
-  for (int v = 0; v < V; ++v) {
-    field(prims, mesh.vertices[v], 0.008, &w);
-    double sum = 0;
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      if (w[i] > 1e-3) vertex_prims[v].emplace_back(static_cast<int>(i), w[i]), sum += w[i];
-    }
-    for (auto& [i, x] : vertex_prims[v]) x /= sum;
-  }
+  const VertexPrims vertex_prims = vertexPrimInfluences(prims, mesh);
 
   BuiltinBody out;
   BodyModelArrays& a = out.arrays;
@@ -630,150 +893,14 @@ Expected<BuiltinBody> buildBuiltinBody(const BuiltinBodyOptions& options) {
   for (const Vec3& p : mesh.vertices)
     a.v_template.insert(a.v_template.end(), {p.x(), p.y(), p.z()});
   for (const auto& f : mesh.faces) a.faces.insert(a.faces.end(), {f[0], f[1], f[2]});
+  a.shapedirs = shapeDirections(mesh, prims, vertex_prims);
+  a.weights = skinningWeights(prims, mesh, nb, options.weight_smoothing);
+  MOJO_ASSIGN_OR_RETURN(a.j_regressor, jointRegressor(a, mesh, anatomy));
 
-  // Shape directions: central differences of the analytic deformation at +-1 SD.
-  a.shapedirs.assign(static_cast<std::size_t>(V) * 3 * kShapes, 0.0);
-  for (int s = 0; s < kShapes; ++s) {
-    std::array<double, kShapes> plus{}, minus{};
-    plus[s] = 1, minus[s] = -1;
-    auto vp = deformVertices(mesh, prims, vertex_prims, plus);
-    auto vm = deformVertices(mesh, prims, vertex_prims, minus);
-    for (int v = 0; v < V; ++v) {
-      for (int k = 0; k < 3; ++k)
-        a.shapedirs[(static_cast<std::size_t>(v) * 3 + k) * kShapes + s] =
-            0.5 * (vp[v][k] - vm[v][k]);
-    }
-  }
-
-  // Skinning weights: primitive influences summed per owning joint (wider soft-min), smoothed
-  // over the mesh, the four largest kept.
-  std::vector<std::array<double, kJoints>> jw(V);
-  for (int v = 0; v < V; ++v) {
-    jw[v].fill(0.0);
-    field(prims, mesh.vertices[v], 0.014, &w);
-    for (std::size_t i = 0; i < w.size(); ++i) jw[v][prims[i].owner] += w[i];
-  }
-  for (int it = 0; it < options.weight_smoothing; ++it) {
-    auto next = jw;
-    for (int v = 0; v < V; ++v) {
-      for (int j = 0; j < kJoints; ++j) {
-        double mean = 0;
-        for (int n : nb[v]) mean += jw[n][j];
-        next[v][j] = 0.5 * jw[v][j] + 0.5 * mean / std::max<std::size_t>(1, nb[v].size());
-      }
-    }
-    jw.swap(next);
-  }
-  a.weights.assign(static_cast<std::size_t>(V) * kJoints, 0.0);
-  for (int v = 0; v < V; ++v) {
-    std::array<int, kJoints> order;
-    for (int j = 0; j < kJoints; ++j) order[j] = j;
-    std::partial_sort(order.begin(), order.begin() + 4, order.end(),
-                      [&](int x, int y) { return jw[v][x] > jw[v][y]; });
-    double sum = 0;
-    for (int k = 0; k < 4; ++k) sum += jw[v][order[k]];
-    for (int k = 0; k < 4; ++k) {
-      double x = jw[v][order[k]] / sum;
-      if (x > 1e-3) a.weights[static_cast<std::size_t>(v) * kJoints + order[k]] = x;
-    }
-    double total = 0;
-    for (int j = 0; j < kJoints; ++j) total += a.weights[static_cast<std::size_t>(v) * kJoints + j];
-    for (int j = 0; j < kJoints; ++j) a.weights[static_cast<std::size_t>(v) * kJoints + j] /= total;
-  }
-
-  // Joint regressor: a ring of vertices around each joint (those skinned to the joint, its parent
-  // or its children, nearest first), Gaussian weights corrected to reproduce the joint exactly.
-  a.j_regressor.assign(static_cast<std::size_t>(kJoints) * V, 0.0);
-  for (int j = 0; j < kJoints; ++j) {
-    const Vec3& c = anatomy.joints[j];
-    std::vector<std::pair<double, int>> cand;
-    for (int v = 0; v < V; ++v) {
-      double infl = a.weights[static_cast<std::size_t>(v) * kJoints + j];
-      if (a.parents[j] >= 0)
-        infl += a.weights[static_cast<std::size_t>(v) * kJoints + a.parents[j]];
-      for (int ch = 0; ch < kJoints; ++ch) {
-        if (a.parents[ch] == j) infl += a.weights[static_cast<std::size_t>(v) * kJoints + ch];
-      }
-      if (infl > 0.3) cand.emplace_back((mesh.vertices[v] - c).norm(), v);
-    }
-    std::sort(cand.begin(), cand.end());
-    if (cand.size() < 8)
-      return Error("builtin body: too few vertices around joint " + a.joint_names[j]);
-    const double dmin = cand[0].first;
-    std::vector<int> ring;
-    for (const auto& [d, v] : cand) {
-      if (d < 1.6 * dmin + 0.015 || ring.size() < 8) ring.push_back(v);
-      if (ring.size() >= 60) break;
-    }
-    const int n = static_cast<int>(ring.size());
-    Eigen::VectorXd w0(n);
-    const double sigma = dmin + 0.01;
-    for (int i = 0; i < n; ++i)
-      w0[i] = std::exp(-std::pow((mesh.vertices[ring[i]] - c).norm() / sigma, 2));
-    w0 /= w0.sum();
-    Eigen::MatrixXd A(4, n);
-    for (int i = 0; i < n; ++i) A.col(i) << mesh.vertices[ring[i]], 1.0;
-    Eigen::Vector4d b(c.x(), c.y(), c.z(), 1.0);
-    Eigen::VectorXd wr = w0 + A.transpose() * (A * A.transpose()).ldlt().solve(b - A * w0);
-    for (int i = 0; i < n; ++i) a.j_regressor[static_cast<std::size_t>(j) * V + ring[i]] = wr[i];
-  }
-
-  // Markers: the vertex nearest to each landmark target.
-  auto nearestVertex = [&](const Vec3& target) {
-    int best = 0;
-    double bd = 1e9;
-    for (int v = 0; v < V; ++v) {
-      double d = (mesh.vertices[v] - target).squaredNorm();
-      if (d < bd) bd = d, best = v;
-    }
-    return best;
-  };
-  std::map<std::string, int> marker_vertex;
-  for (const MarkerTarget& t : markerTargets()) {
-    for (int side : {1, -1}) {
-      if (!t.mirrored && side < 0) continue;
-      Vec3 target(side * t.x, t.y, t.z);
-      std::string name = t.mirrored ? std::string(side > 0 ? "L" : "R") + t.name : t.name;
-      marker_vertex[name] = nearestVertex(target);
-    }
-  }
-  marker_vertex["RBUSTLO"] = marker_vertex["RBUST"];
-  marker_vertex["RFRM2IN"] = nearestVertex(Vec3(-0.58, 1.40, 0.03));
-  auto makeLayout = [&](const std::string& name, const std::vector<std::string>& order) {
-    MarkerLayout l;
-    l.name = name;
-    l.surface_model_type = "mojo-builtin";
-    for (const auto& m : order) {
-      l.names.push_back(m);
-      l.vertex_ids.push_back(marker_vertex.at(m));
-    }
-    return l;
-  };
-  std::vector<std::string> cmu;
-  for (const MarkerTarget& t : markerTargets()) {
-    if (!t.cmu41) continue;
-    if (t.mirrored) {
-      cmu.push_back(std::string("L") + t.name);
-      cmu.push_back(std::string("R") + t.name);
-    } else {
-      cmu.push_back(t.name);
-    }
-  }
-  cmu.push_back("RBAK");  // CMU-41 has RBAK (the asymmetric back marker) but no LBAK
-  std::sort(cmu.begin(), cmu.end());
-  out.cmu41 = makeLayout("CMU41", cmu);
-  out.ssm2_67 = makeLayout("SSM2_67", ssm2Order());
-
-  char buf[200];
-  std::snprintf(buf, sizeof(buf),
-                "mesh: %d vertices, %zu triangles (grid %.4g m, %d smoothing passes)", V,
-                mesh.faces.size(), options.grid, options.smoothing_iterations);
-  out.report.push_back(buf);
-  out.report.push_back("joints: " + std::to_string(kJoints) +
-                       " (22 SMPL body joints + thumb1/2, fingers1/2 per hand)");
-  out.report.push_back("shape directions: " + std::to_string(kShapes) + ", markers: CMU41 " +
-                       std::to_string(out.cmu41.size()) + ", SSM2_67 " +
-                       std::to_string(out.ssm2_67.size()));
+  const std::map<std::string, int> marker_vertex = markerVertices(mesh);
+  out.cmu41 = makeLayout(marker_vertex, "CMU41", cmu41Order());
+  out.ssm2_67 = makeLayout(marker_vertex, "SSM2_67", ssm2Order());
+  out.report = buildReport(out, mesh, options);
   return out;
 }
 

@@ -162,6 +162,414 @@ VectorXd fitRegressorRow(const std::vector<int>& ids, const MatrixXd& mean_pos /
   return K.fullPivLu().solve(rhs).head(k);
 }
 
+// The 52 joints as linear functions of the full mesh, and every rig bone's joint (the joint of
+// its nearest driving ancestor) for the skinning weights.
+struct JointRig {
+  std::vector<LinearPoint> joint_points;  // [J], over the full mesh's vertices
+  std::map<std::string, int> bone_joint;  // rig bone -> joint
+};
+
+Expected<JointRig> mapJointsToRig(const Inputs& in, const std::string& dir, int J) {
+  const std::vector<JointDrivers> drivers = jointDrivers();
+  JointRig rig;
+  rig.joint_points.resize(J);
+  std::map<std::string, int> driven;  // driver bone -> joint
+  for (int j = 0; j < J; ++j) {
+    int heads = 0;
+    for (const std::string& bone : drivers[j].drivers) {
+      const int b = in.skeleton.findBone(bone);
+      if (b < 0) return Error(dir + "/rigs/default/default.mhskel: no bone '" + bone + "'");
+      driven[bone] = j;
+      if (bone == "root") continue;  // the pelvis sits at spine05's head, not root's
+      ++heads;
+    }
+    for (const std::string& bone : drivers[j].drivers) {
+      if (bone == "root") continue;
+      const auto& ids = in.skeleton.joints.at(in.skeleton.bones[in.skeleton.findBone(bone)].head);
+      for (int v : ids) rig.joint_points[j].emplace_back(v, 1.0 / (heads * ids.size()));
+    }
+  }
+  for (const auto& bone : in.skeleton.bones) {
+    std::string b = bone.name;
+    while (!driven.count(b)) {
+      b = in.skeleton.bones[in.skeleton.findBone(b)].parent;
+      if (b.empty())
+        return Error("makehuman build: bone '" + bone.name + "' has no driving ancestor");
+    }
+    rig.bone_joint[bone.name] = driven[b];
+  }
+  return rig;
+}
+
+// Target weights of the sampled adult phenotypes: the first `samples` columns feed the PCA, the
+// last `check_samples` measure the regressor.
+struct PhenotypeSamples {
+  MatrixXd W;             // [T_all, N + C], every target
+  std::vector<int> used;  // [T], targets with a weight in some sample and offsets
+};
+
+Expected<PhenotypeSamples> samplePhenotypes(const Inputs& in,
+                                            const MakeHumanBuildOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  const int T_all = static_cast<int>(in.targets.size());
+  const int N = options.samples, C = options.check_samples;
+  PhenotypeSamples p;
+  p.W.resize(T_all, N + C);
+  for (int n = 0; n < N + C; ++n) {
+    const auto factors = makeHumanFactors(sampleAdult(options.population, &rng));
+    for (int t = 0; t < T_all; ++t) {
+      MOJO_ASSIGN_OR_RETURN(double w, makeHumanTargetWeight(in.targets[t].name, factors));
+      p.W(t, n) = w;
+    }
+  }
+  for (int t = 0; t < T_all; ++t) {
+    if (p.W.row(t).cwiseAbs().maxCoeff() > 0 && !in.targets[t].offsets.empty()) p.used.push_back(t);
+  }
+  if (p.used.empty())
+    return Error("makehuman build: no target has a weight for the sampled adults");
+  return p;
+}
+
+// The base mesh and the used targets' offsets, metres: shapes = base + D w, joints = base_j + DJ w.
+struct TargetBasis {
+  MatrixXd D, DJ;         // body-vertex offsets [3V, T], joint offsets [3J, T]
+  VectorXd base, base_j;  // base body vertices [3V], base joints [3J]
+};
+
+TargetBasis targetBasis(const Inputs& in, const std::vector<LinearPoint>& joint_points,
+                        const std::vector<int>& used, int V) {
+  const int J = static_cast<int>(joint_points.size()), T = static_cast<int>(used.size());
+  TargetBasis b;
+  b.D = MatrixXd::Zero(3 * V, T);
+  b.DJ = MatrixXd::Zero(3 * J, T);
+  {
+    std::vector<std::vector<std::pair<int, double>>> feeds(in.mesh.vertices.size());
+    for (int j = 0; j < J; ++j) {
+      for (const auto& [v, c] : joint_points[j]) feeds[v].emplace_back(j, c);
+    }
+    for (int t = 0; t < T; ++t) {
+      for (const auto& [v, d] : in.targets[used[t]].offsets) {
+        const Eigen::Vector3d dm = d * kDecimetre;
+        if (v < V) b.D.block<3, 1>(3 * v, t) = dm;
+        for (const auto& [j, c] : feeds[v]) b.DJ.block<3, 1>(3 * j, t) += c * dm;
+      }
+    }
+  }
+  b.base.resize(3 * V);
+  b.base_j.resize(3 * J);
+  std::vector<Eigen::Vector3d> full = in.mesh.vertices;
+  for (auto& x : full) x *= kDecimetre;
+  for (int v = 0; v < V; ++v) b.base.segment<3>(3 * v) = full[v];
+  for (int j = 0; j < J; ++j) b.base_j.segment<3>(3 * j) = evalPoint(joint_points[j], full);
+  return b;
+}
+
+// The PCA's result: the mean body and S components of one SD each, for vertices and joints.
+struct ShapeSpace {
+  MatrixXd Wu;            // [T, N] the PCA samples' weights of the used targets
+  VectorXd lambda;        // [T] component variances, largest first
+  MatrixXd dirs, jdirs;   // [3V, S], [3J, S]
+  VectorXd mean, mean_j;  // [3V], [3J]
+};
+
+// PCA in target-weight space: shapes = base + D w, Cov = D C_w D^T. With C_w = R R^T
+// (R symmetric square root), the eigenvectors of R G R (G = D^T D) give the components D R u.
+Expected<ShapeSpace> shapeSpacePca(const PhenotypeSamples& p, const TargetBasis& b, int N, int S) {
+  const int T = static_cast<int>(p.used.size());
+  ShapeSpace sp;
+  sp.Wu.resize(T, N);
+  for (int t = 0; t < T; ++t) sp.Wu.row(t) = p.W.row(p.used[t]).head(N);
+  const VectorXd w_mean = sp.Wu.rowwise().mean();
+  const MatrixXd Wc = sp.Wu.colwise() - w_mean;
+  const MatrixXd Cw = Wc * Wc.transpose() / (N - 1);
+  Eigen::SelfAdjointEigenSolver<MatrixXd> cw_eig(Cw);
+  const MatrixXd R = cw_eig.eigenvectors() *
+                     cw_eig.eigenvalues().cwiseMax(0).cwiseSqrt().asDiagonal() *
+                     cw_eig.eigenvectors().transpose();
+  const MatrixXd G = b.D.transpose() * b.D;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(R * G * R);
+  sp.lambda = eig.eigenvalues().reverse();
+  const MatrixXd U = eig.eigenvectors().rowwise().reverse();
+  if (S > T)
+    return Error("makehuman build: " + std::to_string(S) + " components asked, only " +
+                 std::to_string(T) + " targets vary");
+  sp.dirs = b.D * R * U.leftCols(S);    // [3V, S], one SD each
+  sp.jdirs = b.DJ * R * U.leftCols(S);  // [3J, S]
+  sp.mean = b.base + b.D * w_mean;
+  sp.mean_j = b.base_j + b.DJ * w_mean;
+  return sp;
+}
+
+// Soles at y = 0: the mean body is lifted, each component keeps its sole height; each
+// component's sign is fixed so that the build is deterministic.
+void groundAndOrientComponents(ShapeSpace* sp, int V, int J) {
+  VectorXd& mean = sp->mean;
+  MatrixXd& dirs = sp->dirs;
+  MatrixXd& jdirs = sp->jdirs;
+  const int S = static_cast<int>(dirs.cols());
+  double min_y = 1e9;
+  for (int v = 0; v < V; ++v) min_y = std::min(min_y, mean[3 * v + 1]);
+  std::vector<int> sole;
+  for (int v = 0; v < V; ++v) {
+    if (mean[3 * v + 1] < min_y + 0.005) sole.push_back(v);
+  }
+  auto lift = [&](VectorXd* x, int n, double dy) {
+    for (int i = 0; i < n; ++i) (*x)[3 * i + 1] -= dy;
+  };
+  lift(&mean, V, min_y), lift(&sp->mean_j, J, min_y);
+  int top = 0;
+  for (int v = 0; v < V; ++v) {
+    if (mean[3 * v + 1] > mean[3 * top + 1]) top = v;
+  }
+  for (int s = 0; s < S; ++s) {
+    double dy = 0;
+    for (int v : sole) dy += dirs(3 * v + 1, s) / sole.size();
+    for (int v = 0; v < V; ++v) dirs(3 * v + 1, s) -= dy;
+    for (int j = 0; j < J; ++j) jdirs(3 * j + 1, s) -= dy;
+    // Sign: +1 SD makes the body taller (or, if stature hardly changes, moves the largest
+    // displacement positive), so the build is deterministic.
+    double sign = dirs(3 * top + 1, s);
+    if (std::abs(sign) < 1e-4) {
+      Eigen::Index i = 0;
+      dirs.col(s).cwiseAbs().maxCoeff(&i);
+      sign = dirs(i, s);
+    }
+    if (sign < 0) dirs.col(s) *= -1, jdirs.col(s) *= -1;
+  }
+}
+
+// Variance explained and statures (metres) of the mean, of +-3 SD per component and of the
+// sampled population (its first 500 adults).
+void measureShapeSpace(const ShapeSpace& sp, const TargetBasis& b, int V, int N,
+                       MakeHumanBuildStats* st) {
+  const int S = static_cast<int>(sp.dirs.cols());
+  const double total = sp.lambda.cwiseMax(0).sum();
+  double cum = 0;
+  for (int s = 0; s < S; ++s)
+    st->variance_explained.push_back((cum += std::max(0.0, sp.lambda[s])) / total);
+  auto stature = [&](const VectorXd& x) {
+    double lo = 1e9, hi = -1e9;
+    for (int v = 0; v < V; ++v) lo = std::min(lo, x[3 * v + 1]), hi = std::max(hi, x[3 * v + 1]);
+    return hi - lo;
+  };
+  st->mean_stature = stature(sp.mean);
+  for (int s = 0; s < S; ++s) {
+    st->stature_minus3.push_back(stature(sp.mean - 3 * sp.dirs.col(s)));
+    st->stature_plus3.push_back(stature(sp.mean + 3 * sp.dirs.col(s)));
+  }
+  std::vector<double> h;
+  for (int n = 0; n < std::min(N, 500); ++n) h.push_back(stature(b.base + b.D * sp.Wu.col(n)));
+  std::sort(h.begin(), h.end());
+  st->population_stature_p1 = h[static_cast<std::size_t>(0.01 * (h.size() - 1))];
+  st->population_stature_p99 = h[static_cast<std::size_t>(0.99 * (h.size() - 1))];
+}
+
+// Skinning weights [V, J] row-major: the rig's weights merged per joint over the body vertices,
+// normalised, tiny weights (<= 1e-4) dropped.
+Expected<std::vector<double>> skinningWeights(const Inputs& in,
+                                              const std::map<std::string, int>& bone_joint,
+                                              const std::string& dir, int V, int J) {
+  std::vector<double> weights(static_cast<std::size_t>(V) * J, 0.0);
+  for (const auto& [bone, list] : in.weights) {
+    auto it = bone_joint.find(bone);
+    if (it == bone_joint.end())
+      return Error(dir + "/rigs/default: the weights name bone '" + bone +
+                   "', which the skeleton lacks");
+    for (const auto& [v, w] : list) {
+      if (v < V) weights[static_cast<std::size_t>(v) * J + it->second] += w;
+    }
+  }
+  for (int v = 0; v < V; ++v) {
+    double* row = weights.data() + static_cast<std::size_t>(v) * J;
+    double sum = 0;
+    for (int j = 0; j < J; ++j) sum += row[j];
+    if (sum <= 0) {
+      row[0] = 1;  // MakeHuman gives unweighted vertices to the root
+      continue;
+    }
+    double kept = 0;
+    for (int j = 0; j < J; ++j) {
+      row[j] /= sum;
+      if (row[j] <= 1e-4) row[j] = 0;
+      kept += row[j];
+    }
+    for (int j = 0; j < J; ++j) row[j] /= kept;
+  }
+  return weights;
+}
+
+// The shape space per vertex: the mean [3, V] and each component [S of 3, V].
+struct VertexShapeSpace {
+  MatrixXd mean_pos;
+  std::vector<MatrixXd> dir_pos;
+};
+
+VertexShapeSpace vertexShapeSpace(const ShapeSpace& sp, int V) {
+  const int S = static_cast<int>(sp.dirs.cols());
+  VertexShapeSpace vs{MatrixXd(3, V), std::vector<MatrixXd>(S, MatrixXd(3, V))};
+  for (int v = 0; v < V; ++v) {
+    vs.mean_pos.col(v) = sp.mean.segment<3>(3 * v);
+    for (int s = 0; s < S; ++s) vs.dir_pos[s].col(v) = sp.dirs.block<3, 1>(3 * v, s);
+  }
+  return vs;
+}
+
+// The body vertices one joint's regressor row may use: those its own or its parent's weights
+// reach (>= 0.05), the `count` nearest to the mean joint.
+Expected<std::vector<int>> regressorCandidates(const std::vector<double>& weights,
+                                               const MatrixXd& mean_pos, const Eigen::Vector3d& jm,
+                                               int j, int count) {
+  const int V = static_cast<int>(mean_pos.cols());
+  const int J = static_cast<int>(smplhJointNames().size());
+  const int parent = smplhParents()[j];
+  std::vector<std::pair<double, int>> cand;
+  for (int v = 0; v < V; ++v) {
+    const double* row = weights.data() + static_cast<std::size_t>(v) * J;
+    const double reach = row[j] + (parent >= 0 ? row[parent] : 0.0);
+    if (reach >= 0.05) cand.emplace_back((mean_pos.col(v) - jm).squaredNorm(), v);
+  }
+  if (static_cast<int>(cand.size()) < 4)
+    return Error("makehuman build: joint '" + smplhJointNames()[j] +
+                 "' has fewer than 4 skin vertices near it");
+  const int k = std::min<int>(count, static_cast<int>(cand.size()));
+  std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
+  std::vector<int> ids;
+  for (int i = 0; i < k; ++i) ids.push_back(cand[i].second);
+  return ids;
+}
+
+// The sparse joint regressor [J, V] row-major from the body vertices, with its error over the
+// shape space (beta ~ N(0, I)) in `st`.
+Expected<std::vector<double>> jointRegressor(const ShapeSpace& sp,
+                                             const std::vector<double>& weights,
+                                             const MakeHumanBuildOptions& options, int V, int J,
+                                             MakeHumanBuildStats* st) {
+  const int S = static_cast<int>(sp.dirs.cols());
+  const VertexShapeSpace vs = vertexShapeSpace(sp, V);
+  const MatrixXd& mean_pos = vs.mean_pos;
+  const std::vector<MatrixXd>& dir_pos = vs.dir_pos;
+  std::vector<double> regressor(static_cast<std::size_t>(J) * V, 0.0);
+  for (int j = 0; j < J; ++j) {
+    const Eigen::Vector3d jm = sp.mean_j.segment<3>(3 * j);
+    MOJO_ASSIGN_OR_RETURN(std::vector<int> ids, regressorCandidates(weights, mean_pos, jm, j,
+                                                                    options.regressor_vertices));
+    const int k = static_cast<int>(ids.size());
+    MatrixXd jd(3, S);
+    for (int s = 0; s < S; ++s) jd.col(s) = sp.jdirs.block<3, 1>(3 * j, s);
+    const VectorXd r = fitRegressorRow(ids, mean_pos, dir_pos, jm, jd, options.regressor_ridge);
+    for (int i = 0; i < k; ++i) regressor[static_cast<std::size_t>(j) * V + ids[i]] = r[i];
+    // Error over beta ~ N(0, I): |mean error|^2 + sum over components.
+    Eigen::Vector3d e0 = -jm;
+    double e2 = 0;
+    for (int i = 0; i < k; ++i) e0 += r[i] * mean_pos.col(ids[i]);
+    e2 += e0.squaredNorm();
+    for (int s = 0; s < S; ++s) {
+      Eigen::Vector3d e = -jd.col(s);
+      for (int i = 0; i < k; ++i) e += r[i] * dir_pos[s].col(ids[i]);
+      e2 += e.squaredNorm();
+    }
+    st->regressor_rms_shape_space += e2 / J;
+    st->regressor_max_shape_space = std::max(st->regressor_max_shape_space, std::sqrt(e2));
+  }
+  st->regressor_rms_shape_space = std::sqrt(st->regressor_rms_shape_space);
+  return regressor;
+}
+
+// On held-out phenotypes (full targets, not the truncated shape space): the regressor of the
+// body vertices against the cube joints, metres.
+void measureRegressorOnHeldOut(const std::vector<double>& regressor, const PhenotypeSamples& p,
+                               const TargetBasis& b, int N, int C, int V, int J,
+                               MakeHumanBuildStats* st) {
+  const std::vector<std::string>& names = smplhJointNames();
+  const int T = static_cast<int>(p.used.size());
+  for (int n = N; n < N + C; ++n) {
+    VectorXd w(T);
+    for (int t = 0; t < T; ++t) w[t] = p.W(p.used[t], n);
+    const VectorXd body = b.base + b.D * w, joints = b.base_j + b.DJ * w;
+    for (int j = 0; j < J; ++j) {
+      Eigen::Vector3d x = Eigen::Vector3d::Zero();
+      for (int v = 0; v < V; ++v) {
+        const double r = regressor[static_cast<std::size_t>(j) * V + v];
+        if (r != 0) x += r * body.segment<3>(3 * v);
+      }
+      const double e = (x - joints.segment<3>(3 * j)).norm();
+      st->regressor_mean_phenotypes += e / (C * J);
+      if (e > st->regressor_max_phenotypes)
+        st->regressor_max_phenotypes = e, st->regressor_worst_joint = names[j];
+    }
+  }
+}
+
+// Faces and UVs: body quads split along their 0-2 diagonal; UVs per corner kept.
+Status appendBodyFaces(const Inputs& in, const std::string& dir, int V, BodyModelArrays* a) {
+  for (std::size_t f = 0; f < in.mesh.faces.size(); ++f) {
+    const auto& q = in.mesh.faces[f];
+    const auto& t = in.mesh.uv_faces[f];
+    if (*std::max_element(q.begin(), q.end()) >= V) continue;
+    if (*std::min_element(q.begin(), q.end()) < 0 || *std::min_element(t.begin(), t.end()) < 0)
+      return Error(dir + "/3dobjs/base.obj.gz: a body face has no texture coordinates");
+    for (std::size_t c = 1; c + 1 < q.size(); ++c) {
+      for (std::size_t k : {std::size_t(0), c, c + 1}) {
+        a->faces.push_back(q[k]);
+        a->uv_faces.push_back(t[k]);
+      }
+    }
+  }
+  for (const auto& uv : in.mesh.uvs) a->uvs.push_back(uv.x()), a->uvs.push_back(uv.y());
+  return Status();
+}
+
+// The shape space into the model's arrays: template [3V], shapedirs [3V, S] row-major.
+void storeShapeSpace(const ShapeSpace& sp, int V, BodyModelArrays* a) {
+  const int S = static_cast<int>(sp.dirs.cols());
+  a->v_template.assign(sp.mean.data(), sp.mean.data() + 3 * V);
+  a->shapedirs.resize(static_cast<std::size_t>(3) * V * S);
+  for (int r = 0; r < 3 * V; ++r) {
+    for (int s = 0; s < S; ++s) a->shapedirs[static_cast<std::size_t>(r) * S + s] = sp.dirs(r, s);
+  }
+}
+
+// The lines `mojo body build` prints.
+std::vector<std::string> buildReport(const MakeHumanBody& out, const MakeHumanBuildOptions& options,
+                                     int T_all) {
+  const MakeHumanBuildStats& st = out.stats;
+  const BodyModelArrays& a = out.arrays;
+  const int V = a.num_vertices, J = a.num_joints, S = a.num_shapes;
+  const int N = options.samples, C = options.check_samples, T = st.targets_used;
+  std::vector<std::string> report;
+  auto mm = [](double m) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", m * 1000);
+    return std::string(b);
+  };
+  char line[256];
+  std::snprintf(line, sizeof line, "%d vertices, %zu triangles, %d joints, %d shape components", V,
+                a.faces.size() / 3, J, S);
+  report.push_back(line);
+  std::snprintf(line, sizeof line,
+                "%d adult phenotypes sampled (%.0f-%.0f years), %d of %d targets used", N,
+                options.population.min_age_years, options.population.max_age_years, T, T_all);
+  report.push_back(line);
+  std::snprintf(line, sizeof line,
+                "variance explained: %.2f %% (1 component), %.2f %% (%d), %.3f %% (%d)",
+                100 * st.variance_explained[0], 100 * st.variance_explained[std::min(S, 10) - 1],
+                std::min(S, 10), 100 * st.variance_explained.back(), S);
+  report.push_back(line);
+  std::snprintf(line, sizeof line,
+                "stature: mean %.3f m; component 1 at -3 / +3 SD: %.3f / %.3f m; population p1-p99 "
+                "%.3f-%.3f m",
+                st.mean_stature, st.stature_minus3[0], st.stature_plus3[0],
+                st.population_stature_p1, st.population_stature_p99);
+  report.push_back(line);
+  report.push_back("joint regressor (" + std::to_string(options.regressor_vertices) +
+                   " vertices a joint): RMS over the shape space " +
+                   mm(st.regressor_rms_shape_space) + " mm (worst joint " +
+                   mm(st.regressor_max_shape_space) + " mm); on " + std::to_string(C) +
+                   " held-out phenotypes mean " + mm(st.regressor_mean_phenotypes) + " mm, max " +
+                   mm(st.regressor_max_phenotypes) + " mm (" + st.regressor_worst_joint + ")");
+  return report;
+}
+
 }  // namespace
 
 const std::vector<std::string>& smplhJointNames() {
@@ -209,307 +617,39 @@ Expected<MakeHumanBody> buildMakeHumanBody(const std::string& dir,
   MOJO_RETURN_IF_ERROR(options.validate());
   MOJO_ASSIGN_OR_RETURN(Inputs in, readInputs(dir));
   const int V = in.body_vertices, S = options.num_shapes;
-  const std::vector<std::string>& names = smplhJointNames();
-  const std::vector<int>& parents = smplhParents();
-  const int J = static_cast<int>(names.size());
-
-  // Joints as linear functions of the full mesh; bone -> joint for the weights.
-  const std::vector<JointDrivers> drivers = jointDrivers();
-  std::vector<LinearPoint> joint_points(J);
-  std::map<std::string, int> driven;  // driver bone -> joint
-  for (int j = 0; j < J; ++j) {
-    int heads = 0;
-    for (const std::string& bone : drivers[j].drivers) {
-      const int b = in.skeleton.findBone(bone);
-      if (b < 0) return Error(dir + "/rigs/default/default.mhskel: no bone '" + bone + "'");
-      driven[bone] = j;
-      if (bone == "root") continue;  // the pelvis sits at spine05's head, not root's
-      ++heads;
-    }
-    for (const std::string& bone : drivers[j].drivers) {
-      if (bone == "root") continue;
-      const auto& ids = in.skeleton.joints.at(in.skeleton.bones[in.skeleton.findBone(bone)].head);
-      for (int v : ids) joint_points[j].emplace_back(v, 1.0 / (heads * ids.size()));
-    }
-  }
-  std::map<std::string, int> bone_joint;
-  for (const auto& bone : in.skeleton.bones) {
-    std::string b = bone.name;
-    while (!driven.count(b)) {
-      b = in.skeleton.bones[in.skeleton.findBone(b)].parent;
-      if (b.empty())
-        return Error("makehuman build: bone '" + bone.name + "' has no driving ancestor");
-    }
-    bone_joint[bone.name] = driven[b];
-  }
-
-  // Sampled phenotypes -> target weights.
-  std::mt19937_64 rng(options.seed);
-  const int T_all = static_cast<int>(in.targets.size());
   const int N = options.samples, C = options.check_samples;
-  MatrixXd W(T_all, N + C);
-  for (int n = 0; n < N + C; ++n) {
-    const auto factors = makeHumanFactors(sampleAdult(options.population, &rng));
-    for (int t = 0; t < T_all; ++t) {
-      MOJO_ASSIGN_OR_RETURN(double w, makeHumanTargetWeight(in.targets[t].name, factors));
-      W(t, n) = w;
-    }
-  }
-  std::vector<int> used;
-  for (int t = 0; t < T_all; ++t) {
-    if (W.row(t).cwiseAbs().maxCoeff() > 0 && !in.targets[t].offsets.empty()) used.push_back(t);
-  }
-  const int T = static_cast<int>(used.size());
-  if (T == 0) return Error("makehuman build: no target has a weight for the sampled adults");
+  const int J = static_cast<int>(smplhJointNames().size());
+  const int T_all = static_cast<int>(in.targets.size());
 
-  // D: body-vertex offsets [3V, T] and joint offsets [3J, T] of the used targets, metres.
-  MatrixXd D = MatrixXd::Zero(3 * V, T), DJ = MatrixXd::Zero(3 * J, T);
-  {
-    std::vector<std::vector<std::pair<int, double>>> feeds(in.mesh.vertices.size());
-    for (int j = 0; j < J; ++j) {
-      for (const auto& [v, c] : joint_points[j]) feeds[v].emplace_back(j, c);
-    }
-    for (int t = 0; t < T; ++t) {
-      for (const auto& [v, d] : in.targets[used[t]].offsets) {
-        const Eigen::Vector3d dm = d * kDecimetre;
-        if (v < V) D.block<3, 1>(3 * v, t) = dm;
-        for (const auto& [j, c] : feeds[v]) DJ.block<3, 1>(3 * j, t) += c * dm;
-      }
-    }
-  }
-  VectorXd base(3 * V), base_j(3 * J);
-  std::vector<Eigen::Vector3d> full = in.mesh.vertices;
-  for (auto& x : full) x *= kDecimetre;
-  for (int v = 0; v < V; ++v) base.segment<3>(3 * v) = full[v];
-  for (int j = 0; j < J; ++j) base_j.segment<3>(3 * j) = evalPoint(joint_points[j], full);
-
-  // PCA in target-weight space: shapes = base + D w, Cov = D C_w D^T. With C_w = R R^T
-  // (R symmetric square root), the eigenvectors of R G R (G = D^T D) give the components D R u.
-  MatrixXd Wu(T, N);
-  for (int t = 0; t < T; ++t) Wu.row(t) = W.row(used[t]).head(N);
-  const VectorXd w_mean = Wu.rowwise().mean();
-  const MatrixXd Wc = Wu.colwise() - w_mean;
-  const MatrixXd Cw = Wc * Wc.transpose() / (N - 1);
-  Eigen::SelfAdjointEigenSolver<MatrixXd> cw_eig(Cw);
-  const MatrixXd R = cw_eig.eigenvectors() *
-                     cw_eig.eigenvalues().cwiseMax(0).cwiseSqrt().asDiagonal() *
-                     cw_eig.eigenvectors().transpose();
-  const MatrixXd G = D.transpose() * D;
-  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(R * G * R);
-  const VectorXd lambda = eig.eigenvalues().reverse();
-  const MatrixXd U = eig.eigenvectors().rowwise().reverse();
-  if (S > T)
-    return Error("makehuman build: " + std::to_string(S) + " components asked, only " +
-                 std::to_string(T) + " targets vary");
-  MatrixXd dirs = D * R * U.leftCols(S);    // [3V, S], one SD each
-  MatrixXd jdirs = DJ * R * U.leftCols(S);  // [3J, S]
-  VectorXd mean = base + D * w_mean, mean_j = base_j + DJ * w_mean;
-
-  // Soles at y = 0: the mean body is lifted, each component keeps its sole height.
-  double min_y = 1e9;
-  for (int v = 0; v < V; ++v) min_y = std::min(min_y, mean[3 * v + 1]);
-  std::vector<int> sole;
-  for (int v = 0; v < V; ++v) {
-    if (mean[3 * v + 1] < min_y + 0.005) sole.push_back(v);
-  }
-  auto lift = [&](VectorXd* x, int n, double dy) {
-    for (int i = 0; i < n; ++i) (*x)[3 * i + 1] -= dy;
-  };
-  lift(&mean, V, min_y), lift(&mean_j, J, min_y);
-  int top = 0;
-  for (int v = 0; v < V; ++v) {
-    if (mean[3 * v + 1] > mean[3 * top + 1]) top = v;
-  }
-  for (int s = 0; s < S; ++s) {
-    double dy = 0;
-    for (int v : sole) dy += dirs(3 * v + 1, s) / sole.size();
-    for (int v = 0; v < V; ++v) dirs(3 * v + 1, s) -= dy;
-    for (int j = 0; j < J; ++j) jdirs(3 * j + 1, s) -= dy;
-    // Sign: +1 SD makes the body taller (or, if stature hardly changes, moves the largest
-    // displacement positive), so the build is deterministic.
-    double sign = dirs(3 * top + 1, s);
-    if (std::abs(sign) < 1e-4) {
-      Eigen::Index i = 0;
-      dirs.col(s).cwiseAbs().maxCoeff(&i);
-      sign = dirs(i, s);
-    }
-    if (sign < 0) dirs.col(s) *= -1, jdirs.col(s) *= -1;
-  }
+  MOJO_ASSIGN_OR_RETURN(JointRig rig, mapJointsToRig(in, dir, J));
+  MOJO_ASSIGN_OR_RETURN(PhenotypeSamples samples, samplePhenotypes(in, options));
+  const TargetBasis basis = targetBasis(in, rig.joint_points, samples.used, V);
+  MOJO_ASSIGN_OR_RETURN(ShapeSpace space, shapeSpacePca(samples, basis, N, S));
+  groundAndOrientComponents(&space, V, J);
 
   MakeHumanBody out;
   MakeHumanBuildStats& st = out.stats;
-  st.targets_used = T;
-  const double total = lambda.cwiseMax(0).sum();
-  double cum = 0;
-  for (int s = 0; s < S; ++s)
-    st.variance_explained.push_back((cum += std::max(0.0, lambda[s])) / total);
-  auto stature = [&](const VectorXd& x) {
-    double lo = 1e9, hi = -1e9;
-    for (int v = 0; v < V; ++v) lo = std::min(lo, x[3 * v + 1]), hi = std::max(hi, x[3 * v + 1]);
-    return hi - lo;
-  };
-  st.mean_stature = stature(mean);
-  for (int s = 0; s < S; ++s) {
-    st.stature_minus3.push_back(stature(mean - 3 * dirs.col(s)));
-    st.stature_plus3.push_back(stature(mean + 3 * dirs.col(s)));
-  }
-  {
-    std::vector<double> h;
-    for (int n = 0; n < std::min(N, 500); ++n) h.push_back(stature(base + D * Wu.col(n)));
-    std::sort(h.begin(), h.end());
-    st.population_stature_p1 = h[static_cast<std::size_t>(0.01 * (h.size() - 1))];
-    st.population_stature_p99 = h[static_cast<std::size_t>(0.99 * (h.size() - 1))];
-  }
+  st.targets_used = static_cast<int>(samples.used.size());
+  measureShapeSpace(space, basis, V, N, &st);
+  MOJO_ASSIGN_OR_RETURN(std::vector<double> weights,
+                        skinningWeights(in, rig.bone_joint, dir, V, J));
+  MOJO_ASSIGN_OR_RETURN(std::vector<double> regressor,
+                        jointRegressor(space, weights, options, V, J, &st));
+  measureRegressorOnHeldOut(regressor, samples, basis, N, C, V, J, &st);
 
-  // Skinning weights: merged per joint over the body vertices, normalised.
-  std::vector<double> weights(static_cast<std::size_t>(V) * J, 0.0);
-  for (const auto& [bone, list] : in.weights) {
-    auto it = bone_joint.find(bone);
-    if (it == bone_joint.end())
-      return Error(dir + "/rigs/default: the weights name bone '" + bone +
-                   "', which the skeleton lacks");
-    for (const auto& [v, w] : list) {
-      if (v < V) weights[static_cast<std::size_t>(v) * J + it->second] += w;
-    }
-  }
-  for (int v = 0; v < V; ++v) {
-    double* row = weights.data() + static_cast<std::size_t>(v) * J;
-    double sum = 0;
-    for (int j = 0; j < J; ++j) sum += row[j];
-    if (sum <= 0) {
-      row[0] = 1;  // MakeHuman gives unweighted vertices to the root
-      continue;
-    }
-    double kept = 0;
-    for (int j = 0; j < J; ++j) {
-      row[j] /= sum;
-      if (row[j] <= 1e-4) row[j] = 0;
-      kept += row[j];
-    }
-    for (int j = 0; j < J; ++j) row[j] /= kept;
-  }
-
-  // Sparse joint regressor from body vertices.
-  MatrixXd mean_pos(3, V);
-  std::vector<MatrixXd> dir_pos(S, MatrixXd(3, V));
-  for (int v = 0; v < V; ++v) {
-    mean_pos.col(v) = mean.segment<3>(3 * v);
-    for (int s = 0; s < S; ++s) dir_pos[s].col(v) = dirs.block<3, 1>(3 * v, s);
-  }
-  std::vector<double> regressor(static_cast<std::size_t>(J) * V, 0.0);
-  for (int j = 0; j < J; ++j) {
-    const Eigen::Vector3d jm = mean_j.segment<3>(3 * j);
-    std::vector<std::pair<double, int>> cand;
-    for (int v = 0; v < V; ++v) {
-      const double* row = weights.data() + static_cast<std::size_t>(v) * J;
-      const double reach = row[j] + (parents[j] >= 0 ? row[parents[j]] : 0.0);
-      if (reach >= 0.05) cand.emplace_back((mean_pos.col(v) - jm).squaredNorm(), v);
-    }
-    if (static_cast<int>(cand.size()) < 4)
-      return Error("makehuman build: joint '" + names[j] +
-                   "' has fewer than 4 skin vertices near it");
-    const int k = std::min<int>(options.regressor_vertices, static_cast<int>(cand.size()));
-    std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
-    std::vector<int> ids;
-    for (int i = 0; i < k; ++i) ids.push_back(cand[i].second);
-    MatrixXd jd(3, S);
-    for (int s = 0; s < S; ++s) jd.col(s) = jdirs.block<3, 1>(3 * j, s);
-    const VectorXd r = fitRegressorRow(ids, mean_pos, dir_pos, jm, jd, options.regressor_ridge);
-    for (int i = 0; i < k; ++i) regressor[static_cast<std::size_t>(j) * V + ids[i]] = r[i];
-    // Error over beta ~ N(0, I): |mean error|^2 + sum over components.
-    Eigen::Vector3d e0 = -jm;
-    double e2 = 0;
-    for (int i = 0; i < k; ++i) e0 += r[i] * mean_pos.col(ids[i]);
-    e2 += e0.squaredNorm();
-    for (int s = 0; s < S; ++s) {
-      Eigen::Vector3d e = -jd.col(s);
-      for (int i = 0; i < k; ++i) e += r[i] * dir_pos[s].col(ids[i]);
-      e2 += e.squaredNorm();
-    }
-    st.regressor_rms_shape_space += e2 / J;
-    st.regressor_max_shape_space = std::max(st.regressor_max_shape_space, std::sqrt(e2));
-  }
-  st.regressor_rms_shape_space = std::sqrt(st.regressor_rms_shape_space);
-  // On held-out phenotypes (full targets, not the truncated shape space): regressor of the
-  // body vertices against the cube joints.
-  for (int n = N; n < N + C; ++n) {
-    VectorXd w(T);
-    for (int t = 0; t < T; ++t) w[t] = W(used[t], n);
-    const VectorXd body = base + D * w, joints = base_j + DJ * w;
-    for (int j = 0; j < J; ++j) {
-      Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      for (int v = 0; v < V; ++v) {
-        const double r = regressor[static_cast<std::size_t>(j) * V + v];
-        if (r != 0) x += r * body.segment<3>(3 * v);
-      }
-      const double e = (x - joints.segment<3>(3 * j)).norm();
-      st.regressor_mean_phenotypes += e / (C * J);
-      if (e > st.regressor_max_phenotypes)
-        st.regressor_max_phenotypes = e, st.regressor_worst_joint = names[j];
-    }
-  }
-
-  // Faces: body quads split along their 0-2 diagonal; UVs per corner kept.
   BodyModelArrays& a = out.arrays;
-  for (std::size_t f = 0; f < in.mesh.faces.size(); ++f) {
-    const auto& q = in.mesh.faces[f];
-    const auto& t = in.mesh.uv_faces[f];
-    if (*std::max_element(q.begin(), q.end()) >= V) continue;
-    if (*std::min_element(q.begin(), q.end()) < 0 || *std::min_element(t.begin(), t.end()) < 0)
-      return Error(dir + "/3dobjs/base.obj.gz: a body face has no texture coordinates");
-    for (std::size_t c = 1; c + 1 < q.size(); ++c) {
-      for (std::size_t k : {std::size_t(0), c, c + 1}) {
-        a.faces.push_back(q[k]);
-        a.uv_faces.push_back(t[k]);
-      }
-    }
-  }
-  for (const auto& uv : in.mesh.uvs) a.uvs.push_back(uv.x()), a.uvs.push_back(uv.y());
+  MOJO_RETURN_IF_ERROR(appendBodyFaces(in, dir, V, &a));
   a.kind = BodyKind::kMakeHuman;
   a.name = "mojo-makehuman";
   a.num_vertices = V;
   a.num_joints = J;
   a.num_shapes = S;
-  a.v_template.assign(mean.data(), mean.data() + 3 * V);
-  a.shapedirs.resize(static_cast<std::size_t>(3) * V * S);
-  for (int r = 0; r < 3 * V; ++r) {
-    for (int s = 0; s < S; ++s) a.shapedirs[static_cast<std::size_t>(r) * S + s] = dirs(r, s);
-  }
+  storeShapeSpace(space, V, &a);
   a.j_regressor = std::move(regressor);
   a.weights = std::move(weights);
-  a.parents = parents;
-  a.joint_names = names;
-
-  auto mm = [](double m) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.2f", m * 1000);
-    return std::string(b);
-  };
-  char line[256];
-  std::snprintf(line, sizeof line, "%d vertices, %zu triangles, %d joints, %d shape components", V,
-                a.faces.size() / 3, J, S);
-  out.report.push_back(line);
-  std::snprintf(line, sizeof line,
-                "%d adult phenotypes sampled (%.0f-%.0f years), %d of %d targets used", N,
-                options.population.min_age_years, options.population.max_age_years, T, T_all);
-  out.report.push_back(line);
-  std::snprintf(line, sizeof line,
-                "variance explained: %.2f %% (1 component), %.2f %% (%d), %.3f %% (%d)",
-                100 * st.variance_explained[0], 100 * st.variance_explained[std::min(S, 10) - 1],
-                std::min(S, 10), 100 * st.variance_explained.back(), S);
-  out.report.push_back(line);
-  std::snprintf(line, sizeof line,
-                "stature: mean %.3f m; component 1 at -3 / +3 SD: %.3f / %.3f m; population p1-p99 "
-                "%.3f-%.3f m",
-                st.mean_stature, st.stature_minus3[0], st.stature_plus3[0],
-                st.population_stature_p1, st.population_stature_p99);
-  out.report.push_back(line);
-  out.report.push_back(
-      "joint regressor (" + std::to_string(options.regressor_vertices) +
-      " vertices a joint): RMS over the shape space " + mm(st.regressor_rms_shape_space) +
-      " mm (worst joint " + mm(st.regressor_max_shape_space) + " mm); on " + std::to_string(C) +
-      " held-out phenotypes mean " + mm(st.regressor_mean_phenotypes) + " mm, max " +
-      mm(st.regressor_max_phenotypes) + " mm (" + st.regressor_worst_joint + ")");
+  a.parents = smplhParents();
+  a.joint_names = smplhJointNames();
+  out.report = buildReport(out, options, T_all);
   return out;
 }
 
