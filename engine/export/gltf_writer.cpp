@@ -207,6 +207,193 @@ int addTimes(tinygltf::Model* m, std::size_t frames, double fps) {
                      {t.front()}, {t.back()});
 }
 
+// Every frame has 3 J finite pose values.
+Status checkFrames(const std::vector<BodyPose>& frames, const std::string& what, int J) {
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (static_cast<int>(frames[f].axis_angles.size()) != 3 * J)
+      return Error("gltf: " + what + " frame " + std::to_string(f) + " has " +
+                   std::to_string(frames[f].axis_angles.size()) + " pose values, expected " +
+                   std::to_string(3 * J));
+    for (double v : frames[f].axis_angles)
+      if (!std::isfinite(v))
+        return Error("gltf: " + what + " frame " + std::to_string(f) + " is not finite");
+  }
+  return Status();
+}
+
+Status checkMotion(const BodyModel& model, const GltfMotion& motion) {
+  if (motion.samples.empty() && motion.history.empty()) return Error("gltf: no frames to export");
+  if (model.numJoints() > 65535) return Error("gltf: too many joints");
+  const int J = model.numJoints();
+  MOJO_RETURN_IF_ERROR(checkFrames(motion.history, "history", J));
+  for (std::size_t k = 0; k < motion.samples.size(); ++k) {
+    MOJO_RETURN_IF_ERROR(checkFrames(motion.samples[k], "sample " + std::to_string(k + 1), J));
+    if (motion.samples[k].empty())
+      return Error("gltf: sample " + std::to_string(k + 1) + " has no frames");
+  }
+  return Status();
+}
+
+// An animation's extras: its frame rate and number of keyframes.
+tinygltf::Value frameExtras(const GltfExportOptions& o, std::size_t frames) {
+  return toValue(nlohmann::json{{"fps", o.fps}, {"frames", frames}});
+}
+
+std::string sampleName(const GltfMotion& motion, std::size_t k) {
+  return k < motion.sample_names.size() ? motion.sample_names[k]
+                                        : "sample_" + std::to_string(k + 1);
+}
+
+// A vertex attribute's accessor over a new array-buffer view.
+int addAttribute(tinygltf::Model* m, const void* data, std::size_t bytes, int component, int type,
+                 std::size_t count, std::vector<double> min = {}, std::vector<double> max = {}) {
+  return addAccessor(m, addView(m, data, bytes, TINYGLTF_TARGET_ARRAY_BUFFER), component, type,
+                     count, std::move(min), std::move(max));
+}
+
+// Skin: 4 influences per vertex, or 8 in two sets (JOINTS_0/1, WEIGHTS_0/1) where the body has
+// vertices with more than 4 (glTF's weights then sum to 1 over both sets). Unused slots are 0
+// with joint index 0 (allowed).
+void addSkinAttributes(tinygltf::Model* m, const SkinnedMesh& mesh, tinygltf::Primitive* prim) {
+  const std::size_t V = mesh.num_vertices;
+  std::vector<std::uint16_t> joint_sets[2];
+  std::vector<float> weight_sets[2];
+  const int sets = mesh.weights8.empty() ? 1 : 2;
+  if (sets == 1) {
+    joint_sets[0] = mesh.joints, weight_sets[0] = mesh.weights;
+  } else {
+    for (std::size_t v = 0; v < V; ++v)
+      for (int s = 0; s < 2; ++s)
+        for (int k = 0; k < 4; ++k) {
+          joint_sets[s].push_back(mesh.joints8[8 * v + 4 * s + k]);
+          weight_sets[s].push_back(mesh.weights8[8 * v + 4 * s + k]);
+        }
+  }
+  for (int s = 0; s < sets; ++s) {
+    prim->attributes["JOINTS_" + std::to_string(s)] =
+        addAttribute(m, joint_sets[s].data(), joint_sets[s].size() * 2,
+                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, V);
+    prim->attributes["WEIGHTS_" + std::to_string(s)] =
+        addAttribute(m, weight_sets[s].data(), weight_sets[s].size() * 4,
+                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, V);
+  }
+}
+
+// The mesh 0 and its material 0: positions (rest, shaped, metres), normals, 4 or 8 joints +
+// weights, uvs when the model has them, triangles.
+void addBodyMesh(tinygltf::Model* m, const SkinnedMesh& mesh, const std::vector<float>& texcoords) {
+  const std::size_t V = mesh.num_vertices;
+  std::vector<double> lo(3, 1e30), hi(3, -1e30);
+  for (std::size_t v = 0; v < V; ++v)
+    for (int k = 0; k < 3; ++k)
+      lo[k] = std::min(lo[k], double(mesh.positions[3 * v + k])),
+      hi[k] = std::max(hi[k], double(mesh.positions[3 * v + k]));
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] =
+      addAttribute(m, mesh.positions.data(), mesh.positions.size() * 4,
+                   TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V, lo, hi);
+  prim.attributes["NORMAL"] = addAttribute(m, mesh.normals.data(), mesh.normals.size() * 4,
+                                           TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V);
+  addSkinAttributes(m, mesh, &prim);
+  if (!texcoords.empty()) {
+    prim.attributes["TEXCOORD_0"] =
+        addAttribute(m, texcoords.data(), texcoords.size() * 4, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                     TINYGLTF_TYPE_VEC2, texcoords.size() / 2);
+  }
+  prim.indices =
+      addAccessor(m,
+                  addView(m, mesh.indices.data(), mesh.indices.size() * 4,
+                          TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.indices.size());
+  tinygltf::Material mat;
+  mat.name = "body";
+  mat.pbrMetallicRoughness.baseColorFactor = {0.72, 0.74, 0.8, 1.0};
+  mat.pbrMetallicRoughness.metallicFactor = 0.0;
+  mat.pbrMetallicRoughness.roughnessFactor = 0.7;
+  m->materials.push_back(mat);
+  prim.material = 0;
+  tinygltf::Mesh gm;
+  gm.name = "body";
+  gm.primitives.push_back(prim);
+  m->meshes.push_back(gm);
+}
+
+// Inverse bind matrices of the mesh bound at `off` (metres): translate by -(J_j + off).
+int addInverseBinds(tinygltf::Model* m, const SkinnedMesh& mesh, int J,
+                    const Eigen::Vector3d& off) {
+  std::vector<float> ibm(16 * J, 0.0f);
+  for (int j = 0; j < J; ++j) {
+    float* a = &ibm[16 * j];
+    a[0] = a[5] = a[10] = a[15] = 1.0f;
+    const Eigen::Vector3d p = mesh.rest_joints[j] + off;
+    a[12] = float(-p[0]), a[13] = float(-p[1]), a[14] = float(-p[2]);
+  }
+  return addAccessor(m, addView(m, ibm.data(), ibm.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                     TINYGLTF_TYPE_MAT4, J);
+}
+
+// The history followed by sample k.
+std::vector<BodyPose> sampleFrames(const GltfMotion& motion, std::size_t k) {
+  std::vector<BodyPose> frames = motion.history;
+  frames.insert(frames.end(), motion.samples[k].begin(), motion.samples[k].end());
+  return frames;
+}
+
+// GltfLayout::kAnimationPerSample: one skeleton at the origin, the history and each sample
+// (history included) as its own animation.
+void addAnimationPerSample(tinygltf::Model* m, const BodyModel& model, const SkinnedMesh& mesh,
+                           const GltfMotion& motion, const GltfExportOptions& o,
+                           tinygltf::Scene* scene) {
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const Skeleton s = addSkeleton(m, model, mesh, 0, "", o.name, zero,
+                                 addInverseBinds(m, mesh, model.numJoints(), zero), scene);
+  if (!motion.history.empty()) {
+    tinygltf::Animation a;
+    a.name = "history";
+    a.extras = frameExtras(o, motion.history.size());
+    addChannels(m, &a, model, mesh, s, motion.history, zero,
+                addTimes(m, motion.history.size(), o.fps));
+    m->animations.push_back(a);
+  }
+  for (std::size_t k = 0; k < motion.samples.size(); ++k) {
+    const std::vector<BodyPose> frames = sampleFrames(motion, k);
+    tinygltf::Animation a;
+    a.name = sampleName(motion, k);
+    a.extras = frameExtras(o, frames.size());
+    addChannels(m, &a, model, mesh, s, frames, zero, addTimes(m, frames.size(), o.fps));
+    m->animations.push_back(a);
+  }
+}
+
+// One skeleton per sample side by side (o.spacing metres apart along x), all in one animation;
+// shorter samples hold their last pose.
+void addSamplesSideBySide(tinygltf::Model* m, const BodyModel& model, const SkinnedMesh& mesh,
+                          const GltfMotion& motion, const GltfExportOptions& o,
+                          tinygltf::Scene* scene) {
+  tinygltf::Animation a;
+  a.name = "all samples";
+  const std::size_t K = motion.samples.size();
+  std::size_t longest = 0;
+  for (const auto& smp : motion.samples)
+    longest = std::max(longest, motion.history.size() + smp.size());
+  const int times = addTimes(m, std::max<std::size_t>(1, longest), o.fps);
+  a.extras = frameExtras(o, std::max<std::size_t>(1, longest));
+  // Every skeleton binds the one mesh at the origin: the inverse bind matrices are those of
+  // the rest joints, and the offset is only in the root's translation (an offset inside them
+  // would be turned by every joint's rotation and tear the body apart).
+  const int binds = addInverseBinds(m, mesh, model.numJoints(), Eigen::Vector3d::Zero());
+  for (std::size_t k = 0; k < K; ++k) {
+    const Eigen::Vector3d off((double(k) - 0.5 * double(K - 1)) * o.spacing, 0, 0);
+    const Skeleton s =
+        addSkeleton(m, model, mesh, 0, sampleName(motion, k) + "/", o.name, off, binds, scene);
+    std::vector<BodyPose> frames = sampleFrames(motion, k);
+    while (frames.size() < longest) frames.push_back(frames.back());  // hold the last pose
+    addChannels(m, &a, model, mesh, s, frames, off, times);
+  }
+  if (K > 0) m->animations.push_back(a);
+}
+
 }  // namespace
 
 std::string gltfName(const std::string& text) {
@@ -234,27 +421,7 @@ Status GltfExportOptions::validate() const {
 Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
                                const GltfExportOptions& o) {
   MOJO_RETURN_IF_ERROR(o.validate());
-  if (motion.samples.empty() && motion.history.empty()) return Error("gltf: no frames to export");
-  if (model.numJoints() > 65535) return Error("gltf: too many joints");
-  const int J = model.numJoints();
-  auto check = [&](const std::vector<BodyPose>& frames, const std::string& what) -> Status {
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      if (static_cast<int>(frames[f].axis_angles.size()) != 3 * J)
-        return Error("gltf: " + what + " frame " + std::to_string(f) + " has " +
-                     std::to_string(frames[f].axis_angles.size()) + " pose values, expected " +
-                     std::to_string(3 * J));
-      for (double v : frames[f].axis_angles)
-        if (!std::isfinite(v))
-          return Error("gltf: " + what + " frame " + std::to_string(f) + " is not finite");
-    }
-    return Status();
-  };
-  MOJO_RETURN_IF_ERROR(check(motion.history, "history"));
-  for (std::size_t k = 0; k < motion.samples.size(); ++k) {
-    MOJO_RETURN_IF_ERROR(check(motion.samples[k], "sample " + std::to_string(k + 1)));
-    if (motion.samples[k].empty())
-      return Error("gltf: sample " + std::to_string(k + 1) + " has no frames");
-  }
+  MOJO_RETURN_IF_ERROR(checkMotion(model, motion));
   std::vector<float> texcoords;  // [V', 2] with the model's uvs (vertices split at uv seams)
   const SkinnedMesh mesh = withTexcoords(model, makeSkinnedMesh(model, motion.betas), &texcoords);
   tinygltf::Model m;
@@ -268,137 +435,11 @@ Expected<std::string> makeGltf(const BodyModel& model, const GltfMotion& motion,
   tinygltf::Scene scene;
   scene.name = "MOJO prediction";
   scene.extras = toValue(nlohmann::json{{"fps", o.fps}});
-  // An animation's extras: its frame rate and number of keyframes.
-  auto frameExtras = [&](std::size_t frames) {
-    return toValue(nlohmann::json{{"fps", o.fps}, {"frames", frames}});
-  };
-
-  // The mesh: positions (rest, shaped), normals, 4 joints + weights, triangles.
-  const std::size_t V = mesh.num_vertices;
-  std::vector<double> lo(3, 1e30), hi(3, -1e30);
-  for (std::size_t v = 0; v < V; ++v)
-    for (int k = 0; k < 3; ++k)
-      lo[k] = std::min(lo[k], double(mesh.positions[3 * v + k])),
-      hi[k] = std::max(hi[k], double(mesh.positions[3 * v + k]));
-  tinygltf::Primitive prim;
-  prim.mode = TINYGLTF_MODE_TRIANGLES;
-  prim.attributes["POSITION"] = addAccessor(
-      &m,
-      addView(&m, mesh.positions.data(), mesh.positions.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V, lo, hi);
-  prim.attributes["NORMAL"] = addAccessor(
-      &m, addView(&m, mesh.normals.data(), mesh.normals.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-      TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, V);
-  // Skin: 4 influences per vertex, or 8 in two sets (JOINTS_0/1, WEIGHTS_0/1) where the body has
-  // vertices with more than 4 (glTF's weights then sum to 1 over both sets). Unused slots are 0
-  // with joint index 0 (allowed).
-  std::vector<std::uint16_t> joint_sets[2];
-  std::vector<float> weight_sets[2];
-  const int sets = mesh.weights8.empty() ? 1 : 2;
-  if (sets == 1) {
-    joint_sets[0] = mesh.joints, weight_sets[0] = mesh.weights;
-  } else {
-    for (std::size_t v = 0; v < V; ++v)
-      for (int s = 0; s < 2; ++s)
-        for (int k = 0; k < 4; ++k) {
-          joint_sets[s].push_back(mesh.joints8[8 * v + 4 * s + k]);
-          weight_sets[s].push_back(mesh.weights8[8 * v + 4 * s + k]);
-        }
-  }
-  for (int s = 0; s < sets; ++s) {
-    prim.attributes["JOINTS_" + std::to_string(s)] = addAccessor(
-        &m,
-        addView(&m, joint_sets[s].data(), joint_sets[s].size() * 2, TINYGLTF_TARGET_ARRAY_BUFFER),
-        TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, V);
-    prim.attributes["WEIGHTS_" + std::to_string(s)] = addAccessor(
-        &m,
-        addView(&m, weight_sets[s].data(), weight_sets[s].size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, V);
-  }
-  if (!texcoords.empty()) {
-    prim.attributes["TEXCOORD_0"] = addAccessor(
-        &m, addView(&m, texcoords.data(), texcoords.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, texcoords.size() / 2);
-  }
-  prim.indices =
-      addAccessor(&m,
-                  addView(&m, mesh.indices.data(), mesh.indices.size() * 4,
-                          TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.indices.size());
-  tinygltf::Material mat;
-  mat.name = "body";
-  mat.pbrMetallicRoughness.baseColorFactor = {0.72, 0.74, 0.8, 1.0};
-  mat.pbrMetallicRoughness.metallicFactor = 0.0;
-  mat.pbrMetallicRoughness.roughnessFactor = 0.7;
-  m.materials.push_back(mat);
-  prim.material = 0;
-  tinygltf::Mesh gm;
-  gm.name = "body";
-  gm.primitives.push_back(prim);
-  m.meshes.push_back(gm);
-
-  // Inverse bind matrices of the mesh bound at `off`: translate by -(J_j + off).
-  auto inverseBinds = [&](const Eigen::Vector3d& off) {
-    std::vector<float> ibm(16 * J, 0.0f);
-    for (int j = 0; j < J; ++j) {
-      float* a = &ibm[16 * j];
-      a[0] = a[5] = a[10] = a[15] = 1.0f;
-      const Eigen::Vector3d p = mesh.rest_joints[j] + off;
-      a[12] = float(-p[0]), a[13] = float(-p[1]), a[14] = float(-p[2]);
-    }
-    return addAccessor(&m, addView(&m, ibm.data(), ibm.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                       TINYGLTF_TYPE_MAT4, J);
-  };
-  auto sampleName = [&](std::size_t k) {
-    return k < motion.sample_names.size() ? motion.sample_names[k]
-                                          : "sample_" + std::to_string(k + 1);
-  };
-
-  if (o.layout == GltfLayout::kAnimationPerSample) {
-    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-    const Skeleton s =
-        addSkeleton(&m, model, mesh, 0, "", o.name, zero, inverseBinds(zero), &scene);
-    if (!motion.history.empty()) {
-      tinygltf::Animation a;
-      a.name = "history";
-      a.extras = frameExtras(motion.history.size());
-      addChannels(&m, &a, model, mesh, s, motion.history, zero,
-                  addTimes(&m, motion.history.size(), o.fps));
-      m.animations.push_back(a);
-    }
-    for (std::size_t k = 0; k < motion.samples.size(); ++k) {
-      std::vector<BodyPose> frames = motion.history;
-      frames.insert(frames.end(), motion.samples[k].begin(), motion.samples[k].end());
-      tinygltf::Animation a;
-      a.name = sampleName(k);
-      a.extras = frameExtras(frames.size());
-      addChannels(&m, &a, model, mesh, s, frames, zero, addTimes(&m, frames.size(), o.fps));
-      m.animations.push_back(a);
-    }
-  } else {
-    tinygltf::Animation a;
-    a.name = "all samples";
-    const std::size_t K = motion.samples.size();
-    std::size_t longest = 0;
-    for (const auto& smp : motion.samples)
-      longest = std::max(longest, motion.history.size() + smp.size());
-    const int times = addTimes(&m, std::max<std::size_t>(1, longest), o.fps);
-    a.extras = frameExtras(std::max<std::size_t>(1, longest));
-    // Every skeleton binds the one mesh at the origin: the inverse bind matrices are those of
-    // the rest joints, and the offset is only in the root's translation (an offset inside them
-    // would be turned by every joint's rotation and tear the body apart).
-    const int binds = inverseBinds(Eigen::Vector3d::Zero());
-    for (std::size_t k = 0; k < K; ++k) {
-      const Eigen::Vector3d off((double(k) - 0.5 * double(K - 1)) * o.spacing, 0, 0);
-      const Skeleton s =
-          addSkeleton(&m, model, mesh, 0, sampleName(k) + "/", o.name, off, binds, &scene);
-      std::vector<BodyPose> frames = motion.history;
-      frames.insert(frames.end(), motion.samples[k].begin(), motion.samples[k].end());
-      while (frames.size() < longest) frames.push_back(frames.back());  // hold the last pose
-      addChannels(&m, &a, model, mesh, s, frames, off, times);
-    }
-    if (K > 0) m.animations.push_back(a);
-  }
+  addBodyMesh(&m, mesh, texcoords);
+  if (o.layout == GltfLayout::kAnimationPerSample)
+    addAnimationPerSample(&m, model, mesh, motion, o, &scene);
+  else
+    addSamplesSideBySide(&m, model, mesh, motion, o, &scene);
   m.buffers[0].name = "data";
   m.scenes.push_back(scene);
   m.defaultScene = 0;

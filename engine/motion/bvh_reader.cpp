@@ -81,6 +81,66 @@ class BvhParser {
     return Status::Ok();
   }
 
+  // CHANNELS n name...: each of X/Y/Z position or rotation at most once.
+  Status readChannels(Joint* joint) {
+    MOJO_RETURN_IF_ERROR(expect("CHANNELS"));
+    double count_d = 0;
+    MOJO_RETURN_IF_ERROR(readNumber(&count_d, "the channel count"));
+    if (count_d < 0 || count_d > 6 || count_d != std::floor(count_d)) {
+      return error(tokens_.lineNumber(), "joint '" + joint->name +
+                                             "': channel count must be 0 to 6, found " +
+                                             std::to_string(count_d));
+    }
+    std::string_view tok;
+    bool seen[6] = {};
+    for (int c = 0; c < static_cast<int>(count_d); ++c) {
+      if (!tokens_.next(&tok)) return error(lines_.lineNumber(), "missing channel name");
+      static const std::pair<const char*, Channel> kNames[] = {
+          {"Xposition", Channel::kXPosition}, {"Yposition", Channel::kYPosition},
+          {"Zposition", Channel::kZPosition}, {"Xrotation", Channel::kXRotation},
+          {"Yrotation", Channel::kYRotation}, {"Zrotation", Channel::kZRotation}};
+      bool found = false;
+      for (const auto& [n, ch] : kNames) {
+        if (iequals(tok, n)) {
+          if (seen[static_cast<int>(ch)]) {
+            return error(tokens_.lineNumber(), "joint '" + joint->name + "': channel " +
+                                                   quoteToken(tok) + " listed twice");
+          }
+          seen[static_cast<int>(ch)] = true;
+          joint->channels.push_back(ch);
+          found = true;
+        }
+      }
+      if (!found) {
+        return error(tokens_.lineNumber(), "unknown channel " + quoteToken(tok) +
+                                               " (expected X/Y/Z position or rotation)");
+      }
+    }
+    return Status::Ok();
+  }
+
+  // The joint's children (JOINT, End Site) up to its closing '}'.
+  Status parseChildren(int index, bool end_site, int depth) {
+    std::string_view tok;
+    for (;;) {
+      if (!tokens_.next(&tok)) {
+        return error(lines_.lineNumber(), "unexpected end of file inside joint '" +
+                                              skeleton_.joint(index).name + "' (missing '}')");
+      }
+      if (tok == "}") break;
+      if (end_site) return error(tokens_.lineNumber(), "End Site must hold only an OFFSET");
+      if (iequals(tok, "JOINT")) {
+        MOJO_RETURN_IF_ERROR(parseJoint(index, false, depth + 1));
+      } else if (iequals(tok, "End")) {
+        MOJO_RETURN_IF_ERROR(parseJoint(index, true, depth + 1));
+      } else {
+        return error(tokens_.lineNumber(),
+                     "expected JOINT, End Site or '}', found " + quoteToken(tok));
+      }
+    }
+    return Status::Ok();
+  }
+
   Status parseJoint(int parent, bool end_site, int depth) {
     if (depth > kMaxDepth) {
       return error(tokens_.lineNumber(),
@@ -107,64 +167,16 @@ class BvhParser {
     name_line = tokens_.lineNumber();
     MOJO_RETURN_IF_ERROR(expect("{"));
     MOJO_RETURN_IF_ERROR(readOffset(&joint));
-    if (!end_site) {
-      MOJO_RETURN_IF_ERROR(expect("CHANNELS"));
-      double count_d = 0;
-      MOJO_RETURN_IF_ERROR(readNumber(&count_d, "the channel count"));
-      if (count_d < 0 || count_d > 6 || count_d != std::floor(count_d)) {
-        return error(tokens_.lineNumber(), "joint '" + joint.name +
-                                               "': channel count must be 0 to 6, found " +
-                                               std::to_string(count_d));
-      }
-      bool seen[6] = {};
-      for (int c = 0; c < static_cast<int>(count_d); ++c) {
-        if (!tokens_.next(&tok)) return error(lines_.lineNumber(), "missing channel name");
-        static const std::pair<const char*, Channel> kNames[] = {
-            {"Xposition", Channel::kXPosition}, {"Yposition", Channel::kYPosition},
-            {"Zposition", Channel::kZPosition}, {"Xrotation", Channel::kXRotation},
-            {"Yrotation", Channel::kYRotation}, {"Zrotation", Channel::kZRotation}};
-        bool found = false;
-        for (const auto& [n, ch] : kNames) {
-          if (iequals(tok, n)) {
-            if (seen[static_cast<int>(ch)]) {
-              return error(tokens_.lineNumber(), "joint '" + joint.name + "': channel " +
-                                                     quoteToken(tok) + " listed twice");
-            }
-            seen[static_cast<int>(ch)] = true;
-            joint.channels.push_back(ch);
-            found = true;
-          }
-        }
-        if (!found) {
-          return error(tokens_.lineNumber(), "unknown channel " + quoteToken(tok) +
-                                                 " (expected X/Y/Z position or rotation)");
-        }
-      }
-    }
+    if (!end_site) MOJO_RETURN_IF_ERROR(readChannels(&joint));
     if (skeleton_.numJoints() >= kMaxJoints) {
       return error(name_line, "more than " + std::to_string(kMaxJoints) + " joints");
     }
-    int index = skeleton_.addJoint(joint);
-    for (;;) {
-      if (!tokens_.next(&tok)) {
-        return error(lines_.lineNumber(), "unexpected end of file inside joint '" +
-                                              skeleton_.joint(index).name + "' (missing '}')");
-      }
-      if (tok == "}") break;
-      if (end_site) return error(tokens_.lineNumber(), "End Site must hold only an OFFSET");
-      if (iequals(tok, "JOINT")) {
-        MOJO_RETURN_IF_ERROR(parseJoint(index, false, depth + 1));
-      } else if (iequals(tok, "End")) {
-        MOJO_RETURN_IF_ERROR(parseJoint(index, true, depth + 1));
-      } else {
-        return error(tokens_.lineNumber(),
-                     "expected JOINT, End Site or '}', found " + quoteToken(tok));
-      }
-    }
-    return Status::Ok();
+    const int index = skeleton_.addJoint(joint);
+    return parseChildren(index, end_site, depth);
   }
 
-  Expected<Clip> parseMotion() {
+  // 'Frames: n' and 'Frame Time: s' (seconds), then the rest of that line dropped.
+  Status readMotionHeader(long* frames, double* frame_time) {
     std::string_view tok;
     if (!tokens_.next(&tok) || !iequals(tok, "Frames:")) {
       return error(tokens_.lineNumber(), "expected 'Frames:' after MOTION");
@@ -179,37 +191,30 @@ class BvhParser {
       return error(frame_line, "absurd frame count " + std::to_string(frames_d) + " (limit " +
                                    std::to_string(options_.max_frames) + ")");
     }
-    long frames = static_cast<long>(frames_d);
+    *frames = static_cast<long>(frames_d);
     if (!tokens_.next(&tok) || !iequals(tok, "Frame")) {
       return error(tokens_.lineNumber(), "expected 'Frame Time:'");
     }
     if (!tokens_.next(&tok) || !iequals(tok, "Time:")) {
       return error(tokens_.lineNumber(), "expected 'Frame Time:'");
     }
-    double frame_time = 0;
-    MOJO_RETURN_IF_ERROR(readNumber(&frame_time, "the frame time"));
-    if (!(frame_time > 1e-5) || frame_time > 10.0) {
+    MOJO_RETURN_IF_ERROR(readNumber(frame_time, "the frame time"));
+    if (!(*frame_time > 1e-5) || *frame_time > 10.0) {
       return error(tokens_.lineNumber(), "frame time must be in (0.00001, 10] seconds, found " +
-                                             std::to_string(frame_time));
+                                             std::to_string(*frame_time));
     }
     tokens_.dropRestOfLine();
+    return Status::Ok();
+  }
 
-    Clip clip;
-    clip.skeleton = skeleton_;
-    MOJO_RETURN_IF_ERROR(clip.skeleton.validate());
-    clip.up = UpAxis::kY;
-    clip.fps = snapFrameRate(1.0 / frame_time);
-    clip.source.path = name_;
-    clip.source.format = "bvh";
-    clip.source.header_fps = clip.fps;
-    clip.source.fps_origin = "header";
-
-    // Units: from the options or detected from the rest skeleton's extent.
+  // Units: from the options or detected from the rest skeleton's extent; the skeleton's offsets
+  // scaled to metres.
+  Expected<LengthUnit> applyUnits(Clip* clip) const {
     LengthUnit unit;
     if (options_.units == "auto") {
       // The body's joints only: a reference root whose child's OFFSET holds the take's position
       // would make a skeleton in cm span hundreds of units.
-      auto rest = restBodyPositions(clip.skeleton);
+      auto rest = restBodyPositions(clip->skeleton);
       Eigen::Vector3d lo = rest[0], hi = rest[0];
       for (const auto& p : rest) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
       auto detected = detectLengthUnit((hi - lo).maxCoeff());
@@ -220,25 +225,28 @@ class BvhParser {
       unit = *parseLengthUnit(options_.units);
       unit.name += " (given)";
     }
-    clip.source.unit_scale = unit.metres_per_unit;
-    clip.source.units = unit.name;
-    for (int j = 0; j < clip.skeleton.numJoints(); ++j) {
-      clip.skeleton.mutableJoint(j).offset *= unit.metres_per_unit;
+    clip->source.unit_scale = unit.metres_per_unit;
+    clip->source.units = unit.name;
+    for (int j = 0; j < clip->skeleton.numJoints(); ++j) {
+      clip->skeleton.mutableJoint(j).offset *= unit.metres_per_unit;
     }
+    return unit;
+  }
 
-    const int num_channels = clip.skeleton.numChannels();
-    const int num_joints = clip.skeleton.numJoints();
-    struct JointLayout {
-      int first = 0;
-      AxisOrder rotation_order;
-      std::vector<int> rotation_columns;
-      int position_column[3] = {-1, -1, -1};
-    };
-    std::vector<JointLayout> layout(num_joints);
+  // Where each joint's channels are in a frame line.
+  struct JointLayout {
+    int first = 0;
+    AxisOrder rotation_order;
+    std::vector<int> rotation_columns;
+    int position_column[3] = {-1, -1, -1};
+  };
+
+  static std::vector<JointLayout> channelLayout(const Skeleton& skeleton) {
+    std::vector<JointLayout> layout(skeleton.numJoints());
     int column = 0;
-    for (int j = 0; j < num_joints; ++j) {
+    for (int j = 0; j < skeleton.numJoints(); ++j) {
       layout[j].first = column;
-      for (Channel c : clip.skeleton.joint(j).channels) {
+      for (Channel c : skeleton.joint(j).channels) {
         if (isRotation(c)) {
           layout[j].rotation_order.push_back(channelAxis(c));
           layout[j].rotation_columns.push_back(column);
@@ -248,12 +256,76 @@ class BvhParser {
         ++column;
       }
     }
+    return layout;
+  }
+
+  // One frame line's values: one finite number per channel, at most 1e6 in size.
+  Status readFrameRow(const std::vector<std::string_view>& values, long line_no, long read,
+                      std::vector<double>* row) const {
+    const int num_channels = static_cast<int>(row->size());
+    if (static_cast<int>(values.size()) != num_channels) {
+      return error(line_no, "frame " + std::to_string(read) + " has " +
+                                std::to_string(values.size()) + " values, the hierarchy has " +
+                                std::to_string(num_channels) + " channels");
+    }
+    for (int c = 0; c < num_channels; ++c) {
+      if (!parseDouble(values[c], &(*row)[c])) {
+        return error(line_no, "value " + std::to_string(c + 1) + " of frame " +
+                                  std::to_string(read) +
+                                  " is not a finite number: " + quoteToken(values[c]));
+      }
+      if (std::abs((*row)[c]) > kMaxMotionValue) {
+        return error(line_no, "value " + std::to_string(c + 1) + " of frame " +
+                                  std::to_string(read) + " is " + quoteToken(values[c]) +
+                                  ": expected at most 1e6 degrees or file units in size");
+      }
+    }
+    return Status::Ok();
+  }
+
+  // One frame's rotations and translations (metres; the offset where no position channel).
+  static void appendFrame(const std::vector<JointLayout>& layout, const std::vector<double>& row,
+                          double metres_per_unit, Clip* clip) {
+    for (int j = 0; j < clip->skeleton.numJoints(); ++j) {
+      const Joint& joint = clip->skeleton.joint(j);
+      const JointLayout& l = layout[j];
+      double angles[3] = {0, 0, 0};
+      for (std::size_t r = 0; r < l.rotation_columns.size(); ++r) {
+        angles[r] = row[l.rotation_columns[r]] * kDegToRad;
+      }
+      clip->rotations.push_back(l.rotation_order.empty()
+                                    ? Eigen::Quaterniond::Identity()
+                                    : eulerToQuaternion(l.rotation_order, angles));
+      Eigen::Vector3d t = joint.offset;
+      for (int a = 0; a < 3; ++a) {
+        if (l.position_column[a] >= 0) t[a] = row[l.position_column[a]] * metres_per_unit;
+      }
+      clip->translations.push_back(t);
+    }
+  }
+
+  Expected<Clip> parseMotion() {
+    long frames = 0;
+    double frame_time = 0;
+    MOJO_RETURN_IF_ERROR(readMotionHeader(&frames, &frame_time));
+    Clip clip;
+    clip.skeleton = skeleton_;
+    MOJO_RETURN_IF_ERROR(clip.skeleton.validate());
+    clip.up = UpAxis::kY;
+    clip.fps = snapFrameRate(1.0 / frame_time);
+    clip.source.path = name_;
+    clip.source.format = "bvh";
+    clip.source.header_fps = clip.fps;
+    clip.source.fps_origin = "header";
+    MOJO_ASSIGN_OR_RETURN(const LengthUnit unit, applyUnits(&clip));
+    const std::vector<JointLayout> layout = channelLayout(clip.skeleton);
 
     // Reserve no more than the remaining text could hold (guards absurd headers).
-    clip.rotations.reserve(static_cast<std::size_t>(std::min<long>(frames, 1 << 16)) * num_joints);
+    clip.rotations.reserve(static_cast<std::size_t>(std::min<long>(frames, 1 << 16)) *
+                           clip.skeleton.numJoints());
     clip.translations.reserve(clip.rotations.capacity());
     std::vector<std::string_view> values;
-    std::vector<double> row(num_channels);
+    std::vector<double> row(clip.skeleton.numChannels());
     long read = 0;
     std::string_view line;
     while (lines_.next(&line)) {
@@ -264,39 +336,8 @@ class BvhParser {
         return error(line_no, "more frame lines than the " + std::to_string(frames) +
                                   " declared by 'Frames:'");
       }
-      if (static_cast<int>(values.size()) != num_channels) {
-        return error(line_no, "frame " + std::to_string(read) + " has " +
-                                  std::to_string(values.size()) + " values, the hierarchy has " +
-                                  std::to_string(num_channels) + " channels");
-      }
-      for (int c = 0; c < num_channels; ++c) {
-        if (!parseDouble(values[c], &row[c])) {
-          return error(line_no, "value " + std::to_string(c + 1) + " of frame " +
-                                    std::to_string(read) +
-                                    " is not a finite number: " + quoteToken(values[c]));
-        }
-        if (std::abs(row[c]) > kMaxMotionValue) {
-          return error(line_no, "value " + std::to_string(c + 1) + " of frame " +
-                                    std::to_string(read) + " is " + quoteToken(values[c]) +
-                                    ": expected at most 1e6 degrees or file units in size");
-        }
-      }
-      for (int j = 0; j < num_joints; ++j) {
-        const Joint& joint = clip.skeleton.joint(j);
-        const JointLayout& l = layout[j];
-        double angles[3] = {0, 0, 0};
-        for (std::size_t r = 0; r < l.rotation_columns.size(); ++r) {
-          angles[r] = row[l.rotation_columns[r]] * kDegToRad;
-        }
-        clip.rotations.push_back(l.rotation_order.empty()
-                                     ? Eigen::Quaterniond::Identity()
-                                     : eulerToQuaternion(l.rotation_order, angles));
-        Eigen::Vector3d t = joint.offset;
-        for (int a = 0; a < 3; ++a) {
-          if (l.position_column[a] >= 0) t[a] = row[l.position_column[a]] * unit.metres_per_unit;
-        }
-        clip.translations.push_back(t);
-      }
+      MOJO_RETURN_IF_ERROR(readFrameRow(values, line_no, read, &row));
+      appendFrame(layout, row, unit.metres_per_unit, &clip);
       ++read;
     }
     if (read < frames) {
