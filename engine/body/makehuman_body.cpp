@@ -1,12 +1,11 @@
 #include "engine/body/makehuman_body.h"
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <map>
-#include <random>
 
+#include "engine/body/makehuman_build.h"
 #include "engine/body/makehuman_files.h"
 #include "engine/io/file_io.h"
 #include "engine/motion/amass_reader.h"
@@ -15,10 +14,19 @@ namespace mojo::engine {
 namespace {
 
 namespace fs = std::filesystem;
-using Eigen::MatrixXd;
-using Eigen::VectorXd;
 
-constexpr double kDecimetre = 0.1;  // MakeHuman units -> metres
+using makehuman::groundAndOrientComponents;
+using makehuman::Inputs;
+using makehuman::jointRegressor;
+using makehuman::LinearPoint;
+using makehuman::measureRegressorOnHeldOut;
+using makehuman::measureShapeSpace;
+using makehuman::PhenotypeSamples;
+using makehuman::samplePhenotypes;
+using makehuman::ShapeSpace;
+using makehuman::shapeSpacePca;
+using makehuman::TargetBasis;
+using makehuman::targetBasis;
 
 // Which default-rig bones drive each of the 52 joints (SOURCE.md 7.4): the joint sits at the
 // mean of the drivers' head joints; every other bone gives its weights to its nearest driving
@@ -73,23 +81,6 @@ Expected<T> readParsed(const std::string& path,
   return parse(text, path, n);
 }
 
-// A joint position as a linear function of the full mesh's vertices: (vertex, coefficient).
-using LinearPoint = std::vector<std::pair<int, double>>;
-
-Eigen::Vector3d evalPoint(const LinearPoint& p, const std::vector<Eigen::Vector3d>& v) {
-  Eigen::Vector3d x = Eigen::Vector3d::Zero();
-  for (const auto& [i, c] : p) x += c * v[i];
-  return x;
-}
-
-struct Inputs {
-  MakeHumanMesh mesh;
-  std::vector<MakeHumanTarget> targets;
-  MakeHumanSkeleton skeleton;
-  MakeHumanWeights weights;
-  int body_vertices = 0;
-};
-
 Expected<Inputs> readInputs(const std::string& dir) {
   Inputs in;
   const std::string obj = dir + "/3dobjs/base.obj.gz";
@@ -136,33 +127,6 @@ Expected<Inputs> readInputs(const std::string& dir) {
   return in;
 }
 
-// The regressor row of one joint: `count` body vertices near it (among those its own or its
-// parent's weights reach), weights summing to 1, fitted over the mean and every component.
-VectorXd fitRegressorRow(const std::vector<int>& ids, const MatrixXd& mean_pos /*3 x V*/,
-                         const std::vector<MatrixXd>& dirs /*S of 3 x V*/,
-                         const Eigen::Vector3d& joint_mean, const MatrixXd& joint_dirs /*3 x S*/,
-                         double ridge) {
-  const int k = static_cast<int>(ids.size()), S = static_cast<int>(dirs.size());
-  MatrixXd A(3 * (S + 1), k);
-  VectorXd y(3 * (S + 1));
-  for (int i = 0; i < k; ++i) {
-    A.block<3, 1>(0, i) = mean_pos.col(ids[i]);
-    for (int s = 0; s < S; ++s) A.block<3, 1>(3 * (s + 1), i) = dirs[s].col(ids[i]);
-  }
-  y.head<3>() = joint_mean;
-  for (int s = 0; s < S; ++s) y.segment<3>(3 * (s + 1)) = joint_dirs.col(s);
-  // KKT system of min |A r - y|^2 + ridge |r - 1/k|^2 subject to sum(r) = 1.
-  MatrixXd K = MatrixXd::Zero(k + 1, k + 1);
-  K.topLeftCorner(k, k) = 2 * (A.transpose() * A + ridge * MatrixXd::Identity(k, k));
-  K.block(0, k, k, 1).setOnes();
-  K.block(k, 0, 1, k).setOnes();
-  VectorXd rhs(k + 1);
-  rhs.head(k) = 2 * (A.transpose() * y + ridge * VectorXd::Constant(k, 1.0 / k));
-  rhs[k] = 1;
-  return K.fullPivLu().solve(rhs).head(k);
-}
-
-// The 52 joints as linear functions of the full mesh, and every rig bone's joint (the joint of
 // its nearest driving ancestor) for the skinning weights.
 struct JointRig {
   std::vector<LinearPoint> joint_points;  // [J], over the full mesh's vertices
@@ -201,169 +165,6 @@ Expected<JointRig> mapJointsToRig(const Inputs& in, const std::string& dir, int 
   return rig;
 }
 
-// Target weights of the sampled adult phenotypes: the first `samples` columns feed the PCA, the
-// last `check_samples` measure the regressor.
-struct PhenotypeSamples {
-  MatrixXd W;             // [T_all, N + C], every target
-  std::vector<int> used;  // [T], targets with a weight in some sample and offsets
-};
-
-Expected<PhenotypeSamples> samplePhenotypes(const Inputs& in,
-                                            const MakeHumanBuildOptions& options) {
-  std::mt19937_64 rng(options.seed);
-  const int T_all = static_cast<int>(in.targets.size());
-  const int N = options.samples, C = options.check_samples;
-  PhenotypeSamples p;
-  p.W.resize(T_all, N + C);
-  for (int n = 0; n < N + C; ++n) {
-    const auto factors = makeHumanFactors(sampleAdult(options.population, &rng));
-    for (int t = 0; t < T_all; ++t) {
-      MOJO_ASSIGN_OR_RETURN(double w, makeHumanTargetWeight(in.targets[t].name, factors));
-      p.W(t, n) = w;
-    }
-  }
-  for (int t = 0; t < T_all; ++t) {
-    if (p.W.row(t).cwiseAbs().maxCoeff() > 0 && !in.targets[t].offsets.empty()) p.used.push_back(t);
-  }
-  if (p.used.empty())
-    return Error("makehuman build: no target has a weight for the sampled adults");
-  return p;
-}
-
-// The base mesh and the used targets' offsets, metres: shapes = base + D w, joints = base_j + DJ w.
-struct TargetBasis {
-  MatrixXd D, DJ;         // body-vertex offsets [3V, T], joint offsets [3J, T]
-  VectorXd base, base_j;  // base body vertices [3V], base joints [3J]
-};
-
-TargetBasis targetBasis(const Inputs& in, const std::vector<LinearPoint>& joint_points,
-                        const std::vector<int>& used, int V) {
-  const int J = static_cast<int>(joint_points.size()), T = static_cast<int>(used.size());
-  TargetBasis b;
-  b.D = MatrixXd::Zero(3 * V, T);
-  b.DJ = MatrixXd::Zero(3 * J, T);
-  {
-    std::vector<std::vector<std::pair<int, double>>> feeds(in.mesh.vertices.size());
-    for (int j = 0; j < J; ++j) {
-      for (const auto& [v, c] : joint_points[j]) feeds[v].emplace_back(j, c);
-    }
-    for (int t = 0; t < T; ++t) {
-      for (const auto& [v, d] : in.targets[used[t]].offsets) {
-        const Eigen::Vector3d dm = d * kDecimetre;
-        if (v < V) b.D.block<3, 1>(3 * v, t) = dm;
-        for (const auto& [j, c] : feeds[v]) b.DJ.block<3, 1>(3 * j, t) += c * dm;
-      }
-    }
-  }
-  b.base.resize(3 * V);
-  b.base_j.resize(3 * J);
-  std::vector<Eigen::Vector3d> full = in.mesh.vertices;
-  for (auto& x : full) x *= kDecimetre;
-  for (int v = 0; v < V; ++v) b.base.segment<3>(3 * v) = full[v];
-  for (int j = 0; j < J; ++j) b.base_j.segment<3>(3 * j) = evalPoint(joint_points[j], full);
-  return b;
-}
-
-// The PCA's result: the mean body and S components of one SD each, for vertices and joints.
-struct ShapeSpace {
-  MatrixXd Wu;            // [T, N] the PCA samples' weights of the used targets
-  VectorXd lambda;        // [T] component variances, largest first
-  MatrixXd dirs, jdirs;   // [3V, S], [3J, S]
-  VectorXd mean, mean_j;  // [3V], [3J]
-};
-
-// PCA in target-weight space: shapes = base + D w, Cov = D C_w D^T. With C_w = R R^T
-// (R symmetric square root), the eigenvectors of R G R (G = D^T D) give the components D R u.
-Expected<ShapeSpace> shapeSpacePca(const PhenotypeSamples& p, const TargetBasis& b, int N, int S) {
-  const int T = static_cast<int>(p.used.size());
-  ShapeSpace sp;
-  sp.Wu.resize(T, N);
-  for (int t = 0; t < T; ++t) sp.Wu.row(t) = p.W.row(p.used[t]).head(N);
-  const VectorXd w_mean = sp.Wu.rowwise().mean();
-  const MatrixXd Wc = sp.Wu.colwise() - w_mean;
-  const MatrixXd Cw = Wc * Wc.transpose() / (N - 1);
-  Eigen::SelfAdjointEigenSolver<MatrixXd> cw_eig(Cw);
-  const MatrixXd R = cw_eig.eigenvectors() *
-                     cw_eig.eigenvalues().cwiseMax(0).cwiseSqrt().asDiagonal() *
-                     cw_eig.eigenvectors().transpose();
-  const MatrixXd G = b.D.transpose() * b.D;
-  Eigen::SelfAdjointEigenSolver<MatrixXd> eig(R * G * R);
-  sp.lambda = eig.eigenvalues().reverse();
-  const MatrixXd U = eig.eigenvectors().rowwise().reverse();
-  if (S > T)
-    return Error("makehuman build: " + std::to_string(S) + " components asked, only " +
-                 std::to_string(T) + " targets vary");
-  sp.dirs = b.D * R * U.leftCols(S);    // [3V, S], one SD each
-  sp.jdirs = b.DJ * R * U.leftCols(S);  // [3J, S]
-  sp.mean = b.base + b.D * w_mean;
-  sp.mean_j = b.base_j + b.DJ * w_mean;
-  return sp;
-}
-
-// Soles at y = 0: the mean body is lifted, each component keeps its sole height; each
-// component's sign is fixed so that the build is deterministic.
-void groundAndOrientComponents(ShapeSpace* sp, int V, int J) {
-  VectorXd& mean = sp->mean;
-  MatrixXd& dirs = sp->dirs;
-  MatrixXd& jdirs = sp->jdirs;
-  const int S = static_cast<int>(dirs.cols());
-  double min_y = 1e9;
-  for (int v = 0; v < V; ++v) min_y = std::min(min_y, mean[3 * v + 1]);
-  std::vector<int> sole;
-  for (int v = 0; v < V; ++v) {
-    if (mean[3 * v + 1] < min_y + 0.005) sole.push_back(v);
-  }
-  auto lift = [&](VectorXd* x, int n, double dy) {
-    for (int i = 0; i < n; ++i) (*x)[3 * i + 1] -= dy;
-  };
-  lift(&mean, V, min_y), lift(&sp->mean_j, J, min_y);
-  int top = 0;
-  for (int v = 0; v < V; ++v) {
-    if (mean[3 * v + 1] > mean[3 * top + 1]) top = v;
-  }
-  for (int s = 0; s < S; ++s) {
-    double dy = 0;
-    for (int v : sole) dy += dirs(3 * v + 1, s) / sole.size();
-    for (int v = 0; v < V; ++v) dirs(3 * v + 1, s) -= dy;
-    for (int j = 0; j < J; ++j) jdirs(3 * j + 1, s) -= dy;
-    // Sign: +1 SD makes the body taller (or, if stature hardly changes, moves the largest
-    // displacement positive), so the build is deterministic.
-    double sign = dirs(3 * top + 1, s);
-    if (std::abs(sign) < 1e-4) {
-      Eigen::Index i = 0;
-      dirs.col(s).cwiseAbs().maxCoeff(&i);
-      sign = dirs(i, s);
-    }
-    if (sign < 0) dirs.col(s) *= -1, jdirs.col(s) *= -1;
-  }
-}
-
-// Variance explained and statures (metres) of the mean, of +-3 SD per component and of the
-// sampled population (its first 500 adults).
-void measureShapeSpace(const ShapeSpace& sp, const TargetBasis& b, int V, int N,
-                       MakeHumanBuildStats* st) {
-  const int S = static_cast<int>(sp.dirs.cols());
-  const double total = sp.lambda.cwiseMax(0).sum();
-  double cum = 0;
-  for (int s = 0; s < S; ++s)
-    st->variance_explained.push_back((cum += std::max(0.0, sp.lambda[s])) / total);
-  auto stature = [&](const VectorXd& x) {
-    double lo = 1e9, hi = -1e9;
-    for (int v = 0; v < V; ++v) lo = std::min(lo, x[3 * v + 1]), hi = std::max(hi, x[3 * v + 1]);
-    return hi - lo;
-  };
-  st->mean_stature = stature(sp.mean);
-  for (int s = 0; s < S; ++s) {
-    st->stature_minus3.push_back(stature(sp.mean - 3 * sp.dirs.col(s)));
-    st->stature_plus3.push_back(stature(sp.mean + 3 * sp.dirs.col(s)));
-  }
-  std::vector<double> h;
-  for (int n = 0; n < std::min(N, 500); ++n) h.push_back(stature(b.base + b.D * sp.Wu.col(n)));
-  std::sort(h.begin(), h.end());
-  st->population_stature_p1 = h[static_cast<std::size_t>(0.01 * (h.size() - 1))];
-  st->population_stature_p99 = h[static_cast<std::size_t>(0.99 * (h.size() - 1))];
-}
-
 // Skinning weights [V, J] row-major: the rig's weights merged per joint over the body vertices,
 // normalised, tiny weights (<= 1e-4) dropped.
 Expected<std::vector<double>> skinningWeights(const Inputs& in,
@@ -397,109 +198,6 @@ Expected<std::vector<double>> skinningWeights(const Inputs& in,
   }
   return weights;
 }
-
-// The shape space per vertex: the mean [3, V] and each component [S of 3, V].
-struct VertexShapeSpace {
-  MatrixXd mean_pos;
-  std::vector<MatrixXd> dir_pos;
-};
-
-VertexShapeSpace vertexShapeSpace(const ShapeSpace& sp, int V) {
-  const int S = static_cast<int>(sp.dirs.cols());
-  VertexShapeSpace vs{MatrixXd(3, V), std::vector<MatrixXd>(S, MatrixXd(3, V))};
-  for (int v = 0; v < V; ++v) {
-    vs.mean_pos.col(v) = sp.mean.segment<3>(3 * v);
-    for (int s = 0; s < S; ++s) vs.dir_pos[s].col(v) = sp.dirs.block<3, 1>(3 * v, s);
-  }
-  return vs;
-}
-
-// The body vertices one joint's regressor row may use: those its own or its parent's weights
-// reach (>= 0.05), the `count` nearest to the mean joint.
-Expected<std::vector<int>> regressorCandidates(const std::vector<double>& weights,
-                                               const MatrixXd& mean_pos, const Eigen::Vector3d& jm,
-                                               int j, int count) {
-  const int V = static_cast<int>(mean_pos.cols());
-  const int J = static_cast<int>(smplhJointNames().size());
-  const int parent = smplhParents()[j];
-  std::vector<std::pair<double, int>> cand;
-  for (int v = 0; v < V; ++v) {
-    const double* row = weights.data() + static_cast<std::size_t>(v) * J;
-    const double reach = row[j] + (parent >= 0 ? row[parent] : 0.0);
-    if (reach >= 0.05) cand.emplace_back((mean_pos.col(v) - jm).squaredNorm(), v);
-  }
-  if (static_cast<int>(cand.size()) < 4)
-    return Error("makehuman build: joint '" + smplhJointNames()[j] +
-                 "' has fewer than 4 skin vertices near it");
-  const int k = std::min<int>(count, static_cast<int>(cand.size()));
-  std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
-  std::vector<int> ids;
-  for (int i = 0; i < k; ++i) ids.push_back(cand[i].second);
-  return ids;
-}
-
-// The sparse joint regressor [J, V] row-major from the body vertices, with its error over the
-// shape space (beta ~ N(0, I)) in `st`.
-Expected<std::vector<double>> jointRegressor(const ShapeSpace& sp,
-                                             const std::vector<double>& weights,
-                                             const MakeHumanBuildOptions& options, int V, int J,
-                                             MakeHumanBuildStats* st) {
-  const int S = static_cast<int>(sp.dirs.cols());
-  const VertexShapeSpace vs = vertexShapeSpace(sp, V);
-  const MatrixXd& mean_pos = vs.mean_pos;
-  const std::vector<MatrixXd>& dir_pos = vs.dir_pos;
-  std::vector<double> regressor(static_cast<std::size_t>(J) * V, 0.0);
-  for (int j = 0; j < J; ++j) {
-    const Eigen::Vector3d jm = sp.mean_j.segment<3>(3 * j);
-    MOJO_ASSIGN_OR_RETURN(std::vector<int> ids, regressorCandidates(weights, mean_pos, jm, j,
-                                                                    options.regressor_vertices));
-    const int k = static_cast<int>(ids.size());
-    MatrixXd jd(3, S);
-    for (int s = 0; s < S; ++s) jd.col(s) = sp.jdirs.block<3, 1>(3 * j, s);
-    const VectorXd r = fitRegressorRow(ids, mean_pos, dir_pos, jm, jd, options.regressor_ridge);
-    for (int i = 0; i < k; ++i) regressor[static_cast<std::size_t>(j) * V + ids[i]] = r[i];
-    // Error over beta ~ N(0, I): |mean error|^2 + sum over components.
-    Eigen::Vector3d e0 = -jm;
-    double e2 = 0;
-    for (int i = 0; i < k; ++i) e0 += r[i] * mean_pos.col(ids[i]);
-    e2 += e0.squaredNorm();
-    for (int s = 0; s < S; ++s) {
-      Eigen::Vector3d e = -jd.col(s);
-      for (int i = 0; i < k; ++i) e += r[i] * dir_pos[s].col(ids[i]);
-      e2 += e.squaredNorm();
-    }
-    st->regressor_rms_shape_space += e2 / J;
-    st->regressor_max_shape_space = std::max(st->regressor_max_shape_space, std::sqrt(e2));
-  }
-  st->regressor_rms_shape_space = std::sqrt(st->regressor_rms_shape_space);
-  return regressor;
-}
-
-// On held-out phenotypes (full targets, not the truncated shape space): the regressor of the
-// body vertices against the cube joints, metres.
-void measureRegressorOnHeldOut(const std::vector<double>& regressor, const PhenotypeSamples& p,
-                               const TargetBasis& b, int N, int C, int V, int J,
-                               MakeHumanBuildStats* st) {
-  const std::vector<std::string>& names = smplhJointNames();
-  const int T = static_cast<int>(p.used.size());
-  for (int n = N; n < N + C; ++n) {
-    VectorXd w(T);
-    for (int t = 0; t < T; ++t) w[t] = p.W(p.used[t], n);
-    const VectorXd body = b.base + b.D * w, joints = b.base_j + b.DJ * w;
-    for (int j = 0; j < J; ++j) {
-      Eigen::Vector3d x = Eigen::Vector3d::Zero();
-      for (int v = 0; v < V; ++v) {
-        const double r = regressor[static_cast<std::size_t>(j) * V + v];
-        if (r != 0) x += r * body.segment<3>(3 * v);
-      }
-      const double e = (x - joints.segment<3>(3 * j)).norm();
-      st->regressor_mean_phenotypes += e / (C * J);
-      if (e > st->regressor_max_phenotypes)
-        st->regressor_max_phenotypes = e, st->regressor_worst_joint = names[j];
-    }
-  }
-}
-
 // Faces and UVs: body quads split along their 0-2 diagonal; UVs per corner kept.
 Status appendBodyFaces(const Inputs& in, const std::string& dir, int V, BodyModelArrays* a) {
   for (std::size_t f = 0; f < in.mesh.faces.size(); ++f) {
