@@ -231,7 +231,7 @@ class AsfParser {
   }
 
   // Parent of each bone from :hierarchy (-1: the root).
-  Expected<std::vector<int>> bonesParents() const {
+  Expected<std::vector<int>> boneParents() const {
     std::vector<int> parent(asf_.bones.size(), -2);
     for (const auto& [p, c] : links_) {
       auto ci = bone_index_.find(c);
@@ -250,7 +250,7 @@ class AsfParser {
 
   // Hierarchy: parents by name; then the bones reordered so that parents come first.
   Status sortHierarchy() {
-    MOJO_ASSIGN_OR_RETURN(std::vector<int> parent, bonesParents());
+    MOJO_ASSIGN_OR_RETURN(std::vector<int> parent, boneParents());
     std::vector<int> order;
     std::vector<int> placed(asf_.bones.size(), -1);
     for (std::size_t pass = 0; pass <= asf_.bones.size() && order.size() < asf_.bones.size();
