@@ -11,39 +11,17 @@
 #include "engine/body/body_model_file.h"
 #include "engine/motion/rotation.h"
 #include "tests/engine/body/marker_anatomy.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
 namespace {
 
-// The shipped artefacts (assets/body, assets/markers), which DeterministicAndMatchesTheAsset
-// shows are what the generator makes.
-struct Shipped {
-  BodyModel model;
-  MarkerLayout cmu41, ssm2_67;
-};
-
-const Shipped& shipped() {
-  static const Shipped s = [] {
-    const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
-    auto m = loadBodyModel(root + "body/mojo_body.npz");
-    auto c = loadMarkerLayout(root + "markers/mojo_body_CMU41.json");
-    auto x = loadMarkerLayout(root + "markers/mojo_body_SSM2_67.json");
-    if (!m.ok() || !c.ok() || !x.ok()) {
-      std::fprintf(stderr, "cannot load the shipped built-in body from %s\n", root.c_str());
-      std::abort();
-    }
-    return Shipped{std::move(m).value(), std::move(c).value(), std::move(x).value()};
-  }();
-  return s;
-}
-
-const BodyModel& model() { return shipped().model; }
-
 TriangleMesh posedMesh(const BodyPose& pose) {
+  const BodyModel& model = test::builtinBody();
   TriangleMesh mesh;
-  mesh.vertices = model().evaluate(pose)->vertices;
-  const auto& f = model().arrays().faces;
+  mesh.vertices = model.evaluate(pose)->vertices;
+  const auto& f = model.arrays().faces;
   for (std::size_t i = 0; i < f.size(); i += 3) mesh.faces.emplace_back(f[i], f[i + 1], f[i + 2]);
   return mesh;
 }
@@ -54,7 +32,7 @@ int joint(const std::string& name) {
 }
 
 TEST(BuiltinBody, ClosedOrientedManifoldOfTheRightSize) {
-  const TriangleMesh mesh = posedMesh(model().restPose());
+  const TriangleMesh mesh = posedMesh(test::builtinBody().restPose());
   const int V = static_cast<int>(mesh.vertices.size());
   EXPECT_GE(V, 5000);
   EXPECT_LE(V, 15000);
@@ -97,7 +75,7 @@ bool segmentHitsTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
 }
 
 TEST(BuiltinBody, NoSelfIntersectionsInTheRestPose) {
-  const TriangleMesh mesh = posedMesh(model().restPose());
+  const TriangleMesh mesh = posedMesh(test::builtinBody().restPose());
   const double cell = 0.03;
   std::map<std::array<int, 3>, std::vector<int>> grid;
   auto key = [&](const Eigen::Vector3d& p) {
@@ -147,9 +125,10 @@ struct Measures {
 };
 
 Measures measure(const std::vector<double>& betas) {
-  BodyPose pose = model().restPose();
+  const BodyModel& model = test::builtinBody();
+  BodyPose pose = model.restPose();
   for (std::size_t i = 0; i < betas.size(); ++i) pose.betas[i] = betas[i];
-  auto out = model().evaluate(pose);
+  auto out = model.evaluate(pose);
   double lo = 1e9, hi = -1e9, xl = 1e9, xh = -1e9;
   for (const auto& v : out->vertices)
     lo = std::min(lo, v.y()), hi = std::max(hi, v.y()), xl = std::min(xl, v.x()),
@@ -219,15 +198,16 @@ TEST(BuiltinBody, EachShapeParameterDoesWhatItsNameSays) {
 }
 
 TEST(BuiltinBody, MarkersLandWhereTheirNamesSay) {
+  const BodyModel& model = test::builtinBody();
   // Same names and order as the SMPL-X layouts (CMU-41 alphabetical, SSM2-67 MOJO's order).
-  for (const auto& [mine, ref] : {std::make_pair(&shipped().cmu41, "smplx_CMU41"),
-                                  std::make_pair(&shipped().ssm2_67, "smplx_SSM2_67")}) {
-    auto theirs =
-        loadMarkerLayout(std::string(MOJO_SOURCE_DIR) + "/assets/markers/" + ref + ".json");
+  for (const auto& [mine, ref] :
+       {std::make_pair(&test::builtinLayout("CMU41"), "smplx_CMU41"),
+        std::make_pair(&test::builtinLayout("SSM2_67"), "smplx_SSM2_67")}) {
+    auto theirs = loadMarkerLayout(test::assetPath(std::string("markers/") + ref + ".json"));
     ASSERT_TRUE(theirs.ok());
     EXPECT_EQ(mine->names, theirs->names) << ref;
-    EXPECT_TRUE(mine->validateFor(model()).ok());
-    auto bad = anatomyViolations(*mine, posedMesh(model().restPose()));
+    EXPECT_TRUE(mine->validateFor(model).ok());
+    auto bad = anatomyViolations(*mine, posedMesh(model.restPose()));
     std::string all;
     for (const auto& b : bad) all += " " + b;
     EXPECT_TRUE(bad.empty()) << mine->name << ":" << all;
@@ -235,10 +215,11 @@ TEST(BuiltinBody, MarkersLandWhereTheirNamesSay) {
 }
 
 TEST(BuiltinBody, MarkersRelativeToTheJoints) {
-  auto rest = model().evaluate(model().restPose());
+  const BodyModel& model = test::builtinBody();
+  auto rest = model.evaluate(model.restPose());
   const auto& v = rest->vertices;
   const auto& j = rest->joints;
-  const MarkerLayout& l = shipped().ssm2_67;
+  const MarkerLayout& l = test::builtinLayout("SSM2_67");
   auto at = [&](const char* name) { return v[l.vertex_ids[l.find(name)]]; };
   for (const char* head : {"LFHD", "RFHD", "LBHD", "RBHD"})
     EXPECT_GT(at(head).y(), j[joint("neck")].y()) << head;
@@ -251,29 +232,30 @@ TEST(BuiltinBody, MarkersRelativeToTheJoints) {
 }
 
 TEST(BuiltinBody, SkinningBendsElbowsAndKneesWithoutCollapse) {
-  for (int v = 0; v < model().numVertices(); ++v) {
+  const BodyModel& model = test::builtinBody();
+  for (int v = 0; v < model.numVertices(); ++v) {
     double sum = 0;
     int nonzero = 0;
-    for (int j = 0; j < model().numJoints(); ++j) {
-      double w = model().arrays().weights[static_cast<std::size_t>(v) * model().numJoints() + j];
+    for (int j = 0; j < model.numJoints(); ++j) {
+      double w = model.arrays().weights[static_cast<std::size_t>(v) * model.numJoints() + j];
       sum += w;
       nonzero += w > 0;
     }
     ASSERT_NEAR(sum, 1.0, 1e-9);
     ASSERT_LE(nonzero, 4);
   }
-  const auto rest = model().evaluate(model().restPose());
+  const auto rest = model.evaluate(model.restPose());
   for (const auto& [name, aa] : {std::make_pair("left_elbow", Eigen::Vector3d(0, -kPi / 2, 0)),
                                  std::make_pair("right_knee", Eigen::Vector3d(kPi / 2, 0, 0))}) {
-    BodyPose pose = model().restPose();
+    BodyPose pose = model.restPose();
     const int j = joint(name);
     for (int k = 0; k < 3; ++k) pose.axis_angles[3 * j + k] = aa[k];
-    auto bent = model().evaluate(pose);
+    auto bent = model.evaluate(pose);
     const Eigen::Vector3d c = rest->joints[j];
     // Vertices around the joint keep their distance from it (no collapse, no candy wrapper).
     double ratio_sum = 0, worst = 1e9;
     int n = 0;
-    for (int v = 0; v < model().numVertices(); ++v) {
+    for (int v = 0; v < model.numVertices(); ++v) {
       double d0 = (rest->vertices[v] - c).norm();
       if (d0 > 0.07) continue;
       double d1 = (bent->vertices[v] - bent->joints[j]).norm();
@@ -286,12 +268,13 @@ TEST(BuiltinBody, SkinningBendsElbowsAndKneesWithoutCollapse) {
 }
 
 TEST(BuiltinBody, RegressorReproducesTheJointsAndFollowsTheShape) {
-  auto rest = model().restJoints({});
+  const BodyModel& model = test::builtinBody();
+  auto rest = model.restJoints({});
   EXPECT_NEAR(rest[joint("pelvis")].y(), 0.935, 1e-9);
   EXPECT_NEAR(rest[joint("left_wrist")].x(), 0.69, 1e-9);
   std::vector<double> taller(12, 0.0);
   taller[0] = 1;
-  auto t = model().restJoints(taller);
+  auto t = model.restJoints(taller);
   EXPECT_NEAR(t[joint("head")].y(), rest[joint("head")].y() * 1.045, 0.01);
   // Left joints at +X (body left), right at -X, as in SMPL.
   EXPECT_GT(rest[joint("left_hip")].x(), 0);
@@ -299,10 +282,11 @@ TEST(BuiltinBody, RegressorReproducesTheJointsAndFollowsTheShape) {
 }
 
 TEST(BuiltinBody, DeterministicAndMatchesTheAsset) {
+  const BodyModel& model = test::builtinBody();
   auto built = buildBuiltinBody();
   ASSERT_TRUE(built.ok()) << built.error().message();
   const BodyModelArrays& a = built->arrays;
-  const BodyModelArrays& b = model().arrays();
+  const BodyModelArrays& b = model.arrays();
   ASSERT_EQ(a.v_template.size(), b.v_template.size());
   EXPECT_EQ(a.faces, b.faces);
   auto maxDiff = [](const std::vector<double>& x, const std::vector<double>& y) {
@@ -316,12 +300,12 @@ TEST(BuiltinBody, DeterministicAndMatchesTheAsset) {
   EXPECT_LT(maxDiff(a.shapedirs, b.shapedirs), 1e-9);
   EXPECT_LT(maxDiff(a.weights, b.weights), 1e-9);
   EXPECT_LT(maxDiff(a.j_regressor, b.j_regressor), 1e-9);
-  EXPECT_EQ(built->cmu41.vertex_ids, shipped().cmu41.vertex_ids);
-  EXPECT_EQ(built->ssm2_67.vertex_ids, shipped().ssm2_67.vertex_ids);
-  EXPECT_EQ(model().kind(), BodyKind::kBuiltin);
-  EXPECT_EQ(model().arrays().joint_names, builtinJointNames());
+  EXPECT_EQ(built->cmu41.vertex_ids, test::builtinLayout("CMU41").vertex_ids);
+  EXPECT_EQ(built->ssm2_67.vertex_ids, test::builtinLayout("SSM2_67").vertex_ids);
+  EXPECT_EQ(model.kind(), BodyKind::kBuiltin);
+  EXPECT_EQ(model.arrays().joint_names, builtinJointNames());
   test::TempDir dir;
-  ASSERT_TRUE(saveBodyModel(model(), dir.file("b.npz"), true).ok());
+  ASSERT_TRUE(saveBodyModel(model, dir.file("b.npz"), true).ok());
   auto loaded = loadBodyModel(dir.file("b.npz"));
   ASSERT_TRUE(loaded.ok()) << loaded.error().message();
   EXPECT_EQ(loaded->arrays().v_template, b.v_template);

@@ -6,36 +6,33 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/body/body_model_file.h"
+#include "tests/test_assets.h"
 
 namespace mojo::engine {
 namespace {
 
 // Source = the body's own rest mesh, scaled by `scale`, turned by `yaw` about +Y and moved.
 void expectSameMarkers(double scale, double yaw, int max_different, double max_distance) {
-  const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
-  auto model = loadBodyModel(root + "body/mojo_body.npz");
-  auto layout = loadMarkerLayout(root + "markers/mojo_body_CMU41.json");
-  ASSERT_TRUE(model.ok() && layout.ok());
-  auto rest = model->evaluate(model->restPose());
+  const BodyModel& model = test::builtinBody();
+  const MarkerLayout& layout = test::builtinLayout("CMU41");
+  auto rest = model.evaluate(model.restPose());
   ASSERT_TRUE(rest.ok());
   const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
   std::vector<Eigen::Vector3d> src;
   for (const auto& v : rest->vertices)
     src.push_back(scale * (R * v) + Eigen::Vector3d(0.3, 0.1, -0.2));
-  auto moved = transferMarkers(src, *layout, *model);
+  auto moved = transferMarkers(src, layout, model);
   ASSERT_TRUE(moved.ok()) << moved.error().message();
   int different = 0;
-  for (int m = 0; m < layout->size(); ++m) {
-    different += moved->layout.vertex_ids[m] != layout->vertex_ids[m];
+  for (int m = 0; m < layout.size(); ++m) {
+    different += moved->layout.vertex_ids[m] != layout.vertex_ids[m];
     const double d =
-        (rest->vertices[moved->layout.vertex_ids[m]] - rest->vertices[layout->vertex_ids[m]])
-            .norm();
-    EXPECT_LT(d, max_distance) << layout->names[m];
-    EXPECT_LT(moved->residuals[m], 0.01) << layout->names[m];
+        (rest->vertices[moved->layout.vertex_ids[m]] - rest->vertices[layout.vertex_ids[m]]).norm();
+    EXPECT_LT(d, max_distance) << layout.names[m];
+    EXPECT_LT(moved->residuals[m], 0.01) << layout.names[m];
   }
   EXPECT_LE(different, max_different);
-  EXPECT_EQ(moved->layout.names, layout->names);
+  EXPECT_EQ(moved->layout.names, layout.names);
 }
 
 TEST(MarkerTransfer, OwnRestMeshScaledAndMovedGivesTheSameMarkers) {
@@ -51,12 +48,10 @@ TEST(MarkerTransfer, OwnRestMeshTurnedGivesNearbyMarkers) {
 }
 
 TEST(MarkerTransfer, RefusesBadInput) {
-  const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
-  auto model = loadBodyModel(root + "body/mojo_body.npz");
-  auto layout = loadMarkerLayout(root + "markers/mojo_body_CMU41.json");
-  ASSERT_TRUE(model.ok() && layout.ok());
+  const BodyModel& model = test::builtinBody();
+  const MarkerLayout& layout = test::builtinLayout("CMU41");
   std::vector<Eigen::Vector3d> tiny(50, Eigen::Vector3d::Zero());
-  EXPECT_FALSE(transferMarkers(tiny, *layout, *model).ok());
+  EXPECT_FALSE(transferMarkers(tiny, layout, model).ok());
   MarkerTransferOptions o;
   o.icp_trim = 0.95;
   EXPECT_FALSE(o.validate().ok());

@@ -8,21 +8,15 @@
 #include <cmath>
 #include <random>
 
-#include "engine/body/body_model_file.h"
+#include "tests/test_assets.h"
 
 namespace mojo::engine {
 namespace {
 
-const BodyModel& body() {
-  static const BodyModel b =
-      std::move(loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz")).value();
-  return b;
-}
-
 BodyPose randomPose(std::mt19937* rng, double heading) {
   std::uniform_real_distribution<double> u(-0.4, 0.4);
-  BodyPose p = body().restPose();
-  p.betas.assign(body().numShapes(), 0.0);
+  BodyPose p = test::builtinBody().restPose();
+  p.betas.assign(test::builtinBody().numShapes(), 0.0);
   p.betas[0] = 0.7;
   for (double& a : p.axis_angles) a = u(*rng);
   // A global orientation with the given heading, plus some tilt.
@@ -42,11 +36,11 @@ TEST(FaceForward, ReferenceFacesPlusZAboveTheOriginAndEveryFrameMovesRigidly) {
     for (int k = 0; k < 2; ++k)
       motion.samples.push_back({randomPose(&rng, heading - 1), randomPose(&rng, heading + 2)});
     const GltfMotion before = motion;
-    ASSERT_TRUE(faceForward(body(), &motion).ok());
+    ASSERT_TRUE(faceForward(test::builtinBody(), &motion).ok());
 
     // The reference (last observed) body: forward along +Z, pelvis at x = z = 0, same height.
-    const auto ref_before = *body().evaluate(before.history.back());
-    const auto ref_after = *body().evaluate(motion.history.back());
+    const auto ref_before = *test::builtinBody().evaluate(before.history.back());
+    const auto ref_after = *test::builtinBody().evaluate(motion.history.back());
     const Eigen::Vector3d fwd = jointRotation(motion.history.back(), 0) * Eigen::Vector3d::UnitZ();
     EXPECT_NEAR(fwd.x(), 0, 1e-9);
     EXPECT_GT(fwd.z(), 0);
@@ -62,7 +56,7 @@ TEST(FaceForward, ReferenceFacesPlusZAboveTheOriginAndEveryFrameMovesRigidly) {
         Eigen::AngleAxisd(-angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
     const Eigen::Vector3d pivot = ref_before.joints[0];
     auto expectMoved = [&](const BodyPose& a, const BodyPose& b) {
-      const auto va = *body().evaluate(a), vb = *body().evaluate(b);
+      const auto va = *test::builtinBody().evaluate(a), vb = *test::builtinBody().evaluate(b);
       double worst = 0;
       for (std::size_t v = 0; v < va.vertices.size(); ++v) {
         const Eigen::Vector3d want =
@@ -81,11 +75,11 @@ TEST(FaceForward, ReferenceFacesPlusZAboveTheOriginAndEveryFrameMovesRigidly) {
 
 TEST(FaceForward, RefusesAnEmptyMotionAndWrongPoseSizes) {
   GltfMotion empty;
-  EXPECT_FALSE(faceForward(body(), &empty).ok());
+  EXPECT_FALSE(faceForward(test::builtinBody(), &empty).ok());
   GltfMotion bad;
-  bad.history.push_back(body().restPose());
+  bad.history.push_back(test::builtinBody().restPose());
   bad.history[0].axis_angles.resize(6);
-  const auto st = faceForward(body(), &bad);
+  const auto st = faceForward(test::builtinBody(), &bad);
   ASSERT_FALSE(st.ok());
   EXPECT_NE(st.error().message().find("expected"), std::string::npos);
 }

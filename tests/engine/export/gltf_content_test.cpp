@@ -14,9 +14,9 @@
 #include <cstring>
 #include <random>
 
-#include "engine/body/body_model_file.h"
 #include "engine/export/gltf_writer.h"
 #include "engine/io/file_io.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
@@ -118,15 +118,13 @@ std::vector<Eigen::Vector3d> skinnedVertices(const tinygltf::Model& m, int anima
 }
 
 struct Fixture {
-  BodyModel body;
+  const BodyModel& body;  // the built-in body
   GltfMotion motion;
 };
 
 const Fixture& fixture() {
   static const Fixture f = [] {
-    Fixture x{std::move(loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz"))
-                  .value(),
-              {}};
+    Fixture x{test::builtinBody(), {}};
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-0.6, 0.6);
     x.motion.betas = {0.8, -0.5, 0.3};

@@ -13,6 +13,7 @@
 #include "engine/motion/bvh_reader.h"
 #include "engine/motion/bvh_writer.h"
 #include "tests/engine/body/synthetic_body.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
@@ -201,12 +202,11 @@ TEST(BodyClip, BvhOfFittedPosesReproducesTheJoints) {
 }
 
 TEST(BodyClip, BuiltinBodyBvhInMetresAndCentimetres) {
-  auto m = loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz");
-  ASSERT_TRUE(m.ok()) << m.error().message();
-  checkBvhRoundTrip(*m, 1.0);
-  checkBvhRoundTrip(*m, 0.01);
+  const BodyModel& m = test::builtinBody();
+  checkBvhRoundTrip(m, 1.0);
+  checkBvhRoundTrip(m, 0.01);
   // Leaf joints end in End Sites: the head's points up.
-  auto clip = bodyPosesToClip(*m, {}, {m->restPose()}, 15);
+  auto clip = bodyPosesToClip(m, {}, {m.restPose()}, 15);
   ASSERT_TRUE(clip.ok());
   const int head_end = clip->skeleton.find("head_end");
   ASSERT_GE(head_end, 0);

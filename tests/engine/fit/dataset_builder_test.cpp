@@ -5,45 +5,28 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/body/body_model_file.h"
 #include "engine/io/npz.h"
 #include "engine/motion/bvh_writer.h"
 #include "engine/motion/canonical_frame.h"
 #include "tests/engine/fit/walking_clip.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
 namespace {
 
-struct Fixture {
-  BodyModel model;
-  MarkerLayout cmu, ssm;
-};
-
-const Fixture& fixture() {
-  static const Fixture f = [] {
-    const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
-    return Fixture{std::move(loadBodyModel(root + "body/mojo_body.npz")).value(),
-                   std::move(loadMarkerLayout(root + "markers/mojo_body_CMU41.json")).value(),
-                   std::move(loadMarkerLayout(root + "markers/mojo_body_SSM2_67.json")).value()};
-  }();
-  return f;
-}
-
 class DatasetBuilder : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto& f = fixture();
+    const BodyModel& body = test::builtinBody();
     std::filesystem::create_directories(dir_.file("clips"));
-    ASSERT_TRUE(
-        writeBvh(test::walkingClip(f.model, 8.5, 30), dir_.file("clips/walk_long.bvh")).ok());
-    ASSERT_TRUE(
-        writeBvh(test::walkingClip(f.model, 2.0, 30), dir_.file("clips/walk_short.bvh")).ok());
+    ASSERT_TRUE(writeBvh(test::walkingClip(body, 8.5, 30), dir_.file("clips/walk_long.bvh")).ok());
+    ASSERT_TRUE(writeBvh(test::walkingClip(body, 2.0, 30), dir_.file("clips/walk_short.bvh")).ok());
     test::writeFile(dir_.file("clips/broken.bvh"), "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0\n");
-    in_.model = &f.model;
+    in_.model = &body;
     in_.model_path = "mojo_body.npz";
     in_.model_hash = "0";
-    in_.layouts = {&f.cmu, &f.ssm};
+    in_.layouts = {&test::builtinLayout("CMU41"), &test::builtinLayout("SSM2_67")};
     auto clips = discoverClips({dir_.file("clips")});
     ASSERT_TRUE(clips.ok()) << clips.error().message();
     in_.clips = *clips;
@@ -93,19 +76,20 @@ TEST_F(DatasetBuilder, WindowsInTheCanonicalFrameWithBadClipsSkipped) {
     EXPECT_LT(d->window_max_accel[w], 0.2);
   }
   // The canonical transform maps the stored markers back to the world (Z up) body.
-  const auto& f = fixture();
-  BodyPose pose = f.model.restPose();
+  const BodyModel& body = test::builtinBody();
+  const MarkerLayout& cmu = test::builtinLayout("CMU41");
+  BodyPose pose = body.restPose();
   pose.betas.assign(d->betas.begin(), d->betas.begin() + d->num_shapes);
   pose.translation = Eigen::Vector3d(d->trans[0], d->trans[1], d->trans[2]);
   for (int k = 0; k < 3 * d->num_joints; ++k) pose.axis_angles[k] = d->poses[k];
-  auto out = f.model.evaluateSubset(pose, f.cmu.vertex_ids);
+  auto out = body.evaluateSubset(pose, cmu.vertex_ids);
   ASSERT_TRUE(out.ok());
   CanonicalFrame frame;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) frame.rotation(r, c) = d->canonical_rotation[3 * r + c];
   frame.origin =
       Eigen::Vector3d(d->canonical_origin[0], d->canonical_origin[1], d->canonical_origin[2]);
-  for (int m = 0; m < f.cmu.size(); ++m) {
+  for (int m = 0; m < cmu.size(); ++m) {
     const Eigen::Vector3d c = frame.toCanonical(yUpToZUp() * out->vertices[m]);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], d->markers[0][3 * m + k], 2e-4);
   }
@@ -215,7 +199,7 @@ TEST_F(DatasetBuilder, RoundTripThroughTheFile) {
   ASSERT_TRUE(back.ok()) << back.error().message();
   EXPECT_EQ(back->numWindows(), d->numWindows());
   EXPECT_EQ(back->layouts.size(), 2u);
-  EXPECT_EQ(back->layouts[1].name, fixture().ssm.name);
+  EXPECT_EQ(back->layouts[1].name, test::builtinLayout("SSM2_67").name);
   EXPECT_EQ(back->markers[1], d->markers[1]);
   EXPECT_EQ(back->joints, d->joints);
   EXPECT_EQ(back->clips[0].path, d->clips[0].path);
@@ -254,7 +238,7 @@ TEST_F(DatasetBuilder, AmassClipsEvaluatedWithTheGivenModel) {
   ASSERT_TRUE(without.ok());
   EXPECT_EQ(without->numWindows(), 0);  // the clip needs --amass-model
   EXPECT_NE(skipReason(*without, "walk_poses").find("--amass-model"), std::string::npos);
-  options_.amass_model = std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz";
+  options_.amass_model = test::bodyPath(test::kBuiltinBody);
   auto d = prepareDataset(in, options_);
   ASSERT_TRUE(d.ok()) << d.error().message();
   ASSERT_EQ(d->numWindows(), 2);

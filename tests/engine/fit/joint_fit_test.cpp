@@ -4,21 +4,15 @@
 
 #include <random>
 
-#include "engine/body/body_model_file.h"
+#include "tests/test_assets.h"
 
 namespace mojo::engine {
 namespace {
 
-const BodyModel& builtin() {
-  static const BodyModel m =
-      std::move(loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz")).value();
-  return m;
-}
-
 TEST(JointFit, RecoversShapeAndPosesFromJointPositions) {
   std::mt19937 rng(2);
   std::normal_distribution<double> n(0.0, 1.0);
-  const BodyModel& m = builtin();
+  const BodyModel& m = test::builtinBody();
   std::vector<double> betas(m.numShapes());
   for (double& b : betas) b = n(rng);
   std::vector<JointCorrespondence> pairs;
@@ -66,7 +60,7 @@ TEST(JointFit, CorrespondenceByFamilyAndByName) {
   for (int i = 0; i < 19; ++i)
     s.addJoint(Joint{names[i], parents[i], Eigen::Vector3d(0, 0.1, 0), {}, false});
   std::string family;
-  auto pairs = bodyCorrespondence(s, builtin(), &family);
+  auto pairs = bodyCorrespondence(s, test::builtinBody(), &family);
   ASSERT_TRUE(pairs.ok()) << pairs.error().message();
   EXPECT_EQ(family, "name matching");
   std::map<int, std::string> by_body;
@@ -77,14 +71,15 @@ TEST(JointFit, CorrespondenceByFamilyAndByName) {
   EXPECT_EQ(by_body[21], "Hand_R");      // right_wrist
   Skeleton tiny;
   tiny.addJoint(Joint{"a", -1, Eigen::Vector3d::Zero(), {}, false});
-  EXPECT_FALSE(bodyCorrespondence(tiny, builtin()).ok());
+  EXPECT_FALSE(bodyCorrespondence(tiny, test::builtinBody()).ok());
 }
 
 TEST(JointFit, BadInput) {
   std::vector<JointCorrespondence> pairs = {JointCorrespondence::joint(0, 0)};
-  EXPECT_FALSE(fitJointsWindow(builtin(), pairs, {}).ok());
-  EXPECT_FALSE(fitJointsWindow(builtin(), pairs, {{Eigen::Vector3d(std::nan(""), 0, 0)}}).ok());
-  EXPECT_FALSE(fitJointsWindow(builtin(), pairs, {{}}).ok());
+  EXPECT_FALSE(fitJointsWindow(test::builtinBody(), pairs, {}).ok());
+  EXPECT_FALSE(
+      fitJointsWindow(test::builtinBody(), pairs, {{Eigen::Vector3d(std::nan(""), 0, 0)}}).ok());
+  EXPECT_FALSE(fitJointsWindow(test::builtinBody(), pairs, {{}}).ok());
 }
 
 }  // namespace

@@ -6,32 +6,17 @@
 
 #include <random>
 
-#include "engine/body/body_model_file.h"
 #include "engine/util/thread_pool.h"
+#include "tests/test_assets.h"
 
 namespace mojo::engine {
 namespace {
 
-struct Setup {
-  BodyModel model;
-  MarkerLayout cmu41, ssm2;
-};
-
-const Setup& setup() {
-  static const Setup s = [] {
-    const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
-    return Setup{std::move(loadBodyModel(root + "body/mojo_body.npz")).value(),
-                 std::move(loadMarkerLayout(root + "markers/mojo_body_CMU41.json")).value(),
-                 std::move(loadMarkerLayout(root + "markers/mojo_body_SSM2_67.json")).value()};
-  }();
-  return s;
-}
-
 // A plausible pose: moderate rotations of every body joint, a random heading, a random shape.
 BodyPose randomTruth(std::mt19937* rng) {
   std::normal_distribution<double> n(0.0, 1.0);
-  BodyPose p = setup().model.restPose();
-  for (int j = 1; j < setup().model.numJoints(); ++j) {
+  BodyPose p = test::builtinBody().restPose();
+  for (int j = 1; j < test::builtinBody().numJoints(); ++j) {
     for (int k = 0; k < 3; ++k) p.axis_angles[3 * j + k] = 0.25 * n(*rng);
   }
   p.axis_angles[1] = 3.0 * n(*rng);  // heading about +Y
@@ -46,7 +31,7 @@ struct Errors {
 
 Errors fitOnce(const BodyPose& truth, const BodyPose& init, const MarkerLayout& layout,
                double noise, std::mt19937* rng) {
-  const BodyModel& m = setup().model;
+  const BodyModel& m = test::builtinBody();
   auto markers = m.evaluateSubset(truth, layout.vertex_ids)->vertices;
   std::normal_distribution<double> n(0.0, noise);
   if (noise > 0) {
@@ -69,7 +54,8 @@ Errors fitOnce(const BodyPose& truth, const BodyPose& init, const MarkerLayout& 
 TEST(MarkerFit, WarmStartRecoversTheTruthWithoutNoise) {
   std::mt19937 rng(11);
   std::normal_distribution<double> n(0.0, 1.0);
-  for (const MarkerLayout* layout : {&setup().cmu41, &setup().ssm2}) {
+  for (const MarkerLayout* layout :
+       {&test::builtinLayout("CMU41"), &test::builtinLayout("SSM2_67")}) {
     for (int trial = 0; trial < 6; ++trial) {
       BodyPose truth = randomTruth(&rng);
       BodyPose init = truth;  // the previous frame: 0.1 rad and 3 cm away
@@ -91,7 +77,7 @@ TEST(MarkerFit, FiveMillimetreNoise) {
     for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.1 * n(rng);
     // 5 mm RMS marker displacement (per axis 5 / sqrt(3) mm); with 69 parameters and 201
     // residuals about sqrt(69 / 201) of it remains in the fit.
-    Errors e = fitOnce(truth, init, setup().ssm2, 0.005 / std::sqrt(3.0), &rng);
+    Errors e = fitOnce(truth, init, test::builtinLayout("SSM2_67"), 0.005 / std::sqrt(3.0), &rng);
     EXPECT_LT(e.rmse, 0.004) << trial;
     EXPECT_LT(e.joint, 0.03) << trial;
   }
@@ -101,37 +87,39 @@ TEST(MarkerFit, FromTheRestPoseForGentlePoses) {
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0.0, 1.0);
   for (int trial = 0; trial < 4; ++trial) {
-    BodyPose truth = setup().model.restPose();
+    BodyPose truth = test::builtinBody().restPose();
     for (int j = 1; j < 22; ++j) {
       for (int k = 0; k < 3; ++k) truth.axis_angles[3 * j + k] = 0.15 * n(rng);
     }
     truth.axis_angles[1] = 0.5 * n(rng);
     truth.translation = Eigen::Vector3d(0.3, 0.0, -0.2);
-    BodyPose init = setup().model.restPose();
-    Errors e = fitOnce(truth, init, setup().ssm2, 0.0, &rng);
+    BodyPose init = test::builtinBody().restPose();
+    Errors e = fitOnce(truth, init, test::builtinLayout("SSM2_67"), 0.0, &rng);
     EXPECT_LT(e.rmse, 0.001) << trial;
   }
 }
 
 TEST(MarkerFit, AnalyticAndAutomaticJacobiansReachTheSamePose) {
+  const BodyModel& body = test::builtinBody();
+  const MarkerLayout& ssm2 = test::builtinLayout("SSM2_67");
   std::mt19937 rng(21);
   std::normal_distribution<double> n(0.0, 1.0);
   for (int trial = 0; trial < 3; ++trial) {
     BodyPose truth = randomTruth(&rng);
-    auto markers = setup().model.evaluateSubset(truth, setup().ssm2.vertex_ids)->vertices;
+    auto markers = body.evaluateSubset(truth, ssm2.vertex_ids)->vertices;
     for (auto& v : markers)
       v += 0.003 * Eigen::Vector3d(n(rng), n(rng), n(rng));  // a non-zero optimum
     BodyPose init = truth;
     for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.1 * n(rng);
     MarkerFitOptions analytic, automatic;
     automatic.analytic_jacobian = false;
-    auto a = fitMarkers(setup().model, setup().ssm2, markers, init, analytic);
-    auto b = fitMarkers(setup().model, setup().ssm2, markers, init, automatic);
+    auto a = fitMarkers(body, ssm2, markers, init, analytic);
+    auto b = fitMarkers(body, ssm2, markers, init, automatic);
     ASSERT_TRUE(a.ok() && b.ok());
     // The same optimum: equal marker fit (poorly constrained twists may differ a little).
     EXPECT_NEAR(a->rmse, b->rmse, 2e-5) << trial;
-    auto pa = setup().model.evaluateSubset(a->pose, setup().ssm2.vertex_ids)->vertices;
-    auto pb = setup().model.evaluateSubset(b->pose, setup().ssm2.vertex_ids)->vertices;
+    auto pa = body.evaluateSubset(a->pose, ssm2.vertex_ids)->vertices;
+    auto pb = body.evaluateSubset(b->pose, ssm2.vertex_ids)->vertices;
     double worst = 0;
     for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
     EXPECT_LT(worst, 5e-4) << trial;
@@ -142,7 +130,9 @@ TEST(MarkerFit, AnalyticAndAutomaticJacobiansReachTheSamePose) {
 // the analytic path must reach Ceres' optimum on it, noise on the markers so that the optimum's
 // residuals (and so the correctives' share of the gradient) are not zero.
 TEST(MarkerFit, AnalyticCorrectivesReachTheAutomaticDifferentiationOptimum) {
-  BodyModelArrays a = setup().model.arrays();
+  const BodyModel& builtin = test::builtinBody();
+  const MarkerLayout& cmu41 = test::builtinLayout("CMU41");
+  BodyModelArrays a = builtin.arrays();
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
   a.posedirs.resize(static_cast<std::size_t>(a.num_vertices) * 3 * 9 * (a.num_joints - 1));
@@ -153,9 +143,9 @@ TEST(MarkerFit, AnalyticCorrectivesReachTheAutomaticDifferentiationOptimum) {
   for (int trial = 0; trial < 2; ++trial) {
     BodyPose truth = model.restPose();
     for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.25 * n(rng);
-    auto markers = model.evaluateSubset(truth, setup().cmu41.vertex_ids)->vertices;
+    auto markers = model.evaluateSubset(truth, cmu41.vertex_ids)->vertices;
     // Without the correctives the same pose puts the markers elsewhere: they matter here.
-    auto plain = setup().model.evaluateSubset(truth, setup().cmu41.vertex_ids)->vertices;
+    auto plain = builtin.evaluateSubset(truth, cmu41.vertex_ids)->vertices;
     double moved = 0;
     for (std::size_t i = 0; i < markers.size(); ++i)
       moved = std::max(moved, (markers[i] - plain[i]).norm());
@@ -165,58 +155,60 @@ TEST(MarkerFit, AnalyticCorrectivesReachTheAutomaticDifferentiationOptimum) {
     for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
     MarkerFitOptions analytic, automatic;
     automatic.analytic_jacobian = false;
-    auto fa = fitMarkers(model, setup().cmu41, markers, init, analytic);
-    auto fb = fitMarkers(model, setup().cmu41, markers, init, automatic);
+    auto fa = fitMarkers(model, cmu41, markers, init, analytic);
+    auto fb = fitMarkers(model, cmu41, markers, init, automatic);
     ASSERT_TRUE(fa.ok() && fb.ok());
     EXPECT_NEAR(fa->rmse, fb->rmse, 2e-5) << trial;
     EXPECT_LT(fa->rmse, 0.004) << trial;
-    auto pa = model.evaluateSubset(fa->pose, setup().cmu41.vertex_ids)->vertices;
-    auto pb = model.evaluateSubset(fb->pose, setup().cmu41.vertex_ids)->vertices;
+    auto pa = model.evaluateSubset(fa->pose, cmu41.vertex_ids)->vertices;
+    auto pb = model.evaluateSubset(fb->pose, cmu41.vertex_ids)->vertices;
     double worst = 0;
     for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, (pa[i] - pb[i]).norm());
     EXPECT_LT(worst, 5e-4) << trial;
     // The analytic path without the corrective Jacobian would stop elsewhere: the fitted pose
     // is better for the model with correctives than the same fit on the plain body.
-    auto plain_fit = fitMarkers(setup().model, setup().cmu41, markers, init, analytic);
+    auto plain_fit = fitMarkers(builtin, cmu41, markers, init, analytic);
     ASSERT_TRUE(plain_fit.ok());
     EXPECT_LT(fa->rmse, plain_fit->rmse) << trial;
   }
 }
 
 TEST(MarkerFit, BadInput) {
-  const BodyModel& m = setup().model;
-  auto markers = m.evaluateSubset(m.restPose(), setup().cmu41.vertex_ids)->vertices;
+  const BodyModel& m = test::builtinBody();
+  const MarkerLayout& cmu41 = test::builtinLayout("CMU41");
+  auto markers = m.evaluateSubset(m.restPose(), cmu41.vertex_ids)->vertices;
   auto wrong = markers;
   wrong.pop_back();
-  EXPECT_FALSE(fitMarkers(m, setup().cmu41, wrong, m.restPose()).ok());
+  EXPECT_FALSE(fitMarkers(m, cmu41, wrong, m.restPose()).ok());
   auto nan = markers;
   nan[3].x() = std::nan("");
-  auto r = fitMarkers(m, setup().cmu41, nan, m.restPose());
+  auto r = fitMarkers(m, cmu41, nan, m.restPose());
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message().find(setup().cmu41.names[3]), std::string::npos);
+  EXPECT_NE(r.error().message().find(cmu41.names[3]), std::string::npos);
   MarkerFitOptions o;
   o.pose_prior_weight = -1;
-  EXPECT_FALSE(fitMarkers(m, setup().cmu41, markers, m.restPose(), o).ok());
+  EXPECT_FALSE(fitMarkers(m, cmu41, markers, m.restPose(), o).ok());
   BodyPose short_pose = m.restPose();
   short_pose.axis_angles.resize(6);
-  EXPECT_FALSE(fitMarkers(m, setup().cmu41, markers, short_pose).ok());
+  EXPECT_FALSE(fitMarkers(m, cmu41, markers, short_pose).ok());
 }
 
 TEST(MarkerFit, BatchOnAThreadPoolKeepsFailuresInTheirSlot) {
-  const auto& s = setup();
+  const BodyModel& model = test::builtinBody();
+  const MarkerLayout& cmu41 = test::builtinLayout("CMU41");
   std::mt19937 rng(11);
   std::vector<std::vector<Eigen::Vector3d>> targets;
   std::vector<BodyPose> inits, truths;
   for (int k = 0; k < 6; ++k) {
     BodyPose truth = randomTruth(&rng);
-    targets.push_back(s.model.evaluateSubset(truth, s.cmu41.vertex_ids)->vertices);
+    targets.push_back(model.evaluateSubset(truth, cmu41.vertex_ids)->vertices);
     BodyPose init = truth;
     for (int i = 3; i < 66; ++i) init.axis_angles[i] += 0.05;
     inits.push_back(init);
   }
   targets[3][5].x() = std::nan("");
   ThreadPool pool(2);
-  auto fits = fitMarkersBatch(s.model, s.cmu41, targets, inits, {}, &pool);
+  auto fits = fitMarkersBatch(model, cmu41, targets, inits, {}, &pool);
   ASSERT_EQ(fits.size(), 6u);
   for (int k = 0; k < 6; ++k) {
     if (k == 3) {
@@ -226,12 +218,12 @@ TEST(MarkerFit, BatchOnAThreadPoolKeepsFailuresInTheirSlot) {
       ASSERT_TRUE(fits[k].ok()) << k;
       EXPECT_LT(fits[k]->rmse, 1e-3);
       // The same as a fit on the caller's thread.
-      auto single = fitMarkers(s.model, s.cmu41, targets[k], inits[k]);
+      auto single = fitMarkers(model, cmu41, targets[k], inits[k]);
       EXPECT_EQ(single->pose.axis_angles, fits[k]->pose.axis_angles);
     }
   }
   inits.pop_back();
-  for (const auto& f : fitMarkersBatch(s.model, s.cmu41, targets, inits, {}, nullptr))
+  for (const auto& f : fitMarkersBatch(model, cmu41, targets, inits, {}, nullptr))
     EXPECT_FALSE(f.ok());
 }
 

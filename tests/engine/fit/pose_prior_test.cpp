@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "engine/body/body_model_file.h"
 #include "engine/fit/marker_fit.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
@@ -77,11 +77,9 @@ TEST(PosePrior, SavesAndLoadsAndRefusesBadFiles) {
 }
 
 TEST(PosePrior, LimitsPullAFitBackAndAccuracyHolds) {
-  auto model = loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz");
-  auto layout =
-      loadMarkerLayout(std::string(MOJO_SOURCE_DIR) + "/assets/markers/mojo_body_CMU41.json");
-  ASSERT_TRUE(model.ok() && layout.ok());
-  const int J = model->numJoints();
+  const BodyModel& model = test::builtinBody();
+  const MarkerLayout& layout = test::builtinLayout("CMU41");
+  const int J = model.numJoints();
   // A prior centred on zero with wide limits, except the left knee (joint 4) limited to
   // [-0.1, 0.1] about x.
   auto prior = learnPosePrior(gaussianPoses(500, J, 3));
@@ -94,16 +92,16 @@ TEST(PosePrior, LimitsPullAFitBackAndAccuracyHolds) {
   }
   prior->lower[4].x() = -0.1;
   prior->upper[4].x() = 0.1;
-  BodyPose truth = model->restPose();
+  BodyPose truth = model.restPose();
   truth.axis_angles[3 * 4] = 0.8;  // bent knee: outside the limit
   truth.axis_angles[3 * 16 + 2] = -0.9;
-  auto out = model->evaluateSubset(truth, layout->vertex_ids);
+  auto out = model.evaluateSubset(truth, layout.vertex_ids);
   MarkerFitOptions o;
   o.pose_prior = &*prior;
-  auto free_fit = fitMarkers(*model, *layout, out->vertices, model->restPose(), o);
+  auto free_fit = fitMarkers(model, layout, out->vertices, model.restPose(), o);
   ASSERT_TRUE(free_fit.ok()) << free_fit.error().message();
   o.joint_limit_weight = 10.0;  // strong limits
-  auto limited = fitMarkers(*model, *layout, out->vertices, model->restPose(), o);
+  auto limited = fitMarkers(model, layout, out->vertices, model.restPose(), o);
   ASSERT_TRUE(limited.ok()) << limited.error().message();
   EXPECT_LT(limited->pose.axis_angles[3 * 4], 0.2);   // held near the limit
   EXPECT_GT(free_fit->pose.axis_angles[3 * 4], 0.1);  // the default weight lets data win
@@ -111,7 +109,7 @@ TEST(PosePrior, LimitsPullAFitBackAndAccuracyHolds) {
   PosePrior small = *prior;
   small.mean.resize(5);
   o.pose_prior = &small;
-  EXPECT_FALSE(fitMarkers(*model, *layout, out->vertices, model->restPose(), o).ok());
+  EXPECT_FALSE(fitMarkers(model, layout, out->vertices, model.restPose(), o).ok());
 }
 
 }  // namespace

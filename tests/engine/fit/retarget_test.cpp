@@ -5,17 +5,11 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "engine/body/body_model_file.h"
 #include "tests/engine/fit/walking_clip.h"
+#include "tests/test_assets.h"
 
 namespace mojo::engine {
 namespace {
-
-const BodyModel& builtin() {
-  static const BodyModel m =
-      std::move(loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz")).value();
-  return m;
-}
 
 std::vector<JointCorrespondence> identityPairs() {
   std::vector<JointCorrespondence> pairs;
@@ -26,7 +20,7 @@ std::vector<JointCorrespondence> identityPairs() {
 TEST(Retarget, FrameFitMatchesTheCeresWindowFit) {
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
-  const BodyModel& m = builtin();
+  const BodyModel& m = test::builtinBody();
   BodyPose truth = m.restPose();
   for (int j = 1; j < 22; ++j)
     for (int k = 0; k < 3; ++k) truth.axis_angles[3 * j + k] = 0.25 * n(rng);
@@ -61,7 +55,7 @@ TEST(Retarget, FrameFitMatchesTheCeresWindowFit) {
 }
 
 TEST(Retarget, WalkingClipThroughShapeAndFrames) {
-  const BodyModel& m = builtin();
+  const BodyModel& m = test::builtinBody();
   const Clip clip = test::walkingClip(m, 3.0, 15);
   auto targets = retargetTargets(clip, m);
   ASSERT_TRUE(targets.ok()) << targets.error().message();
@@ -84,7 +78,7 @@ TEST(Retarget, WalkingClipThroughShapeAndFrames) {
 }
 
 TEST(Retarget, SkeletonSignatureFollowsBoneLengths) {
-  const BodyModel& m = builtin();
+  const BodyModel& m = test::builtinBody();
   Clip a = test::walkingClip(m, 1.0, 15), b = a;
   EXPECT_EQ(skeletonSignature(a.skeleton), skeletonSignature(b.skeleton));
   b.skeleton.mutableJoint(4).offset.y() -= 0.01;
@@ -101,7 +95,7 @@ namespace {
 // the fitted bone-group scales undo that, the joints are matched to a few millimetres, and the
 // walk's spine stays nearly straight.
 TEST(Retarget, BoneGroupScalesFitTheSkeletonToTheBody) {
-  const BodyModel& m = builtin();
+  const BodyModel& m = test::builtinBody();
   const Clip truth = test::walkingClip(m, 3.0, 15);
   Clip clip = truth;
   for (const auto& [joint, factor] :
@@ -133,7 +127,7 @@ TEST(Retarget, BoneGroupScalesFitTheSkeletonToTheBody) {
 // The spine and neck of a skeleton are matched along the body's chain: blended points that
 // move with their carrier joint, at fractions in [0, 1].
 TEST(Retarget, SpineChainCorrespondencesAreBlendsAlongTheBodysSpine) {
-  const BodyModel& m = builtin();
+  const BodyModel& m = test::builtinBody();
   const Clip clip = test::walkingClip(m, 1.0, 15);
   auto pairs = bodyCorrespondence(clip.skeleton, m);
   ASSERT_TRUE(pairs.ok());

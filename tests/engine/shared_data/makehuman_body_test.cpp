@@ -10,6 +10,7 @@
 #include "engine/body/makehuman_files.h"
 #include "engine/io/file_io.h"
 #include "tests/engine/body/marker_anatomy.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
@@ -117,8 +118,7 @@ TEST(MakeHumanBody, ExactlySymmetricUnderTheMirrorMap) {
 
 TEST(MakeHumanBody, ShippedAssetAndMarkersAreWhatTheCommandMakes) {
   MOJO_REQUIRE_MAKEHUMAN();
-  const std::string root = std::string(MOJO_SOURCE_DIR) + "/assets/";
-  auto shipped = loadBodyModel(root + "body/mojo_makehuman.npz");
+  auto shipped = loadBodyModel(test::bodyPath(test::kMakeHumanBody));
   ASSERT_TRUE(shipped.ok()) << shipped.error().message();
   const BodyModelArrays& a = shipped->arrays();
   const BodyModelArrays& b = built().arrays;
@@ -140,7 +140,7 @@ TEST(MakeHumanBody, ShippedAssetAndMarkersAreWhatTheCommandMakes) {
   TriangleMesh mesh;
   mesh.vertices = shipped->evaluate(shipped->restPose())->vertices;
   for (const char* name : {"CMU41", "SSM2_67"}) {
-    auto layout = loadMarkerLayout(root + "markers/mojo_makehuman_" + name + ".json");
+    auto layout = loadMarkerLayout(test::layoutPath(test::kMakeHumanBody, name));
     ASSERT_TRUE(layout.ok()) << layout.error().message();
     EXPECT_TRUE(layout->validateFor(*shipped).ok());
     auto bad = anatomyViolations(*layout, mesh);

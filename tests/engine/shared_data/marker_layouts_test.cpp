@@ -9,6 +9,7 @@
 #include "engine/body/marker_layout.h"
 #include "engine/export/obj_mesh.h"
 #include "tests/engine/body/marker_anatomy.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
@@ -27,8 +28,7 @@ TEST(SharedMarkerLayouts, LandWhereTheirNamesSay) {
       {"smpl_CMU41", "human_man", 41},      {"smpl_SSM2_67", "human_man", 67},
       {"smpl_CMU41", "human_woman", 41},    {"smpl_SSM2_67", "human_woman", 67}};
   for (const Case& c : cases) {
-    auto layout =
-        loadMarkerLayout(std::string(MOJO_SOURCE_DIR) + "/assets/markers/" + c.layout + ".json");
+    auto layout = loadMarkerLayout(test::assetPath("markers/" + std::string(c.layout) + ".json"));
     ASSERT_TRUE(layout.ok()) << layout.error().message();
     EXPECT_EQ(layout->size(), c.markers);
     auto mesh = readObj(shared + "/reference/smpl-template-meshes/" + c.mesh + ".obj");
@@ -42,7 +42,7 @@ TEST(SharedMarkerLayouts, LandWhereTheirNamesSay) {
 
 TEST(SharedMarkerLayouts, MirroredLayoutIsCaught) {
   MOJO_REQUIRE_SHARED(shared);
-  auto layout = loadMarkerLayout(std::string(MOJO_SOURCE_DIR) + "/assets/markers/smplx_CMU41.json");
+  auto layout = loadMarkerLayout(test::assetPath("markers/smplx_CMU41.json"));
   auto mesh = readObj(shared + "/reference/smpl-template-meshes/human_neutral.obj");
   ASSERT_TRUE(layout.ok() && mesh.ok());
   std::swap(layout->vertex_ids[layout->find("LHEE")], layout->vertex_ids[layout->find("RHEE")]);

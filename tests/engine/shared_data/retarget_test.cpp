@@ -5,10 +5,10 @@
 
 #include <algorithm>
 
-#include "engine/body/body_model_file.h"
 #include "engine/fit/joint_fit.h"
 #include "engine/motion/clip_loader.h"
 #include "engine/motion/forward_kinematics.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::engine {
@@ -16,8 +16,7 @@ namespace {
 
 TEST(SharedRetarget, RealClipsOntoTheBuiltinBody) {
   MOJO_REQUIRE_SHARED(shared);
-  auto model = loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz");
-  ASSERT_TRUE(model.ok());
+  const BodyModel& model = test::builtinBody();
   const char* clips[] = {
       "cmu_mb/02/02_01.bvh.gz", "cmu_li2018/train/directing_traffic/directing_traffic_1.bvh.gz",
       "hdm05_bvh/bd/HDM_bd_kickLFront1Reps_001_120.bvh.gz",
@@ -34,7 +33,7 @@ TEST(SharedRetarget, RealClipsOntoTheBuiltinBody) {
     ASSERT_TRUE(loaded.ok()) << loaded.error().message();
     const Clip& clip = loaded->clip;
     std::string family;
-    auto pairs = bodyCorrespondence(clip.skeleton, *model, &family);
+    auto pairs = bodyCorrespondence(clip.skeleton, model, &family);
     ASSERT_TRUE(pairs.ok()) << rel << ": " << pairs.error().message();
     std::vector<std::vector<Eigen::Vector3d>> targets;
     const int frames = 30;
@@ -47,11 +46,11 @@ TEST(SharedRetarget, RealClipsOntoTheBuiltinBody) {
     }
     JointFitOptions fit_options;
     fit_options.max_iterations = 200;
-    auto fit = fitJointsWindow(*model, *pairs, targets, {}, fit_options);
+    auto fit = fitJointsWindow(model, *pairs, targets, {}, fit_options);
     ASSERT_TRUE(fit.ok()) << fit.error().message();
-    BodyPose rest = model->restPose();
+    BodyPose rest = model.restPose();
     rest.betas = fit->betas;
-    auto body = model->evaluate(rest);
+    auto body = model.evaluate(rest);
     double lo = 1e9, hi = -1e9;
     for (const auto& v : body->vertices) lo = std::min(lo, v.y()), hi = std::max(hi, v.y());
     std::printf("retarget %-55s %-32s %2zu joints: mean %.1f mm, p95 %.1f mm, stature %.3f m\n",
@@ -69,7 +68,7 @@ TEST(SharedRetarget, RealClipsOntoTheBuiltinBody) {
     for (int k = 0; k < 3; ++k) {
       char buf[64];
       std::snprintf(buf, sizeof(buf), " %s %.0f mm",
-                    model->arrays().joint_names[per_joint[k].second].c_str(),
+                    model.arrays().joint_names[per_joint[k].second].c_str(),
                     per_joint[k].first * 1e3);
       worst += buf;
     }
