@@ -8,6 +8,7 @@
 
 #include "engine/body/body_model_file.h"
 #include "engine/body/marker_layout.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/io/file_io.h"
 #include "engine/metrics/baselines.h"
@@ -80,7 +81,7 @@ engine::Status Evaluation::Impl::loadDataset() {
     info.kind = "baseline";
     info.fps = d.fps, info.past_frames = d.past_frames, info.future_frames = d.future_frames;
     if (o.measure_joints) {
-      info.representation = "joints", info.dims = 66;
+      info.representation = "joints", info.dims = engine::kBodyJointValues;
       continue;
     }
     std::string layout = o.runs[ri].layout.empty() ? first_layout : o.runs[ri].layout;
@@ -160,8 +161,9 @@ engine::Status Evaluation::Impl::loadBody() {
   const int T = d.windowFrames(), P = d.past_frames, F = d.future_frames;
   double bdf = 0;
   for (int w : ws) {
-    const float* j = d.joints.data() + (static_cast<std::size_t>(w) * T + P) * 66;
-    bdf += engine::boneDeformation(framesOf(j, F, 22));
+    const float* j =
+        d.joints.data() + (static_cast<std::size_t>(w) * T + P) * engine::kBodyJointValues;
+    bdf += engine::boneDeformation(framesOf(j, F, engine::kBodyJoints));
   }
   gt["bdf"] = bdf / std::max<std::size_t>(1, ws.size());
   measureGroundTruthBodies();

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "engine/body/smpl_skeleton.h"
 #include "engine/metrics/baselines.h"
 #include "engine/metrics/body_deformation.h"
 #include "engine/metrics/motion_category.h"
@@ -84,7 +85,7 @@ engine::Status RunEvaluator::setUp() {
   }
   M_ = info_.dims / 3, D_ = info_.dims;
   measured_ = e_.o.measure_joints ? &d.joints : input_;
-  Dm_ = e_.o.measure_joints ? 66 : D_;
+  Dm_ = e_.o.measure_joints ? engine::kBodyJointValues : D_;
   if (!run_.isBaseline()) {
     auto loaded =
         Predictor::load(run_.model, *e_.body, e_.hash, layout_ ? *layout_ : engine::MarkerLayout{});
@@ -197,8 +198,9 @@ void RunEvaluator::addMarkerStats(int w, const WindowFutures& f) {
     }
     if (f.joints) {
       has_bdf_ = true;
-      sum_["bdf"] += engine::boneDeformation(
-                         framesOf(f.joints + static_cast<std::size_t>(k) * F * 66, F, 22)) /
+      sum_["bdf"] += engine::boneDeformation(framesOf(
+                         f.joints + static_cast<std::size_t>(k) * F * engine::kBodyJointValues, F,
+                         engine::kBodyJoints)) /
                      K;
     }
   }

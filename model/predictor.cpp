@@ -7,6 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/joint_fit.h"
 #include "engine/fit/marker_shape_fit.h"
 #include "engine/fit/rigid_alignment.h"
@@ -96,10 +97,10 @@ engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& 
   if (!body_hash.empty() && !info.body_model_hash.empty() && body_hash != info.body_model_hash)
     return Error(path + ": trained on another body model (hash " + info.body_model_hash +
                  ", the given one is " + body_hash + ")");
-  if (joints && info.dims != 66)
+  if (joints && info.dims != engine::kBodyJointValues)
     return Error(path + ": a joints model must predict 22 joints x 3, this one has " +
                  std::to_string(info.dims) + " values per frame");
-  if (joints && body.numJoints() < 22)
+  if (joints && body.numJoints() < engine::kBodyJoints)
     return Error(path + ": a joints model needs a body model with the 22 SMPL body joints");
   if (!joints) {
     if (layout.names != info.marker_names)
@@ -110,7 +111,7 @@ engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& 
   std::unique_ptr<Predictor> p(new Predictor());
   p->impl_->joints = joints;
   if (joints)
-    for (int j = 0; j < 22; ++j)
+    for (int j = 0; j < engine::kBodyJoints; ++j)
       p->impl_->pairs.push_back(engine::JointCorrespondence::joint(j, j));
   p->impl_->model = std::move(lm);
   p->impl_->body = &body;
@@ -211,7 +212,7 @@ engine::Expected<FrameFit> PredictionRun::fitFrame(const std::vector<Eigen::Vect
   }
   MOJO_ASSIGN_OR_RETURN(auto out, body_.evaluateSubset(ff.pose, impl_.joints ? std::vector<int>{}
                                                                              : layout_.vertex_ids));
-  ff.joints.assign(out.joints.begin(), out.joints.begin() + 22);
+  ff.joints.assign(out.joints.begin(), out.joints.begin() + engine::kBodyJoints);
   ff.points = impl_.joints ? ff.joints : std::move(out.vertices);
   ff.rmse = rmseOf(ff.points, targets);
   if (!std::isfinite(ff.rmse)) return Error("the fitted body is not finite");
@@ -224,8 +225,9 @@ engine::Status PredictionRun::fitShapeOfJoints(
     const std::vector<std::vector<Eigen::Vector3d>>& observed) {
   engine::BodyPose warm = body_.restPose();
   MOJO_ASSIGN_OR_RETURN(auto rest, body_.evaluateSubset(warm, {}));
-  engine::alignRigidly(std::vector<Eigen::Vector3d>(rest.joints.begin(), rest.joints.begin() + 22),
-                       observed[0], rest.joints[0], &warm);
+  engine::alignRigidly(
+      std::vector<Eigen::Vector3d>(rest.joints.begin(), rest.joints.begin() + engine::kBodyJoints),
+      observed[0], rest.joints[0], &warm);
   std::vector<engine::BodyPose> inits;
   for (const auto& frame : observed) {
     MOJO_ASSIGN_OR_RETURN(auto fit,
@@ -286,7 +288,8 @@ void PredictionRun::allocateOutputs() {
   result_->sample_errors.assign(K_, "");
   if (fitting_on_) {
     result_->raw_markers.assign(result_->marker_positions.size(), 0.f);
-    result_->joint_positions.assign(static_cast<std::size_t>(K_) * F_ * 22 * 3, 0.f);
+    result_->joint_positions.assign(static_cast<std::size_t>(K_) * F_ * engine::kBodyJoints * 3,
+                                    0.f);
     result_->poses.assign(static_cast<std::size_t>(K_) * F_ * 3 * body_.numJoints(), 0.f);
     result_->translations.assign(static_cast<std::size_t>(K_) * F_ * 3, 0.f);
     result_->residuals.assign(static_cast<std::size_t>(K_) * F_, 0.f);
@@ -330,8 +333,8 @@ void PredictionRun::projectSample(int k, int i, const float* yv, float* fv) {
     std::copy(yv + k * D, yv + (k + 1) * D, dst);  // fitted for display, not fed back
   }
   const std::size_t kf = static_cast<std::size_t>(k) * F + i;
-  float* jd = result_->joint_positions.data() + kf * 66;
-  for (int j = 0; j < 22; ++j) {
+  float* jd = result_->joint_positions.data() + kf * engine::kBodyJointValues;
+  for (int j = 0; j < engine::kBodyJoints; ++j) {
     const Eigen::Vector3d c = to_canonical * fit->joints[j];
     for (int a = 0; a < 3; ++a) jd[3 * j + a] = float(c[a]);
   }

@@ -18,6 +18,7 @@
 
 #include "engine/body/body_model.h"
 #include "engine/body/marker_layout.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/marker_fit.h"
 #include "engine/io/error.h"
 #include "model/sampler.h"
@@ -50,7 +51,8 @@ struct PredictOptions {
 // history's first frame (Z up, metres); body parameters in the body model frame, which is the
 // canonical frame turned Y up ((x, y, z) -> (x, z, -y)).
 struct PredictionResult {
-  int samples = 0, frames = 0, markers = 0, joints = 22, body_joints = 0, shapes = 0;
+  int samples = 0, frames = 0, markers = 0, joints = engine::kBodyJoints, body_joints = 0,
+      shapes = 0;
   std::vector<float> marker_positions;  // [K, F, M, 3] the output (projected when projection is on)
   std::vector<float> raw_markers;       // [K, F, M, 3] the network's outputs before projection
   std::vector<float> joint_positions;   // [K, F, 22, 3] of the fitted bodies (projection on)

@@ -5,6 +5,7 @@
 #include <random>
 #include <set>
 
+#include "engine/body/smpl_skeleton.h"
 #include "engine/motion/representation.h"
 
 namespace mojo::model {
@@ -40,7 +41,7 @@ engine::Expected<WindowData> windowData(const engine::MotionDataset& d, const st
   const int T = d.windowFrames();
   const int M = p.layout >= 0 ? static_cast<int>(d.layouts[p.layout].markers.size()) : 0;
   WindowData out;
-  out.dims = (p.joints ? 66 : 0) + 3 * M;
+  out.dims = (p.joints ? engine::kBodyJointValues : 0) + 3 * M;
   if (p.layout >= 0)
     out.layout = d.layouts[p.layout].name, out.marker_names = d.layouts[p.layout].markers;
   std::vector<float> values;
@@ -51,8 +52,9 @@ engine::Expected<WindowData> windowData(const engine::MotionDataset& d, const st
     clips.insert(d.window_clip[w]);
     for (int t = 0; t < T; ++t) {
       if (p.joints) {
-        const float* j = d.joints.data() + (static_cast<std::size_t>(w) * T + t) * 22 * 3;
-        values.insert(values.end(), j, j + 66);
+        const float* j =
+            d.joints.data() + (static_cast<std::size_t>(w) * T + t) * engine::kBodyJoints * 3;
+        values.insert(values.end(), j, j + engine::kBodyJointValues);
       }
       if (p.layout >= 0) {
         const float* m = d.markers[p.layout].data() + (static_cast<std::size_t>(w) * T + t) * M * 3;
@@ -89,7 +91,7 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
   WindowSampler w;
   w.joints_ = p.joints;
   w.markers_ = p.layout >= 0 ? static_cast<int>(d.layouts[p.layout].markers.size()) : 0;
-  w.dims_ = (p.joints ? 66 : 0) + 3 * w.markers_;
+  w.dims_ = (p.joints ? engine::kBodyJointValues : 0) + 3 * w.markers_;
   w.frames_ = d.windowFrames();
   const std::size_t J = d.joint_names.size();
   int at = 0;
@@ -105,7 +107,7 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
       const std::size_t g = static_cast<std::size_t>(q.first) + f;
       if (p.joints) {
         const float* j = d.sequence_joints.data() + g * J * 3;
-        w.values_.insert(w.values_.end(), j, j + 66);
+        w.values_.insert(w.values_.end(), j, j + engine::kBodyJointValues);
       }
       if (p.layout >= 0) {
         const float* m = d.sequence_markers[p.layout].data() + g * w.markers_ * 3;

@@ -21,6 +21,7 @@
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/marker_fit.h"
 #include "engine/io/file_io.h"
 #include "engine/motion/canonical_frame.h"
@@ -186,7 +187,8 @@ engine::MotionDataset benchDataset(const BenchInputs& in) {
   d.body_model = in.body_path, d.body_model_hash = in.hash;
   d.num_joints = body.numJoints(), d.num_shapes = body.numShapes();
   d.layouts = {{in.layout.name, in.layout.names}};
-  for (int j = 0; j < 22; ++j) d.joint_names.push_back(body.arrays().joint_names[j]);
+  for (int j = 0; j < engine::kBodyJoints; ++j)
+    d.joint_names.push_back(body.arrays().joint_names[j]);
   d.clips.resize(1);
   d.clips[0].path = "bench", d.clips[0].split = "train";
   const int N = 64, T = 60;
@@ -195,7 +197,7 @@ engine::MotionDataset benchDataset(const BenchInputs& in) {
     for (int t = 0; t < T; ++t) {
       const float* h = in.history.data() + (t % 15) * 123;
       d.markers[0].insert(d.markers[0].end(), h, h + 123);
-      d.joints.insert(d.joints.end(), 66, 0.f);
+      d.joints.insert(d.joints.end(), engine::kBodyJointValues, 0.f);
       d.trans.insert(d.trans.end(), 3, 0.f);
       d.poses.insert(d.poses.end(), 3 * body.numJoints(), 0.f);
     }

@@ -21,6 +21,7 @@
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/clip_windows.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/io/file_io.h"
@@ -322,7 +323,7 @@ engine::NpzFile predictionFile(const CommandLine& cl, const PredictSetup& s, con
   npz.set("canonical_origin", engine::makeNpyArray(org, {3}));
   if (o.projection) {
     npz.set("raw_markers", engine::makeNpyArray(r.raw_markers, {K, F, M, 3}));
-    npz.set("joints", engine::makeNpyArray(r.joint_positions, {K, F, 22, 3}));
+    npz.set("joints", engine::makeNpyArray(r.joint_positions, {K, F, engine::kBodyJoints, 3}));
     npz.set("poses", engine::makeNpyArray(r.poses, {K, F, 3L * r.body_joints}));
     npz.set("trans", engine::makeNpyArray(r.translations, {K, F, 3}));
     npz.set("betas", engine::makeNpyArray(r.betas, {static_cast<std::int64_t>(r.betas.size())}));

@@ -14,6 +14,7 @@
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/io/npz.h"
 #include "engine/metrics/prediction_metrics.h"
 #include "engine/motion/motion_dataset.h"
@@ -34,8 +35,9 @@ engine::Expected<std::vector<float>> windowValues(const engine::MotionDataset& d
   std::vector<float> v;
   for (int t = 0; t < T; ++t) {
     if (joints) {
-      const float* j = d.joints.data() + (static_cast<std::size_t>(w) * T + t) * 66;
-      v.insert(v.end(), j, j + 66);
+      const float* j =
+          d.joints.data() + (static_cast<std::size_t>(w) * T + t) * engine::kBodyJointValues;
+      v.insert(v.end(), j, j + engine::kBodyJointValues);
     }
     if (layout >= 0) {
       const float* m = d.markers[layout].data() + (static_cast<std::size_t>(w) * T + t) * M * 3;

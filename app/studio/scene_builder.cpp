@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/body/skinned_mesh.h"
+#include "engine/body/smpl_skeleton.h"
 
 namespace mojo::app {
 namespace {
@@ -121,7 +122,7 @@ void addSkeleton(Scene* scene, const engine::BodyModel& body, const engine::Body
   engine::BodyPose p = pose;
   p.translation += Eigen::Vector3d(offset[0], offset[1], offset[2]);
   const auto g = engine::jointWorldTransforms(body, p);
-  const int J = std::min(22, body.numJoints());  // the body joints (no fingers)
+  const int J = std::min(engine::kBodyJoints, body.numJoints());  // the body joints (no fingers)
   for (int j = 1; j < J; ++j) {
     const int q = body.arrays().parents[j];
     if (q < 0) continue;

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "app/studio/studio_app.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/metrics/prediction_metrics.h"
 
 namespace mojo::app {
@@ -141,7 +142,7 @@ void StudioApp::drawViewControls() {
 // observed frames; undo and redo through the HistoryEditor.
 void StudioApp::drawHistoryEditControls() {
   const auto& names = model_->body.arrays().joint_names;
-  const int J = std::min<int>(22, model_->body.numJoints());
+  const int J = std::min<int>(engine::kBodyJoints, model_->body.numJoints());
   edit_joint_ = std::clamp(edit_joint_, 1, J - 1);
   if (ImGui::BeginCombo("joint", names[edit_joint_].c_str())) {
     for (int j = 1; j < J; ++j)

@@ -3,6 +3,8 @@
 #include <string>
 #include <utility>
 
+#include "engine/body/smpl_skeleton.h"
+
 namespace mojo::engine::dataset {
 namespace {
 
@@ -19,7 +21,7 @@ MotionDataset datasetHeader(const PrepareInputs& in, const PrepareOptions& optio
   d.stride = options.windowStride();
   for (const auto* l : in.layouts) d.layouts.push_back({l->name, l->names});
   d.joint_names.assign(in.model->arrays().joint_names.begin(),
-                       in.model->arrays().joint_names.begin() + 22);
+                       in.model->arrays().joint_names.begin() + kBodyJoints);
   d.options_json = options.toJson();
   d.markers.resize(in.layouts.size());
   if (options.sequences) d.sequence_markers.resize(in.layouts.size());

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "engine/body/body_mirror.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/motion/canonical_frame.h"
 
 namespace mojo::engine::dataset {
@@ -31,7 +32,7 @@ Expected<CopyFrames> evaluateCopy(const BodyModel& model, const std::vector<Body
     c.poses[f] = !mirrored ? fitted[f] : mirrorPose(model, *mirror_map, fitted[f]);
     MOJO_ASSIGN_OR_RETURN(auto out, model.evaluateSubset(c.poses[f], ids));
     for (auto& v : out.vertices) c.points[f].push_back(z_up * v);
-    for (int j = 0; j < 22; ++j) c.joints[f].push_back(z_up * out.joints[j]);
+    for (int j = 0; j < kBodyJoints; ++j) c.joints[f].push_back(z_up * out.joints[j]);
   }
   return c;
 }
@@ -70,7 +71,7 @@ SequenceWork makeSequence(const PrepareOptions& options, const PrepareInputs& in
       }
       offset += in.layouts[l]->size();
     }
-    for (int j = 0; j < 22; ++j) {
+    for (int j = 0; j < kBodyJoints; ++j) {
       const Eigen::Vector3d x = c.joints[f][j] - up_ground;
       q.joints.insert(q.joints.end(), {float(x.x()), float(x.y()), float(x.z())});
     }
@@ -116,7 +117,7 @@ Expected<WindowData> cutWindow(const PrepareOptions& options, const PrepareInput
       }
       offset += in.layouts[l]->size();
     }
-    for (int j = 0; j < 22; ++j) {
+    for (int j = 0; j < kBodyJoints; ++j) {
       const Eigen::Vector3d x = win.frame.toCanonical(c.joints[f][j]);
       win.joints.insert(win.joints.end(), {float(x.x()), float(x.y()), float(x.z())});
     }

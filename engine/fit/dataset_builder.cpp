@@ -9,6 +9,7 @@
 
 #include "engine/body/body_mirror.h"
 #include "engine/body/body_model_file.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/dataset/clip_reading.h"
 #include "engine/dataset/clip_work.h"
 #include "engine/dataset/dataset_assembly.h"
@@ -41,7 +42,8 @@ Status checkInputs(const PrepareInputs& in, const PrepareOptions& options) {
   MOJO_RETURN_IF_ERROR(options.validate());
   MOJO_RETURN_IF_ERROR(in.split.validate());
   if (!in.model) return Error("prepare: no body model");
-  if (in.model->numJoints() < 22) return Error("prepare: the body model needs the 22 body joints");
+  if (in.model->numJoints() < kBodyJoints)
+    return Error("prepare: the body model needs the 22 body joints");
   if (in.layouts.empty()) return Error("prepare: at least one marker layout is needed");
   for (const auto* l : in.layouts) MOJO_RETURN_IF_ERROR(l->validateFor(*in.model));
   if (in.clips.empty()) return Error("prepare: no clips");

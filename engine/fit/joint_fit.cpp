@@ -7,6 +7,7 @@
 #include <map>
 
 #include "engine/body/body_model_eval.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/fit/skinned_point_solver.h"
 #include "engine/io/text_parser.h"
@@ -17,7 +18,7 @@ namespace {
 // Skeleton joint names per SMPL body joint (index 0..21), one table per family; "" = none.
 struct Family {
   const char* name;
-  const char* joints[22];
+  const char* joints[kBodyJoints];
 };
 
 const Family kFamilies[] = {
@@ -60,32 +61,32 @@ const Family kFamilies[] = {
 };
 
 // Name fragments for the fallback (lower case; side from l/left/_l, r/right/_r).
-const char* kFallback[22][3] = {{"hips", "pelvis", "hip"},
-                                {"upperleg", "upleg", "thigh"},
-                                {"upperleg", "upleg", "thigh"},
-                                {"spine", "lowerback", "abdomen"},
-                                {"lowerleg", "leg", "shin"},
-                                {"lowerleg", "leg", "shin"},
-                                {"spine1", "spine2", "chest"},
-                                {"foot", "ankle", ""},
-                                {"foot", "ankle", ""},
-                                {"spine2", "chest", "upperchest"},
-                                {"toe", "toebase", ""},
-                                {"toe", "toebase", ""},
-                                {"neck", "", ""},
-                                {"shoulder", "collar", "clavicle"},
-                                {"shoulder", "collar", "clavicle"},
-                                {"head", "", ""},
-                                {"upperarm", "arm", "shldr"},
-                                {"upperarm", "arm", "shldr"},
-                                {"forearm", "lowerarm", "elbow"},
-                                {"forearm", "lowerarm", "elbow"},
-                                {"hand", "wrist", ""},
-                                {"hand", "wrist", ""}};
+const char* kFallback[kBodyJoints][3] = {{"hips", "pelvis", "hip"},
+                                         {"upperleg", "upleg", "thigh"},
+                                         {"upperleg", "upleg", "thigh"},
+                                         {"spine", "lowerback", "abdomen"},
+                                         {"lowerleg", "leg", "shin"},
+                                         {"lowerleg", "leg", "shin"},
+                                         {"spine1", "spine2", "chest"},
+                                         {"foot", "ankle", ""},
+                                         {"foot", "ankle", ""},
+                                         {"spine2", "chest", "upperchest"},
+                                         {"toe", "toebase", ""},
+                                         {"toe", "toebase", ""},
+                                         {"neck", "", ""},
+                                         {"shoulder", "collar", "clavicle"},
+                                         {"shoulder", "collar", "clavicle"},
+                                         {"head", "", ""},
+                                         {"upperarm", "arm", "shldr"},
+                                         {"upperarm", "arm", "shldr"},
+                                         {"forearm", "lowerarm", "elbow"},
+                                         {"forearm", "lowerarm", "elbow"},
+                                         {"hand", "wrist", ""},
+                                         {"hand", "wrist", ""}};
 
 int sideOf(int smpl_joint) {
-  static const int kSide[22] = {0,  1, -1, 0,  1, -1, 0,  1, -1, 0, 1,
-                                -1, 0, 1,  -1, 0, 1,  -1, 1, -1, 1, -1};
+  static const int kSide[kBodyJoints] = {0,  1, -1, 0,  1, -1, 0,  1, -1, 0, 1,
+                                         -1, 0, 1,  -1, 0, 1,  -1, 1, -1, 1, -1};
   return kSide[smpl_joint];
 }
 
@@ -266,7 +267,7 @@ Eigen::Vector3d correspondencePoint(const JointCorrespondence& pair,
 Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& skeleton,
                                                               const BodyModel& model,
                                                               std::string* family) {
-  if (model.numJoints() < 22)
+  if (model.numJoints() < kBodyJoints)
     return Error("retargeting needs a body model with the 22 SMPL body joints");
   auto exact = [&](const std::string& n) {
     for (int j = 0; j < skeleton.numJoints(); ++j) {
@@ -276,7 +277,7 @@ Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& sk
   };
   for (const Family& f : kFamilies) {
     std::vector<JointCorrespondence> out;
-    for (int b = 0; b < 22; ++b) {
+    for (int b = 0; b < kBodyJoints; ++b) {
       if (!*f.joints[b]) continue;
       int s = exact(f.joints[b]);
       // Collar joints are defined differently by every skeleton (the CMU/Acclaim clavicle starts
@@ -292,7 +293,7 @@ Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& sk
   // Fallback: names containing a fragment, with the side from the name.
   std::vector<JointCorrespondence> out;
   std::vector<bool> taken(skeleton.numJoints(), false);
-  for (int b = 0; b < 22; ++b) {
+  for (int b = 0; b < kBodyJoints; ++b) {
     int best = -1;
     for (const char* frag : kFallback[b]) {
       if (!*frag || best >= 0) continue;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "engine/body/body_model_eval.h"
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/util/thread_pool.h"
 
@@ -181,7 +182,7 @@ CeresBlocks ceresBlocks(const BodyPose& init, const std::vector<int>& hands) {
   CeresBlocks b;
   b.t.assign(init.translation.data(), init.translation.data() + 3);
   b.global.assign(init.axis_angles.begin(), init.axis_angles.begin() + 3);
-  b.body.assign(init.axis_angles.begin() + 3, init.axis_angles.begin() + 66);
+  b.body.assign(init.axis_angles.begin() + 3, init.axis_angles.begin() + kBodyJointValues);
   b.hand.assign(std::max<std::size_t>(3, 3 * hands.size()), 0.0);
   for (std::size_t h = 0; h < hands.size(); ++h) {
     for (int k = 0; k < 3; ++k) b.hand[3 * h + k] = init.axis_angles[3 * hands[h] + k];
@@ -243,8 +244,8 @@ Expected<MarkerFitResult> fitMarkersCeres(const BodyModel& model, const MarkerLa
                            {b.t.data(), b.global.data(), b.body.data(), b.hand.data()});
   const std::vector<JointPriorTerm> terms = priorTerms(model, options, hands);
   problem.AddResidualBlock(
-      priorBlockCost(std::vector<JointPriorTerm>(terms.begin() + 1, terms.begin() + 22)), nullptr,
-      b.body.data());
+      priorBlockCost(std::vector<JointPriorTerm>(terms.begin() + 1, terms.begin() + kBodyJoints)),
+      nullptr, b.body.data());
   if (!hands.empty()) {
     std::vector<JointPriorTerm> hand_terms;
     for (int h : hands) hand_terms.push_back(terms[h]);
@@ -269,7 +270,7 @@ Status MarkerFitOptions::validate() const {
     return Error("fit options: prior weights must be >= 0");
   if (!(learned_prior_weight >= 0) || !(joint_limit_weight >= 0))
     return Error("fit options: learned_prior_weight and joint_limit_weight must be >= 0");
-  if (pose_prior && pose_prior->numJoints() < 22)
+  if (pose_prior && pose_prior->numJoints() < kBodyJoints)
     return Error("fit options: the pose prior covers " + std::to_string(pose_prior->numJoints()) +
                  " joints, the 22 body joints are needed");
   for (int it : stage_iterations) {
@@ -282,8 +283,9 @@ Status MarkerFitOptions::validate() const {
 std::vector<int> handJoints(const BodyModel& model) {
   std::vector<int> out;
   const int J = model.numJoints();
-  if (model.kind() == BodyKind::kBuiltin || (J > 22 && model.leftHandFirstJoint() < 0 && J <= 30)) {
-    for (int j = 22; j < J; ++j) out.push_back(j);
+  if (model.kind() == BodyKind::kBuiltin ||
+      (J > kBodyJoints && model.leftHandFirstJoint() < 0 && J <= 30)) {
+    for (int j = kBodyJoints; j < J; ++j) out.push_back(j);
   } else if (model.leftHandFirstJoint() >= 0) {
     for (int j = 0; j < 15; ++j) out.push_back(model.leftHandFirstJoint() + j);
     for (int j = 0; j < 15; ++j) out.push_back(model.rightHandFirstJoint() + j);
@@ -305,7 +307,8 @@ Expected<MarkerFitResult> fitMarkers(const BodyModel& model, const MarkerLayout&
     if (!targets[i].allFinite())
       return Error("fit: marker '" + layout.names[i] + "' is not finite");
   }
-  if (model.numJoints() < 22) return Error("fit: the body model needs the 22 SMPL body joints");
+  if (model.numJoints() < kBodyJoints)
+    return Error("fit: the body model needs the 22 SMPL body joints");
 
   const std::vector<int> hands = handJoints(model);
   MOJO_ASSIGN_OR_RETURN(MarkerFitResult result,

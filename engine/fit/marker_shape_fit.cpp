@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/rigid_alignment.h"
 
 namespace mojo::engine {
@@ -26,7 +27,7 @@ BodyPose alignedRestPoseToMarkers(const BodyModel& model, const MarkerLayout& la
 
 namespace {
 
-constexpr int kFrameParams = 3 + 3 * 22;  // per-frame parameters (hands stay as fitted)
+constexpr int kFrameParams = 3 + 3 * kBodyJoints;  // per-frame parameters (hands stay as fitted)
 
 // A parameter q of the per-frame block: translation (q < 3), then axis-angles.
 void setParam(BodyPose* p, int q, double delta) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/body/smpl_skeleton.h"
 #include "engine/fit/rigid_alignment.h"
 #include "engine/motion/forward_kinematics.h"
 #include "engine/motion/rotation.h"
@@ -169,13 +170,13 @@ BodyPose alignedRestPose(const BodyModel& model, const std::vector<JointCorrespo
   for (std::size_t s = 0; s < betas.size() && s < pose.betas.size(); ++s) pose.betas[s] = betas[s];
   const auto rest = model.restJoints(pose.betas);
   // Torso and hips: pelvis, hips, spine joints, neck, head, shoulders (arms).
-  static const bool kTorso[22] = {true,  true, true,  true,  false, false, true, false,
-                                  false, true, false, false, true,  true,  true, true,
-                                  true,  true, false, false, false, false};
+  static const bool kTorso[kBodyJoints] = {true,  true, true,  true,  false, false, true, false,
+                                           false, true, false, false, true,  true,  true, true,
+                                           true,  true, false, false, false, false};
   std::vector<Eigen::Vector3d> a, b;
   for (std::size_t c = 0; c < pairs.size(); ++c) {
     const int j = pairs[c].body_joint;
-    if (j >= 0 && j < 22 && kTorso[j])
+    if (j >= 0 && j < kBodyJoints && kTorso[j])
       a.push_back(correspondencePoint(pairs[c], rest)), b.push_back(targets[c]);
   }
   if (a.size() < 3) {

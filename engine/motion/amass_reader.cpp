@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "engine/body/smpl_skeleton.h"
 #include "engine/motion/rotation.h"
 
 namespace mojo::engine {
@@ -11,21 +12,6 @@ const char kAmassShapeOnly[] = "shape-only file (AMASS shape.npz: betas without 
 Eigen::Vector3d AmassMotion::jointAxisAngle(int frame, int joint) const {
   const double* p = poses.data() + static_cast<std::size_t>(frame) * pose_dims + 3 * joint;
   return Eigen::Vector3d(p[0], p[1], p[2]);
-}
-
-const std::vector<std::string>& smplBodyJointNames() {
-  static const std::vector<std::string> kNames = {
-      "pelvis",     "left_hip",    "right_hip",    "spine1",     "left_knee",     "right_knee",
-      "spine2",     "left_ankle",  "right_ankle",  "spine3",     "left_foot",     "right_foot",
-      "neck",       "left_collar", "right_collar", "head",       "left_shoulder", "right_shoulder",
-      "left_elbow", "right_elbow", "left_wrist",   "right_wrist"};
-  return kNames;
-}
-
-const std::vector<int>& smplBodyParents() {
-  static const std::vector<int> kParents = {-1, 0, 0, 0, 1,  2,  3,  4,  5,  6,  7,
-                                            8,  9, 9, 9, 12, 13, 14, 16, 17, 18, 19};
-  return kParents;
 }
 
 Expected<AmassMotion> parseAmass(const NpzFile& npz) {
@@ -101,11 +87,11 @@ Expected<AmassMotion> readAmass(const std::string& path) {
 }
 
 Expected<Clip> amassToClip(const AmassMotion& motion, const std::vector<Eigen::Vector3d>& rest) {
-  if (rest.size() < 22) return Error("amassToClip: need at least 22 rest joints");
+  if (rest.size() < kBodyJoints) return Error("amassToClip: need at least 22 rest joints");
   const auto& names = smplBodyJointNames();
   const auto& parents = smplBodyParents();
   Clip clip;
-  for (int j = 0; j < 22; ++j) {
+  for (int j = 0; j < kBodyJoints; ++j) {
     Joint joint;
     joint.name = names[j];
     joint.parent = parents[j];
@@ -128,7 +114,7 @@ Expected<Clip> amassToClip(const AmassMotion& motion, const std::vector<Eigen::V
   clip.source.units = "m";
   clip.resize(motion.num_frames);
   for (int f = 0; f < motion.num_frames; ++f) {
-    for (int j = 0; j < 22; ++j)
+    for (int j = 0; j < kBodyJoints; ++j)
       clip.rotation(f, j) = axisAngleToQuaternion(motion.jointAxisAngle(f, j));
     const double* t = motion.trans.data() + 3 * f;
     clip.translation(f, 0) = Eigen::Vector3d(t[0], t[1], t[2]) + rest[0];

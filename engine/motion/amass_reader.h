@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/body/smpl_skeleton.h"  // the 22 body joints the clips hold
 #include "engine/io/error.h"
 #include "engine/io/npz.h"
 #include "engine/motion/clip.h"
@@ -33,10 +34,6 @@ extern const char kAmassShapeOnly[];
 
 Expected<AmassMotion> readAmass(const std::string& path);
 Expected<AmassMotion> parseAmass(const NpzFile& npz);
-
-// The 22 SMPL body joint names, in SMPL order (formats.md section 2).
-const std::vector<std::string>& smplBodyJointNames();
-const std::vector<int>& smplBodyParents();
 
 // A clip of the 22 body joints. `rest_joints` are the body model's joints for this motion's
 // betas in the model's rest frame (Y-up; at least 22). Global orientation rotates about the

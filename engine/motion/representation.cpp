@@ -1,5 +1,7 @@
 #include "engine/motion/representation.h"
 
+#include "engine/body/smpl_skeleton.h"
+
 namespace mojo::engine {
 namespace {
 
@@ -49,7 +51,7 @@ Expected<int> Representation::layoutIn(const MotionDataset& d) const {
 
 Expected<int> Representation::dims(const MotionDataset& d) const {
   MOJO_ASSIGN_OR_RETURN(int index, layoutIn(d));
-  return (joints ? 66 : 0) +
+  return (joints ? kBodyJointValues : 0) +
          (index >= 0 ? 3 * static_cast<int>(d.layouts[index].markers.size()) : 0);
 }
 
