@@ -53,9 +53,11 @@ const T& cachedAsset(const std::string& path, Load load) {
   auto it = cache.find(path);
   if (it == cache.end()) {
     engine::Expected<T> loaded = load(path);
-    if (!loaded.ok())
-      throw std::runtime_error("cannot load the shipped asset " + path + ": " +
-                               loaded.error().message());
+    if (!loaded.ok()) {
+      const std::string& why = loaded.error().message();  // names the file, mostly
+      throw std::runtime_error("a shipped test asset does not load: " +
+                               (why.find(path) == std::string::npos ? path + ": " + why : why));
+    }
     it = cache.emplace(path, std::move(loaded).value()).first;
   }
   return it->second;

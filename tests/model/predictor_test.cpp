@@ -4,12 +4,12 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/body/body_model_file.h"
 #include "engine/fit/dataset_builder.h"
 #include "engine/io/file_io.h"
 #include "engine/metrics/body_deformation.h"
 #include "engine/metrics/motion_metrics.h"
 #include "model/training.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::model {
@@ -17,8 +17,8 @@ namespace {
 
 struct Trained {
   test::TempDir dir;
-  engine::BodyModel body;
-  engine::MarkerLayout layout;
+  const engine::BodyModel& body = test::builtinBody();
+  const engine::MarkerLayout& layout = test::builtinLayout("CMU41");
   std::string hash, model, joints_model;
   engine::MotionDataset data;
 };
@@ -26,17 +26,13 @@ struct Trained {
 const Trained& trained() {
   static Trained* t = [] {
     auto* t = new Trained;
-    const std::string assets = std::string(MOJO_SOURCE_DIR) + "/assets/";
-    t->body = std::move(engine::loadBodyModel(assets + "body/mojo_body.npz")).value();
-    t->layout =
-        std::move(engine::loadMarkerLayout(assets + "markers/mojo_body_CMU41.json")).value();
     t->hash =
-        engine::fnv1a64Hex(std::move(engine::readFile(assets + "body/mojo_body.npz")).value());
+        engine::fnv1a64Hex(std::move(engine::readFile(test::bodyPath(test::kBuiltinBody))).value());
     engine::PrepareInputs in;
     in.model = &t->body;
     in.model_hash = t->hash;
     in.layouts = {&t->layout};
-    in.clips = std::move(engine::discoverClips({assets + "demo/demo_walk.bvh"})).value();
+    in.clips = std::move(engine::discoverClips({test::demoClipPath()})).value();
     engine::PrepareOptions po;
     po.stride = 15;
     po.retarget.shape_frames = 8;
@@ -169,10 +165,8 @@ TEST(Predictor, BadInputIsRefused) {
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.error().message().find("cancelled"), std::string::npos);
   EXPECT_FALSE(Predictor::load(t.model, t.body, "0123456789abcdef", t.layout).ok());
-  auto ssm = engine::loadMarkerLayout(std::string(MOJO_SOURCE_DIR) +
-                                      "/assets/markers/mojo_body_SSM2_67.json");
-  ASSERT_TRUE(ssm.ok());
-  EXPECT_FALSE(Predictor::load(t.model, t.body, t.hash, *ssm).ok());
+  const engine::MarkerLayout& ssm = test::builtinLayout("SSM2_67");
+  EXPECT_FALSE(Predictor::load(t.model, t.body, t.hash, ssm).ok());
 }
 
 }  // namespace

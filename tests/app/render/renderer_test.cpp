@@ -6,7 +6,7 @@
 
 #include "app/render/headless_context.h"
 #include "app/render/image_file.h"
-#include "engine/body/body_model_file.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::app {
@@ -46,9 +46,8 @@ TEST_F(RendererTest, EmptySceneIsTheBackground) {
 }
 
 TEST_F(RendererTest, BodyIsDrawnWhereTheCameraLooks) {
-  auto body = engine::loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz");
-  ASSERT_TRUE(body.ok()) << body.error().message();
-  const auto mesh = engine::makeSkinnedMesh(*body, {});
+  const engine::BodyModel& body = test::builtinBody();
+  const auto mesh = engine::makeSkinnedMesh(body, {});
   auto handle = renderer_->addBodyMesh(mesh);
   ASSERT_TRUE(handle.ok());
   Scene s;
@@ -56,7 +55,7 @@ TEST_F(RendererTest, BodyIsDrawnWhereTheCameraLooks) {
   s.background = {0, 0, 0, 1};
   BodyInstance b;
   b.mesh = *handle;
-  b.bones = engine::skinningTransforms(*body, body->restPose());
+  b.bones = engine::skinningTransforms(body, body.restPose());
   b.color = {0.2f, 0.9f, 0.2f, 1.0f};
   s.bodies.push_back(b);
   s.camera.target = {0, 0.9f, 0};
@@ -69,8 +68,8 @@ TEST_F(RendererTest, BodyIsDrawnWhereTheCameraLooks) {
   EXPECT_GT(c[1], c[0] + 50);
   EXPECT_EQ(pixel(*img, 1, 1)[1], 0);
   // Moving the body 3 m to the side leaves the centre empty.
-  s.bodies[0].bones = engine::skinningTransforms(*body, [&] {
-    auto p = body->restPose();
+  s.bodies[0].bones = engine::skinningTransforms(body, [&] {
+    auto p = body.restPose();
     p.translation = {3, 0, 0};
     return p;
   }());

@@ -12,6 +12,7 @@
 #include "app/studio/scene_builder.h"
 #include "app/studio/studio_app.h"
 #include "app/studio/studio_export.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace mojo::app {
@@ -29,8 +30,7 @@ const Shared& shared() {
     auto m = StudioModel::load({});
     EXPECT_TRUE(m.ok()) << m.error().message();
     r.model = *m;
-    auto d =
-        ClipDocument::load(std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh", *r.model);
+    auto d = ClipDocument::load(test::demoClipPath(), *r.model);
     EXPECT_TRUE(d.ok()) << d.error().message();
     r.doc = *d;
     StudioSettings st;
