@@ -14,6 +14,7 @@
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
 #include "engine/export/body_clip.h"
+#include "engine/export/body_motion.h"
 #include "engine/export/face_forward.h"
 #include "engine/export/gltf_writer.h"
 #include "engine/export/prediction_file.h"
@@ -69,12 +70,9 @@ engine::Expected<ExportRequest> readExportRequest(const CommandLine& cl) {
   if (std::filesystem::exists(r.out) && !cl.has("force"))
     return Error(r.out + " exists (use --force to overwrite)");
   r.layout = cl.get("layout");
-  if (r.layout == "animations")
-    r.gltf.layout = engine::GltfLayout::kAnimationPerSample;
-  else if (r.layout == "side-by-side")
-    r.gltf.layout = engine::GltfLayout::kSideBySide;
-  else
-    return Error("--layout: expected animations or side-by-side, got \"" + r.layout + "\"");
+  auto layout = engine::parseGltfLayout(r.layout);
+  if (!layout.ok()) return Error("--" + layout.error().message());
+  r.gltf.layout = *layout;
   auto spacing = cl.getDouble("spacing");
   if (!spacing.ok()) return Error("--spacing: expected metres");
   r.gltf.spacing = *spacing;  // metres
@@ -128,9 +126,7 @@ int writeBvhSample(const CommandLine& cl, const ExportInputs& in, const ExportRe
   const int K = in.pred->samples;
   auto s = cl.getInt("sample");
   if (!s.ok() || *s < 1 || *s > K) return fail("--sample: expected 1 to " + std::to_string(K), 2);
-  auto frames = in.motion.history;
-  frames.insert(frames.end(), in.motion.samples[*s - 1].begin(), in.motion.samples[*s - 1].end());
-  auto clip = engine::bodyPosesToClip(body, in.pred->betas, frames, r.gltf.fps);
+  auto clip = engine::sampleClip(body, in.motion, static_cast<std::size_t>(*s - 1), r.gltf.fps);
   if (!clip.ok()) return fail(clip.error().message(), 1);
   engine::BvhWriteOptions bo;
   if (cl.get("units") == "cm")
@@ -141,7 +137,7 @@ int writeBvhSample(const CommandLine& cl, const ExportInputs& in, const ExportRe
     return fail("--units: expected m or cm, not '" + cl.get("units") + "'", 2);
   if (auto st = engine::writeBvh(*clip, r.out, bo); !st.ok()) return fail(st.error().message(), 1);
   std::printf("wrote %s: sample %ld, %zu frames at %g fps, %d joints\n", r.out.c_str(), *s,
-              frames.size(), r.gltf.fps, body.numJoints());
+              static_cast<std::size_t>(clip->numFrames()), r.gltf.fps, body.numJoints());
   return 0;
 }
 

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/export/body_clip.h"
+#include "engine/export/body_motion.h"
 #include "engine/export/face_forward.h"
 #include "engine/motion/bvh_writer.h"
 #include "engine/util/assets.h"
@@ -10,9 +11,7 @@
 namespace mojo::app {
 
 engine::Expected<engine::GltfLayout> parseExportLayout(const std::string& name) {
-  if (name == "animations") return engine::GltfLayout::kAnimationPerSample;
-  if (name == "side-by-side") return engine::GltfLayout::kSideBySide;
-  return engine::Error("layout: expected animations or side-by-side, got \"" + name + "\"");
+  return engine::parseGltfLayout(name);
 }
 
 engine::GltfLayout exportLayoutFromName(const std::string& name) {
@@ -21,34 +20,15 @@ engine::GltfLayout exportLayoutFromName(const std::string& name) {
 }
 
 engine::GltfMotion predictionMotion(const model::PredictionResult& r, int solo) {
-  engine::GltfMotion m;
-  m.betas = r.betas;
-  const int J3 = 3 * r.body_joints;
-  const int P = J3 > 0 ? static_cast<int>(r.history_poses.size() / J3) : 0;
-  for (int f = 0; f < P; ++f) {
-    engine::BodyPose p;
-    p.betas = r.betas;
-    p.axis_angles.assign(r.history_poses.begin() + f * J3, r.history_poses.begin() + (f + 1) * J3);
-    p.translation = {r.history_translations[3 * f], r.history_translations[3 * f + 1],
-                     r.history_translations[3 * f + 2]};
-    m.history.push_back(p);
-  }
-  if (!r.hasBodies()) return m;
-  for (int k = 0; k < r.samples; ++k) {
-    if (solo > 0 && solo != k + 1) continue;
-    std::vector<engine::BodyPose> frames;
-    for (int f = 0; f < r.frames_ready; ++f) {
-      const std::size_t i = static_cast<std::size_t>(k) * r.frames + f;
-      engine::BodyPose p;
-      p.betas = r.betas;
-      p.axis_angles.assign(r.poses.begin() + i * J3, r.poses.begin() + (i + 1) * J3);
-      p.translation = {r.translations[3 * i], r.translations[3 * i + 1], r.translations[3 * i + 2]};
-      frames.push_back(p);
-    }
-    m.samples.push_back(frames);
-    m.sample_names.push_back("sample_" + std::to_string(k + 1));
-  }
-  return m;
+  const engine::PredictionPoseArrays<float> a{r.history_poses,
+                                              r.history_translations,
+                                              r.poses,
+                                              r.translations,
+                                              r.hasBodies() ? r.samples : 0,
+                                              r.frames,
+                                              r.frames_ready,
+                                              r.body_joints};
+  return engine::predictionMotion(a, r.betas, solo);
 }
 
 std::string predictionExtras(const StudioModel& m, const model::PredictionResult& r,
@@ -99,9 +79,7 @@ engine::Status exportPredictionBvh(const std::string& path, const StudioModel& m
                          std::to_string(r.samples));
   engine::GltfMotion motion = predictionMotion(r, sample);
   if (face_z) MOJO_RETURN_IF_ERROR(engine::faceForward(m.body, &motion));
-  std::vector<engine::BodyPose> frames = motion.history;
-  frames.insert(frames.end(), motion.samples[0].begin(), motion.samples[0].end());
-  MOJO_ASSIGN_OR_RETURN(auto clip, engine::bodyPosesToClip(m.body, r.betas, frames, m.info().fps));
+  MOJO_ASSIGN_OR_RETURN(auto clip, engine::sampleClip(m.body, motion, 0, m.info().fps));
   clip.source.path = path;
   return engine::writeBvh(clip, path);
 }

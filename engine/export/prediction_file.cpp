@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "engine/export/body_motion.h"
 #include "engine/io/npz.h"
 #include "engine/util/json_reader.h"
 
@@ -88,21 +89,6 @@ Status checkPoseArrays(const PoseArrays& a, const std::string& name, int max_sha
   return Status::Ok();
 }
 
-// Frames first .. first + count of flat axis-angles aa [*, J3] and translations t [*, 3].
-std::vector<BodyPose> posesOf(const std::vector<double>& aa, const std::vector<double>& t,
-                              std::size_t first, std::size_t count, std::int64_t J3,
-                              const std::vector<double>& betas) {
-  std::vector<BodyPose> out;
-  for (std::size_t f = first; f < first + count; ++f) {
-    BodyPose b;
-    b.betas = betas;
-    b.axis_angles.assign(aa.begin() + f * J3, aa.begin() + (f + 1) * J3);
-    b.translation = {t[3 * f], t[3 * f + 1], t[3 * f + 2]};
-    out.push_back(b);
-  }
-  return out;
-}
-
 }  // namespace
 
 GltfMotion PredictionBodies::motion() const {
@@ -130,9 +116,10 @@ Expected<PredictionBodies> predictionBodiesFromNpz(const NpzFile& npz, const std
   const std::int64_t P = a.hposes.shape[0];
   p.samples = int(K), p.frames = int(F), p.history_frames = int(P), p.joints = int(J3 / 3);
   p.betas = a.betas.toDoubles();
-  p.history = posesOf(a.hposes.toDoubles(), a.htrans.toDoubles(), 0, P, J3, p.betas);
+  p.history = posesFromArrays(a.hposes.toDoubles(), a.htrans.toDoubles(), 0, P, J3, p.betas);
   const auto pa = a.poses.toDoubles(), ta = a.trans.toDoubles();
-  for (std::int64_t k = 0; k < K; ++k) p.futures.push_back(posesOf(pa, ta, k * F, F, J3, p.betas));
+  for (std::int64_t k = 0; k < K; ++k)
+    p.futures.push_back(posesFromArrays(pa, ta, k * F, F, J3, p.betas));
   return p;
 }
 
