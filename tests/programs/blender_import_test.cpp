@@ -16,6 +16,7 @@
 #include "engine/export/prediction_file.h"
 #include "engine/util/assets.h"
 #include "tests/programs/run_program.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace {
@@ -66,7 +67,7 @@ TEST(BlenderImport, ExportsShowTheEngineBodiesInBlender) {
   const std::string exe = blender();
   if (exe.empty()) GTEST_SKIP() << "Blender is not installed (apt-get install blender)";
   mojo::test::TempDir dir;
-  const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+  const std::string demo = mojo::test::demoClipPath();
   // MOJO_BLENDER_TEST_MODEL: another trained model (and so its body, e.g. a MakeHuman-body
   // model from runs/) instead of the shipped one.
   const char* model = std::getenv("MOJO_BLENDER_TEST_MODEL");

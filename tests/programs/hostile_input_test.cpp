@@ -12,6 +12,7 @@
 #include "engine/io/file_io.h"
 #include "engine/io/npz.h"
 #include "tests/programs/run_program.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace {
@@ -21,7 +22,7 @@ using mojo::test::Result;
 using mojo::test::runCommand;
 
 const std::string kHostile = std::string(MOJO_SOURCE_DIR) + "/tests/hostile";
-const std::string kDemo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+const std::string kDemo = mojo::test::demoClipPath();
 
 std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
   for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
@@ -82,10 +83,10 @@ TEST(HostileInput, CompressionBombsFailFast) {
 TEST(HostileInput, DatasetsWithOtherWindowsThanTheModelsAreRefused) {
   mojo::test::TempDir dir;
   Result r = mojo::test::run("prepare " + kDemo + " --past 5 --future 10 --model " +
-                             std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz --out " +
+                             mojo::test::bodyPath(mojo::test::kBuiltinBody) + " --out " +
                              dir.file("short.npz"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string model = std::string(MOJO_SOURCE_DIR) + "/assets/models/dlow_cmu41.pt";
+  const std::string model = mojo::test::assetPath("models/dlow_cmu41.pt");
   mojo::test::writeFile(dir.file("e.json"), "{\"dataset\": \"" + dir.file("short.npz") +
                                                 "\", \"split\": \"train\", \"runs\": "
                                                 "[{\"name\": \"a\", \"model\": \"" +

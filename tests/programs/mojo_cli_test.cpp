@@ -16,13 +16,14 @@
 #include "engine/io/npz.h"
 #include "tests/engine/body/synthetic_body.h"
 #include "tests/programs/run_program.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace {
 using mojo::test::Result;
 using mojo::test::run;
 
-const std::string kDemo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+const std::string kDemo = mojo::test::demoClipPath();
 
 TEST(MojoCli, HelpForEveryCommand) {
   Result top = run("--help");
@@ -97,8 +98,7 @@ TEST(MojoCli, BodyBuildWritesTheBuiltinBodyAndItsMarkers) {
   Result check = run("body layout " + dir.file("b_SSM2_67.json") + " --model " + dir.file("b.npz"));
   EXPECT_EQ(check.exit_code, 0) << check.output;
   // The committed asset is what the command makes.
-  auto shipped =
-      mojo::engine::loadBodyModel(std::string(MOJO_SOURCE_DIR) + "/assets/body/mojo_body.npz");
+  auto shipped = mojo::engine::loadBodyModel(mojo::test::bodyPath(mojo::test::kBuiltinBody));
   auto made = mojo::engine::loadBodyModel(dir.file("b.npz"));
   ASSERT_TRUE(shipped.ok() && made.ok());
   ASSERT_EQ(shipped->numVertices(), made->numVertices());
@@ -142,8 +142,9 @@ TEST(MojoCli, FitRetargetsTheDemoClip) {
     }
   }
   // The built-in body remains available.
-  Result builtin = run("fit " + kDemo + " --fps 15 --model " + std::string(MOJO_SOURCE_DIR) +
-                       "/assets/body/mojo_body.npz --out " + dir.file("fit_builtin.npz"));
+  Result builtin =
+      run("fit " + kDemo + " --fps 15 --model " + mojo::test::bodyPath(mojo::test::kBuiltinBody) +
+          " --out " + dir.file("fit_builtin.npz"));
   ASSERT_EQ(builtin.exit_code, 0) << builtin.output;
   EXPECT_EQ(run("fit " + dir.file("absent.bvh") + " --out " + dir.file("x.npz")).exit_code, 1);
   EXPECT_EQ(run("fit " + kDemo + " --fps -3 --out " + dir.file("x.npz")).exit_code, 2);
@@ -217,8 +218,8 @@ TEST(MojoCli, BodyBuildMakeHumanMakesTheShippedAssets) {
   EXPECT_NE(r.output.find("52 joints, 16 shape components"), std::string::npos) << r.output;
   for (const char* layout : {"CMU41", "SSM2_67"}) {
     auto made = mojo::engine::loadMarkerLayout(dir.file(std::string("mh_") + layout + ".json"));
-    auto shipped = mojo::engine::loadMarkerLayout(
-        std::string(MOJO_SOURCE_DIR) + "/assets/markers/mojo_makehuman_" + layout + ".json");
+    auto shipped =
+        mojo::engine::loadMarkerLayout(mojo::test::layoutPath(mojo::test::kMakeHumanBody, layout));
     ASSERT_TRUE(made.ok() && shipped.ok());
     EXPECT_EQ(made->names, shipped->names);
     EXPECT_EQ(made->vertex_ids, shipped->vertex_ids) << layout;

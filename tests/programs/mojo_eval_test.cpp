@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/programs/run_program.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace {
@@ -30,7 +31,7 @@ std::string trainTiny(const mojo::test::TempDir& dir, const std::string& dataset
 
 TEST(MojoEval, BaselinesAndTravel) {
   mojo::test::TempDir dir;
-  const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+  const std::string demo = mojo::test::demoClipPath();
   ASSERT_EQ(run("prepare " + demo + " --stride 20 --out " + dir.file("demo.npz")).exit_code, 0);
   std::string runs;
   for (const char* b :
@@ -125,7 +126,7 @@ TEST(MojoEval, BaselinesAndTravel) {
 
 TEST(MojoEval, ReportWithAndWithoutProjection) {
   mojo::test::TempDir dir;
-  const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+  const std::string demo = mojo::test::demoClipPath();
   ASSERT_EQ(run("prepare " + demo + " --stride 20 --out " + dir.file("demo.npz")).exit_code, 0);
   const std::string model = trainTiny(dir, dir.file("demo.npz"), "CMU41", "run");
   mojo::test::writeFile(dir.file("eval.json"),

@@ -10,6 +10,7 @@
 #include "engine/io/file_io.h"
 #include "engine/io/npz.h"
 #include "tests/programs/run_program.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace {
@@ -22,7 +23,7 @@ class MojoExportInput : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new mojo::test::TempDir;
-    const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+    const std::string demo = mojo::test::demoClipPath();
     Result r = run("predict " + demo + " --frame 46 --samples 2 --out " + pred());
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }

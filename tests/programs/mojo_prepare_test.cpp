@@ -14,12 +14,13 @@
 #include "engine/fit/pose_prior.h"
 #include "engine/motion/motion_dataset.h"
 #include "tests/programs/run_program.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace {
 
 using mojo::test::run;
-const std::string kDemo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+const std::string kDemo = mojo::test::demoClipPath();
 
 TEST(MojoPrepare, DemoClipToDatasetAndPrior) {
   mojo::test::TempDir dir;

@@ -13,6 +13,7 @@
 #include "engine/io/file_io.h"
 #include "engine/util/process.h"
 #include "tests/programs/run_program.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace {
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 using mojo::test::run;
 using mojo::test::runCommand;
 
-const std::string kDemo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+const std::string kDemo = mojo::test::demoClipPath();
 
 mojo::test::Result studio(const std::string& args) {
   return runCommand(std::string(MOJO_STUDIO_BINARY) + " " + args);

@@ -10,6 +10,7 @@
 #include "engine/motion/bvh_reader.h"
 #include "engine/motion/bvh_writer.h"
 #include "tests/programs/run_program.h"
+#include "tests/test_assets.h"
 #include "tests/test_util.h"
 
 namespace {
@@ -18,7 +19,7 @@ using mojo::test::run;
 
 TEST(MojoTrain, TrainSampleAndInspectOnTheDemoClip) {
   mojo::test::TempDir dir;
-  const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+  const std::string demo = mojo::test::demoClipPath();
   ASSERT_EQ(run("prepare " + demo + " --mirror --out " + dir.file("demo.npz")).exit_code, 0);
   mojo::test::writeFile(dir.file("cfg.json"),
                         "{\"dataset\": \"" + dir.file("demo.npz") +
@@ -124,7 +125,7 @@ double maxDifference(const std::vector<float>& a, const std::vector<float>& b) {
 // a window. Interrupted (--max-steps) and resumed with two processes, the same again.
 TEST(MojoTrain, TwoWorkersTrainTheModelOneProcessTrains) {
   mojo::test::TempDir dir;
-  const std::string demo = std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh";
+  const std::string demo = mojo::test::demoClipPath();
   ASSERT_EQ(run("prepare " + demo + " --mirror --out " + dir.file("demo.npz")).exit_code, 0);
   auto config = [&](const std::string& out, int seed) {
     const std::string path = dir.file(out + ".json");
@@ -173,7 +174,7 @@ TEST(MojoTrain, TwoWorkersTrainTheModelOneProcessTrains) {
 // A clip whose unit cannot be detected (feet) is predicted with the reading options of mojo info.
 TEST(MojoPredict, ClipReadingOptionsLikeMojoInfo) {
   mojo::test::TempDir dir;
-  auto clip = mojo::engine::readBvh(std::string(MOJO_SOURCE_DIR) + "/assets/demo/demo_walk.bvh");
+  auto clip = mojo::engine::readBvh(mojo::test::demoClipPath());
   ASSERT_TRUE(clip.ok());
   mojo::engine::BvhWriteOptions feet;
   feet.metres_per_unit = 0.3048;
