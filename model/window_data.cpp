@@ -28,11 +28,6 @@ engine::Expected<Parts> parse(const engine::MotionDataset& d, const std::string&
 
 }  // namespace
 
-engine::Expected<int> representationDims(const engine::MotionDataset& d, const std::string& rep) {
-  MOJO_ASSIGN_OR_RETURN(auto r, engine::Representation::parse(rep));
-  return r.dims(d);
-}
-
 engine::Expected<WindowData> windowData(const engine::MotionDataset& d, const std::string& rep,
                                         const std::string& split, bool use_mirrored) {
   MOJO_ASSIGN_OR_RETURN(Parts p, parse(d, rep));

@@ -66,8 +66,4 @@ class WindowSampler {
   std::vector<long> cumulative_;      // [Q + 1] frames before each sequence
 };
 
-// The D values of one frame of a representation from the dataset's arrays.
-engine::Expected<int> representationDims(const engine::MotionDataset& dataset,
-                                         const std::string& representation);
-
 }  // namespace mojo::model

@@ -94,7 +94,6 @@ class StudioApp {
   void openClip(const std::string& path);
   void maybeRequestPrediction(bool force = false);
   void advancePlayback(double dt);
-  void frameSubject();
   void drawFrame(int width, int height);
   // The panels (studio_ui.cpp, ui_controls.cpp, ui_timeline.cpp), pixels.
   struct UiLayout {

@@ -14,11 +14,6 @@ engine::Expected<engine::GltfLayout> parseExportLayout(const std::string& name) 
   return engine::parseGltfLayout(name);
 }
 
-engine::GltfLayout exportLayoutFromName(const std::string& name) {
-  auto l = parseExportLayout(name);
-  return l.ok() ? *l : engine::GltfLayout::kAnimationPerSample;
-}
-
 engine::GltfMotion predictionMotion(const model::PredictionResult& r, int solo) {
   const engine::PredictionPoseArrays<float> a{r.history_poses,
                                               r.history_translations,

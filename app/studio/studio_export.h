@@ -12,7 +12,6 @@
 
 namespace mojo::app {
 
-engine::GltfLayout exportLayoutFromName(const std::string& name);  // "animations" | "side-by-side"
 engine::Expected<engine::GltfLayout> parseExportLayout(const std::string& name);
 
 // Bodies of a prediction (history fits and futures) as glTF motion; samples with solo respected

@@ -221,7 +221,6 @@ const SettingsField* findField(const std::string& key) {
 
 }  // namespace
 
-const char* layoutName(SampleLayout l) { return kLayouts[int(l)]; }
 const char* loopModeName(LoopMode l) { return kLoops[int(l)]; }
 
 const std::vector<SettingsField>& settingsFields() {

@@ -14,7 +14,6 @@ namespace mojo::app {
 
 enum class SampleLayout { kOverlay, kLineUp, kGrid };
 enum class LoopMode { kOff, kAll, kRange };
-const char* layoutName(SampleLayout l);
 const char* loopModeName(LoopMode l);
 
 struct StudioSettings {

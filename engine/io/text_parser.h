@@ -17,7 +17,6 @@ class LineReader {
   bool next(std::string_view* line);
   // 1-based number of the line last returned (0 before the first).
   long lineNumber() const { return line_number_; }
-  bool atEnd() const { return pos_ >= text_.size(); }
 
  private:
   std::string_view text_;
