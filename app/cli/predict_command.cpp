@@ -32,10 +32,6 @@
 #include "engine/util/assets.h"
 #include "model/predictor.h"
 
-#ifndef MOJO_ASSETS_DIR
-#define MOJO_ASSETS_DIR "assets"
-#endif
-
 namespace mojo::app {
 namespace {
 
@@ -51,8 +47,7 @@ CommandLine predictCommandLine() {
       "estimated from the 15 observed frames, the body is fitted to every sample's markers after\n"
       "every decoder step and its markers are fed back. A CLIP is retargeted onto the body\n"
       "first (as mojo prepare does); the history is its 15 frames before --frame (15 fps).",
-      {{"model", "MODEL.pt", "a trained marker model (CVAE or DLow)",
-        std::string(MOJO_ASSETS_DIR) + "/models/dlow_cmu41.pt"},
+      {{"model", "MODEL.pt", "a trained marker model (CVAE or DLow)", engine::defaultModelPath()},
        {"body", "BODY.npz",
         "the body model it was trained with (default: the shipped body whose hash the model\n"
         "records)",

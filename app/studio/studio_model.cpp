@@ -31,7 +31,7 @@ model::PredictOptions StudioModel::predictOptions() const {
 engine::Expected<std::shared_ptr<const StudioModel>> StudioModel::load(
     const StudioModelPaths& paths) {
   auto m = std::make_shared<StudioModel>();
-  m->model_path = paths.model.empty() ? assetsDir() + "/models/dlow_cmu41.pt" : paths.model;
+  m->model_path = paths.model.empty() ? engine::defaultModelPath() : paths.model;
   // The body the model was trained on (its recorded hash among the shipped bodies) unless the
   // settings name one; then that body's learned prior, if it has one.
   MOJO_ASSIGN_OR_RETURN(auto probe, model::Sampler::load(m->model_path));

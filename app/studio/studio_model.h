@@ -16,7 +16,7 @@
 namespace mojo::app {
 
 struct StudioModelPaths {
-  std::string model;  // empty: <assets>/models/dlow_cmu41.pt
+  std::string model;  // empty: engine::defaultModelPath()
   std::string body;   // empty: <assets>/body/mojo_body.npz
   std::string prior;  // empty: <assets>/prior/mojo_body_pose_prior.json; "none": no prior
 };

@@ -24,7 +24,7 @@ struct StudioSettings {
   std::string amass_model;     // the SMPL-H/SMPL-X file AMASS .npz clips are evaluated with
   int window = 0;              // dataset window (clip = dataset .npz)
   int start_frame = -1;        // first predicted frame of the clip at 15 fps (-1: the middle)
-  std::string model;           // trained model (empty: assets/models/dlow_cmu41.pt)
+  std::string model;           // trained model (empty: engine::defaultModelPath())
   std::string body;            // body model (empty: assets/body/mojo_body.npz)
   std::string prior;           // projection pose prior (empty: the shipped one; "none": isotropic)
   int samples = 10;            // K, 1..50

@@ -18,6 +18,9 @@ namespace mojo::engine {
 std::string assetsDir();
 // assets/body/mojo_makehuman.npz
 std::string defaultBodyPath();
+// The model `mojo predict`, `mojo render` and the Studio use when none is given:
+// assets/models/dlow_cmu41.pt (a DLow file, which carries its CVAE).
+std::string defaultModelPath();
 // "mojo_makehuman" for ".../mojo_makehuman.npz".
 std::string bodyStem(const std::string& body_path);
 // The layout file of a body: a name (CMU41) becomes assets/markers/<stem>_<NAME>.json; a
