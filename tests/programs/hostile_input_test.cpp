@@ -92,7 +92,8 @@ TEST(HostileInput, DatasetsWithOtherWindowsThanTheModelsAreRefused) {
                                                 "[{\"name\": \"a\", \"model\": \"" +
                                                 model + "\"}]}");
   for (const std::string cmd :
-       {"predict --dataset " + dir.file("short.npz") + " --out " + dir.file("p.npz"),
+       {"predict --model " + model + " --dataset " + dir.file("short.npz") + " --out " +
+            dir.file("p.npz"),
         "sample " + model + " --dataset " + dir.file("short.npz") + " --out " + dir.file("s.npz"),
         "eval " + dir.file("e.json") + " --out " + dir.file("rep")}) {
     r = mojo::test::run(cmd);
