@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/motion/representation.h"
+#include "engine/util/json_reader.h"
 
 namespace mojo::model {
 
@@ -13,12 +14,11 @@ namespace {
 engine::Expected<ModelMeta> parse(const std::string& text, const std::string& path) {
   ModelMeta mm;
   auto meta = nlohmann::json::parse(text, nullptr, false);
-  if (meta.is_discarded() || !meta.is_object() || meta.value("format", "") != "mojo-model")
+  if (meta.is_discarded() || !engine::jsonStringIs(meta, "format", "mojo-model"))
     return Error(path + ": not a MOJO model file");
-  if (meta.value("version", 0) != 1)
+  if (!engine::jsonIntegerIs(meta, "version", 1))
     return Error(path + ": model file version " +
-                 meta.value("version", nlohmann::json())
-                     .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                 engine::jsonValueText(engine::jsonFieldOrNull(meta, "version")) +
                  " is not supported (expected 1)");
   ModelInfo& info = mm.info;
   info.path = path;

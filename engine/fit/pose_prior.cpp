@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/file_io.h"
+#include "engine/util/json_reader.h"
 
 namespace mojo::engine {
 
@@ -117,12 +118,10 @@ Expected<PosePrior> loadPosePrior(const std::string& path) {
   MOJO_ASSIGN_OR_RETURN(std::string text, readFile(path));
   nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) return Error(path + ": not valid JSON");
-  if (j.value("format", "") != "mojo-pose-prior")
+  if (!jsonStringIs(j, "format", "mojo-pose-prior"))
     return Error(path + ": not a MOJO pose prior (field 'format' must be 'mojo-pose-prior')");
-  if (j.value("version", 0) != 1)
-    return Error(path + ": pose prior version " +
-                 j.value("version", nlohmann::json())
-                     .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+  if (!jsonIntegerIs(j, "version", 1))
+    return Error(path + ": pose prior version " + jsonValueText(jsonFieldOrNull(j, "version")) +
                  " is not supported (expected 1)");
   if (!j.contains("joints") || !j["joints"].is_array() || j["joints"].empty())
     return Error(path + ": field 'joints' must be a non-empty array");

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/npz.h"
+#include "engine/util/json_reader.h"
 
 namespace mojo::engine {
 namespace {
@@ -210,12 +211,10 @@ Expected<Json> readMeta(const NpzFile& npz, const std::string& path) {
   Json meta = Json::parse(meta_strings[0], nullptr, false);
   if (meta.is_discarded() || !meta.is_object())
     return Error(path + ": member 'meta' is not a JSON object");
-  if (meta.value("format", "") != "mojo-dataset")
+  if (!jsonStringIs(meta, "format", "mojo-dataset"))
     return Error(path + ": not a MOJO dataset (meta.format must be 'mojo-dataset')");
-  if (meta.value("version", 0) != MotionDataset::kVersion)
-    return Error(path + ": dataset version " +
-                 meta.value("version", Json())
-                     .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+  if (!jsonIntegerIs(meta, "version", MotionDataset::kVersion))
+    return Error(path + ": dataset version " + jsonValueText(jsonFieldOrNull(meta, "version")) +
                  " is not supported (this build reads version " +
                  std::to_string(MotionDataset::kVersion) + "; run mojo prepare again)");
   return meta;

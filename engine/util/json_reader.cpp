@@ -197,4 +197,23 @@ Status JsonReader::finish() const {
   return Status::Ok();
 }
 
+bool jsonStringIs(const nlohmann::json& j, const std::string& key, const std::string& expected) {
+  if (!j.is_object()) return false;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() && it->get<std::string>() == expected;
+}
+
+bool jsonIntegerIs(const nlohmann::json& j, const std::string& key, long long expected) {
+  if (!j.is_object()) return false;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number_integer() && it->get<long long>() == expected;
+}
+
+const nlohmann::json& jsonFieldOrNull(const nlohmann::json& j, const std::string& key) {
+  static const nlohmann::json null;
+  if (!j.is_object()) return null;
+  const auto it = j.find(key);
+  return it == j.end() ? null : *it;
+}
+
 }  // namespace mojo::engine

@@ -65,6 +65,14 @@ class JsonReader {
 // the key and its path; text that does not parse passes (the caller's parse reports it).
 Status checkDuplicateKeys(const std::string& text, const std::string& origin);
 
+// Whether `j` is an object whose `key` is the string `expected` / the whole number `expected`:
+// false for a non-object, a missing key or another type (never throws, unlike json::value on
+// a mistyped field). For the format and version fields of the project's own files.
+bool jsonStringIs(const nlohmann::json& j, const std::string& key, const std::string& expected);
+bool jsonIntegerIs(const nlohmann::json& j, const std::string& key, long long expected);
+// j[key] of an object, else null (never throws).
+const nlohmann::json& jsonFieldOrNull(const nlohmann::json& j, const std::string& key);
+
 // A JSON value as short text for messages (strings quoted, long values cut, invalid UTF-8
 // replaced): never throws.
 std::string jsonValueText(const nlohmann::json& value);

@@ -63,6 +63,14 @@ TEST(PosePrior, SavesAndLoadsAndRefusesBadFiles) {
   test::writeFile(dir.file("bad2.json"), "{\"format\": \"something\", \"version\": 1}");
   EXPECT_NE(loadPosePrior(dir.file("bad2.json")).error().message().find("format"),
             std::string::npos);
+  // Mistyped format or version fields, or no object at all: a message, never an exception.
+  for (const char* text : {"{\"format\": 3, \"version\": 1}", "[1, 2]",
+                           "{\"format\": \"mojo-pose-prior\", \"version\": \"1\"}"}) {
+    test::writeFile(dir.file("typed.json"), text);
+    auto typed = loadPosePrior(dir.file("typed.json"));
+    ASSERT_FALSE(typed.ok()) << text;
+    EXPECT_NE(typed.error().message().find("typed.json"), std::string::npos) << text;
+  }
   test::writeFile(
       dir.file("bad3.json"),
       "{\"format\": \"mojo-pose-prior\", \"version\": 1, \"joints\": [{\"mean\": [0,0,0], "

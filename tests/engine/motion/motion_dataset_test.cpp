@@ -75,6 +75,17 @@ TEST(MotionDataset, InconsistentOrForeignFilesAreRefused) {
   auto v99 = readMotionDataset(dir.file("v99.npz"));
   ASSERT_FALSE(v99.ok());
   EXPECT_NE(v99.error().message().find("version 99"), std::string::npos);
+  // Mistyped format or version fields are refused with a message, not an exception.
+  for (const char* meta :
+       {"{\"format\": 3, \"version\": 1}", "{\"format\": \"mojo-dataset\", \"version\": \"1\"}",
+        "{\"format\": \"mojo-dataset\", \"version\": 1.5}"}) {
+    NpzFile typed;
+    typed.set("meta", makeNpyString(meta));
+    ASSERT_TRUE(typed.write(dir.file("typed.npz")).ok());
+    auto r = readMotionDataset(dir.file("typed.npz"));
+    ASSERT_FALSE(r.ok()) << meta;
+    EXPECT_NE(r.error().message().find("typed.npz"), std::string::npos) << r.error().message();
+  }
   NpzFile plain;
   plain.set("x", makeNpyArray(std::vector<double>{1.0}, {1}));
   ASSERT_TRUE(plain.write(dir.file("plain.npz")).ok());

@@ -59,6 +59,21 @@ TEST(JsonReader, TypesAndRangesAreStrict) {
   EXPECT_EQ(whole, 4);  // 4.0 is a whole number
 }
 
+TEST(JsonReader, FormatAndVersionChecksNeverThrow) {
+  const auto j = nlohmann::json::parse(R"({"format": "mojo-x", "version": 2, "n": "2"})");
+  EXPECT_TRUE(jsonStringIs(j, "format", "mojo-x"));
+  EXPECT_FALSE(jsonStringIs(j, "format", "mojo-y"));
+  EXPECT_FALSE(jsonStringIs(j, "version", "2"));  // a number is not the string
+  EXPECT_TRUE(jsonIntegerIs(j, "version", 2));
+  EXPECT_FALSE(jsonIntegerIs(j, "n", 2));  // a string is not the number
+  EXPECT_FALSE(jsonIntegerIs(j, "missing", 2));
+  const auto array = nlohmann::json::parse("[1, 2]");
+  EXPECT_FALSE(jsonStringIs(array, "format", "mojo-x"));
+  EXPECT_FALSE(jsonIntegerIs(array, "version", 1));
+  EXPECT_TRUE(jsonFieldOrNull(array, "version").is_null());
+  EXPECT_EQ(jsonFieldOrNull(j, "version"), 2);
+}
+
 TEST(JsonReader, DuplicateKeysAreFound) {
   EXPECT_TRUE(checkDuplicateKeys(R"({"a": 1, "b": {"a": 2}})", "x.json").ok());
   const Status st = checkDuplicateKeys(R"({"a": 1, "b": {"c": 2, "c": 3}})", "x.json");
