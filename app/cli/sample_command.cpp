@@ -51,6 +51,7 @@ engine::Expected<std::vector<float>> windowValues(const engine::MotionDataset& d
 }
 
 const CommandFailure fail{"sample"};
+const CommandFailure failInfo{"model-info"};  // mojo model-info (also in this file)
 
 CommandLine sampleCommandLine() {
   return CommandLine(
@@ -209,24 +210,23 @@ int runSampleCommand(const std::vector<std::string>& args) {
 namespace {
 
 int diagnoseModel(const model::Sampler& sampler, const CommandLine& cl) {
-  const CommandFailure fail{"model-info"};
   const auto& info = sampler.info();
   auto samples = cl.getDouble("samples"), max_windows = cl.getDouble("max-windows"),
        seed = cl.getDouble("seed");
   if (!samples.ok() || *samples < 1 || *samples > 1000 || *samples != std::floor(*samples))
-    return fail("--samples: expected a whole number 1 to 1000", 2);
+    return failInfo("--samples: expected a whole number 1 to 1000", 2);
   if (!max_windows.ok() || *max_windows < 0 || *max_windows != std::floor(*max_windows))
-    return fail("--max-windows: expected a whole number >= 0", 2);
+    return failInfo("--max-windows: expected a whole number >= 0", 2);
   if (!seed.ok() || *seed < 0 || *seed > 1e15 || *seed != std::floor(*seed))
-    return fail("--seed: expected a whole number >= 0", 2);
+    return failInfo("--seed: expected a whole number >= 0", 2);
   auto d = engine::readMotionDataset(cl.get("diagnose"));
-  if (!d.ok()) return fail(d.error().message(), 1);
+  if (!d.ok()) return failInfo(d.error().message(), 1);
   const int split = d->splitIndex(cl.get("split"));
-  if (split < 0) return fail("--split: no split '" + cl.get("split") + "'", 2);
+  if (split < 0) return failInfo("--split: no split '" + cl.get("split") + "'", 2);
   std::vector<int> ids;
   for (int w = 0; w < d->numWindows(); ++w)
     if (d->window_split[w] == split && !d->window_mirrored[w]) ids.push_back(w);
-  if (ids.empty()) return fail("the split holds no windows", 1);
+  if (ids.empty()) return failInfo("the split holds no windows", 1);
   const std::size_t keep = *max_windows > 0 ? static_cast<std::size_t>(*max_windows) : ids.size();
   if (keep < ids.size()) {
     std::vector<int> spread;
@@ -236,12 +236,12 @@ int diagnoseModel(const model::Sampler& sampler, const CommandLine& cl) {
   std::vector<float> all;
   for (int w : ids) {
     auto v = windowValues(*d, w, info);
-    if (!v.ok()) return fail(v.error().message(), 1);
+    if (!v.ok()) return failInfo(v.error().message(), 1);
     all.insert(all.end(), v->begin(), v->end());
   }
   auto r = sampler.diagnose(all, static_cast<int>(ids.size()), static_cast<int>(*samples),
                             static_cast<unsigned long>(*seed));
-  if (!r.ok()) return fail(r.error().message(), 1);
+  if (!r.ok()) return failInfo(r.error().message(), 1);
   std::printf("  diagnosis over %d %s windows (K = %d prior samples, whole-frame norms, m):\n",
               r->windows, cl.get("split").c_str(), r->samples);
   std::printf("    reconstruction from the encoder's mean latents  ADE %.3f  FDE %.3f\n",
@@ -270,7 +270,6 @@ int diagnoseModel(const model::Sampler& sampler, const CommandLine& cl) {
 }  // namespace
 
 int runModelInfoCommand(const std::vector<std::string>& args) {
-  const CommandFailure fail{"model-info"};
   CommandLine cl(
       "mojo model-info [options] MODEL.pt",
       "Prints a trained model's metadata; with --spectrum, the mean |mu| per latent band\n"
@@ -285,11 +284,11 @@ int runModelInfoCommand(const std::vector<std::string>& args) {
        {"samples", "K", "prior samples per window (--diagnose)", "50"},
        {"max-windows", "N", "at most this many windows, spread evenly (--diagnose; 0 = all)", "0"},
        {"seed", "S", "seed of the prior samples (--diagnose)", "0"}});
-  if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
+  if (auto st = cl.parse(args); !st.ok()) return failInfo(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
-  if (cl.positional().size() != 1) return fail("expected MODEL.pt (see --help)", 2);
+  if (cl.positional().size() != 1) return failInfo("expected MODEL.pt (see --help)", 2);
   auto sampler = model::Sampler::load(cl.positional()[0]);
-  if (!sampler.ok()) return fail(sampler.error().message(), 1);
+  if (!sampler.ok()) return failInfo(sampler.error().message(), 1);
   const auto& info = (*sampler)->info();
   auto meta = nlohmann::json::parse(info.meta_json);
   std::printf("%s: %s, variant %s, representation %s (D = %d), %d + %d frames at %g fps, body %s\n",
@@ -307,21 +306,21 @@ int runModelInfoCommand(const std::vector<std::string>& args) {
   if (cl.has("diagnose")) return diagnoseModel(**sampler, cl);
   if (!cl.has("spectrum")) return 0;
   auto d = engine::readMotionDataset(cl.get("spectrum"));
-  if (!d.ok()) return fail(d.error().message(), 1);
+  if (!d.ok()) return failInfo(d.error().message(), 1);
   const int split = d->splitIndex(cl.get("split"));
-  if (split < 0) return fail("--split: no split '" + cl.get("split") + "'", 2);
+  if (split < 0) return failInfo("--split: no split '" + cl.get("split") + "'", 2);
   std::vector<float> all;
   int n = 0;
   for (int w = 0; w < d->numWindows(); ++w) {
     if (d->window_split[w] != split || d->window_mirrored[w]) continue;
     auto v = windowValues(*d, w, info);
-    if (!v.ok()) return fail(v.error().message(), 1);
+    if (!v.ok()) return failInfo(v.error().message(), 1);
     all.insert(all.end(), v->begin(), v->end());
     ++n;
   }
-  if (n == 0) return fail("the split holds no windows", 1);
+  if (n == 0) return failInfo("the split holds no windows", 1);
   auto spectrum = (*sampler)->latentSpectrum(all, n);
-  if (!spectrum.ok()) return fail(spectrum.error().message(), 1);
+  if (!spectrum.ok()) return failInfo(spectrum.error().message(), 1);
   std::printf("  latent spectrum over %d %s windows (mean |mu| per band, band k = %.3f k Hz):\n   ",
               n, cl.get("split").c_str(), info.fps / (2.0 * info.future_frames));
   for (std::size_t b = 0; b < spectrum->size(); ++b)
