@@ -7,6 +7,12 @@
 
 namespace mojo::app {
 
+std::string defaultText(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 using engine::Error;
 using engine::Status;
 

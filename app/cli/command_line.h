@@ -18,6 +18,11 @@ struct CommandFailure {
   int operator()(const std::string& message, int code = 1) const;
 };
 
+// A default value as an option's help shows it, from the options struct that owns the default
+// (e.g. defaultText(model::PredictOptions().samples)), so the CLI does not repeat it as a
+// string: whole numbers as they are, others in %g.
+std::string defaultText(double value);
+
 struct OptionSpec {
   std::string name;        // "units" for --units
   std::string value_name;  // "UNIT"; empty for a flag

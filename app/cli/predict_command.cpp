@@ -41,6 +41,7 @@ extern "C" void onPredictInterrupt(int) { g_cancel.store(true); }
 const CommandFailure fail{"predict"};
 
 CommandLine predictCommandLine() {
+  const model::PredictOptions o;  // the defaults shown
   return CommandLine(
       "mojo predict [options] (CLIP --frame N | --dataset D.npz --window I) --out PRED.npz",
       "Predicts K futures of 45 frames with MOJO and recursive projection: the body shape is\n"
@@ -55,18 +56,20 @@ CommandLine predictCommandLine() {
        {"frame", "N", "first predicted frame of the clip (at 15 fps; N >= 15)", ""},
        {"dataset", "D.npz", "take the history from a dataset window instead", ""},
        {"window", "I", "the dataset window", "0"},
-       {"samples", "K", "number of futures", "50"},
-       {"bands", "L", "DLow bands (-1: the model's; 0: N(0, I))", "-1"},
+       {"samples", "K", "number of futures", defaultText(o.samples)},
+       {"bands", "L", "DLow bands (-1: the model's; 0: N(0, I))", defaultText(o.bands)},
        {"no-dlow", "", "sample every band from N(0, I)", ""},
        {"projection", "on|off", "recursive projection", "on"},
-       {"seed", "S", "random seed", "0"},
-       {"threads", "N", "fitting threads (0 = all cores)", "0"},
+       {"seed", "S", "random seed", defaultText(double(o.seed))},
+       {"threads", "N", "fitting threads (0 = all cores)", defaultText(o.threads)},
        {"prior", "PRIOR.json",
         "the projection's learned pose prior ('none': isotropic; default: the body's\n"
         "assets/prior/<body>_pose_prior.json, isotropic if there is none)",
         ""},
-       {"prior-weight", "W", "weight of the learned prior (Mahalanobis^2 against m^2)", "1e-3"},
-       {"limit-weight", "W", "weight of the learned joint limits", "0.1"},
+       {"prior-weight", "W", "weight of the learned prior (Mahalanobis^2 against m^2)",
+        defaultText(engine::kLearnedPriorWeight)},
+       {"limit-weight", "W", "weight of the learned joint limits",
+        defaultText(o.fit.joint_limit_weight)},
        {"units", "UNIT", "length unit of the clip (see mojo info)", "auto"},
        {"source-fps", "FPS", "the clip's true frame rate, overriding the file (mojo info --fps)",
         ""},
