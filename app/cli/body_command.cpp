@@ -242,6 +242,8 @@ int writeBuiltBody(const engine::BodyModelArrays& arrays,
 }
 
 CommandLine bodyBuildCommandLine() {
+  const engine::MakeHumanBuildOptions mh;  // the defaults shown
+  const engine::BuiltinBodyOptions builtin;
   return CommandLine(
       "mojo body build [options] --out BODY.npz",
       "Generates a body model in the SMPL npz layout and its CMU-41 and SSM2-67 marker\n"
@@ -258,13 +260,16 @@ CommandLine bodyBuildCommandLine() {
         "(e.g. ../shared/reference/smpl-template-meshes/human_neutral.obj) and\n"
         "assets/markers/smplx_*.json; without it no layouts are written",
         ""},
-       {"shapes", "N", "MakeHuman: shape components kept", "16"},
-       {"samples", "N", "MakeHuman: adult phenotypes sampled for the shape PCA", "4000"},
-       {"seed", "N", "MakeHuman: phenotype sampling seed", "1"},
+       {"shapes", "N", "MakeHuman: shape components kept", defaultText(mh.num_shapes)},
+       {"samples", "N", "MakeHuman: adult phenotypes sampled for the shape PCA",
+        defaultText(mh.samples)},
+       {"seed", "N", "MakeHuman: phenotype sampling seed", defaultText(double(mh.seed))},
        {"regressor-vertices", "N", "MakeHuman: body vertices per joint in the joint regressor",
-        "128"},
-       {"grid", "M", "built-in: surface-net cell size in metres (vertex spacing)", "0.013"},
-       {"smoothing", "N", "built-in: Taubin smoothing passes", "6"}});
+        defaultText(mh.regressor_vertices)},
+       {"grid", "M", "built-in: surface-net cell size in metres (vertex spacing)",
+        defaultText(builtin.grid)},
+       {"smoothing", "N", "built-in: Taubin smoothing passes",
+        defaultText(builtin.smoothing_iterations)}});
 }
 
 // --shapes, --samples, --seed and --regressor-vertices of the MakeHuman conversion.
