@@ -100,6 +100,7 @@ std::string beside(double ours_ms, const std::map<std::string, double>& ref,
 }
 
 CommandLine benchCommandLine() {
+  const model::PredictOptions o;  // the defaults shown
   return CommandLine(
       "mojo bench [options]",
       "Times the projection fit, full predictions with and without recursive projection,\n"
@@ -107,8 +108,8 @@ CommandLine benchCommandLine() {
       {{"model", "MODEL.pt", "a trained CMU-41 marker model (default: a fresh MOJO CVAE)", ""},
        {"body", "BODY.npz", "the body model (its CMU-41 layout beside it)",
         engine::defaultBodyPath()},
-       {"samples", "K", "samples per prediction", "50"},
-       {"threads", "N", "fitting threads (0 = all cores)", "0"},
+       {"samples", "K", "samples per prediction", defaultText(o.samples)},
+       {"threads", "N", "fitting threads (0 = all cores)", defaultText(o.threads)},
        {"repeats", "N", "runs per figure (the median is printed)", "3"},
        {"reference", "PYTHON",
         "the Python with python3-torch that runs scripts/python_reference.py ('none': skip)",

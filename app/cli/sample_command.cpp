@@ -54,6 +54,7 @@ const CommandFailure fail{"sample"};
 const CommandFailure failInfo{"model-info"};  // mojo model-info (also in this file)
 
 CommandLine sampleCommandLine() {
+  const model::SampleOptions so;  // the defaults shown
   return CommandLine(
       "mojo sample [options] MODEL.pt --dataset D.npz --window I --out FUTURES.npz",
       "Samples K futures of a trained CVAE or DLow model for the history of a dataset\n"
@@ -62,10 +63,11 @@ CommandLine sampleCommandLine() {
       "the window's canonical transform, and prints Diversity, ADE and FDE (metres).",
       {{"dataset", "D.npz", "a dataset made by mojo prepare", ""},
        {"window", "I", "the window index", "0"},
-       {"samples", "K", "number of futures", "50"},
-       {"bands", "L", "bands driven by DLow (-1: the model's; 0: plain N(0, I))", "-1"},
+       {"samples", "K", "number of futures", defaultText(so.samples)},
+       {"bands", "L", "bands driven by DLow (-1: the model's; 0: plain N(0, I))",
+        defaultText(so.bands)},
        {"no-dlow", "", "sample every band from N(0, I) even with a DLow model", ""},
-       {"seed", "S", "random seed", "0"},
+       {"seed", "S", "random seed", defaultText(double(so.seed))},
        {"out", "FILE", "the futures (npz, atomically)", ""},
        forceOption()});
 }
