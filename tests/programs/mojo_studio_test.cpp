@@ -72,9 +72,9 @@ TEST(MojoStudioHeadless, ExportsEveryFormatAndNeverReplacesAFile) {
     return nlohmann::json::parse(glb.substr(20, chunk));
   };
   auto a = glbJson(dir.file("a.glb"));
-  EXPECT_EQ(a["animations"].size(), 4u);  // history + 3 samples
+  EXPECT_EQ(a["animations"].size(), 4u);                         // history + 3 samples
   EXPECT_EQ(a["skins"][0]["name"], mojo::test::kMakeHumanBody);  // the default model's body
-  EXPECT_FALSE(fs::exists("mojo-studio-headless.png"));  // no stray screenshot
+  EXPECT_FALSE(fs::exists("mojo-studio-headless.png"));          // no stray screenshot
   r = studio(kDemo + common + dir.file("s.glb") + " --layout lineup");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(glbJson(dir.file("s.glb"))["skins"].size(), 3u);  // side by side
