@@ -12,6 +12,7 @@
 #include "engine/body/marker_layout.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/metrics/body_penetration.h"
+#include "engine/util/point_frames.h"
 #include "model/evaluation.h"
 
 namespace mojo::model::eval_detail {
@@ -19,15 +20,7 @@ namespace mojo::model::eval_detail {
 using Frames = std::vector<std::vector<Eigen::Vector3d>>;
 
 // [T][M] points of T frames of M points ([T * M * 3] floats).
-inline Frames framesOf(const float* v, int T, int M) {
-  Frames f(T);
-  for (int t = 0; t < T; ++t)
-    for (int m = 0; m < M; ++m) {
-      const float* p = v + (static_cast<std::size_t>(t) * M + m) * 3;
-      f[t].emplace_back(p[0], p[1], p[2]);
-    }
-  return f;
-}
+inline Frames framesOf(const float* v, int T, int M) { return engine::pointFrames(v, T, M); }
 
 // A body pose from float arrays: axis-angles [3 J], translation [3], betas.
 inline engine::BodyPose poseOf(const float* axis_angles, int joints, const float* translation,

@@ -13,6 +13,7 @@
 #include "engine/fit/rigid_alignment.h"
 #include "engine/motion/canonical_frame.h"
 #include "engine/motion/representation.h"
+#include "engine/util/point_frames.h"
 #include "engine/util/thread_pool.h"
 #include "model/checkpoint.h"
 #include "model/loaded_model.h"
@@ -190,12 +191,7 @@ engine::Status PredictionRun::checkHistory() const {
 }
 
 std::vector<Eigen::Vector3d> PredictionRun::historyFrame(int f) const {
-  std::vector<Eigen::Vector3d> frame(M_);
-  for (int m = 0; m < M_; ++m) {
-    const float* v = history_.data() + (static_cast<std::size_t>(f) * M_ + m) * 3;
-    frame[m] = to_model_ * Eigen::Vector3d(v[0], v[1], v[2]);
-  }
-  return frame;
+  return engine::pointFrame(history_.data() + static_cast<std::size_t>(f) * M_ * 3, M_, to_model_);
 }
 
 // One frame's fit to `targets` (model frame) from `init` (which carries the shape).
@@ -309,11 +305,7 @@ void PredictionRun::projectSample(int k, int i, const float* yv, float* fv) {
     std::copy(yv + k * D, yv + (k + 1) * D, frameOf(result_->marker_positions, k, i));
     return;
   }
-  std::vector<Eigen::Vector3d> targets(M);
-  for (int m = 0; m < M; ++m) {
-    const float* v = yv + k * D + 3 * m;
-    targets[m] = to_model_ * Eigen::Vector3d(v[0], v[1], v[2]);
-  }
+  const std::vector<Eigen::Vector3d> targets = engine::pointFrame(yv + k * D, M, to_model_);
   auto fit = fitFrame(targets, poses_[k]);
   if (!fit.ok()) {
     projecting_[k] = false;  // reported; the sample goes on unprojected
