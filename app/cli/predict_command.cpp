@@ -30,6 +30,7 @@
 #include "engine/metrics/body_deformation.h"
 #include "engine/metrics/prediction_metrics.h"
 #include "engine/util/assets.h"
+#include "model/prediction_file.h"
 #include "model/predictor.h"
 
 namespace mojo::app {
@@ -279,57 +280,23 @@ int predictWindow(const PredictSetup& s, const PredictWindow& w,
 
 // The prediction file of docs/prediction.md: its metadata, the markers, the history and the
 // truth, the window's canonical frame and, with projection, the fitted bodies.
+// The prediction file (model/prediction_file.h) of this run.
 engine::NpzFile predictionFile(const CommandLine& cl, const PredictSetup& s, const PredictWindow& w,
                                const model::PredictionResult& r, double seconds) {
-  const auto& info = s.predictor->info();
-  const model::PredictOptions& o = s.options;
-  const std::int64_t K = r.samples, P = info.past_frames, F = info.future_frames,
-                     M = s.layout.size();
-  nlohmann::json meta = {{"format", "mojo-prediction"},
-                         {"version", 1},
-                         {"model", cl.get("model")},
-                         {"body_model", s.body_path},
-                         {"body_model_hash", s.body_hash},
-                         {"layout", s.layout_name},
-                         {"source", w.source},
-                         {"samples", K},
-                         {"bands", !o.dlow       ? 0
-                                   : o.bands < 0 ? info.dlow_bands
-                                                 : o.bands},
-                         {"dlow", o.dlow},
-                         {"projection", o.projection},
-                         {"seed", o.seed},
-                         {"fps", info.fps},
-                         {"seconds",
-                          {{"total", seconds},
-                           {"shape", r.seconds_shape},
-                           {"network", r.seconds_network},
-                           {"fitting", r.seconds_fitting}}},
-                         {"sample_errors", r.sample_errors}};
-  engine::NpzFile npz;
-  npz.set("meta", engine::makeNpyString(
-                      meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
-  npz.set("markers", engine::makeNpyArray(r.marker_positions, {K, F, M, 3}));
-  npz.set("history", engine::makeNpyArray(w.history, {P, M, 3}));
-  npz.set("ground_truth", engine::makeNpyArray(w.truth, {F, M, 3}));
-  npz.set("marker_names", engine::makeNpyStrings(s.layout.names));
+  model::PredictionSource source;
+  source.model_path = cl.get("model");
+  source.body_path = s.body_path, source.body_hash = s.body_hash;
+  source.layout_name = s.layout_name;
+  source.description = w.source;
+  source.history = w.history, source.truth = w.truth;
   const auto& rotations = w.d.canonical_rotation;  // [N, 3, 3]
   const auto& origins = w.d.canonical_origin;      // [N, 3] metres
-  std::vector<double> rot(rotations.begin() + 9 * w.window, rotations.begin() + 9 * w.window + 9);
-  std::vector<double> org(origins.begin() + 3 * w.window, origins.begin() + 3 * w.window + 3);
-  npz.set("canonical_rotation", engine::makeNpyArray(rot, {3, 3}));
-  npz.set("canonical_origin", engine::makeNpyArray(org, {3}));
-  if (o.projection) {
-    npz.set("raw_markers", engine::makeNpyArray(r.raw_markers, {K, F, M, 3}));
-    npz.set("joints", engine::makeNpyArray(r.joint_positions, {K, F, engine::kBodyJoints, 3}));
-    npz.set("poses", engine::makeNpyArray(r.poses, {K, F, 3L * r.body_joints}));
-    npz.set("trans", engine::makeNpyArray(r.translations, {K, F, 3}));
-    npz.set("betas", engine::makeNpyArray(r.betas, {static_cast<std::int64_t>(r.betas.size())}));
-    npz.set("residuals", engine::makeNpyArray(r.residuals, {K, F}));
-    npz.set("history_poses", engine::makeNpyArray(r.history_poses, {P, 3L * r.body_joints}));
-    npz.set("history_trans", engine::makeNpyArray(r.history_translations, {P, 3}));
-  }
-  return npz;
+  source.canonical_rotation.assign(rotations.begin() + 9 * w.window,
+                                   rotations.begin() + 9 * w.window + 9);
+  source.canonical_origin.assign(origins.begin() + 3 * w.window,
+                                 origins.begin() + 3 * w.window + 3);
+  source.seconds_total = seconds;
+  return model::predictionNpz(r, s.predictor->info(), s.layout, source);
 }
 
 // The body deformation of the futures' markers (engine/metrics/body_deformation.h), the mean
