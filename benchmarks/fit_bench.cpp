@@ -11,6 +11,7 @@
 #include "engine/body/body_model_file.h"
 #include "engine/body/builtin_body.h"
 #include "engine/fit/marker_fit.h"
+#include "engine/metrics/body_penetration.h"
 #include "engine/util/thread_pool.h"
 
 #ifndef MOJO_ASSETS_DIR
@@ -88,6 +89,69 @@ BENCHMARK(BM_ProjectionFitMakeHuman)
     ->Arg(67)
     ->Unit(benchmark::kMillisecond)
     ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// The projection with contacts (MarkerFitOptions::contacts, the probe mojo predict builds) on
+// the MakeHuman body, CMU-41. state.range(0): 0 = nothing penetrates (the cost of the test alone);
+// 1 = the floor 3 cm above the feet; 2 = a pose whose forearms are inside the torso (the first
+// of seeded random poses with at least 20 limb vertices inside). Counters: contact points added,
+// and what still penetrates after the fit.
+void BM_ProjectionFitMakeHumanContacts(benchmark::State& state) {
+  const Shipped& b = makehuman();
+  const BodyModel& m = b.model;
+  PenetrationOptions po;
+  po.ground_stride = 8;
+  po.limb_stride = 4;
+  static const PenetrationProbe probe = std::move(PenetrationProbe::make(m, po)).value();
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n(0.0, 1.0);
+  BodyPose truth = m.restPose();
+  double floor = -1e3;  // far below: nothing touches it
+  auto inside = [&](const BodyPose& p) {
+    auto v = m.evaluateSubset(p, probe.vertexIds())->vertices;
+    return probe.measure(v, floor).limb_vertices_inside;
+  };
+  if (state.range(0) == 2) {
+    for (int seed = 0; seed < 10000; ++seed) {
+      rng.seed(seed);
+      for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.6 * n(rng);
+      if (inside(truth) >= 20) break;
+    }
+  } else {
+    for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.25 * n(rng);
+  }
+  if (state.range(0) == 1) {
+    auto v = m.evaluateSubset(truth, probe.vertexIds())->vertices;
+    floor = 1e9;
+    for (const auto& p : v) floor = std::min(floor, p.y());
+    floor += 0.03;
+  }
+  auto markers = m.evaluateSubset(truth, b.cmu41.vertex_ids)->vertices;
+  BodyPose init = truth;
+  for (int k = 0; k < 66; ++k) init.axis_angles[k] += 0.05 * n(rng);
+  MarkerFitOptions options;
+  options.contacts = &probe;
+  options.floor_height = floor;
+  int contacts = 0;
+  for (auto _ : state) {
+    auto fit = fitMarkers(m, b.cmu41, markers, init, options);
+    contacts = fit->contacts;
+    benchmark::DoNotOptimize(fit->pose.axis_angles.data());
+  }
+  auto fit = fitMarkers(m, b.cmu41, markers, init, options);
+  auto after = probe.measure(m.evaluateSubset(fit->pose, probe.vertexIds())->vertices, floor);
+  state.counters["contacts"] = benchmark::Counter(contacts);
+  state.counters["inside_after"] = benchmark::Counter(after.limb_vertices_inside);
+  state.counters["below_mm"] = benchmark::Counter(after.below_floor * 1e3);
+  state.counters["rmse_mm"] = benchmark::Counter(fit->rmse * 1e3);
+  state.counters["probe"] = benchmark::Counter(static_cast<double>(probe.vertexIds().size()));
+}
+BENCHMARK(BM_ProjectionFitMakeHumanContacts)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 
 // K samples at once, as the recursive projection runs them (one frame of every sample), on a pool

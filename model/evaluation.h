@@ -29,6 +29,8 @@ struct EvalRun {
   std::string baseline;  // a baseline's name ("" for a model)
   std::string layout;    // a baseline's markers ("" = the first model run's, else the dataset's)
   bool projection = false;
+  // PredictOptions::contacts (projection fits with contacts); off: the paper's projection.
+  bool contacts = false;
   bool dlow = true;
   int bands = -1;  // -1 = the model's L
   bool prior = true;
@@ -70,7 +72,7 @@ struct EvalCategory {
 struct EvalRunResult {
   EvalRun run;
   ModelInfo info;  // of the model ("baseline" kind for a baseline)
-  bool projection = false, dlow = false;
+  bool projection = false, contacts = false, dlow = false;
   int bands = -1;
   // Means over the windows. Always: diversity, ade, fde, mmade, mmfde, fse, zero_velocity_ade,
   // zero_velocity_fde, ade_vs_zero_velocity, fde_vs_zero_velocity, travel_recorded,

@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "engine/body/smpl_skeleton.h"
 #include "engine/fit/joint_fit.h"
 #include "engine/fit/marker_shape_fit.h"
 #include "engine/fit/rigid_alignment.h"
+#include "engine/metrics/body_penetration.h"
 #include "engine/motion/canonical_frame.h"
 #include "engine/motion/representation.h"
 #include "engine/util/point_frames.h"
@@ -30,6 +32,9 @@ struct Predictor::Impl {
   // joints (identity correspondence to the body's joints 0..21) instead of markers.
   bool joints = false;
   std::vector<engine::JointCorrespondence> pairs;
+  // The vertices the projection's contacts test (marker models; empty when the body lacks the
+  // torso or hand joints). Every 8th vertex joins the floor test.
+  std::optional<engine::PenetrationProbe> contact_probe;
 };
 
 namespace {
@@ -117,6 +122,13 @@ engine::Expected<std::unique_ptr<Predictor>> Predictor::load(const std::string& 
   p->impl_->model = std::move(lm);
   p->impl_->body = &body;
   p->impl_->layout = layout;
+  if (!joints) {
+    engine::PenetrationOptions probe;
+    probe.ground_stride = 8;
+    probe.limb_stride = 4;
+    auto made = engine::PenetrationProbe::make(body, probe);
+    if (made.ok()) p->impl_->contact_probe = std::move(*made);
+  }
   return p;
 }
 
@@ -141,6 +153,8 @@ class PredictionRun {
         K_(o.samples),
         fitting_on_(o.projection || o.fit_unprojected) {
     joint_fit_.fit_shape = false;
+    fit_ = o.fit;
+    if (o.contacts && impl.contact_probe) fit_.contacts = &*impl.contact_probe;
   }
 
   engine::Status checkHistory() const;
@@ -172,6 +186,7 @@ class PredictionRun {
   // Canonical (Z up) -> body model frame (Y up).
   const Eigen::Matrix3d to_model_ = engine::yUpToZUp().transpose();
   engine::JointFitOptions joint_fit_;  // joints models: per-frame fits with the shape fixed
+  engine::MarkerFitOptions fit_;       // marker models: o_.fit with the contacts asked for
   std::shared_ptr<PredictionResult> result_ = std::make_shared<PredictionResult>();
   engine::BodyPose first_pose_, last_pose_;  // of the observed frames, with the fitted shape
   std::vector<engine::BodyPose> poses_;      // [K] each sample's last fit (its warm start)
@@ -203,7 +218,7 @@ engine::Expected<FrameFit> PredictionRun::fitFrame(const std::vector<Eigen::Vect
                           engine::fitJointsFrame(body_, impl_.pairs, targets, init, joint_fit_));
     ff.pose = std::move(fit.poses.front());
   } else {
-    MOJO_ASSIGN_OR_RETURN(auto fit, engine::fitMarkers(body_, layout_, targets, init, o_.fit));
+    MOJO_ASSIGN_OR_RETURN(auto fit, engine::fitMarkers(body_, layout_, targets, init, fit_));
     ff.pose = std::move(fit.pose);
   }
   MOJO_ASSIGN_OR_RETURN(auto out, body_.evaluateSubset(ff.pose, impl_.joints ? std::vector<int>{}

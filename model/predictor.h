@@ -30,6 +30,11 @@ struct PredictOptions {
   int bands = -1;    // L for DLow (-1: the model's; 0: N(0, I) everywhere)
   bool dlow = true;
   bool projection = true;
+  // Contacts in the projection fit (engine/fit/marker_fit.h, MarkerFitOptions::contacts; our
+  // addition to the paper's projection): hands and forearms pushed out of the torso and the body
+  // kept above the floor (canonical z = 0). Marker models only; with projection or
+  // fit_unprojected. `mojo eval` runs leave it off unless a run asks ("contacts": true).
+  bool contacts = true;
   // With projection off: still fit a body to every output frame (for display and export) without
   // feeding it back; the markers stay the network's.
   bool fit_unprojected = false;

@@ -37,6 +37,7 @@ engine::Status checkRunFields(const Json& run, const std::string& where) {
                               {{"name", K::kString},
                                {"model", K::kString},
                                {"projection", K::kBool},
+                               {"contacts", K::kBool},
                                {"dlow", K::kBool},
                                {"bands", K::kNumber},
                                {"prior", K::kBool},
@@ -68,6 +69,7 @@ model::EvalRun runOf(const Json& run) {
   r.layout = run.value("layout", std::string());
   r.name = run.value("name", r.isBaseline() ? r.baseline : r.model);
   r.projection = run.value("projection", false);
+  r.contacts = run.value("contacts", false);
   r.dlow = run.value("dlow", true);
   r.bands = run.value("bands", -1);
   r.prior = run.value("prior", true);

@@ -123,6 +123,7 @@ Json evalRunJson(const model::EvalRunResult& r) {
               {"baseline", r.run.isBaseline() ? Json(r.run.baseline) : Json(nullptr)},
               {"representation", r.info.representation},
               {"projection", r.projection},
+              {"contacts", r.contacts},
               {"dlow", r.dlow},
               {"bands", r.bands},
               {"seconds_per_window", r.seconds_per_window}};

@@ -9,6 +9,7 @@
 #include "engine/body/body_model_eval.h"
 #include "engine/body/smpl_skeleton.h"
 #include "engine/fit/pose_prior.h"
+#include "engine/metrics/body_penetration.h"
 #include "engine/util/thread_pool.h"
 
 namespace mojo::engine {
@@ -114,6 +115,58 @@ std::vector<JointPriorTerm> priorTerms(const BodyModel& model, const MarkerFitOp
   return terms;
 }
 
+// A skinned point of body vertex `vertex` (rest: its position on the shaped rest body).
+SkinnedPoint vertexPoint(const BodyModel& model, int vertex, const Eigen::Vector3d& rest,
+                         const Eigen::Vector3d& target, double scale = 1.0) {
+  SkinnedPoint p;
+  p.rest = rest;
+  p.weights = model.vertexWeights(vertex);
+  p.target = target;
+  p.scale = scale;
+  if (model.hasPoseCorrectives()) {  // the vertex's rows of posedirs [3, 9 (J - 1)]
+    const int J = model.numJoints();
+    const std::size_t row = static_cast<std::size_t>(vertex) * 3 * 9 * (J - 1);
+    const auto& pd = model.arrays().posedirs;
+    p.corrective.assign(pd.begin() + row, pd.begin() + row + 27 * (J - 1));
+  }
+  return p;
+}
+
+// Contact rounds (MarkerFitOptions::contacts) after the marker fit: penetrating vertices of the
+// solved pose join the problem as points at their resolved positions; the root and body joints
+// are refitted. Updates `solved` and returns the number of contact points added.
+Expected<int> resolveContacts(const BodyModel& model, const BodyPose& shaped,
+                              const MarkerFitOptions& options, const BodyPose& init,
+                              SkinnedPointProblem* problem, SkinnedPointResult* solved) {
+  const PenetrationProbe& probe = *options.contacts;
+  int added = 0;
+  for (int round = 0; round < options.contact_rounds; ++round) {
+    BodyPose pose = init;
+    pose.translation = solved->translation;
+    pose.axis_angles = solved->axis_angles;
+    MOJO_ASSIGN_OR_RETURN(auto contacts,
+                          probe.contacts(model, pose, options.floor_height, options.contact_margin,
+                                         options.contact_points, 8));
+    if (contacts.empty()) break;
+    std::vector<int> ids;
+    for (const auto& c : contacts) ids.push_back(c.vertex);
+    MOJO_ASSIGN_OR_RETURN(auto rest, model.evaluateSubset(shaped, ids));
+    const double scale = std::sqrt(options.contact_weight);
+    for (std::size_t i = 0; i < contacts.size(); ++i)
+      problem->points.push_back(
+          vertexPoint(model, ids[i], rest.vertices[i], contacts[i].target, scale));
+    added += static_cast<int>(contacts.size());
+    problem->stage_iterations[0] = 0;
+    problem->stage_iterations[1] = options.contact_iterations;
+    problem->stage_iterations[2] = 0;
+    MOJO_ASSIGN_OR_RETURN(auto again,
+                          solveSkinnedPoints(*problem, solved->translation, solved->axis_angles));
+    again.iterations += solved->iterations;
+    *solved = std::move(again);
+  }
+  return added;
+}
+
 // The analytic path: every marker a skinned point of its vertex.
 Expected<MarkerFitResult> fitMarkersAnalytic(const BodyModel& model, const MarkerLayout& layout,
                                              const std::vector<Eigen::Vector3d>& targets,
@@ -127,18 +180,9 @@ Expected<MarkerFitResult> fitMarkersAnalytic(const BodyModel& model, const Marke
   for (std::size_t s = 0; s < init.betas.size() && s < shaped.betas.size(); ++s)
     shaped.betas[s] = init.betas[s];
   MOJO_ASSIGN_OR_RETURN(auto rest_points, model.evaluateSubset(shaped, layout.vertex_ids));
-  for (int i = 0; i < layout.size(); ++i) {
-    SkinnedPoint p;
-    p.rest = rest_points.vertices[i];
-    p.weights = model.vertexWeights(layout.vertex_ids[i]);
-    p.target = targets[i];
-    if (model.hasPoseCorrectives()) {  // the vertex's rows of posedirs [3, 9 (J - 1)]
-      const std::size_t row = static_cast<std::size_t>(layout.vertex_ids[i]) * 3 * 9 * (J - 1);
-      const auto& pd = model.arrays().posedirs;
-      p.corrective.assign(pd.begin() + row, pd.begin() + row + 27 * (J - 1));
-    }
-    problem.points.push_back(std::move(p));
-  }
+  for (int i = 0; i < layout.size(); ++i)
+    problem.points.push_back(
+        vertexPoint(model, layout.vertex_ids[i], rest_points.vertices[i], targets[i]));
   problem.stage_of.assign(J, 3);  // joints not fitted (e.g. SMPL-X jaw, eyes) stay fixed
   problem.stage_of[0] = 0;
   for (int j = 1; j <= 21 && j < J; ++j) problem.stage_of[j] = 1;
@@ -149,6 +193,10 @@ Expected<MarkerFitResult> fitMarkersAnalytic(const BodyModel& model, const Marke
   MOJO_ASSIGN_OR_RETURN(auto solved,
                         solveSkinnedPoints(problem, init.translation, init.axis_angles));
   MarkerFitResult result;
+  if (options.contacts) {
+    MOJO_ASSIGN_OR_RETURN(result.contacts,
+                          resolveContacts(model, shaped, options, init, &problem, &solved));
+  }
   result.pose = init;
   result.pose.translation = solved.translation;
   result.pose.axis_angles = solved.axis_angles;
@@ -277,6 +325,18 @@ Status MarkerFitOptions::validate() const {
     if (it < 0 || it > 10000) return Error("fit options: stage iterations must be 0 to 10000");
   }
   if (!(function_tolerance > 0)) return Error("fit options: function_tolerance must be positive");
+  if (contacts && !analytic_jacobian)
+    return Error("fit options: contacts need the analytic Jacobian path");
+  if (!std::isfinite(floor_height)) return Error("fit options: floor_height must be finite");
+  if (!(contact_weight >= 0 && contact_weight <= 1e6))
+    return Error("fit options: contact_weight must be 0 to 1e6");
+  if (!(contact_margin >= 0 && contact_margin <= 0.1))
+    return Error("fit options: contact_margin must be 0 to 0.1 m");
+  if (contact_rounds < 0 || contact_rounds > 10 || contact_iterations < 0 ||
+      contact_iterations > 1000 || contact_points < 0 || contact_points > 10000)
+    return Error(
+        "fit options: contact_rounds 0 to 10, contact_iterations 0 to 1000, contact_points 0 to "
+        "10000 expected");
   return Status::Ok();
 }
 

@@ -16,6 +16,8 @@
 
 namespace mojo::engine {
 
+class PenetrationProbe;
+
 // The learned prior's weight (squared Mahalanobis distance against m^2) that mojo predict, mojo
 // eval and the Studio give their projection fits (MarkerFitOptions' own default, 1e-6, is the
 // engine's weak prior for single fits without a chosen weight).
@@ -35,6 +37,20 @@ struct MarkerFitOptions {
   // Analytic Jacobians (skinned_point_solver.h; pose correctives included); false: Ceres with
   // automatic differentiation (the reference the analytic path is tested against).
   bool analytic_jacobian = true;
+  // Contacts (analytic path only; not part of the paper's projection): after the three stages,
+  // the probe's hand and forearm vertices behind the torso surface and its vertices below the
+  // floor (model y = floor_height) become extra points pulled contact_margin outside, weighted
+  // like markers, and the root and body joints are refitted (contact_iterations LM iterations),
+  // up to contact_rounds times while something still penetrates; at most contact_points of each
+  // kind per round, deepest first. The probe is built for this body model
+  // (engine/metrics/body_penetration.h); not owned, must outlive the call. Null: no contacts.
+  const PenetrationProbe* contacts = nullptr;
+  double floor_height = 0;        // metres, model y of the floor (0 in a prediction's frame)
+  double contact_weight = 10.0;   // per contact point, against marker residuals (m^2)
+  double contact_margin = 0.005;  // metres outside the surface
+  int contact_rounds = 2;
+  int contact_iterations = 5;
+  int contact_points = 16;
   Status validate() const;
 };
 
@@ -44,6 +60,7 @@ struct MarkerFitResult {
   double rmse = 0;                    // metres, over markers
   int iterations = 0;                 // LM iterations, all stages
   bool converged = false;
+  int contacts = 0;  // contact points added (MarkerFitOptions::contacts)
 };
 
 // Joints that the hand stage fits: SMPL-H/SMPL-X finger joints, the built-in body's thumb and

@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "engine/metrics/body_penetration.h"
 #include "engine/util/thread_pool.h"
 #include "tests/test_assets.h"
 
@@ -171,6 +172,114 @@ TEST(MarkerFit, AnalyticCorrectivesReachTheAutomaticDifferentiationOptimum) {
     ASSERT_TRUE(plain_fit.ok());
     EXPECT_LT(fa->rmse, plain_fit->rmse) << trial;
   }
+}
+
+// Contacts (MarkerFitOptions::contacts) on the MakeHuman body: markers of a pose whose
+// forearms are inside the torso, or whose feet are below the floor, fitted with and without
+// contacts. The fit keeps to the markers elsewhere.
+struct ContactCase {
+  BodyPose truth;
+  double floor = -10;  // model y
+};
+
+PenetrationProbe contactProbe(const BodyModel& m) {
+  PenetrationOptions po;
+  po.ground_stride = 8;
+  po.limb_stride = 4;
+  return std::move(PenetrationProbe::make(m, po)).value();
+}
+
+FramePenetration penetrationOf(const BodyModel& m, const BodyPose& pose, double floor) {
+  auto probe = PenetrationProbe::make(m, PenetrationOptions());  // the metric's probe
+  return probe->measure(m.evaluateSubset(pose, probe->vertexIds())->vertices, floor);
+}
+
+TEST(MarkerFit, ContactsPushForearmsOutOfTheTorso) {
+  const BodyModel& m = test::shippedBody(test::kMakeHumanBody);
+  const MarkerLayout& layout = test::shippedLayout(test::kMakeHumanBody, "CMU41");
+  const PenetrationProbe probe = contactProbe(m);
+  // The first seeded random pose with its forearms well inside the torso.
+  BodyPose truth = m.restPose();
+  std::mt19937 rng;
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int seed = 0; seed < 2000; ++seed) {
+    rng.seed(seed);
+    for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.6 * n(rng);
+    if (penetrationOf(m, truth, -10).limb_vertices_inside >= 30) break;
+  }
+  const int inside_truth = penetrationOf(m, truth, -10).limb_vertices_inside;
+  ASSERT_GE(inside_truth, 30);
+  auto markers = m.evaluateSubset(truth, layout.vertex_ids)->vertices;
+  MarkerFitOptions plain;
+  auto without = fitMarkers(m, layout, markers, truth, plain);
+  ASSERT_TRUE(without.ok());
+  EXPECT_EQ(without->contacts, 0);
+  EXPECT_GE(penetrationOf(m, without->pose, -10).limb_vertices_inside, inside_truth / 2);
+  MarkerFitOptions with = plain;
+  with.contacts = &probe;
+  auto fit = fitMarkers(m, layout, markers, truth, with);
+  ASSERT_TRUE(fit.ok()) << fit.error().message();
+  EXPECT_GT(fit->contacts, 0);
+  EXPECT_LE(penetrationOf(m, fit->pose, -10).limb_vertices_inside, inside_truth / 5);
+  EXPECT_LT(fit->rmse, 0.03);  // the markers still hold the body
+}
+
+TEST(MarkerFit, ContactsKeepTheBodyAboveTheFloor) {
+  const BodyModel& m = test::shippedBody(test::kMakeHumanBody);
+  const MarkerLayout& layout = test::shippedLayout(test::kMakeHumanBody, "CMU41");
+  const PenetrationProbe probe = contactProbe(m);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  BodyPose truth = m.restPose();
+  for (int k = 3; k < 66; ++k) truth.axis_angles[k] = 0.2 * n(rng);
+  // The floor 2 cm above the pose's lowest vertex: the markers put the feet through it.
+  const auto all = m.evaluate(truth)->vertices;
+  double lowest = 1e9;
+  for (const auto& v : all) lowest = std::min(lowest, v.y());
+  const double floor = lowest + 0.02;
+  auto markers = m.evaluateSubset(truth, layout.vertex_ids)->vertices;
+  MarkerFitOptions o;
+  auto without = fitMarkers(m, layout, markers, truth, o);
+  ASSERT_TRUE(without.ok());
+  EXPECT_GT(penetrationOf(m, without->pose, floor).below_floor, 0.015);
+  o.contacts = &probe;
+  o.floor_height = floor;
+  auto fit = fitMarkers(m, layout, markers, truth, o);
+  ASSERT_TRUE(fit.ok()) << fit.error().message();
+  EXPECT_GT(fit->contacts, 0);
+  EXPECT_LT(penetrationOf(m, fit->pose, floor).below_floor, 0.005);
+  EXPECT_LT(fit->rmse, 0.03);
+  // Nothing touches (a near-rest pose, the floor below it): the same pose as without contacts.
+  BodyPose gentle = m.restPose();
+  for (int k = 3; k < 66; ++k) gentle.axis_angles[k] = 0.05 * n(rng);
+  auto gentle_markers = m.evaluateSubset(gentle, layout.vertex_ids)->vertices;
+  o.floor_height = lowest - 0.05;
+  auto free = fitMarkers(m, layout, gentle_markers, gentle, o);
+  ASSERT_TRUE(free.ok());
+  EXPECT_EQ(free->contacts, 0);
+  o.contacts = nullptr;
+  auto plain = fitMarkers(m, layout, gentle_markers, gentle, o);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(free->pose.axis_angles, plain->pose.axis_angles);
+}
+
+TEST(MarkerFit, ContactOptionsAreChecked) {
+  const BodyModel& m = test::shippedBody(test::kMakeHumanBody);
+  const PenetrationProbe probe = contactProbe(m);
+  MarkerFitOptions o;
+  o.contacts = &probe;
+  EXPECT_TRUE(o.validate().ok());
+  o.analytic_jacobian = false;  // the Ceres reference path has no contacts
+  EXPECT_FALSE(o.validate().ok());
+  o = MarkerFitOptions();
+  o.contact_margin = -0.01;
+  EXPECT_FALSE(o.validate().ok());
+  o = MarkerFitOptions();
+  o.floor_height = std::nan("");
+  EXPECT_FALSE(o.validate().ok());
+  o = MarkerFitOptions();
+  o.contact_rounds = 11;
+  EXPECT_FALSE(o.validate().ok());
 }
 
 TEST(MarkerFit, BadInput) {

@@ -107,12 +107,88 @@ TEST(BodyPenetration, DepthBelowTheFloor) {
   EXPECT_NEAR(probe->measure(posed(body, *probe, 0, -0.1), 0.8).below_floor, 0.05, 1e-9);
 }
 
+BodyPose elbowPose(const BodyModel& body, double elbow_angle_about_y) {
+  BodyPose pose = body.restPose();
+  pose.axis_angles[3 * 4 + 1] = elbow_angle_about_y;
+  return pose;
+}
+
+TEST(BodyPenetration, ContactsPushForearmVerticesOutOfTheTorso) {
+  const BodyModel body = sphereBody();
+  PenetrationOptions o;
+  o.ground_stride = 1;
+  auto probe = PenetrationProbe::make(body, o);
+  ASSERT_TRUE(probe.ok());
+  // Rest: nothing inside, the floor far below.
+  auto none = probe->contacts(body, elbowPose(body, 0), -10, 0.005, 16);
+  ASSERT_TRUE(none.ok()) << none.error().message();
+  EXPECT_TRUE(none->empty());
+  // Half a turn: the vertex at x = 0.1 is 5 cm inside (x = 0.15 lies on the polygon's surface:
+  // a few millimetres inside at most). Its target is 5 mm outside along the surface normal
+  // at its nearest torso vertex, the sphere's equator at (0.15, 1, 0): x = 0.1 + 0.05 + 0.005.
+  auto swung = probe->contacts(body, elbowPose(body, M_PI), -10, 0.005, 16);
+  ASSERT_TRUE(swung.ok());
+  ASSERT_GE(swung->size(), 1u);
+  const PenetrationContact& deepest = swung->front();
+  EXPECT_EQ(deepest.kind, PenetrationContact::kSelf);
+  EXPECT_EQ(deepest.joint, 4);  // left_elbow
+  EXPECT_NEAR(deepest.depth, 0.05, 0.005);
+  EXPECT_NEAR(deepest.target.x(), 0.155, 0.006);
+  EXPECT_NEAR(deepest.target.y(), 1.0, 1e-6);
+  EXPECT_NEAR(deepest.target.z(), 0.0, 1e-6);
+  for (const auto& c : *swung) EXPECT_LE(c.depth, deepest.depth);
+  // At most one per joint, at most max_per_kind of a kind.
+  auto capped = probe->contacts(body, elbowPose(body, M_PI), -10, 0.005, 16, 1);
+  ASSERT_TRUE(capped.ok());
+  EXPECT_EQ(capped->size(), 1u);
+}
+
+TEST(BodyPenetration, ContactsLiftVerticesBelowTheFloor) {
+  const BodyModel body = sphereBody();
+  PenetrationOptions o;
+  o.ground_stride = 1;
+  auto probe = PenetrationProbe::make(body, o);
+  ASSERT_TRUE(probe.ok());
+  // The floor at y = 0.9 cuts the sphere's bottom cap (pole at 0.85): its vertices below 0.9
+  // are lifted straight up to 0.9 + margin, deepest (the pole) first, at most 3.
+  auto below = probe->contacts(body, elbowPose(body, 0), 0.9, 0.01, 3, 100);
+  ASSERT_TRUE(below.ok());
+  ASSERT_EQ(below->size(), 3u);
+  EXPECT_EQ(below->front().kind, PenetrationContact::kGround);
+  EXPECT_NEAR(below->front().depth, 0.05, 1e-9);
+  for (const auto& c : *below) {
+    EXPECT_NEAR(c.target.y(), 0.91, 1e-12);
+    const Eigen::Vector3d rest(body.arrays().v_template[3 * c.vertex],
+                               body.arrays().v_template[3 * c.vertex + 1],
+                               body.arrays().v_template[3 * c.vertex + 2]);
+    EXPECT_NEAR(c.target.x(), rest.x(), 1e-12);
+    EXPECT_NEAR(c.target.z(), rest.z(), 1e-12);
+    EXPECT_LT(rest.y(), 0.9);
+  }
+  // A wrong body is an error, not a crash.
+  BodyModelArrays a;
+  a.name = "one";
+  a.num_vertices = 3, a.num_joints = 1;
+  a.v_template = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  a.faces = {0, 1, 2};
+  a.weights = {1, 1, 1};
+  a.j_regressor = {1, 0, 0};
+  a.parents = {-1};
+  a.joint_names = {"root"};
+  auto other = BodyModel::fromArrays(a);
+  ASSERT_TRUE(other.ok());
+  EXPECT_FALSE(probe->contacts(*other, other->restPose(), 0, 0.01, 3).ok());
+}
+
 TEST(BodyPenetration, RefusesBodiesWithoutTheJointsAndBadOptions) {
   PenetrationOptions bad;
   bad.search_radius = 0.005;  // below inside_depth
   EXPECT_FALSE(bad.validate().ok());
   bad = PenetrationOptions();
   bad.ground_stride = 0;
+  EXPECT_FALSE(bad.validate().ok());
+  bad = PenetrationOptions();
+  bad.limb_stride = 0;
   EXPECT_FALSE(bad.validate().ok());
   BodyModelArrays a;
   a.name = "two";
