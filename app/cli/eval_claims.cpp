@@ -10,7 +10,8 @@ using Json = nlohmann::json;
 
 engine::Status checkClaims(const Json& claims, const std::set<std::string>& run_names) {
   if (!claims.is_array()) return Error("claims: expected a list");
-  static const std::set<std::string> kinds = {"greater", "less", "within", "within_abs", "at_most"};
+  static const std::set<std::string> kinds = {"greater",    "less",    "within",
+                                              "within_abs", "at_most", "at_most_plus"};
   static const std::set<std::string> metrics = {"diversity",
                                                 "ade",
                                                 "fde",
@@ -39,7 +40,7 @@ engine::Status checkClaims(const Json& claims, const std::set<std::string>& run_
     const std::string text = c.value("claim", std::string("?"));
     if (!kinds.count(c.value("kind", std::string())))
       return Error("claim \"" + text +
-                   "\": kind must be greater, less, within, within_abs or at_most");
+                   "\": kind must be greater, less, within, within_abs, at_most or at_most_plus");
     if (!metrics.count(c.value("metric", std::string())))
       return Error("claim \"" + text + "\": no " + c.value("metric", std::string()) +
                    " metric (diversity, ade, fde, mmade, mmfde, fse, def_head, def_upper, "
@@ -98,6 +99,8 @@ engine::Expected<std::string> evaluateClaims(const Json& claims, Json* results) 
       rel = "within " + std::to_string(int(std::lround(100 * tol))) + " % of";
     } else if (kind == "at_most") {
       holds = va <= factor * vb, rel = "<= " + std::to_string(factor).substr(0, 4) + " x";
+    } else if (kind == "at_most_plus") {
+      holds = va <= vb + tol, rel = "<= " + std::to_string(tol).substr(0, 6) + " +";
     } else {  // within_abs
       holds = std::fabs(va - vb) <= tol, rel = "within " + std::to_string(tol).substr(0, 6) + " of";
     }

@@ -129,22 +129,26 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
   const std::string demo = mojo::test::demoClipPath();
   ASSERT_EQ(run("prepare " + demo + " --stride 20 --out " + dir.file("demo.npz")).exit_code, 0);
   const std::string model = trainTiny(dir, dir.file("demo.npz"), "CMU41", "run");
-  mojo::test::writeFile(dir.file("eval.json"),
-                        "{\"dataset\": \"" + dir.file("demo.npz") +
-                            "\", \"split\": \"train\", \"samples\": 3, "
-                            "\"threads\": 1, \"runs\": [{\"name\": \"plain\", \"model\": \"" +
-                            model +
-                            "\"}, "
-                            "{\"name\": \"projected\", \"model\": \"" +
-                            model +
-                            "\", \"projection\": true}], \"claims\": ["
-                            "{\"claim\": \"same\", \"kind\": \"within\", \"metric\": \"ade\", "
-                            "\"a\": \"plain\", \"b\": \"plain\"}, "
-                            "{\"claim\": \"strictly more\", \"kind\": \"greater\", \"metric\": "
-                            "\"diversity\", \"a\": \"plain\", \"b\": \"plain\"}, "
-                            "{\"claim\": \"vs truth\", \"kind\": \"at_most\", \"metric\": "
-                            "\"def_upper\", \"a\": \"projected\", \"b\": \"ground truth\", "
-                            "\"factor\": 1000}]}");
+  mojo::test::writeFile(
+      dir.file("eval.json"),
+      "{\"dataset\": \"" + dir.file("demo.npz") +
+          "\", \"split\": \"train\", \"samples\": 3, "
+          "\"threads\": 1, \"runs\": [{\"name\": \"plain\", \"model\": \"" +
+          model +
+          "\"}, "
+          "{\"name\": \"projected\", \"model\": \"" +
+          model + "\", \"projection\": true}, {\"name\": \"contacts\", \"model\": \"" + model +
+          "\", \"projection\": true, \"contacts\": true}], \"claims\": ["
+          "{\"claim\": \"same\", \"kind\": \"within\", \"metric\": \"ade\", "
+          "\"a\": \"plain\", \"b\": \"plain\"}, "
+          "{\"claim\": \"strictly more\", \"kind\": \"greater\", \"metric\": "
+          "\"diversity\", \"a\": \"plain\", \"b\": \"plain\"}, "
+          "{\"claim\": \"vs truth\", \"kind\": \"at_most\", \"metric\": "
+          "\"def_upper\", \"a\": \"projected\", \"b\": \"ground truth\", "
+          "\"factor\": 1000}, "
+          "{\"claim\": \"plus\", \"kind\": \"at_most_plus\", \"metric\": "
+          "\"ground_penetration\", \"a\": \"contacts\", \"b\": \"projected\", "
+          "\"tolerance\": 0}]}");
   auto e = run("eval " + dir.file("eval.json") + " --windows 2 --out " + dir.file("report"));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   EXPECT_TRUE(std::filesystem::exists(dir.file("report/report.md")));
@@ -162,13 +166,19 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
     EXPECT_LE(self, 1.0);
     EXPECT_GE(results["ground_truth"]["ground_penetration"].get<double>(), 0.0);
     EXPECT_LT(results["ground_truth"]["ground_depth"].get<double>(), 0.05);  // feet on the floor
+    // Contacts: recorded per run, and no deeper below the floor than without them.
+    EXPECT_FALSE(results["runs"][1]["contacts"].get<bool>());
+    EXPECT_TRUE(results["runs"][2]["contacts"].get<bool>());
+    EXPECT_LE(results["runs"][2]["ground_depth"].get<double>(),
+              results["runs"][1]["ground_depth"].get<double>() + 1e-9);
   }
   // The claims: checked on the numbers, "no" where they do not hold.
   auto claims = nlohmann::json::parse(json)["claims"];
-  ASSERT_EQ(claims.size(), 3u);
+  ASSERT_EQ(claims.size(), 4u);
   EXPECT_TRUE(claims[0]["holds"].get<bool>());
   EXPECT_FALSE(claims[1]["holds"].get<bool>());  // x > x never holds
   EXPECT_TRUE(claims[2]["holds"].get<bool>());
+  EXPECT_TRUE(claims[3]["holds"].get<bool>());  // contacts lift bodies out of the floor
   std::ifstream md_in(dir.file("report/report.md"));
   std::string md((std::istreambuf_iterator<char>(md_in)), {});
   EXPECT_NE(md.find("The paper's claims on our data"), std::string::npos) << md;
@@ -232,7 +242,7 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
   // --check validates without predicting; a claim naming no run is refused before any run.
   auto check = run("eval " + dir.file("eval.json") + " --check");
   EXPECT_EQ(check.exit_code, 0) << check.output;
-  EXPECT_NE(check.output.find("2 runs, 3 claims"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("3 runs, 4 claims"), std::string::npos) << check.output;
   mojo::test::writeFile(dir.file("badname.json"),
                         "{\"dataset\": \"" + dir.file("demo.npz") +
                             "\", \"runs\": [{\"name\": \"plain\", \"model\": \"" + model +
