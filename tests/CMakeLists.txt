@@ -33,6 +33,11 @@ mojo_test(engine_shared_data_tests LABEL shared SOURCES ${ENGINE_SHARED_TESTS} L
 # Fuzz targets double as regression tests: a standalone driver replays the committed corpus.
 add_subdirectory(fuzz)
 
+# The command line of the `mojo` programs (app/cli/command_line.cpp), without the programs.
+file(GLOB APP_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/cli/*_test.cpp)
+mojo_test(app_cli_tests LABEL unit SOURCES ${APP_CLI_TESTS} ${PROJECT_SOURCE_DIR}/app/cli/command_line.cpp
+  LIBS mojo_engine)
+
 if(MOJO_BUILD_MODEL)
   file(GLOB MODEL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/model/*_test.cpp)
   mojo_test(model_unit_tests LABEL unit SOURCES ${MODEL_TESTS} LIBS mojo_model)

@@ -130,6 +130,12 @@ std::string refuseExistingOutput(const std::string& path, bool force,
   return "";
 }
 
+std::vector<OptionSpec> joinSpecs(std::vector<std::vector<OptionSpec>> lists) {
+  std::vector<OptionSpec> out;
+  for (auto& l : lists) out.insert(out.end(), l.begin(), l.end());
+  return out;
+}
+
 OptionSpec forceOption() { return {"force", "", "replace an existing output", ""}; }
 
 }  // namespace mojo::app

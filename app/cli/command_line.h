@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/io/error.h"
+#include "engine/util/option_table.h"
 
 namespace mojo::app {
 
@@ -63,5 +64,54 @@ class CommandLine {
   std::vector<std::string> positional_;
   bool help_ = false;
 };
+
+// The options of a struct's table (engine/util/option_table.h) as `mojo` options: the fields
+// of `keys` (all when empty) in the table's order, each with its flag, value name, help and the
+// default of `defaults` (a default-constructed struct unless the command starts from others).
+template <typename S>
+std::vector<OptionSpec> optionSpecs(const engine::OptionTable<S>& table,
+                                    const std::vector<std::string>& keys = {},
+                                    const S& defaults = S()) {
+  std::vector<OptionSpec> specs;
+  for (const auto& f : table.fields()) {
+    bool wanted = keys.empty();
+    for (const auto& k : keys) wanted = wanted || k == f.key;
+    if (!wanted) continue;
+    specs.push_back({f.flag, f.value_name, f.help, table.defaultText(f, defaults)});
+  }
+  return specs;
+}
+
+// The same without defaults: options that override a file's values (mojo train CONFIG).
+template <typename S>
+std::vector<OptionSpec> overrideSpecs(const engine::OptionTable<S>& table,
+                                      const std::vector<std::string>& keys) {
+  std::vector<OptionSpec> specs = optionSpecs(table, keys);
+  for (auto& s : specs) s.default_value.clear();
+  return specs;
+}
+
+// Lists of options one after the other.
+std::vector<OptionSpec> joinSpecs(std::vector<std::vector<OptionSpec>> lists);
+
+// The options of `keys` (all when empty) given on the command line into *s: switches set their
+// value, the others are parsed from their text ("option '--samples': expected a whole number,
+// got \"x\""). Ranges are left to the struct's validate() (OptionTable::checkRanges).
+template <typename S>
+engine::Status applyOptions(const CommandLine& cl, const engine::OptionTable<S>& table, S* s,
+                            const std::vector<std::string>& keys = {}) {
+  for (const auto& f : table.fields()) {
+    bool wanted = keys.empty();
+    for (const auto& k : keys) wanted = wanted || k == f.key;
+    if (!wanted || !cl.has(f.flag)) continue;
+    if (f.type == engine::OptionType::kBool && f.bool_flag != engine::BoolFlag::kOnOff) {
+      MOJO_RETURN_IF_ERROR(table.setText(
+          f, f.bool_flag == engine::BoolFlag::kSwitch ? "true" : "false", s, "--" + f.flag));
+      continue;
+    }
+    MOJO_RETURN_IF_ERROR(table.setText(f, cl.get(f.flag), s, "option '--" + f.flag + "'"));
+  }
+  return engine::Status::Ok();
+}
 
 }  // namespace mojo::app

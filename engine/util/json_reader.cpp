@@ -181,6 +181,12 @@ JsonReader& JsonReader::any(const std::string& key) {
   return *this;
 }
 
+JsonReader& JsonReader::reject(const std::string& key, const std::string& expected) {
+  known_.insert(key);
+  if (j_.is_object() && j_.contains(key)) fail(key, j_.at(key), expected);
+  return *this;
+}
+
 bool JsonReader::has(const std::string& key) const { return j_.is_object() && j_.contains(key); }
 
 Status JsonReader::finish() const {

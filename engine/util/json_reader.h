@@ -42,6 +42,9 @@ class JsonReader {
   JsonReader& object(const std::string& key);
   // Accepted as it is (checked elsewhere, e.g. a nested object with a reader of its own).
   JsonReader& any(const std::string& key);
+  // Fails on `key`'s value, found wrong by a check of the caller's: "origin: field 'key' is
+  // VALUE, expected EXPECTED" (nothing when the key is absent).
+  JsonReader& reject(const std::string& key, const std::string& expected);
 
   bool has(const std::string& key) const;
   // The first error so far (unknown fields not yet checked).
