@@ -105,9 +105,10 @@ void read(JsonReader& r, const OptionInfo& f, const OptionSlot& s) {
       r.text(f.key, s.text, f.choices);
       return;
     case OptionType::kIntegers: {
-      long long lo = 0, hi = 0;
-      integerRange(f, OptionSlot(static_cast<int*>(nullptr)), &lo, &hi);
-      if (!f.ranged) lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+      const long long lo =
+          f.ranged ? static_cast<long long>(f.lo) : std::numeric_limits<int>::min();
+      const long long hi =
+          f.ranged ? static_cast<long long>(f.hi) : std::numeric_limits<int>::max();
       r.integers(f.key, s.integers, lo, hi, f.max_items);
       return;
     }

@@ -156,6 +156,10 @@ class OptionTable {
                       const std::string& help) {
     return add(key, OptionType::kInteger, member(m), value_name, help);
   }
+  OptionInfo& integer(const std::string& key, Slot slot, const std::string& value_name,
+                      const std::string& help) {
+    return add(key, OptionType::kInteger, std::move(slot), value_name, help);
+  }
   template <typename M>
   OptionInfo& number(const std::string& key, M S::*m, double lo, double hi,
                      const std::string& value_name, const std::string& help) {
