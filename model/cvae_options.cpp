@@ -46,48 +46,42 @@ engine::Expected<CvaeOptions> CvaeOptions::preset(const std::string& name, int i
   return o;
 }
 
+const engine::OptionTable<CvaeOptions>& cvaeOptionTable() {
+  static const engine::OptionTable<CvaeOptions> table = [] {
+    using O = CvaeOptions;
+    engine::OptionTable<O> t("cvae");
+    t.text("variant", &O::variant, "NAME", "the preset the options start from (recorded)");
+    t.integer("input_dims", &O::input_dims, 1, 100000, "D", "values per frame");
+    t.integer("past_frames", &O::past_frames, 1, 1000, "N", "observed frames");
+    t.integer("future_frames", &O::future_frames, 2, 1000, "N", "predicted frames");
+    t.integer("hidden", &O::hidden, 1, 4096, "H", "GRU width");
+    t.integers("encoder_mlp", &O::encoder_mlp, 1, 8192, "W,W", "encoder MLP widths").items(1, 8);
+    t.integers("decoder_mlp", &O::decoder_mlp, 1, 8192, "W,W", "decoder MLP widths").items(1, 8);
+    t.choice("latent_mode", &O::latent_mode, {"sequence", "global"}, "MODE",
+             "one latent per future frame (MOJO) or one for the future (DLow)");
+    t.integer("latent_dims", &O::latent_dims, 1, 1024, "N", "per band, or in total (global)");
+    t.boolean("dct", &O::dct, "sequence latents in DCT bands (MOJO)");
+    t.boolean("residual", &O::residual, "y_i = y_prev + delta");
+    t.choice("reconstruction", &O::reconstruction, {"l1_mean", "sse_batch"}, "LOSS",
+             "mean |Y - Y_rec|, or the squared error summed over the batch");
+    t.number("velocity_weight", &O::velocity_weight, 0, 1e6, "W", "weight of the velocity loss");
+    t.number("first_frame_weight", &O::first_frame_weight, 0, 1e6, "W", "weight of |x_M - y_0|^2");
+    t.number("kld_weight", &O::kld_weight, 0, 1e6, "W", "weight of the KLD");
+    t.boolean("robust_kld", &O::robust_kld, "robust KLD: sqrt(1 + s^2) - 1");
+    return t;
+  }();
+  return table;
+}
+
 engine::Status CvaeOptions::validate() const {
-  auto in = [](int v, int lo, int hi) { return v >= lo && v <= hi; };
-  if (!in(input_dims, 1, 100000)) return Error("cvae: input_dims must be 1 to 100000");
-  if (!in(past_frames, 1, 10000) || !in(future_frames, 2, 10000))
-    return Error("cvae: past_frames >= 1 and future_frames >= 2 expected");
-  if (!in(hidden, 1, 100000) || !in(latent_dims, 1, 100000))
-    return Error("cvae: hidden and latent_dims must be positive");
-  for (int w : encoder_mlp) {
-    if (!in(w, 1, 100000)) return Error("cvae: encoder_mlp widths must be positive");
-  }
-  for (int w : decoder_mlp) {
-    if (!in(w, 1, 100000)) return Error("cvae: decoder_mlp widths must be positive");
-  }
-  if (encoder_mlp.empty() || decoder_mlp.empty())
-    return Error("cvae: MLPs need at least one layer");
-  if (latent_mode != "sequence" && latent_mode != "global")
-    return Error("cvae: latent_mode must be 'sequence' or 'global', not '" + latent_mode + "'");
+  MOJO_RETURN_IF_ERROR(cvaeOptionTable().checkRanges(*this));
   if (dct && latent_mode != "sequence") return Error("cvae: dct needs latent_mode 'sequence'");
-  if (reconstruction != "l1_mean" && reconstruction != "sse_batch")
-    return Error("cvae: reconstruction must be 'l1_mean' or 'sse_batch'");
-  if (!(velocity_weight >= 0) || !(first_frame_weight >= 0) || !(kld_weight >= 0))
-    return Error("cvae: loss weights must be >= 0");
   return engine::Status::Ok();
 }
 
 std::string CvaeOptions::toJson() const {
-  nlohmann::json j = {{"variant", variant},
-                      {"input_dims", input_dims},
-                      {"past_frames", past_frames},
-                      {"future_frames", future_frames},
-                      {"hidden", hidden},
-                      {"encoder_mlp", encoder_mlp},
-                      {"decoder_mlp", decoder_mlp},
-                      {"latent_mode", latent_mode},
-                      {"latent_dims", latent_dims},
-                      {"dct", dct},
-                      {"residual", residual},
-                      {"reconstruction", reconstruction},
-                      {"velocity_weight", velocity_weight},
-                      {"first_frame_weight", first_frame_weight},
-                      {"kld_weight", kld_weight},
-                      {"robust_kld", robust_kld}};
+  nlohmann::json j = nlohmann::json::object();
+  cvaeOptionTable().writeJson(*this, &j);
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -95,33 +89,20 @@ engine::Expected<CvaeOptions> CvaeOptions::fromJson(const std::string& text) {
   auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error("cvae options: not a JSON object");
   CvaeOptions o;
-  // Every field typed and bounded (engine/util/json_reader.h): sizes that fit in memory.
+  // Every field typed and bounded (engine/util/json_reader.h): sizes that fit in memory. A
+  // variant starts from its preset (of the given input_dims); the other fields override it.
   engine::JsonReader r(j, "cvae options");
-  std::string variant;
-  r.text("variant", &variant);
-  if (!variant.empty()) {
-    int dims = 123;
-    r.integer("input_dims", &dims, 1, 100000);
+  if (r.has("variant")) {
+    CvaeOptions given;
+    cvaeOptionTable().read(r, &given);
     MOJO_RETURN_IF_ERROR(r.status());
-    auto p = preset(variant, dims);
-    if (!p.ok()) return p.error();
-    o = *p;
+    if (!given.variant.empty()) {
+      auto p = preset(given.variant, given.input_dims);
+      if (!p.ok()) return p.error();
+      o = *p;
+    }
   }
-  r.integer("input_dims", &o.input_dims, 1, 100000)
-      .integer("past_frames", &o.past_frames, 1, 1000)
-      .integer("future_frames", &o.future_frames, 1, 1000)
-      .integer("hidden", &o.hidden, 1, 4096)
-      .integers("encoder_mlp", &o.encoder_mlp, 1, 8192, 8)
-      .integers("decoder_mlp", &o.decoder_mlp, 1, 8192, 8)
-      .text("latent_mode", &o.latent_mode, {"sequence", "global"})
-      .integer("latent_dims", &o.latent_dims, 1, 1024)
-      .boolean("dct", &o.dct)
-      .boolean("residual", &o.residual)
-      .text("reconstruction", &o.reconstruction, {"l1_mean", "sse_batch"})
-      .number("velocity_weight", &o.velocity_weight, 0, 1e6)
-      .number("first_frame_weight", &o.first_frame_weight, 0, 1e6)
-      .number("kld_weight", &o.kld_weight, 0, 1e6)
-      .boolean("robust_kld", &o.robust_kld);
+  cvaeOptionTable().read(r, &o);
   MOJO_RETURN_IF_ERROR(r.finish());
   if (auto st = o.validate(); !st.ok()) return st.error();
   return o;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/io/error.h"
+#include "engine/util/option_table.h"
 
 namespace mojo::model {
 
@@ -45,5 +46,9 @@ struct CvaeOptions {
   // Latent tensor shape per sample: [bands or frames, latent_dims] or [1, latent_dims].
   int latentSteps() const { return latent_mode == "sequence" ? future_frames : 1; }
 };
+
+// Every field declared once (engine/util/option_table.h): JSON, ranges (validate adds that dct
+// needs sequence latents). A new option is one line there.
+const engine::OptionTable<CvaeOptions>& cvaeOptionTable();
 
 }  // namespace mojo::model

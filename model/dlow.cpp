@@ -1,57 +1,8 @@
 #include "model/dlow.h"
 
-#include <nlohmann/json.hpp>
-
-#include "engine/util/json_reader.h"
 #include "model/distributed.h"
 
 namespace mojo::model {
-
-using engine::Error;
-
-engine::Status DlowOptions::validate(const CvaeOptions& cvae) const {
-  const int steps = cvae.latentSteps();
-  if (bands < 1 || bands > steps)
-    return Error("dlow: bands must be 1 to " + std::to_string(steps) + " for this CVAE");
-  if (samples < 2 || samples > 10000) return Error("dlow: samples (K) must be 2 to 10000");
-  if (hidden < 1 || mlp.empty()) return Error("dlow: hidden and mlp must be positive");
-  for (int w : mlp) {
-    if (w < 1) return Error("dlow: mlp widths must be positive");
-  }
-  if (!(kl_weight >= 0) || !(diversity_weight >= 0) || !(reconstruction_weight >= 0) ||
-      !(diversity_scale > 0))
-    return Error("dlow: loss weights must be >= 0 and diversity_scale > 0");
-  return engine::Status::Ok();
-}
-
-std::string DlowOptions::toJson() const {
-  return nlohmann::json({{"bands", bands},
-                         {"samples", samples},
-                         {"hidden", hidden},
-                         {"mlp", mlp},
-                         {"kl_weight", kl_weight},
-                         {"diversity_weight", diversity_weight},
-                         {"reconstruction_weight", reconstruction_weight},
-                         {"diversity_scale", diversity_scale}})
-      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
-engine::Expected<DlowOptions> DlowOptions::fromJson(const std::string& text) {
-  auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return Error("dlow options: not a JSON object");
-  DlowOptions o;
-  engine::JsonReader r(j, "dlow options");
-  r.integer("bands", &o.bands, 1, 1000)
-      .integer("samples", &o.samples, 1, 1000)
-      .integer("hidden", &o.hidden, 1, 4096)
-      .integers("mlp", &o.mlp, 1, 8192, 8)
-      .number("kl_weight", &o.kl_weight, 0, 1e6)
-      .number("diversity_weight", &o.diversity_weight, 0, 1e6)
-      .number("reconstruction_weight", &o.reconstruction_weight, 0, 1e6)
-      .number("diversity_scale", &o.diversity_scale, 1e-9, 1e9);
-  MOJO_RETURN_IF_ERROR(r.finish());
-  return o;
-}
 
 DlowImpl::DlowImpl(const DlowOptions& o, const CvaeOptions& cvae) : options_(o), cvae_(cvae) {
   TORCH_CHECK(o.validate(cvae).ok(), "invalid DLow options: ", o.validate(cvae).error().message());

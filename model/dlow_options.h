@@ -1,10 +1,12 @@
-// Options of the DLow Q network and its losses (docs/method.md section 5). Torch-free.
+// Options of the DLow Q network and its losses (docs/method.md section 5). Torch-free; the
+// table, validate and JSON in dlow_options.cpp.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "engine/io/error.h"
+#include "engine/util/option_table.h"
 #include "model/cvae_options.h"
 
 namespace mojo::model {
@@ -20,5 +22,9 @@ struct DlowOptions {
   std::string toJson() const;
   static engine::Expected<DlowOptions> fromJson(const std::string& json);
 };
+
+// Every field declared once (engine/util/option_table.h): JSON, ranges (validate adds the bands
+// the CVAE has).
+const engine::OptionTable<DlowOptions>& dlowOptionTable();
 
 }  // namespace mojo::model

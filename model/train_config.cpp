@@ -13,25 +13,65 @@ namespace mojo::model {
 using engine::Error;
 using Json = nlohmann::json;
 
+const engine::OptionTable<TrainConfig>& trainConfigTable() {
+  static const engine::OptionTable<TrainConfig> table = [] {
+    using C = TrainConfig;
+    engine::OptionTable<C> t("train config");
+    t.choice("kind", &C::kind, {"cvae", "dlow"}, "KIND", "the CVAE, or DLow's Q network");
+    t.text("dataset", &C::dataset, "FILE", "a mojo prepare .npz (required)");
+    t.text("representation", &C::representation, "REP",
+           "a marker layout of the dataset, \"joints\", or \"joints+LAYOUT\"");
+    t.text("train_split", &C::train_split, "SPLIT", "the dataset split trained on");
+    t.text("validation_split", &C::validation_split, "SPLIT", "the split validated on");
+    t.boolean("use_mirrored", &C::use_mirrored, "mirrored windows of the dataset, if any");
+    t.choice("windows", &C::windows, {"auto", "random", "fixed"}, "MODE",
+             "training windows: random starts (and time scales), the dataset's fixed ones, or "
+             "auto (random when the dataset holds sequences)");
+    t.integer("windows_per_epoch", &C::windows_per_epoch, 0, 10000000, "N",
+              "random windows per epoch (0: as many as the fixed ones)");
+    t.text("variant", &C::variant, "NAME", "the CVAE preset (cvae_options.h)");
+    t.text("cvae_model", &C::cvae_model, "FILE", "kind dlow: the trained CVAE (model.pt)");
+    t.integer("epochs", &C::epochs, 1, 100000, "N", "epochs");
+    t.integer("batch", &C::batch, 1, 100000, "N", "windows per step (over all processes)");
+    t.number("lr", &C::lr, 1e-12, 1, "LR", "learning rate (DLow's default: 1e-4)");
+    t.integer("seed", &C::seed, 0, 4294967295.0, "S", "random seed");
+    t.integer("threads", &C::threads, 0, 1024, "N", "LibTorch threads (0 = all cores)");
+    t.choice("device", &C::device, {"cpu", "cuda"}, "DEV", "cpu or cuda");
+    t.integer("checkpoint_every", &C::checkpoint_every, 1, 100000, "N", "epochs per checkpoint");
+    t.integer("metrics_every", &C::metrics_every, 0, 100000, "N",
+              "epochs between validation sampling metrics (0 = never)");
+    t.integer("metrics_samples", &C::metrics_samples, 1, 1000, "K", "K of those metrics");
+    t.integer("max_steps", &C::max_steps, 0, 1e12, "N", "stop after N steps in total (resumable)");
+    t.text("out", &C::out, "DIR", "the run folder (required)");
+    t.integer("lr_fixed_epochs", &C::lr_fixed_epochs, 0, 100000, "N",
+              "epochs at a constant learning rate, then a linear decay (at most epochs)");
+    // In the JSON as "time_scale": [min, max] (fromJson, toJson).
+    t.number("time_scale_min", &C::time_scale_min, 0.25, 4, "X", "random: shortest time scale")
+        .notInJson();
+    t.number("time_scale_max", &C::time_scale_max, 0.25, 4, "X", "random: longest time scale")
+        .notInJson();
+    // The data-parallel group: recorded, never read from a config (a run may resume with
+    // another number of processes).
+    t.integer("world_size", &C::world_size, 1, 256, "N", "the number of processes of the group")
+        .writeOnly();
+    t.integer("rank", &C::rank, 0, 255, "R",
+              "join a data-parallel group as process R (with --world-size, --master)")
+        .notInJson();
+    t.text("master", &C::master, "HOST:PORT", "where the group meets (rank 0 listens there)")
+        .notInJson();
+    return t;
+  }();
+  return table;
+}
+
 engine::Status TrainConfig::validate() const {
-  if (kind != "cvae" && kind != "dlow") return Error("train config: kind must be 'cvae' or 'dlow'");
+  MOJO_RETURN_IF_ERROR(trainConfigTable().checkRanges(*this));
   if (dataset.empty()) return Error("train config: 'dataset' (a mojo prepare .npz) is required");
   if (kind == "dlow" && cvae_model.empty())
     return Error("train config: kind 'dlow' needs 'cvae_model' (the trained CVAE's model.pt)");
-  if (epochs < 1 || epochs > 100000) return Error("train config: epochs must be 1 to 100000");
-  if (batch < 1 || batch > 100000) return Error("train config: batch must be 1 to 100000");
-  if (!(lr > 0 && lr < 1)) return Error("train config: lr must be in (0, 1)");
-  if (lr_fixed_epochs < 0 || lr_fixed_epochs > epochs)
-    return Error("train config: lr_fixed_epochs must be 0 to epochs");
-  if (threads < 0 || threads > 1024) return Error("train config: threads must be 0 to 1024");
-  if (device != "cpu" && device != "cuda")
-    return Error("train config: device must be 'cpu' or 'cuda'");
-  if (checkpoint_every < 1) return Error("train config: checkpoint_every must be >= 1");
-  if (metrics_every < 0 || metrics_samples < 1 || metrics_samples > 1000)
-    return Error("train config: metrics_every >= 0 and metrics_samples 1 to 1000 expected");
-  if (max_steps < 0) return Error("train config: max_steps must be >= 0");
+  if (lr_fixed_epochs > epochs) return Error("train config: lr_fixed_epochs must be 0 to epochs");
   if (out.empty()) return Error("train config: 'out' (the run folder) is required");
-  if (world_size < 1 || world_size > 256 || rank < 0 || rank >= world_size)
+  if (rank >= world_size)
     return Error("train config: expected 1 <= world size <= 256 and 0 <= rank < world size");
   if (world_size > batch)
     return Error("train config: batch (" + std::to_string(batch) +
@@ -40,12 +80,7 @@ engine::Status TrainConfig::validate() const {
     auto address = parseMasterAddress(master);
     if (!address.ok()) return Error("train config: " + address.error().message());
   }
-  if (windows != "auto" && windows != "random" && windows != "fixed")
-    return Error("train config: windows must be 'auto', 'random' or 'fixed', not '" + windows +
-                 "'");
-  if (windows_per_epoch < 0 || windows_per_epoch > 10000000)
-    return Error("train config: windows_per_epoch must be 0 to 10000000");
-  if (!(time_scale_min >= 0.25 && time_scale_max <= 4 && time_scale_min <= time_scale_max))
+  if (!(time_scale_min <= time_scale_max))
     return Error("train config: time_scale must be [min, max] with 0.25 <= min <= max <= 4");
   auto o = Json::parse(cvae_overrides, nullptr, false);
   if (o.is_discarded() || !o.is_object())
@@ -54,32 +89,11 @@ engine::Status TrainConfig::validate() const {
 }
 
 std::string TrainConfig::toJson() const {
-  Json j = {{"kind", kind},
-            {"dataset", dataset},
-            {"representation", representation},
-            {"train_split", train_split},
-            {"validation_split", validation_split},
-            {"use_mirrored", use_mirrored},
-            {"windows", windows},
-            {"windows_per_epoch", windows_per_epoch},
-            {"time_scale", {time_scale_min, time_scale_max}},
-            {"variant", variant},
-            {"cvae", Json::parse(cvae_overrides, nullptr, false)},
-            {"dlow", Json::parse(dlow.toJson())},
-            {"cvae_model", cvae_model},
-            {"epochs", epochs},
-            {"batch", batch},
-            {"lr", lr},
-            {"lr_fixed_epochs", lr_fixed_epochs},
-            {"seed", seed},
-            {"threads", threads},
-            {"device", device},
-            {"checkpoint_every", checkpoint_every},
-            {"metrics_every", metrics_every},
-            {"metrics_samples", metrics_samples},
-            {"max_steps", max_steps},
-            {"out", out},
-            {"world_size", world_size}};
+  Json j = Json::object();
+  trainConfigTable().writeJson(*this, &j);
+  j["time_scale"] = {time_scale_min, time_scale_max};
+  j["cvae"] = Json::parse(cvae_overrides, nullptr, false);
+  j["dlow"] = Json::parse(dlow.toJson());
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -89,36 +103,12 @@ engine::Expected<TrainConfig> TrainConfig::fromJson(const std::string& text,
   if (j.is_discarded() || !j.is_object()) return Error(name + ": not a JSON object");
   TrainConfig c;
   // Every field typed and bounded (engine/util/json_reader.h): `true` is not 1 epoch, 1.9 not 1,
-  // -1 not a seed of 2^64 - 1.
+  // -1 not a seed of 2^64 - 1. The nested objects and time_scale are checked below.
   engine::JsonReader r(j, name);
-  r.text("kind", &c.kind, {"cvae", "dlow"});
-  if (c.kind == "dlow") c.lr = 1e-4;
-  r.text("dataset", &c.dataset)
-      .text("representation", &c.representation)
-      .text("train_split", &c.train_split)
-      .text("validation_split", &c.validation_split)
-      .boolean("use_mirrored", &c.use_mirrored)
-      .text("windows", &c.windows, {"auto", "random", "fixed"})
-      .integer("windows_per_epoch", &c.windows_per_epoch, 0, 10000000)
-      .text("variant", &c.variant)
-      .any("cvae")
-      .any("dlow")
-      .any("time_scale")
-      .any("comment")
-      .text("cvae_model", &c.cvae_model)
-      .integer("epochs", &c.epochs, 1, 100000)
-      .integer("batch", &c.batch, 1, 100000)
-      .number("lr", &c.lr, 1e-12, 1)
-      .integer("seed", &c.seed, 0, 4294967295LL)
-      .integer("threads", &c.threads, 0, 1024)
-      .text("device", &c.device, {"cpu", "cuda"})
-      .integer("checkpoint_every", &c.checkpoint_every, 1, 100000)
-      .integer("metrics_every", &c.metrics_every, 0, 100000)
-      .integer("metrics_samples", &c.metrics_samples, 1, 1000)
-      .integer("max_steps", &c.max_steps, 0, 1000000000000LL)
-      .text("out", &c.out);
-  c.lr_fixed_epochs = std::min(c.lr_fixed_epochs, c.epochs);
-  r.integer("lr_fixed_epochs", &c.lr_fixed_epochs, 0, 100000);
+  trainConfigTable().read(r, &c);
+  r.any("cvae").any("dlow").any("time_scale").any("comment");
+  if (c.kind == "dlow" && !r.has("lr")) c.lr = 1e-4;
+  if (!r.has("lr_fixed_epochs")) c.lr_fixed_epochs = std::min(c.lr_fixed_epochs, c.epochs);
   MOJO_RETURN_IF_ERROR(r.finish());
   if (j.contains("time_scale")) {
     const auto& ts = j["time_scale"];

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/io/error.h"
+#include "engine/util/option_table.h"
 #include "model/cvae_options.h"
 #include "model/dlow_options.h"
 
@@ -57,5 +58,9 @@ struct TrainConfig {
   static engine::Expected<TrainConfig> fromJson(const std::string& text, const std::string& name);
   static engine::Expected<TrainConfig> load(const std::string& path);
 };
+
+// Every field of a config, declared once (engine/util/option_table.h): its JSON key, range and
+// help; `mojo train`'s overriding flags come from it too. toJson adds time_scale, cvae, dlow.
+const engine::OptionTable<TrainConfig>& trainConfigTable();
 
 }  // namespace mojo::model

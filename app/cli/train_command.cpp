@@ -118,6 +118,11 @@ int launchWorkers(const std::vector<std::string>& args, int workers, std::string
   return worst;
 }
 
+// The config fields the command line overrides (their ranges are the config's: validate()), and
+// those that join a data-parallel group.
+const std::vector<std::string> kOverrides = {"out", "epochs", "threads", "device", "max_steps"};
+const std::vector<std::string> kGroup = {"rank", "world_size", "master"};
+
 CommandLine trainCommandLine(const std::string& name, const std::string& kind) {
   return CommandLine(
       "mojo " + name + " [options] CONFIG.json",
@@ -130,19 +135,16 @@ CommandLine trainCommandLine(const std::string& name, const std::string& kind) {
           " CONFIG is JSON: every field of docs/training.md, defaults\n"
           "reproducing the paper. Options below override the file. A run folder with a\n"
           "checkpoint of the same config is resumed exactly.",
-      {{"out", "DIR", "the run folder (config 'out')", ""},
-       {"epochs", "N", "epochs (config 'epochs')", ""},
-       {"threads", "N", "LibTorch threads (0 = all cores)", ""},
-       {"device", "DEV", "cpu or cuda", ""},
-       {"max-steps", "N", "stop after N steps in total (resumable)", ""},
-       {"workers", "N",
-        "data-parallel: start N local processes splitting every batch (docs/training.md)", "1"},
-       {"rank", "R", "join a data-parallel group as process R (with --world-size, --master)", ""},
-       {"world-size", "N", "the number of processes of the group", ""},
-       {"master", "HOST:PORT", "where the group meets (rank 0 listens there)", ""},
-       {"quiet", "", "no progress bar", ""},
-       {"force", "", "replace a finished run's files in the folder (a checkpoint resumes anyway)",
-        ""}});
+      joinSpecs(
+          {overrideSpecs(model::trainConfigTable(), kOverrides),
+           {{"workers", "N",
+             "data-parallel: start N local processes splitting every batch "
+             "(docs/training.md)",
+             "1"}},
+           overrideSpecs(model::trainConfigTable(), kGroup),
+           {{"quiet", "", "no progress bar", ""},
+            {"force", "",
+             "replace a finished run's files in the folder (a checkpoint resumes anyway)", ""}}}));
 }
 
 // An integer option within [lo, hi] into `out`; absent leaves `out` and is fine.
@@ -154,41 +156,28 @@ bool integerOption(const CommandLine& cl, const char* opt, long lo, long hi, lon
   return true;
 }
 
-// The config file, which must be of this command's kind, with --out and --force.
+// The config file, which must be of this command's kind, with --force.
 engine::Expected<model::TrainConfig> readConfig(const CommandLine& cl, const std::string& kind) {
   auto config = model::TrainConfig::load(cl.positional()[0]);
   if (!config.ok()) return config.error();
   if (config->kind != kind)
     return engine::Error(cl.positional()[0] + " is a '" + config->kind + "' config; use mojo " +
                          (config->kind == "cvae" ? "train" : "train-dlow"));
-  if (cl.has("out")) config->out = cl.get("out");
   config->force = cl.has("force");
   return config;
 }
 
-// --epochs (which also caps the epochs at a fixed learning rate), --threads, --max-steps and
-// --device over the config's.
+// --out, --epochs (which also caps the epochs at a fixed learning rate), --threads,
+// --max-steps and --device over the config's.
 engine::Status applyOverrides(const CommandLine& cl, model::TrainConfig* config) {
-  long epochs = config->epochs, threads = config->threads, max_steps = config->max_steps;
-  if (!integerOption(cl, "epochs", 1, 100000, &epochs))
-    return engine::Error("--epochs: expected 1 to 100000");
-  if (!integerOption(cl, "threads", 0, 1024, &threads))
-    return engine::Error("--threads: expected 0 to 1024");
-  if (!integerOption(cl, "max-steps", 0, 1L << 40, &max_steps))
-    return engine::Error("--max-steps: expected >= 0");
-  if (cl.has("epochs"))
-    config->lr_fixed_epochs = std::min<int>(config->lr_fixed_epochs, int(epochs));
-  config->epochs = static_cast<int>(epochs);
-  config->threads = static_cast<int>(threads);
-  config->max_steps = max_steps;
-  if (cl.has("device")) config->device = cl.get("device");
+  MOJO_RETURN_IF_ERROR(applyOptions(cl, model::trainConfigTable(), config, kOverrides));
+  if (cl.has("epochs")) config->lr_fixed_epochs = std::min(config->lr_fixed_epochs, config->epochs);
   return {};
 }
 
 // The data-parallel group: --rank, --world-size and --master join one; `workers` gets
 // --workers (processes this command starts itself).
 engine::Status applyGroup(const CommandLine& cl, model::TrainConfig* config, long* workers) {
-  long rank = 0, world = 1;
   if (!integerOption(cl, "workers", 1, 256, workers))
     return engine::Error("--workers: expected 1 to 256");
   if (cl.has("workers") && (cl.has("rank") || cl.has("world-size")))
@@ -196,14 +185,7 @@ engine::Status applyGroup(const CommandLine& cl, model::TrainConfig* config, lon
         "--workers starts the processes itself; --rank and --world-size join a group");
   if (cl.has("rank") != cl.has("world-size"))
     return engine::Error("--rank and --world-size go together (and --master)");
-  if (!integerOption(cl, "world-size", 1, 256, &world))
-    return engine::Error("--world-size: expected 1 to 256");
-  if (!integerOption(cl, "rank", 0, world - 1, &rank))
-    return engine::Error("--rank: expected 0 to world size - 1 (" + std::to_string(world - 1) +
-                         ")");
-  config->world_size = static_cast<int>(world), config->rank = static_cast<int>(rank);
-  if (cl.has("master")) config->master = cl.get("master");
-  return {};
+  return applyOptions(cl, model::trainConfigTable(), config, kGroup);
 }
 
 // " name value" for each loss term or validation figure.
