@@ -63,21 +63,43 @@ engine::Status applyPoseSpec(const engine::BodyModel& model, const std::string& 
 
 const CommandFailure fail{"body"};
 
+// The OBJ of mojo body export.
+struct BodyExportOptions {
+  double marker_radius = 0.012;  // metres
+};
+
+const engine::OptionTable<BodyExportOptions>& bodyExportOptionTable() {
+  static const engine::OptionTable<BodyExportOptions> table = [] {
+    engine::OptionTable<BodyExportOptions> t;
+    t.number("marker_radius", &BodyExportOptions::marker_radius, 1e-6, 1, "M",
+             "sphere radius in metres");
+    return t;
+  }();
+  return table;
+}
+
+// --max-shapes of the body model's loading.
+engine::Expected<engine::BodyModelLoadOptions> readLoadOptions(const CommandLine& cl) {
+  engine::BodyModelLoadOptions options;
+  MOJO_RETURN_IF_ERROR(applyOptions(cl, engine::bodyModelLoadOptionTable(), &options));
+  MOJO_RETURN_IF_ERROR(options.validate());
+  return options;
+}
+
 int runBodyInfo(const std::vector<std::string>& args) {
-  CommandLine cl("mojo body info [options] MODEL.npz",
-                 "Summarises a body model file: kind, vertices, faces, joints with their parents,\n"
-                 "shape directions, pose correctives, hand PCA and the rest-pose stature.",
-                 {{"max-shapes", "N", "shape directions to keep", "300"},
-                  {"joints", "", "list every joint with its parent and rest position", ""}});
+  CommandLine cl(
+      "mojo body info [options] MODEL.npz",
+      "Summarises a body model file: kind, vertices, faces, joints with their parents,\n"
+      "shape directions, pose correctives, hand PCA and the rest-pose stature.",
+      joinSpecs({optionSpecs(engine::bodyModelLoadOptionTable()),
+                 {{"joints", "", "list every joint with its parent and rest position", ""}}}));
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().size() != 1)
     return fail("expected one model file (see mojo body info --help)", 2);
-  engine::BodyModelLoadOptions options;
-  auto max_shapes = cl.getInt("max-shapes");
-  if (!max_shapes.ok()) return fail(max_shapes.error().message(), 2);
-  options.max_shapes = static_cast<int>(*max_shapes);
-  auto model = engine::loadBodyModel(cl.positional()[0], options);
+  auto options = readLoadOptions(cl);
+  if (!options.ok()) return fail(options.error().message(), 2);
+  auto model = engine::loadBodyModel(cl.positional()[0], *options);
   if (!model.ok()) return fail(model.error().message());
   const auto& a = model->arrays();
   double lo = 1e9, hi = -1e9;
@@ -110,26 +132,27 @@ int runBodyExport(const std::vector<std::string>& args) {
       "mojo body export [options] MODEL.npz --out FILE.obj",
       "Writes the posed body as an OBJ mesh (metres, Y up), with the markers of a layout\n"
       "as small spheres in a second object, to look at in any mesh viewer.",
-      {{"out", "FILE", "the OBJ to write (atomically)", ""},
-       {"betas", "B1,B2,...", "shape coefficients", ""},
-       {"pose", "SPEC",
-        "joint rotations, 'left_elbow=0,0,-1.5;right_knee=1,0,0' (axis-angle, radians)", ""},
-       {"degrees", "", "--pose angles are degrees", ""},
-       {"markers", "LAYOUT.json", "marker layout (MoSh JSON) to show as spheres", ""},
-       {"marker-radius", "M", "sphere radius in metres", "0.012"},
-       {"max-shapes", "N", "shape directions to keep", "300"}});
+      joinSpecs(
+          {{{"out", "FILE", "the OBJ to write (atomically)", ""},
+            {"betas", "B1,B2,...", "shape coefficients", ""},
+            {"pose", "SPEC",
+             "joint rotations, 'left_elbow=0,0,-1.5;right_knee=1,0,0' (axis-angle, radians)", ""},
+            {"degrees", "", "--pose angles are degrees", ""},
+            {"markers", "LAYOUT.json", "marker layout (MoSh JSON) to show as spheres", ""}},
+           optionSpecs(bodyExportOptionTable()),
+           optionSpecs(engine::bodyModelLoadOptionTable())}));
   if (auto st = cl.parse(args); !st.ok()) return fail(st.error().message(), 2);
   if (cl.helpRequested()) return std::printf("%s", cl.helpText().c_str()), 0;
   if (cl.positional().size() != 1 || !cl.has("out"))
     return fail("expected MODEL and --out FILE.obj (see --help)", 2);
-  engine::BodyModelLoadOptions options;
-  auto max_shapes = cl.getInt("max-shapes");
-  auto radius = cl.getDouble("marker-radius");
-  if (!max_shapes.ok()) return fail(max_shapes.error().message(), 2);
-  if (!radius.ok() || *radius <= 0)
-    return fail("--marker-radius: expected a positive number of metres", 2);
-  options.max_shapes = static_cast<int>(*max_shapes);
-  auto model = engine::loadBodyModel(cl.positional()[0], options);
+  auto options = readLoadOptions(cl);
+  if (!options.ok()) return fail(options.error().message(), 2);
+  BodyExportOptions shown;
+  if (auto st = applyOptions(cl, bodyExportOptionTable(), &shown); !st.ok())
+    return fail(st.error().message(), 2);
+  if (auto st = bodyExportOptionTable().checkRanges(shown); !st.ok())
+    return fail(st.error().message(), 2);
+  auto model = engine::loadBodyModel(cl.positional()[0], *options);
   if (!model.ok()) return fail(model.error().message());
   engine::BodyPose pose = model->restPose();
   if (cl.has("betas")) {
@@ -159,7 +182,8 @@ int runBodyExport(const std::vector<std::string>& args) {
     engine::ObjObject markers;
     markers.name = "markers_" + layout->name;
     for (int m = 0; m < layout->size(); ++m) {
-      auto sphere = engine::makeSphere(out->vertices[layout->vertex_ids[m]], *radius, 1);
+      auto sphere =
+          engine::makeSphere(out->vertices[layout->vertex_ids[m]], shown.marker_radius, 1);
       int base = static_cast<int>(markers.mesh.vertices.size());
       markers.mesh.vertices.insert(markers.mesh.vertices.end(), sphere.vertices.begin(),
                                    sphere.vertices.end());
@@ -241,9 +265,18 @@ int writeBuiltBody(const engine::BodyModelArrays& arrays,
   return 0;
 }
 
+// The options of the MakeHuman conversion and of the built-in body on the command line, each help
+// starting with the body it is for.
+const std::vector<std::string> kMakeHumanFlags = {"num_shapes", "samples", "seed",
+                                                  "regressor_vertices"};
+const std::vector<std::string> kBuiltinFlags = {"grid", "smoothing_iterations"};
+
+std::vector<OptionSpec> prefixed(std::vector<OptionSpec> specs, const std::string& prefix) {
+  for (auto& s : specs) s.help = prefix + s.help;
+  return specs;
+}
+
 CommandLine bodyBuildCommandLine() {
-  const engine::MakeHumanBuildOptions mh;  // the defaults shown
-  const engine::BuiltinBodyOptions builtin;
   return CommandLine(
       "mojo body build [options] --out BODY.npz",
       "Generates a body model in the SMPL npz layout and its CMU-41 and SSM2-67 marker\n"
@@ -251,42 +284,26 @@ CommandLine bodyBuildCommandLine() {
       "with --makehuman DIR, the CC0 MakeHuman hm08 body converted from DIR (the\n"
       "makehuman_cc0 folder: mesh, macro targets, default rig and weights); otherwise the\n"
       "implicit built-in body (deterministic either way).",
-      {{"out", "FILE", "the body model to write (deflate npz, atomically)", ""},
-       forceOption(),
-       {"markers-dir", "DIR", "folder for the two marker layouts (default: beside --out)", ""},
-       {"makehuman", "DIR", "convert the MakeHuman data in DIR", ""},
-       {"markers-from", "MESH.obj",
-        "MakeHuman: transfer the CMU-41 and SSM2-67 layouts from this SMPL-X rest mesh\n"
-        "(e.g. ../shared/reference/smpl-template-meshes/human_neutral.obj) and\n"
-        "assets/markers/smplx_*.json; without it no layouts are written",
-        ""},
-       {"shapes", "N", "MakeHuman: shape components kept", defaultText(mh.num_shapes)},
-       {"samples", "N", "MakeHuman: adult phenotypes sampled for the shape PCA",
-        defaultText(mh.samples)},
-       {"seed", "N", "MakeHuman: phenotype sampling seed", defaultText(double(mh.seed))},
-       {"regressor-vertices", "N", "MakeHuman: body vertices per joint in the joint regressor",
-        defaultText(mh.regressor_vertices)},
-       {"grid", "M", "built-in: surface-net cell size in metres (vertex spacing)",
-        defaultText(builtin.grid)},
-       {"smoothing", "N", "built-in: Taubin smoothing passes",
-        defaultText(builtin.smoothing_iterations)}});
+      joinSpecs(
+          {{{"out", "FILE", "the body model to write (deflate npz, atomically)", ""},
+            forceOption(),
+            {"markers-dir", "DIR", "folder for the two marker layouts (default: beside --out)", ""},
+            {"makehuman", "DIR", "convert the MakeHuman data in DIR", ""},
+            {"markers-from", "MESH.obj",
+             "MakeHuman: transfer the CMU-41 and SSM2-67 layouts from this SMPL-X rest mesh\n"
+             "(e.g. ../shared/reference/smpl-template-meshes/human_neutral.obj) and\n"
+             "assets/markers/smplx_*.json; without it no layouts are written",
+             ""}},
+           prefixed(optionSpecs(engine::makeHumanBuildOptionTable(), kMakeHumanFlags),
+                    "MakeHuman: "),
+           prefixed(optionSpecs(engine::builtinBodyOptionTable(), kBuiltinFlags), "built-in: ")}));
 }
 
 // --shapes, --samples, --seed and --regressor-vertices of the MakeHuman conversion.
 engine::Expected<engine::MakeHumanBuildOptions> readMakeHumanOptions(const CommandLine& cl) {
   engine::MakeHumanBuildOptions options;
-  auto shapes = cl.getInt("shapes");
-  auto samples = cl.getInt("samples");
-  auto seed = cl.getInt("seed");
-  auto regressor = cl.getInt("regressor-vertices");
-  for (const auto* v : {&shapes, &samples, &seed, &regressor}) {
-    if (!v->ok()) return v->error();
-  }
-  if (*seed < 0) return Error("--seed must be >= 0");
-  options.num_shapes = static_cast<int>(*shapes);
-  options.samples = static_cast<int>(*samples);
-  options.seed = static_cast<std::uint64_t>(*seed);
-  options.regressor_vertices = static_cast<int>(*regressor);
+  MOJO_RETURN_IF_ERROR(
+      applyOptions(cl, engine::makeHumanBuildOptionTable(), &options, kMakeHumanFlags));
   if (auto st = options.validate(); !st.ok()) return st.error();
   return options;
 }
@@ -346,12 +363,9 @@ int buildMakeHuman(const CommandLine& cl) {
 // The implicit built-in body of --grid and --smoothing, with its two layouts.
 int buildBuiltin(const CommandLine& cl) {
   engine::BuiltinBodyOptions options;
-  auto grid = cl.getDouble("grid");
-  auto smoothing = cl.getInt("smoothing");
-  if (!grid.ok()) return fail(grid.error().message(), 2);
-  if (!smoothing.ok()) return fail(smoothing.error().message(), 2);
-  options.grid = *grid;  // metres
-  options.smoothing_iterations = static_cast<int>(*smoothing);
+  if (auto st = applyOptions(cl, engine::builtinBodyOptionTable(), &options, kBuiltinFlags);
+      !st.ok())
+    return fail(st.error().message(), 2);
   if (auto st = options.validate(); !st.ok()) return fail(st.error().message(), 2);
   auto body = engine::buildBuiltinBody(options);
   if (!body.ok()) return fail(body.error().message());

@@ -155,9 +155,18 @@ void readNamesAndKind(const NpzFile& npz, BodyModelArrays* a) {
 
 }  // namespace
 
+const OptionTable<BodyModelLoadOptions>& bodyModelLoadOptionTable() {
+  static const OptionTable<BodyModelLoadOptions> table = [] {
+    OptionTable<BodyModelLoadOptions> t("body model options");
+    t.integer("max_shapes", &BodyModelLoadOptions::max_shapes, 1, 10000, "N",
+              "shape directions to keep");
+    return t;
+  }();
+  return table;
+}
+
 Status BodyModelLoadOptions::validate() const {
-  if (max_shapes < 1 || max_shapes > 10000) return Error("option max_shapes must be 1 to 10000");
-  return Status::Ok();
+  return bodyModelLoadOptionTable().checkRanges(*this);
 }
 
 Expected<BodyModel> bodyModelFromNpz(const NpzFile& npz, const BodyModelLoadOptions& options) {

@@ -12,6 +12,7 @@
 
 #include "engine/body/body_model.h"
 #include "engine/io/npz.h"
+#include "engine/util/option_table.h"
 
 namespace mojo::engine {
 
@@ -19,6 +20,8 @@ struct BodyModelLoadOptions {
   int max_shapes = 300;  // shape directions kept (SMPL-X v1.1 stores 300 shape + 100 expression)
   Status validate() const;
 };
+// Its fields, declared once (engine/util/option_table.h): ranges, `mojo body` flags.
+const OptionTable<BodyModelLoadOptions>& bodyModelLoadOptionTable();
 
 Expected<BodyModel> loadBodyModel(const std::string& path,
                                   const BodyModelLoadOptions& options = {});

@@ -379,14 +379,23 @@ const std::vector<ShapeParameter>& builtinShapeParameters() {
   return k;
 }
 
-Status BuiltinBodyOptions::validate() const {
-  if (!(grid >= 0.006 && grid <= 0.03)) return Error("option grid must be 0.006 to 0.03 m");
-  if (smoothing_iterations < 0 || smoothing_iterations > 100)
-    return Error("option smoothing_iterations must be 0 to 100");
-  if (weight_smoothing < 0 || weight_smoothing > 100)
-    return Error("option weight_smoothing must be 0 to 100");
-  return Status::Ok();
+const OptionTable<BuiltinBodyOptions>& builtinBodyOptionTable() {
+  static const OptionTable<BuiltinBodyOptions> table = [] {
+    using O = BuiltinBodyOptions;
+    OptionTable<O> t("built-in body");
+    t.number("grid", &O::grid, 0.006, 0.03, "M",
+             "surface-net cell size in metres (vertex spacing)");
+    t.integer("smoothing_iterations", &O::smoothing_iterations, 0, 100, "N",
+              "Taubin smoothing passes")
+        .withFlag("smoothing");
+    t.integer("weight_smoothing", &O::weight_smoothing, 0, 100, "N",
+              "Laplacian passes over the skinning weights");
+    return t;
+  }();
+  return table;
 }
+
+Status BuiltinBodyOptions::validate() const { return builtinBodyOptionTable().checkRanges(*this); }
 
 Expected<BuiltinBody> buildBuiltinBody(const BuiltinBodyOptions& options) {
   MOJO_RETURN_IF_ERROR(options.validate());

@@ -20,6 +20,7 @@
 #include "engine/body/body_model.h"
 #include "engine/body/marker_layout.h"
 #include "engine/io/error.h"
+#include "engine/util/option_table.h"
 
 namespace mojo::engine {
 
@@ -29,6 +30,8 @@ struct BuiltinBodyOptions {
   int weight_smoothing = 4;      // Laplacian passes over the skinning weights
   Status validate() const;
 };
+// Its fields, declared once (engine/util/option_table.h): ranges, `mojo body build` flags.
+const OptionTable<BuiltinBodyOptions>& builtinBodyOptionTable();
 
 struct ShapeParameter {
   const char* name;

@@ -297,16 +297,27 @@ const std::vector<int>& smplhParents() {
   return kParents;
 }
 
+const OptionTable<MakeHumanBuildOptions>& makeHumanBuildOptionTable() {
+  static const OptionTable<MakeHumanBuildOptions> table = [] {
+    using O = MakeHumanBuildOptions;
+    OptionTable<O> t("makehuman build");
+    t.integer("num_shapes", &O::num_shapes, 1, 64, "N", "shape components kept").withFlag("shapes");
+    t.integer("samples", &O::samples, 100, 1000000, "N",
+              "adult phenotypes sampled for the shape PCA");
+    t.integer("check_samples", &O::check_samples, 1, 100000, "N",
+              "further phenotypes to measure the joint regressor on");
+    t.integer("seed", &O::seed, "N", "phenotype sampling seed");
+    t.integer("regressor_vertices", &O::regressor_vertices, 4, 512, "N",
+              "body vertices per joint in the joint regressor");
+    t.number("regressor_ridge", &O::regressor_ridge, 0, 1e6, "W",
+             "pull of the regressor towards equal weights, m^2");
+    return t;
+  }();
+  return table;
+}
+
 Status MakeHumanBuildOptions::validate() const {
-  if (num_shapes < 1 || num_shapes > 64)
-    return Error("makehuman build: num_shapes must be 1 to 64");
-  if (samples < 100 || samples > 1000000)
-    return Error("makehuman build: samples must be 100 to 1,000,000");
-  if (check_samples < 1 || check_samples > 100000)
-    return Error("makehuman build: check_samples must be 1 to 100,000");
-  if (regressor_vertices < 4 || regressor_vertices > 512)
-    return Error("makehuman build: regressor_vertices must be 4 to 512");
-  if (!(regressor_ridge >= 0)) return Error("makehuman build: regressor_ridge must be >= 0");
+  MOJO_RETURN_IF_ERROR(makeHumanBuildOptionTable().checkRanges(*this));
   return population.validate();
 }
 

@@ -23,6 +23,7 @@
 #include "engine/body/body_model.h"
 #include "engine/body/makehuman_phenotype.h"
 #include "engine/io/error.h"
+#include "engine/util/option_table.h"
 
 namespace mojo::engine {
 
@@ -36,6 +37,9 @@ struct MakeHumanBuildOptions {
   AdultPopulation population;
   Status validate() const;
 };
+// Its fields but the population, declared once (engine/util/option_table.h): ranges, `mojo body
+// build` flags.
+const OptionTable<MakeHumanBuildOptions>& makeHumanBuildOptionTable();
 
 // What the build measured (the report printed by `mojo body build`).
 struct MakeHumanBuildStats {
