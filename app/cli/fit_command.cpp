@@ -29,6 +29,26 @@ namespace {
 
 const CommandFailure fail{"fit"};
 
+// The numbers of the command line; the defaults are the engine's.
+struct FitOptions {
+  double fps = 0;                                             // resample first (0: keep the clip's)
+  int shape_frames = engine::RetargetOptions().shape_frames;  // frames the shape is fitted on
+  std::string units = engine::MotionReadOptions().units;      // length unit of the clip
+};
+
+const engine::OptionTable<FitOptions>& fitOptionTable() {
+  static const engine::OptionTable<FitOptions> table = [] {
+    engine::OptionTable<FitOptions> t;
+    t.number("fps", &FitOptions::fps, 0, 10000, "FPS",
+             "resample to this rate first (0 = keep the clip's)");
+    t.integer("shape_frames", &FitOptions::shape_frames, 1, 1000, "N",
+              "frames used to fit the shape");
+    t.text("units", &FitOptions::units, "UNIT", "length unit of the clip (see mojo info)");
+    return t;
+  }();
+  return table;
+}
+
 CommandLine fitCommandLine() {
   return CommandLine(
       "mojo fit [options] CLIP --out FITTED.npz",
@@ -37,30 +57,21 @@ CommandLine fitCommandLine() {
       "frame). Writes betas, trans (F,3), poses (F,3J) axis-angle, joints (F,J,3), markers\n"
       "(F,M,3) of --markers, joint_errors (F,C) in metres, and fps; prints residual\n"
       "statistics. Glitches are repaired first (T-pose, corrupt leading frames, spikes).",
-      {{"out", "FILE", "the result (npz, atomically)", ""},
-       forceOption(),
-       {"model", "MODEL.npz", "body model", engine::defaultBodyPath()},
-       {"markers", "LAYOUT",
-        "marker layout for the markers array: a name (the model's\n"
-        "assets/markers/<model>_NAME.json) or a file",
-        "CMU41"},
-       {"fps", "FPS", "resample to this rate first (0 = keep the clip's)", "0"},
-       {"shape-frames", "N", "frames used to fit the shape", "30"},
-       {"units", "UNIT", "length unit of the clip (see mojo info)", "auto"}});
+      joinSpecs({{{"out", "FILE", "the result (npz, atomically)", ""},
+                  forceOption(),
+                  {"model", "MODEL.npz", "body model", engine::defaultBodyPath()},
+                  {"markers", "LAYOUT",
+                   "marker layout for the markers array: a name (the model's\n"
+                   "assets/markers/<model>_NAME.json) or a file",
+                   "CMU41"}},
+                 optionSpecs(fitOptionTable())}));
 }
 
-struct FitOptions {
-  double fps = 0;         // resample to this rate first (0: keep the clip's)
-  int shape_frames = 30;  // frames the shape is fitted on
-};
-
 engine::Expected<FitOptions> readFitOptions(const CommandLine& cl) {
-  auto fps = cl.getDouble("fps");
-  auto shape_frames = cl.getInt("shape-frames");
-  if (!fps.ok() || *fps < 0) return engine::Error("--fps: expected a rate >= 0");
-  if (!shape_frames.ok() || *shape_frames < 1 || *shape_frames > 1000)
-    return engine::Error("--shape-frames: expected 1 to 1000");
-  return FitOptions{*fps, static_cast<int>(*shape_frames)};
+  FitOptions o;
+  MOJO_RETURN_IF_ERROR(applyOptions(cl, fitOptionTable(), &o));
+  MOJO_RETURN_IF_ERROR(fitOptionTable().checkRanges(o));
+  return o;
 }
 
 // The body model and the --markers layout, checked against it.
@@ -77,9 +88,9 @@ int loadBody(const CommandLine& cl, std::optional<engine::BodyModel>* model,
 }
 
 // The clip, its glitches repaired (each repair printed as a note), resampled to `fps` (> 0).
-int loadFitClip(const CommandLine& cl, double fps, engine::Clip* clip) {
+int loadFitClip(const CommandLine& cl, double fps, const std::string& units, engine::Clip* clip) {
   engine::ClipLoadOptions load;
-  load.read.units = cl.get("units");
+  load.read.units = units;
   load.repair = true;
   auto loaded = engine::loadClip(cl.positional()[0], load);
   if (!loaded.ok()) return fail(loaded.error().message());
@@ -205,7 +216,7 @@ int runFitCommand(const std::vector<std::string>& args) {
   if (int rc = loadBody(cl, &model, &layout)) return rc;
 
   engine::Clip clip;
-  if (int rc = loadFitClip(cl, options->fps, &clip)) return rc;
+  if (int rc = loadFitClip(cl, options->fps, options->units, &clip)) return rc;
   Retargeted r;
   if (int rc = retargetClip(cl, *model, clip, options->shape_frames, &r)) return rc;
   engine::NpzFile npz;

@@ -27,6 +27,7 @@
 #include "engine/io/file_io.h"
 #include "engine/io/temp_file.h"
 #include "engine/util/assets.h"
+#include "engine/util/fit_option_tables.h"
 
 #ifndef MOJO_ASSETS_DIR
 #define MOJO_ASSETS_DIR "assets"
@@ -55,7 +56,17 @@ std::vector<std::string> splitComma(const std::string& s) {
   return out;
 }
 
+// The options of engine::PrepareOptions on the command line (engine/util/fit_option_tables.h;
+// their ranges are PrepareOptions::validate's), in the order of the help.
+const std::vector<std::string> kWindowFlags = {"fps",    "past_frames", "future_frames", "stride",
+                                               "mirror", "sequences",   "threads"};
+const std::vector<std::string> kClipFlags = {"units", "amass_model"};
+const std::vector<std::string> kFilterFlags = {"max_marker_jump", "max_marker_accel", "ground",
+                                               "shape_frames"};
+
 CommandLine prepareCommandLine() {
+  const engine::PrepareOptions defaults;
+  const auto& table = engine::prepareOptionTable();
   return CommandLine(
       "mojo prepare [options] INPUT... --out DATASET.npz",
       "Turns motion capture into a MOJO dataset: every clip (files, folders, glob patterns,\n"
@@ -64,79 +75,36 @@ CommandLine prepareCommandLine() {
       "--past + --future frames, each in the canonical frame of its first frame. Splits by\n"
       "performer (default: ../shared/data/mocap/README.md). Bad clips are skipped with a\n"
       "reason. The file is written atomically; Ctrl-C stops without writing.",
-      {{"out", "FILE", "the dataset (.npz, format in engine/motion/motion_dataset.h)", ""},
-       forceOption(),
-       {"model", "MODEL.npz", "body model", engine::defaultBodyPath()},
-       {"layouts", "L1,L2",
-        "marker layouts: names (the model's assets/markers/<model>_NAME.json) or files",
-        "CMU41,SSM2_67"},
-       {"fps", "FPS", "dataset frame rate", "15"},
-       {"past", "N", "observed frames per window", "15"},
-       {"future", "N", "predicted frames per window", "45"},
-       {"stride", "N", "frames between window starts (0 = window length: no overlap)", "0"},
-       {"mirror", "", "also store a left/right mirrored copy of every window", ""},
-       {"no-sequences", "",
-        "do not store the clips whole (training then uses the fixed windows only)", ""},
-       {"threads", "N", "worker threads (0 = all cores)", "0"},
-       {"split-rules", "FILE.json", "split rules (see docs/dataset.md); default: by performer", ""},
-       {"unmatched", "SPLIT", "split of clips no rule matches: train, validation, test, exclude",
-        "train"},
-       {"units", "UNIT", "length unit of the clips (see mojo info)", "auto"},
-       {"amass-model", "MODEL.npz", "SMPL-X/SMPL-H file to evaluate AMASS .npz clips with", ""},
-       {"max-error-mm", "MM", "skip clips whose mean retargeting error exceeds this", "50"},
-       {"max-jump", "M", "drop windows with a frame-to-frame marker jump above this (metres)",
-        "1.0"},
-       {"max-accel", "M", "drop windows with a marker second difference above this (m/frame^2)",
-        "0.75"},
-       {"ground", "MODE", "clip (each clip's floor from its lowest markers) or recorded (z = 0)",
-        "clip"},
-       {"shape-frames", "N", "frames per skeleton for the shape fit", "30"},
-       {"verbose", "", "list every skipped clip with its reason", ""}});
+      joinSpecs(
+          {{{"out", "FILE", "the dataset (.npz, format in engine/motion/motion_dataset.h)", ""},
+            forceOption(),
+            {"model", "MODEL.npz", "body model", engine::defaultBodyPath()},
+            {"layouts", "L1,L2",
+             "marker layouts: names (the model's assets/markers/<model>_NAME.json) or files",
+             "CMU41,SSM2_67"}},
+           optionSpecs(table, kWindowFlags),
+           {{"split-rules", "FILE.json", "split rules (see docs/dataset.md); default: by performer",
+             ""},
+            {"unmatched", "SPLIT",
+             "split of clips no rule matches: train, validation, test, exclude", "train"}},
+           optionSpecs(table, kClipFlags),
+           {{"max-error-mm", "MM", "skip clips whose mean retargeting error exceeds this",
+             defaultText(1e3 * defaults.max_mean_error)}},
+           optionSpecs(table, kFilterFlags),
+           {{"verbose", "", "list every skipped clip with its reason", ""}}}));
 }
 
-// A number option within [lo, hi]; false when it is not a number or out of range.
-bool numberOption(const CommandLine& cl, const char* name, double lo, double hi, double* out) {
-  auto v = cl.getDouble(name);
-  if (!v.ok() || !(*v >= lo && *v <= hi)) return false;
-  *out = *v;
-  return true;
-}
-
-// The options of the preparation, each checked (frames whole, lengths in metres).
+// The options of the preparation, each typed here and checked by PrepareOptions::validate
+// (frames whole, lengths in metres).
 engine::Expected<engine::PrepareOptions> readPrepareOptions(const CommandLine& cl) {
   engine::PrepareOptions options;
-  auto number = [&](const char* name, double lo, double hi, double* out) {
-    return numberOption(cl, name, lo, hi, out);
-  };
-  using engine::Error;
-  double past = 0, future = 0, stride = 0, threads = 0, max_error_mm = 0, shape_frames = 0;
-  if (!number("fps", 1, 1000, &options.fps)) return Error("--fps: expected 1 to 1000");
-  if (!number("past", 1, 10000, &past) || past != std::floor(past))
-    return Error("--past: expected a whole number of frames >= 1");
-  if (!number("future", 1, 10000, &future) || future != std::floor(future))
-    return Error("--future: expected a whole number of frames >= 1");
-  if (!number("stride", 0, 100000, &stride) || stride != std::floor(stride))
-    return Error("--stride: expected a whole number of frames >= 0");
-  if (!number("threads", 0, 1024, &threads)) return Error("--threads: expected 0 to 1024");
-  if (!number("max-error-mm", 0.001, 1e6, &max_error_mm))
-    return Error("--max-error-mm: expected a positive number of millimetres");
-  if (!number("max-jump", 1e-6, 1e6, &options.max_marker_jump))
-    return Error("--max-jump: expected a positive number of metres");
-  if (!number("max-accel", 1e-6, 1e6, &options.max_marker_accel))
-    return Error("--max-accel: expected a positive number of metres per frame^2");
-  options.ground = cl.get("ground");
-  if (!number("shape-frames", 1, 1000, &shape_frames))
-    return Error("--shape-frames: expected 1 to 1000");
-  options.past_frames = static_cast<int>(past);
-  options.future_frames = static_cast<int>(future);
-  options.stride = static_cast<int>(stride);
-  options.threads = static_cast<int>(threads);
-  options.max_mean_error = max_error_mm / 1e3;  // metres
-  options.retarget.shape_frames = static_cast<int>(shape_frames);
-  options.mirror = cl.has("mirror");
-  options.sequences = !cl.has("no-sequences");
-  options.units = cl.get("units");
-  options.amass_model = cl.get("amass-model");
+  for (const auto* flags : {&kWindowFlags, &kClipFlags, &kFilterFlags})
+    MOJO_RETURN_IF_ERROR(applyOptions(cl, engine::prepareOptionTable(), &options, *flags));
+  if (cl.has("max-error-mm")) {
+    auto mm = cl.getDouble("max-error-mm");
+    if (!mm.ok()) return mm.error();
+    options.max_mean_error = *mm / 1e3;  // metres
+  }
   if (auto st = options.validate(); !st.ok()) return st.error();
   return options;
 }

@@ -11,11 +11,16 @@
 #include "app/cli/commands.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/motion/motion_dataset.h"
+#include "engine/util/fit_option_tables.h"
 
 namespace mojo::app {
 namespace {
 
 const CommandFailure fail{"prior"};
+
+// The options of engine::PosePriorLearnOptions on the command line (their ranges:
+// PosePriorLearnOptions::validate).
+const std::vector<std::string> kLearnFlags = {"limit_quantile", "limit_margin"};
 
 CommandLine priorCommandLine() {
   return CommandLine(
@@ -23,21 +28,16 @@ CommandLine priorCommandLine() {
       "Learns a pose prior (per-joint Gaussian on axis-angles + joint limits) from the fitted\n"
       "body poses of a dataset made by mojo prepare; mirrored windows included. Each source\n"
       "frame is used once (overlapping windows are not counted twice).",
-      {{"out", "FILE", "the prior (JSON, atomically)", ""},
-       forceOption(),
-       {"split", "SPLIT", "the split to learn from", "train"},
-       {"limit-quantile", "Q", "limits at quantiles Q and 1 - Q of each component", "0.001"},
-       {"limit-margin", "RAD", "radians added outside those quantiles", "0.15"}});
+      joinSpecs({{{"out", "FILE", "the prior (JSON, atomically)", ""},
+                  forceOption(),
+                  {"split", "SPLIT", "the split to learn from", "train"}},
+                 optionSpecs(engine::posePriorLearnOptionTable(), kLearnFlags)}));
 }
 
 engine::Expected<engine::PosePriorLearnOptions> readLearnOptions(const CommandLine& cl) {
   engine::PosePriorLearnOptions options;
-  auto q = cl.getDouble("limit-quantile");
-  auto margin = cl.getDouble("limit-margin");
-  if (!q.ok() || !margin.ok())
-    return engine::Error("--limit-quantile and --limit-margin take numbers");
-  options.limit_quantile = *q;
-  options.limit_margin = *margin;  // radians
+  MOJO_RETURN_IF_ERROR(
+      applyOptions(cl, engine::posePriorLearnOptionTable(), &options, kLearnFlags));
   if (auto st = options.validate(); !st.ok()) return st.error();
   return options;
 }
