@@ -9,6 +9,7 @@
 #include "model/cvae.h"
 #include "model/dlow.h"
 #include "model/loaded_model.h"
+#include "model/sampling_option_tables.h"
 
 namespace mojo::model {
 
@@ -21,8 +22,8 @@ Sampler::~Sampler() = default;
 const ModelInfo& Sampler::info() const { return impl_->info; }
 
 engine::Status SampleOptions::validate(const ModelInfo& info) const {
-  if (samples < 1 || samples > 10000) return Error("sample: samples (K) must be 1 to 10000");
-  if (bands < -1 || bands > info.latent_steps)
+  MOJO_RETURN_IF_ERROR(sampleOptionTable().checkRanges(*this));
+  if (bands > info.latent_steps)
     return Error("sample: bands (L) must be -1 (the model's) to " +
                  std::to_string(info.latent_steps));
   if (dlow && info.dlow_bands > 0) {

@@ -99,38 +99,44 @@ std::string beside(double ours_ms, const std::map<std::string, double>& ref,
   return b;
 }
 
+// What is timed (the command line's numbers): `mojo predict`'s defaults.
+struct BenchOptions {
+  int samples = model::PredictOptions().samples;  // K
+  int threads = model::PredictOptions().threads;  // fitting threads (0 = all cores)
+  int repeats = 3;                                // runs per figure
+};
+
+const engine::OptionTable<BenchOptions>& benchOptionTable() {
+  static const engine::OptionTable<BenchOptions> table = [] {
+    engine::OptionTable<BenchOptions> t;
+    t.integer("samples", &BenchOptions::samples, 1, 1000, "K", "samples per prediction");
+    t.integer("threads", &BenchOptions::threads, 0, 1024, "N", "fitting threads (0 = all cores)");
+    t.integer("repeats", &BenchOptions::repeats, 1, 100, "N",
+              "runs per figure (the median is printed)");
+    return t;
+  }();
+  return table;
+}
+
 CommandLine benchCommandLine() {
-  const model::PredictOptions o;  // the defaults shown
   return CommandLine(
       "mojo bench [options]",
       "Times the projection fit, full predictions with and without recursive projection,\n"
       "sampling only, and a training step; prints medians (seconds, milliseconds).",
-      {{"model", "MODEL.pt", "a trained CMU-41 marker model (default: a fresh MOJO CVAE)", ""},
-       {"body", "BODY.npz", "the body model (its CMU-41 layout beside it)",
-        engine::defaultBodyPath()},
-       {"samples", "K", "samples per prediction", defaultText(o.samples)},
-       {"threads", "N", "fitting threads (0 = all cores)", defaultText(o.threads)},
-       {"repeats", "N", "runs per figure (the median is printed)", "3"},
-       {"reference", "PYTHON",
-        "the Python with python3-torch that runs scripts/python_reference.py ('none': skip)",
-        "/usr/bin/python3"}});
+      joinSpecs(
+          {{{"model", "MODEL.pt", "a trained CMU-41 marker model (default: a fresh MOJO CVAE)", ""},
+            {"body", "BODY.npz", "the body model (its CMU-41 layout beside it)",
+             engine::defaultBodyPath()}},
+           optionSpecs(benchOptionTable()),
+           {{"reference", "PYTHON",
+             "the Python with python3-torch that runs scripts/python_reference.py ('none': skip)",
+             "/usr/bin/python3"}}}));
 }
 
-// What is timed, from the command line, checked.
-struct BenchOptions {
-  int samples = 50;  // K
-  int threads = 0;   // fitting threads (0 = all cores)
-  int repeats = 3;   // runs per figure
-};
-
 engine::Expected<BenchOptions> readBenchOptions(const CommandLine& cl) {
-  auto k = cl.getInt("samples"), threads = cl.getInt("threads"), repeats = cl.getInt("repeats");
-  if (!k.ok() || *k < 1 || *k > 1000 || !threads.ok() || *threads < 0 || !repeats.ok() ||
-      *repeats < 1 || *repeats > 100)
-    return engine::Error("--samples 1-1000, --threads >= 0 and --repeats 1-100 expected");
   BenchOptions o;
-  o.samples = static_cast<int>(*k), o.threads = static_cast<int>(*threads);
-  o.repeats = static_cast<int>(*repeats);
+  MOJO_RETURN_IF_ERROR(applyOptions(cl, benchOptionTable(), &o));
+  MOJO_RETURN_IF_ERROR(benchOptionTable().checkRanges(o));
   return o;
 }
 

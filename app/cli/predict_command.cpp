@@ -30,8 +30,10 @@
 #include "engine/metrics/body_deformation.h"
 #include "engine/metrics/prediction_metrics.h"
 #include "engine/util/assets.h"
+#include "engine/util/fit_option_tables.h"
 #include "model/prediction_file.h"
 #include "model/predictor.h"
+#include "model/sampling_option_tables.h"
 
 namespace mojo::app {
 namespace {
@@ -41,41 +43,43 @@ extern "C" void onPredictInterrupt(int) { g_cancel.store(true); }
 
 const CommandFailure fail{"predict"};
 
+// The options of the structs that own them: the prediction's, the projection fit's weights (with
+// a learned prior: `mojo predict`'s weight, not MarkerFitOptions' own) and how a clip is read.
+const std::vector<std::string> kPredictFlags = {"samples",    "bands", "dlow",
+                                                "projection", "seed",  "threads"};
+const std::vector<std::string> kFitFlags = {"learned_prior_weight", "joint_limit_weight"};
+const std::vector<std::string> kClipFlags = {"units", "source_fps"};
+
+engine::MarkerFitOptions predictFitDefaults() {
+  engine::MarkerFitOptions fit = model::PredictOptions().fit;
+  fit.learned_prior_weight = engine::kLearnedPriorWeight;
+  return fit;
+}
+
 CommandLine predictCommandLine() {
-  const model::PredictOptions o;  // the defaults shown
   return CommandLine(
       "mojo predict [options] (CLIP --frame N | --dataset D.npz --window I) --out PRED.npz",
       "Predicts K futures of 45 frames with MOJO and recursive projection: the body shape is\n"
       "estimated from the 15 observed frames, the body is fitted to every sample's markers after\n"
       "every decoder step and its markers are fed back. A CLIP is retargeted onto the body\n"
       "first (as mojo prepare does); the history is its 15 frames before --frame (15 fps).",
-      {{"model", "MODEL.pt", "a trained marker model (CVAE or DLow)", engine::defaultModelPath()},
-       {"body", "BODY.npz",
-        "the body model it was trained with (default: the shipped body whose hash the model\n"
-        "records)",
-        ""},
-       {"frame", "N", "first predicted frame of the clip (at 15 fps; N >= 15)", ""},
-       {"dataset", "D.npz", "take the history from a dataset window instead", ""},
-       {"window", "I", "the dataset window", "0"},
-       {"samples", "K", "number of futures", defaultText(o.samples)},
-       {"bands", "L", "DLow bands (-1: the model's; 0: N(0, I))", defaultText(o.bands)},
-       {"no-dlow", "", "sample every band from N(0, I)", ""},
-       {"projection", "on|off", "recursive projection", "on"},
-       {"seed", "S", "random seed", defaultText(double(o.seed))},
-       {"threads", "N", "fitting threads (0 = all cores)", defaultText(o.threads)},
-       {"prior", "PRIOR.json",
-        "the projection's learned pose prior ('none': isotropic; default: the body's\n"
-        "assets/prior/<body>_pose_prior.json, isotropic if there is none)",
-        ""},
-       {"prior-weight", "W", "weight of the learned prior (Mahalanobis^2 against m^2)",
-        defaultText(engine::kLearnedPriorWeight)},
-       {"limit-weight", "W", "weight of the learned joint limits",
-        defaultText(o.fit.joint_limit_weight)},
-       {"units", "UNIT", "length unit of the clip (see mojo info)", "auto"},
-       {"source-fps", "FPS", "the clip's true frame rate, overriding the file (mojo info --fps)",
-        ""},
-       {"out", "FILE", "the prediction (npz, atomically)", ""},
-       forceOption()});
+      joinSpecs({{{"model", "MODEL.pt", "a trained marker model (CVAE or DLow)",
+                   engine::defaultModelPath()},
+                  {"body", "BODY.npz",
+                   "the body model it was trained with (default: the shipped body whose hash the "
+                   "model\nrecords)",
+                   ""},
+                  {"frame", "N", "first predicted frame of the clip (at 15 fps; N >= 15)", ""},
+                  {"dataset", "D.npz", "take the history from a dataset window instead", ""},
+                  {"window", "I", "the dataset window", "0"}},
+                 optionSpecs(model::predictOptionTable(), kPredictFlags),
+                 {{"prior", "PRIOR.json",
+                   "the projection's learned pose prior ('none': isotropic; default: the body's\n"
+                   "assets/prior/<body>_pose_prior.json, isotropic if there is none)",
+                   ""}},
+                 optionSpecs(engine::markerFitOptionTable(), kFitFlags, predictFitDefaults()),
+                 optionSpecs(engine::prepareOptionTable(), kClipFlags),
+                 {{"out", "FILE", "the prediction (npz, atomically)", ""}, forceOption()}}));
 }
 
 // The model, its body and the projection's prior, loaded. The Predictor points at `body` and
@@ -117,17 +121,11 @@ int checkRequest(const CommandLine& cl) {
   return 0;
 }
 
-// --samples, --bands, --seed, --threads, --no-dlow and --projection into `o`.
+// --samples, --bands, --seed, --threads, --no-dlow and --projection into `o` (checked against
+// the model by PredictOptions::validate).
 int readPredictOptions(const CommandLine& cl, model::PredictOptions* o) {
-  auto k = cl.getInt("samples"), l = cl.getInt("bands"), seed = cl.getInt("seed"),
-       threads = cl.getInt("threads");
-  if (!k.ok() || !l.ok() || !seed.ok() || *seed < 0 || !threads.ok())
-    return fail("--samples, --bands, --seed and --threads take whole numbers", 2);
-  o->samples = static_cast<int>(*k), o->bands = static_cast<int>(*l), o->seed = *seed;
-  o->threads = static_cast<int>(*threads), o->dlow = !cl.has("no-dlow");
-  const std::string proj = cl.get("projection");
-  if (proj != "on" && proj != "off") return fail("--projection: expected on or off", 2);
-  o->projection = proj == "on";
+  if (auto st = applyOptions(cl, model::predictOptionTable(), o, kPredictFlags); !st.ok())
+    return fail(st.error().message(), 2);
   return 0;
 }
 
@@ -142,12 +140,12 @@ int loadPrior(const CommandLine& cl, PredictSetup& s) {
   auto loaded = engine::loadPosePrior(s.prior_path);
   if (!loaded.ok()) return fail(loaded.error().message(), 1);
   s.prior = std::move(*loaded);
-  auto pw = cl.getDouble("prior-weight"), lw = cl.getDouble("limit-weight");
-  if (!pw.ok() || !lw.ok() || *pw < 0 || *lw < 0)
-    return fail("--prior-weight and --limit-weight take numbers >= 0", 2);
+  // The weights (checked by PredictOptions::validate, with the options).
+  s.options.fit.learned_prior_weight = engine::kLearnedPriorWeight;
+  if (auto st = applyOptions(cl, engine::markerFitOptionTable(), &s.options.fit, kFitFlags);
+      !st.ok())
+    return fail(st.error().message(), 2);
   s.options.fit.pose_prior = &s.prior;
-  s.options.fit.learned_prior_weight = *pw;
-  s.options.fit.joint_limit_weight = *lw;
   return 0;
 }
 
@@ -215,12 +213,8 @@ int clipWindow(const CommandLine& cl, const PredictSetup& s, PredictWindow* w) {
   po.fps = info.fps;
   po.past_frames = info.past_frames;
   po.future_frames = info.future_frames;
-  po.units = cl.get("units");
-  if (cl.has("source-fps")) {
-    auto f = cl.getDouble("source-fps");
-    if (!f.ok() || !(*f >= 1 && *f <= 10000)) return fail("--source-fps: expected 1 to 10000", 2);
-    po.source_fps = *f;
-  }
+  if (auto st = applyOptions(cl, engine::prepareOptionTable(), &po, kClipFlags); !st.ok())
+    return fail(st.error().message(), 2);
   if (auto st = po.validate(); !st.ok()) return fail(st.error().message(), 2);
   auto prepared = engine::prepareClipWindows(cl.positional()[0], in, po);
   if (!prepared.ok()) return fail(prepared.error().message(), 1);

@@ -19,6 +19,7 @@
 #include "engine/metrics/prediction_metrics.h"
 #include "engine/motion/motion_dataset.h"
 #include "model/sampler.h"
+#include "model/sampling_option_tables.h"
 
 namespace mojo::app {
 namespace {
@@ -54,47 +55,32 @@ const CommandFailure fail{"sample"};
 const CommandFailure failInfo{"model-info"};  // mojo model-info (also in this file)
 
 CommandLine sampleCommandLine() {
-  const model::SampleOptions so;  // the defaults shown
   return CommandLine(
       "mojo sample [options] MODEL.pt --dataset D.npz --window I --out FUTURES.npz",
       "Samples K futures of a trained CVAE or DLow model for the history of a dataset\n"
       "window (its first past_frames frames), without projection. Writes futures\n"
       "(K, F, M, 3) for markers or (K, F, D) otherwise, history, ground_truth, names,\n"
       "the window's canonical transform, and prints Diversity, ADE and FDE (metres).",
-      {{"dataset", "D.npz", "a dataset made by mojo prepare", ""},
-       {"window", "I", "the window index", "0"},
-       {"samples", "K", "number of futures", defaultText(so.samples)},
-       {"bands", "L", "bands driven by DLow (-1: the model's; 0: plain N(0, I))",
-        defaultText(so.bands)},
-       {"no-dlow", "", "sample every band from N(0, I) even with a DLow model", ""},
-       {"seed", "S", "random seed", defaultText(double(so.seed))},
-       {"out", "FILE", "the futures (npz, atomically)", ""},
-       forceOption()});
+      joinSpecs({{{"dataset", "D.npz", "a dataset made by mojo prepare", ""},
+                  {"window", "I", "the window index", "0"}},
+                 optionSpecs(model::sampleOptionTable()),
+                 {{"out", "FILE", "the futures (npz, atomically)", ""}, forceOption()}}));
 }
 
-// The whole numbers of the command line, unchecked against the model yet.
-struct SampleNumbers {
-  long samples = 50, bands = -1, window = 0, seed = 0;
+// The sampling options of the command line, typed (checked against the model by validate), and
+// the window.
+struct SampleRequest {
+  model::SampleOptions options;
+  long window = 0;
 };
 
-engine::Expected<SampleNumbers> readSampleNumbers(const CommandLine& cl) {
-  auto k = cl.getInt("samples"), l = cl.getInt("bands"), w = cl.getInt("window"),
-       seed = cl.getInt("seed");
-  if (!k.ok() || !l.ok() || !w.ok() || !seed.ok() || *seed < 0)
-    return engine::Error("--samples, --bands, --window and --seed take whole numbers");
-  return SampleNumbers{*k, *l, *w, *seed};
-}
-
-// The sampling options, checked against the model.
-engine::Expected<model::SampleOptions> sampleOptions(const CommandLine& cl, const SampleNumbers& n,
-                                                     const model::ModelInfo& info) {
-  model::SampleOptions o;
-  o.samples = static_cast<int>(n.samples);
-  o.bands = static_cast<int>(n.bands);
-  o.dlow = !cl.has("no-dlow");
-  o.seed = static_cast<unsigned long>(n.seed);
-  if (auto st = o.validate(info); !st.ok()) return st.error();
-  return o;
+engine::Expected<SampleRequest> readSampleRequest(const CommandLine& cl) {
+  SampleRequest r;
+  MOJO_RETURN_IF_ERROR(applyOptions(cl, model::sampleOptionTable(), &r.options));
+  auto w = cl.getInt("window");
+  if (!w.ok()) return w.error();
+  r.window = *w;
+  return r;
 }
 
 // The dataset (made with the model's body, windows of the model's frames) and the values of
@@ -179,14 +165,14 @@ int runSampleCommand(const std::vector<std::string>& args) {
     return fail("expected MODEL.pt, --dataset and --out (see --help)", 2);
   if (auto why = refuseExistingOutput(cl.get("out"), cl.has("force")); !why.empty())
     return fail(why, 2);
-  auto numbers = readSampleNumbers(cl);
-  if (!numbers.ok()) return fail(numbers.error().message(), 2);
+  auto request = readSampleRequest(cl);
+  if (!request.ok()) return fail(request.error().message(), 2);
   auto sampler = model::Sampler::load(cl.positional()[0]);
   if (!sampler.ok()) return fail(sampler.error().message(), 1);
   const auto& info = (*sampler)->info();
-  auto o = sampleOptions(cl, *numbers, info);
-  if (!o.ok()) return fail(o.error().message(), 2);
-  const long w = numbers->window;
+  const model::SampleOptions* o = &request->options;
+  if (auto st = o->validate(info); !st.ok()) return fail(st.error().message(), 2);
+  const long w = request->window;
   std::optional<engine::MotionDataset> d;
   std::vector<float> values;  // [T, D]
   if (int rc = readSampleWindow(cl, **sampler, w, &d, &values)) return rc;
