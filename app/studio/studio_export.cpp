@@ -10,10 +10,6 @@
 
 namespace mojo::app {
 
-engine::Expected<engine::GltfLayout> parseExportLayout(const std::string& name) {
-  return engine::parseGltfLayout(name);
-}
-
 engine::GltfMotion predictionMotion(const model::PredictionResult& r, int solo) {
   const engine::PredictionPoseArrays<float> a{r.history_poses,
                                               r.history_translations,

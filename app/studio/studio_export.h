@@ -12,8 +12,6 @@
 
 namespace mojo::app {
 
-engine::Expected<engine::GltfLayout> parseExportLayout(const std::string& name);
-
 // Bodies of a prediction (history fits and futures) as glTF motion; samples with solo respected
 // when `solo` >= 1.
 engine::GltfMotion predictionMotion(const model::PredictionResult& r, int solo = 0);
