@@ -26,6 +26,9 @@ const engine::OptionTable<PredictOptions>& predictOptionTable() {
     t.integer("bands", &O::bands, "L", "DLow bands (-1: the model's; 0: N(0, I))");
     t.boolean("dlow", &O::dlow, "sample every band from N(0, I)").withFlag("no-dlow").negated();
     t.boolean("projection", &O::projection, "recursive projection").onOff();
+    t.boolean("contacts", &O::contacts,
+              "contacts in the projection fit: hands out of the torso, the body above the floor")
+        .onOff();
     t.boolean("fit_unprojected", &O::fit_unprojected,
               "with projection off, still fit a body to every output frame");
     t.integer("partial_every", &O::partial_every, "N",

@@ -281,19 +281,21 @@ double timePrediction(const model::Predictor& predictor, const std::vector<float
   });
 }
 
-// K futures with projection off and on, then the Studio's defaults (K = 10 with projection, a
-// partial result every 5 frames) when K differs; `studio` is set to those.
+// K futures with projection off, on without contacts and on with the options' contacts (the
+// default: on), then the Studio's defaults (K = 10 with projection, a partial result every 5
+// frames) when K differs; `studio` is set to those.
 int timePredictions(const model::Predictor& predictor, const std::vector<float>& history,
                     model::PredictOptions o, int R, model::PredictOptions* studio) {
-  for (bool projection : {false, true}) {
-    o.projection = projection;
+  const bool contacts = o.contacts;
+  for (int mode = 0; mode < (contacts ? 3 : 2); ++mode) {
+    o.projection = mode > 0, o.contacts = mode == 2;
     double fit_s = 0;
     const double s = timePrediction(predictor, history, o, R, &fit_s);
     if (s < 0) return fail("prediction failed", 1);
+    const char* what[] = {"off", "on ", "on , contacts"};
     std::printf(
-        "prediction K = %d x 45 frames, projection %s: %.3f s%s\n", o.samples,
-        projection ? "on " : "off", s,
-        projection ? (" (fitting " + std::to_string(fit_s).substr(0, 5) + " s)").c_str() : "");
+        "prediction K = %d x 45 frames, projection %s: %.3f s%s\n", o.samples, what[mode], s,
+        mode > 0 ? (" (fitting " + std::to_string(fit_s).substr(0, 5) + " s)").c_str() : "");
   }
   *studio = o;
   studio->samples =

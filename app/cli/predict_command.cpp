@@ -45,8 +45,8 @@ const CommandFailure fail{"predict"};
 
 // The options of the structs that own them: the prediction's, the projection fit's weights (with
 // a learned prior: `mojo predict`'s weight, not MarkerFitOptions' own) and how a clip is read.
-const std::vector<std::string> kPredictFlags = {"samples",    "bands", "dlow",
-                                                "projection", "seed",  "threads"};
+const std::vector<std::string> kPredictFlags = {"samples",  "bands", "dlow",   "projection",
+                                                "contacts", "seed",  "threads"};
 const std::vector<std::string> kFitFlags = {"learned_prior_weight", "joint_limit_weight"};
 const std::vector<std::string> kClipFlags = {"units", "source_fps"};
 

@@ -185,6 +185,10 @@ void StudioApp::registerSamplesCommands() {
       "samples.projection", "Samples", "Recursive projection", "fit the body after every step",
       {{GLFW_KEY_P, C}}, [this] { s_.projection = !s_.projection; },
       [this] { return s_.projection; });
+  add(
+      "samples.contacts", "Samples", "Contacts in the projection",
+      "keep hands out of the torso and the body above the floor", {},
+      [this] { s_.contacts = !s_.contacts; }, [this] { return s_.contacts; });
   add("samples.cancel", "Samples", "Cancel prediction", "", {{GLFW_KEY_ESCAPE, 0}},
       [this] { worker_.cancel(JobKind::kPredict); });
   add("samples.layout", "Samples", "Cycle layout", "overlay, line-up, grid", {{GLFW_KEY_TAB, 0}},

@@ -36,6 +36,7 @@ std::string predictionExtras(const StudioModel& m, const model::PredictionResult
                         {"dlow", o.dlow},
                         {"seed", o.seed},
                         {"projection", o.projection},
+                        {"contacts", o.projection && o.contacts},
                         {"fps", m.info().fps},
                         {"history_frames", m.info().past_frames},
                         {"future_frames", r.frames},

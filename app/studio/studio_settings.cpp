@@ -105,6 +105,10 @@ std::vector<SettingsField> predictionFields() {
                &S::bands),
       boolField("dlow", "DLow sampling (off: N(0, I) in every band)", &S::dlow),
       boolField("projection", "recursive projection", &S::projection),
+      boolField("contacts",
+                "contacts in the projection fit (hands out of the torso, the body above "
+                "the floor)",
+                &S::contacts),
       intField("seed", "S", "random seed", &S::seed),
       intField("threads", "N", "fitting threads (0: all cores)", &S::threads),
       {"layout", "overlay|lineup|grid", "how the K futures are placed",

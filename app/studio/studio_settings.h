@@ -31,6 +31,7 @@ struct StudioSettings {
   int bands = -1;              // L (-1: the model's; 0: N(0, I) everywhere), 0..45
   bool dlow = true;            // DLow sampling on the lowest L bands
   bool projection = true;      // recursive projection
+  bool contacts = true;  // projection fits keep hands out of the torso, the body above the floor
   int seed = 0;
   int threads = 0;  // fitting threads (0: all cores)
   // What to show.

@@ -83,6 +83,7 @@ void StudioApp::drawPredictionControls() {
     ImGui::Text("bands L = %d (the model's)", model_->info().dlow_bands);
   ImGui::Checkbox("DLow sampling", &s_.dlow);
   toggleBox(commands_, "samples.projection");
+  toggleBox(commands_, "samples.contacts");
   ImGui::InputInt("seed", &s_.seed);
   s_.seed = std::max(0, s_.seed);
   ImGui::SameLine();
