@@ -341,6 +341,8 @@ Status JointFitOptions::validate() const {
     return Error("joint fit: prior weights must be >= 0");
   if (!(spine_limit >= 0 && spine_limit <= 3.2))
     return Error("joint fit: spine_limit must be 0 to pi radians");
+  if (!(spine_angle_limit >= 0 && spine_angle_limit <= 3.2) || !(spine_angle_limit_weight >= 0))
+    return Error("joint fit: spine_angle_limit must be 0 to pi radians and its weight >= 0");
   if (max_iterations < 1 || max_iterations > 100000)
     return Error("joint fit: max_iterations must be 1 to 100000");
   return Status::Ok();
@@ -594,6 +596,12 @@ Expected<JointFitResult> fitJointsFrame(const BodyModel& model,
       problem.priors[j].lower = Eigen::Vector3d::Constant(-options.spine_limit);
       problem.priors[j].upper = Eigen::Vector3d::Constant(options.spine_limit);
       problem.priors[j].limit_weight = options.spine_limit_weight;
+    }
+  }
+  if (options.spine_angle_limit > 0) {
+    for (int j : {3, 6, 9, 12}) {
+      problem.priors[j].angle_limit = options.spine_angle_limit;
+      problem.priors[j].angle_limit_weight = options.spine_angle_limit_weight;
     }
   }
   problem.stage_iterations[0] = 10;

@@ -57,6 +57,11 @@ struct JointFitOptions {
   double spine_prior_weight = 0;
   double spine_limit = 0;
   double spine_limit_weight = 0.1;
+  // A cone limit on the rotation angle of each spine and neck joint (fitJointsFrame on bodies
+  // without pose correctives, the analytic path; the Ceres window fit ignores it): weight
+  // (rad^-2 against m^2) times the squared angle beyond spine_angle_limit radians (0 = none).
+  double spine_angle_limit = 0;
+  double spine_angle_limit_weight = 10;
   double shape_prior_weight = 1e-4;  // on |beta|^2 (standard-deviation units)
   int max_iterations = 100;
   bool fit_shape = true;      // false: keep `betas` fixed (per-frame fits after a shape fit)

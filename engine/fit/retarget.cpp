@@ -23,6 +23,8 @@ Status RetargetOptions::validate() const {
     return Error("retarget options: prior weights must be >= 0");
   if (!(spine_limit >= 0 && spine_limit <= 3.2))
     return Error("retarget options: spine_limit must be 0 to pi radians");
+  if (!(spine_angle_limit >= 0 && spine_angle_limit <= 3.2))
+    return Error("retarget options: spine_angle_limit must be 0 to pi radians");
   if (!(refit_error > 0)) return Error("retarget options: refit_error must be positive (metres)");
   return Status::Ok();
 }
@@ -284,6 +286,9 @@ Expected<RetargetResult> retargetFrames(const BodyModel& model, const RetargetTa
     const auto& frame = targets.frames[f];
     const BodyPose aligned = alignedRestPose(model, targets.pairs, frame, result.betas);
     const BodyPose& start = result.poses.empty() ? aligned : result.poses.back();
+    const bool source_bends =
+        f < targets.source_spine_bend.size() && targets.source_spine_bend[f] >= 35;
+    o.spine_angle_limit = source_bends ? 0.0 : options.spine_angle_limit;
     auto fit = fitJointsFrame(model, targets.pairs, frame, start, o);
     if (!fit.ok()) return Error("frame " + std::to_string(f) + ": " + fit.error().message());
     if (!result.poses.empty() && fit->mean_error > options.refit_error) {

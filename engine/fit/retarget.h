@@ -26,6 +26,10 @@ struct RetargetOptions {
   // joint residual, and each axis-angle component beyond 35 degrees is held back.
   double spine_prior_weight = 1e-3;
   double spine_limit = 35 * 3.14159265358979323846 / 180;
+  // Per frame, a cone limit on each spine and neck joint's rotation angle (JointFitOptions::
+  // spine_angle_limit) unless the source's own spine bends at least 35 degrees in that frame
+  // (RetargetTargets::source_spine_bend); 0 = none.
+  double spine_angle_limit = 34 * 3.14159265358979323846 / 180;
   double shape_prior_weight = 1e-4;  // per beta^2 and frame
   double refit_error = 0.04;  // metres: a frame whose mean joint error exceeds this is re-solved
   double scale_prior_weight = 1e-3;  // on (bone-group scale - 1)^2 per shape-fit frame

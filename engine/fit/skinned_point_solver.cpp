@@ -315,10 +315,23 @@ class Objective {
           }
         }
       }
+      // The cone limit: w (|theta| - L)^2 beyond L; half gradient w (|theta| - L) u, Hessian
+      // w (u u^T + (|theta| - L) / |theta| (I - u u^T)) with u = theta / |theta|.
+      Eigen::Matrix3d cone = Eigen::Matrix3d::Zero();
+      const double angle = th.norm();
+      if (t.angle_limit_weight > 0 && angle > t.angle_limit && angle > 0) {
+        const double over = angle - t.angle_limit;
+        const Eigen::Vector3d u = th / angle;
+        *c += t.angle_limit_weight * over * over;
+        g += t.angle_limit_weight * over * u;
+        cone =
+            t.angle_limit_weight *
+            (u * u.transpose() + over / angle * (Eigen::Matrix3d::Identity() - u * u.transpose()));
+      }
       if (jtj && (*index)[3 + 3 * j] >= 0) {
         const int idx = (*index)[3 + 3 * j];
         jtr->segment<3>(idx) += g;
-        jtj->block<3, 3>(idx, idx) += t.precision;
+        jtj->block<3, 3>(idx, idx) += t.precision + cone;
         jtj->block<3, 3>(idx, idx).diagonal() += h;
       }
     }

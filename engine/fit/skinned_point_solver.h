@@ -31,12 +31,15 @@ struct SkinnedPoint {
 
 // Quadratic terms on one joint's axis-angle theta (radians):
 //   (theta - mean)^T precision (theta - mean)
-//   + limit_weight * sum_k (max(0, theta_k - upper_k)^2 + max(0, lower_k - theta_k)^2).
+//   + limit_weight * sum_k (max(0, theta_k - upper_k)^2 + max(0, lower_k - theta_k)^2)
+//   + angle_limit_weight * max(0, |theta| - angle_limit)^2   (a cone: the rotation's angle).
 struct JointPriorTerm {
   Eigen::Matrix3d precision = Eigen::Matrix3d::Zero();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d lower = Eigen::Vector3d::Constant(-1e9), upper = Eigen::Vector3d::Constant(1e9);
   double limit_weight = 0;
+  double angle_limit = 0;         // radians
+  double angle_limit_weight = 0;  // 0: no angle limit
 };
 
 struct SkinnedPointProblem {

@@ -50,6 +50,41 @@ TEST(JointFit, RecoversShapeAndPosesFromJointPositions) {
   EXPECT_NEAR(height(fit->betas), height(betas), 0.02);
 }
 
+// The cone limit on spine and neck angles (JointFitOptions::spine_angle_limit): joint targets
+// of a neck bent 60 degrees forward, fitted per frame; without the limit the fit bends the neck
+// as far, with a 30-degree limit no spine or neck joint goes much beyond 30 degrees (the rest of
+// the bend moves to the joint residuals and the head joint, which is not limited).
+TEST(JointFit, SpineAngleLimitIsACone) {
+  const BodyModel& m = test::shippedBody(test::kMakeHumanBody);
+  std::vector<JointCorrespondence> pairs;
+  for (int j = 0; j < 22; ++j) pairs.push_back(JointCorrespondence::joint(j, j));
+  BodyPose truth = m.restPose();
+  // 60 degrees about an oblique axis: each axis-angle component stays under 30 degrees, so
+  // a per-component box limit of 30 degrees would not hold it.
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 0, 1).normalized();
+  for (int k = 0; k < 3; ++k) truth.axis_angles[3 * 12 + k] = 60 * M_PI / 180 * axis[k];
+  auto out = m.evaluateSubset(truth, {});
+  std::vector<Eigen::Vector3d> targets(out->joints.begin(), out->joints.begin() + 22);
+  JointFitOptions o;
+  o.fit_shape = false;
+  o.pose_prior_weight = 1e-6;
+  auto free = fitJointsFrame(m, pairs, targets, m.restPose(), o);
+  ASSERT_TRUE(free.ok()) << free.error().message();
+  auto angle = [](const BodyPose& p, int j) {
+    return Eigen::Vector3d(p.axis_angles[3 * j], p.axis_angles[3 * j + 1], p.axis_angles[3 * j + 2])
+               .norm() *
+           180 / M_PI;
+  };
+  EXPECT_GT(angle(free->poses[0], 12), 50);
+  o.spine_angle_limit = 30 * M_PI / 180;
+  auto limited = fitJointsFrame(m, pairs, targets, m.restPose(), o);
+  ASSERT_TRUE(limited.ok());
+  for (int j : {3, 6, 9, 12}) EXPECT_LT(angle(limited->poses[0], j), 31.5) << "joint " << j;
+  EXPECT_GT(limited->mean_error, free->mean_error);
+  o.spine_angle_limit = -1;
+  EXPECT_FALSE(fitJointsFrame(m, pairs, targets, m.restPose(), o).ok());
+}
+
 TEST(JointFit, CorrespondenceByFamilyAndByName) {
   Skeleton s;
   const char* names[] = {"Hips",       "UpperLeg_L", "LowerLeg_L", "Foot_L",     "UpperLeg_R",
