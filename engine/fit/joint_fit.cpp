@@ -544,6 +544,31 @@ Expected<JointFitResult> fitJointsWindow(const BodyModel& model,
   return result;
 }
 
+namespace {
+
+// The per-frame fit's joint priors: the isotropic pose prior on joints 1..21, stronger on the
+// spine and neck (spine1, spine2, spine3, neck), with their box and cone limits.
+std::vector<JointPriorTerm> framePriorTerms(int J, const JointFitOptions& options) {
+  std::vector<double> weight(J, 0.0);
+  for (int j = 1; j <= 21 && j < J; ++j) weight[j] = options.pose_prior_weight;
+  for (int j : {3, 6, 9, 12}) weight[j] = options.pose_prior_weight + options.spine_prior_weight;
+  std::vector<JointPriorTerm> priors = isotropicPriorTerms(J, weight);
+  for (int j : {3, 6, 9, 12}) {
+    if (options.spine_limit > 0) {
+      priors[j].lower = Eigen::Vector3d::Constant(-options.spine_limit);
+      priors[j].upper = Eigen::Vector3d::Constant(options.spine_limit);
+      priors[j].limit_weight = options.spine_limit_weight;
+    }
+    if (options.spine_angle_limit > 0) {
+      priors[j].angle_limit = options.spine_angle_limit;
+      priors[j].angle_limit_weight = options.spine_angle_limit_weight;
+    }
+  }
+  return priors;
+}
+
+}  // namespace
+
 Expected<JointFitResult> fitJointsFrame(const BodyModel& model,
                                         const std::vector<JointCorrespondence>& pairs,
                                         const std::vector<Eigen::Vector3d>& targets,
@@ -587,23 +612,7 @@ Expected<JointFitResult> fitJointsFrame(const BodyModel& model,
   problem.stage_of.assign(J, 3);
   problem.stage_of[0] = 0;
   for (int j = 1; j <= 21 && j < J; ++j) problem.stage_of[j] = 1;
-  std::vector<double> weight(J, 0.0);
-  for (int j = 1; j <= 21 && j < J; ++j) weight[j] = options.pose_prior_weight;
-  for (int j : {3, 6, 9, 12}) weight[j] = options.pose_prior_weight + options.spine_prior_weight;
-  problem.priors = isotropicPriorTerms(J, weight);
-  if (options.spine_limit > 0) {
-    for (int j : {3, 6, 9, 12}) {
-      problem.priors[j].lower = Eigen::Vector3d::Constant(-options.spine_limit);
-      problem.priors[j].upper = Eigen::Vector3d::Constant(options.spine_limit);
-      problem.priors[j].limit_weight = options.spine_limit_weight;
-    }
-  }
-  if (options.spine_angle_limit > 0) {
-    for (int j : {3, 6, 9, 12}) {
-      problem.priors[j].angle_limit = options.spine_angle_limit;
-      problem.priors[j].angle_limit_weight = options.spine_angle_limit_weight;
-    }
-  }
+  problem.priors = framePriorTerms(J, options);
   problem.stage_iterations[0] = 10;
   problem.stage_iterations[1] = options.max_iterations;
   problem.stage_iterations[2] = 0;
