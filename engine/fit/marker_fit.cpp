@@ -10,6 +10,7 @@
 #include "engine/body/smpl_skeleton.h"
 #include "engine/fit/pose_prior.h"
 #include "engine/metrics/body_penetration.h"
+#include "engine/util/fit_option_tables.h"
 #include "engine/util/thread_pool.h"
 
 namespace mojo::engine {
@@ -327,17 +328,7 @@ Status MarkerFitOptions::validate() const {
   if (!(function_tolerance > 0)) return Error("fit options: function_tolerance must be positive");
   if (contacts && !analytic_jacobian)
     return Error("fit options: contacts need the analytic Jacobian path");
-  if (!std::isfinite(floor_height)) return Error("fit options: floor_height must be finite");
-  if (!(contact_weight >= 0 && contact_weight <= 1e6))
-    return Error("fit options: contact_weight must be 0 to 1e6");
-  if (!(contact_margin >= 0 && contact_margin <= 0.1))
-    return Error("fit options: contact_margin must be 0 to 0.1 m");
-  if (contact_rounds < 0 || contact_rounds > 10 || contact_iterations < 0 ||
-      contact_iterations > 1000 || contact_points < 0 || contact_points > 10000)
-    return Error(
-        "fit options: contact_rounds 0 to 10, contact_iterations 0 to 1000, contact_points 0 to "
-        "10000 expected");
-  return Status::Ok();
+  return markerFitOptionTable().checkRanges(*this);  // the contact options' ranges
 }
 
 std::vector<int> handJoints(const BodyModel& model) {

@@ -19,6 +19,18 @@ const OptionTable<MarkerFitOptions>& markerFitOptionTable() {
              "relative cost change that ends a stage");
     t.boolean("analytic_jacobian", &O::analytic_jacobian,
               "analytic Jacobians (off: Ceres' automatic differentiation)");
+    // Contacts (the probe itself is a pointer, set by the caller).
+    t.number("floor_height", &O::floor_height, -1e3, 1e3, "Y",
+             "model y of the floor for contacts (m)");
+    t.number("contact_weight", &O::contact_weight, 0, 1e6, "W",
+             "weight of a contact point against a marker's");
+    t.number("contact_margin", &O::contact_margin, 0, 0.1, "M",
+             "how far outside a contact point is pulled (m)");
+    t.integer("contact_rounds", &O::contact_rounds, 0, 10, "N", "contact rounds at most");
+    t.integer("contact_iterations", &O::contact_iterations, 0, 1000, "N",
+              "LM iterations per contact round");
+    t.integer("contact_points", &O::contact_points, 0, 10000, "N",
+              "contact points of each kind per round at most");
     return t;
   }();
   return table;
