@@ -252,12 +252,41 @@ Status readObject(const nlohmann::json& object, const std::string& origin,
   return r.finish();
 }
 
+std::string orList(const std::vector<std::string>& words) {
+  std::string out;
+  for (std::size_t i = 0; i < words.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
+  return out;
+}
+
+std::string barList(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : "|") + w;
+  return out;
+}
+
+bool scalarText(const nlohmann::json& value, std::string* text) {
+  if (value.is_string())
+    *text = value.get<std::string>();
+  else if (value.is_boolean())
+    *text = value.get<bool>() ? "true" : "false";
+  else if (value.is_number_unsigned())
+    *text = std::to_string(value.get<unsigned long long>());
+  else if (value.is_number_integer())
+    *text = std::to_string(value.get<long long>());
+  else if (value.is_number())
+    *text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  else
+    return false;
+  return true;
+}
+
 bool readCustomText(JsonReader& r, const OptionInfo& f, std::string* text) {
   if (!r.has(f.key)) {
     r.any(f.key);
     return false;
   }
-  r.text(f.key, text);
+  r.text(f.key, text, f.choices);
   return r.status().ok();
 }
 

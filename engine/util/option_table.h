@@ -31,6 +31,7 @@
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/io/error.h"
@@ -87,7 +88,7 @@ struct OptionInfo {
   OptionType type = OptionType::kText;
   bool ranged = false;    // lo and hi apply (integers, numbers, each element of kIntegers);
   double lo = 0, hi = 0;  // inclusive; without a range: the member type's limits
-  std::vector<std::string> choices;           // kChoice
+  std::vector<std::string> choices;           // kChoice; the names of an enumeration (kCustom)
   std::size_t min_items = 0, max_items = 64;  // kIntegers
   BoolFlag bool_flag = BoolFlag::kSwitch;
   bool json_read = true, json_write = true;  // whether readJson / writeJson handle it
@@ -120,6 +121,10 @@ std::string jsonText(const OptionInfo& f, const OptionSlot& s);   // JSON, strin
 std::string flagOf(const std::string& key);                       // '_' -> '-'
 Status readObject(const nlohmann::json& object, const std::string& origin,
                   const std::function<void(JsonReader&)>& fields);
+std::string orList(const std::vector<std::string>& words);   // "a, b or c"
+std::string barList(const std::vector<std::string>& words);  // "a|b|c"
+// A JSON string, boolean or number as text ("walk.bvh", "true", "7", "0.25"); false otherwise.
+bool scalarText(const nlohmann::json& value, std::string* text);
 }  // namespace option_detail
 
 template <typename S>
@@ -209,6 +214,32 @@ class OptionTable {
     return f;
   }
 
+  // An enum member from its names: {{"overlay", Layout::kOverlay}, ...} (JSON: one of the names;
+  // text: "layout: expected overlay, lineup or grid, got \"x\""). The value name defaults to
+  // "overlay|lineup|grid".
+  template <typename E>
+  OptionInfo& enumeration(const std::string& key, E S::*m,
+                          std::vector<std::pair<std::string, E>> values,
+                          const std::string& value_name, const std::string& help) {
+    std::vector<std::string> names;
+    for (const auto& v : values) names.push_back(v.first);
+    auto parse = [m, values, names](S& s, const std::string& text, const std::string& name) {
+      for (const auto& v : values)
+        if (v.first == text) return s.*m = v.second, Status::Ok();
+      return Status(
+          Error(name + ": expected " + option_detail::orList(names) + ", got \"" + text + "\""));
+    };
+    auto print = [m, values](const S& s) {
+      for (const auto& v : values)
+        if (v.second == s.*m) return v.first;
+      return std::string();
+    };
+    OptionInfo& f = custom(key, parse, print, value_name, help);
+    f.choices = names;
+    if (f.value_name.empty()) f.value_name = option_detail::barList(names);
+    return f;
+  }
+
   const std::vector<Field>& fields() const { return fields_; }
   const std::string& context() const { return context_; }
   const Field* find(const std::string& key) const {
@@ -265,6 +296,16 @@ class OptionTable {
     if (f.type == OptionType::kCustom) return f.parse(*s, text, name);
     return option_detail::parseText(f, f.slot(*s), text, name);
   }
+  // A value of a lenient JSON file (the Studio's settings) as the text a flag would give: "7", 7
+  // and 7.0 are the same to a number field, "on" and true to a boolean. Typed through setText
+  // (its message names the field by its key), not range-checked; arrays, objects and null are
+  // refused ("\"key\": expected a string, number or boolean").
+  Status setJson(const Field& f, const nlohmann::json& value, S* s) const {
+    std::string text;
+    if (!option_detail::scalarText(value, &text))
+      return Error("\"" + f.key + "\": expected a string, number or boolean");
+    return setText(f, text, s, f.key);
+  }
   // The value as a command line's help shows it ("50", "0.001", "cpu", "on"); "" for a switch.
   std::string defaultText(const Field& f, const S& s) const {
     if (f.type == OptionType::kCustom) return f.print(s);
@@ -305,7 +346,8 @@ class OptionTable {
   std::vector<Field> fields_;
 };
 
-// A custom field in JSON: a string, parsed by the field (its message names the origin).
+// A custom field in JSON: a string (one of its choices, if it has them), parsed by the field
+// (its message names the origin).
 namespace option_detail {
 bool readCustomText(JsonReader& r, const OptionInfo& f, std::string* text);
 void failCustom(JsonReader& r, const OptionInfo& f, const std::string& message);

@@ -192,5 +192,93 @@ TEST(OptionTable, FlagsAndTheDefaultsAHelpShows) {
   EXPECT_EQ(t.jsonText(*t.find("mirror"), d), "false");
 }
 
+enum class Shape { kDot, kLine, kGrid };
+
+struct Lenient {
+  Shape shape = Shape::kLine;
+  int samples = 10;
+  float speed = 1.0f;
+  bool play = false;
+  std::string clip;
+};
+
+const OptionTable<Lenient>& lenientTable() {
+  static const OptionTable<Lenient> t = [] {
+    OptionTable<Lenient> t;
+    t.enumeration("shape", &Lenient::shape,
+                  {{"dot", Shape::kDot}, {"line", Shape::kLine}, {"grid", Shape::kGrid}}, "",
+                  "how samples are placed");
+    t.integer("samples", &Lenient::samples, 1, 50, "K", "samples");
+    t.number("speed", &Lenient::speed, 0.05, 8, "X", "playback speed");
+    t.boolean("play", &Lenient::play, "start playing");
+    t.text("clip", &Lenient::clip, "FILE", "the clip");
+    return t;
+  }();
+  return t;
+}
+
+TEST(OptionTable, EnumerationsByName) {
+  const auto& t = lenientTable();
+  const auto& f = *t.find("shape");
+  EXPECT_EQ(f.value_name, "dot|line|grid");  // from the names
+  EXPECT_EQ(f.choices, (std::vector<std::string>{"dot", "line", "grid"}));
+  Lenient l;
+  EXPECT_EQ(t.defaultText(f, l), "line");
+  ASSERT_TRUE(t.setText(f, "grid", &l, "--shape").ok());
+  EXPECT_EQ(l.shape, Shape::kGrid);
+  auto bad = t.setText(f, "spiral", &l, "shape");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message(), "shape: expected dot, line or grid, got \"spiral\"");
+  EXPECT_EQ(l.shape, Shape::kGrid);  // unchanged
+  // JSON: the name as a string, one of the choices.
+  nlohmann::json j;
+  t.writeJson(l, &j);
+  EXPECT_EQ(j["shape"], "grid");
+  Lenient back;
+  ASSERT_TRUE(t.readJson(j, "l.json", &back).ok());
+  EXPECT_EQ(back.shape, Shape::kGrid);
+  auto st = t.readJson(nlohmann::json::parse(R"({"shape": "ring"})"), "l.json", &back);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().message(),
+            "l.json: field 'shape' is \"ring\", expected one of 'dot', 'line', 'grid'");
+  EXPECT_EQ(option_detail::orList({"a", "b"}), "a or b");
+  EXPECT_EQ(option_detail::orList({"a"}), "a");
+}
+
+TEST(OptionTable, LenientJsonValuesAsText) {
+  const auto& t = lenientTable();
+  const auto set = [&](const char* key, const char* json, Lenient* l) {
+    return t.setJson(*t.find(key), nlohmann::json::parse(json), l);
+  };
+  Lenient l;
+  ASSERT_TRUE(set("samples", "\"7\"", &l).ok());  // a number as a string
+  EXPECT_EQ(l.samples, 7);
+  ASSERT_TRUE(set("samples", "8", &l).ok());
+  EXPECT_EQ(l.samples, 8);
+  ASSERT_TRUE(set("speed", "0.5", &l).ok());
+  EXPECT_FLOAT_EQ(l.speed, 0.5f);
+  ASSERT_TRUE(set("play", "\"on\"", &l).ok());
+  EXPECT_TRUE(l.play);
+  ASSERT_TRUE(set("play", "false", &l).ok());
+  EXPECT_FALSE(l.play);
+  ASSERT_TRUE(set("clip", "\"walk.bvh\"", &l).ok());
+  EXPECT_EQ(l.clip, "walk.bvh");
+  ASSERT_TRUE(set("shape", "\"dot\"", &l).ok());
+  EXPECT_EQ(l.shape, Shape::kDot);
+  ASSERT_TRUE(set("samples", "99", &l).ok());  // typed, not range-checked (checkRanges)
+  EXPECT_FALSE(t.checkRanges(l).ok());
+  auto bad = set("samples", "\"ten\"", &l);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message(), "samples: expected a whole number, got \"ten\"");
+  bad = set("samples", "true", &l);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message(), "samples: expected a whole number, got \"true\"");
+  bad = set("samples", "[1]", &l);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message(), "\"samples\": expected a string, number or boolean");
+  EXPECT_FALSE(set("play", "2", &l).ok());
+  EXPECT_FALSE(set("shape", "1", &l).ok());
+}
+
 }  // namespace
 }  // namespace mojo::engine
