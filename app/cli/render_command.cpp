@@ -85,8 +85,8 @@ int runRenderCommand(const std::vector<std::string>& args) {
       rest.push_back(a);
       // A settings flag's value travels with it.
       if (a.rfind("--", 0) == 0 && a.find('=') == std::string::npos && i + 1 < args.size()) {
-        for (const auto& f : settingsFields()) {
-          if (a == "--" + f.key && !f.value_name.empty()) {
+        for (const auto& f : settingsFields().fields()) {
+          if (a == "--" + f.flag && !f.value_name.empty()) {
             rest.push_back(args[++i]);
             break;
           }

@@ -107,8 +107,8 @@ std::optional<int> parseAppOptions(const std::vector<std::string>& args, AppOpti
       o->defaults = true;
     } else {
       o->rest.push_back(a);
-      for (const auto& f : mojo::app::settingsFields())
-        if (a == "--" + f.key && !f.value_name.empty() && i + 1 < args.size())
+      for (const auto& f : mojo::app::settingsFields().fields())
+        if (a == "--" + f.flag && !f.value_name.empty() && i + 1 < args.size())
           o->rest.push_back(args[++i]);
     }
   }

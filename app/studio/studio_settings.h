@@ -1,14 +1,15 @@
 // Every option of the Studio in one struct: the settings file (JSON), the command-line flags of
 // mojo-studio and `mojo render`, the UI's sliders and the golden-image states all read and write
-// it through one table of fields (settingsFields()), so a state is reproducible anywhere.
+// it through one table of fields (settingsFields(), an engine::OptionTable), so a state is
+// reproducible anywhere.
 #pragma once
 
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "app/render/camera.h"
 #include "engine/io/error.h"
+#include "engine/util/option_table.h"
 
 namespace mojo::app {
 
@@ -63,17 +64,14 @@ struct StudioSettings {
   engine::Status validate() const;
 };
 
-// One field of the table: its JSON key (= the --flag), help, and conversions.
-struct SettingsField {
-  std::string key;
-  std::string value_name;  // e.g. "K"; "" for booleans (a bare --flag sets true)
-  std::string help;
-  std::function<engine::Status(StudioSettings*, const std::string&)> set;
-  std::function<std::string(const StudioSettings&)> get;
-};
-const std::vector<SettingsField>& settingsFields();
+// The table of every setting (engine/util/option_table.h): each field's key (= the --flag), type,
+// default (StudioSettings' initialiser), range, value name ("" for booleans: a bare --flag sets
+// true) and help, in the order of the help text and the JSON file.
+using SettingsTable = engine::OptionTable<StudioSettings>;
+const SettingsTable& settingsFields();
 
-// JSON: an object of fields; unknown keys and wrong types are errors naming the key.
+// JSON: an object of fields; unknown keys and wrong types are errors naming the key. Lenient:
+// each value is read as the text its flag would take ("7" and 7 for samples, "on" and true).
 std::string settingsToJson(const StudioSettings& s);
 engine::Status applySettingsJson(const std::string& json_text, StudioSettings* s,
                                  const std::string& origin = "settings");

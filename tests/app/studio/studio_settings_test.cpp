@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/test_util.h"
 
 namespace mojo::app {
@@ -81,6 +83,37 @@ TEST(StudioSettings, FilesAreWrittenAtomicallyAndReadBack) {
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message().find("bad.json"), std::string::npos);
   EXPECT_NE(settingsFlagsHelp().find("--samples K"), std::string::npos);
+}
+
+TEST(StudioSettings, EachSettingIsDeclaredOnceInTheTable) {
+  // A boolean's explicit value may end the arguments.
+  StudioSettings s;
+  ASSERT_TRUE(applySettingsFlags({"--markers", "on", "--ortho", "off"}, &s, nullptr).ok());
+  EXPECT_TRUE(s.show_markers);
+  EXPECT_FALSE(s.camera.orthographic);
+  // The file keeps strings as strings, numbers as numbers, and reads "7" as 7.
+  s.clip = "123";
+  const auto j = nlohmann::json::parse(settingsToJson(s));
+  EXPECT_TRUE(j["clip"].is_string());
+  EXPECT_TRUE(j["samples"].is_number_integer());
+  EXPECT_EQ(j["layout"], "overlay");
+  EXPECT_EQ(j["camera-target"], "0.0,0.8999999761581421,0.0");
+  StudioSettings back;
+  ASSERT_TRUE(
+      applySettingsJson(R"({"samples": "7", "markers": "on", "loop": "range"})", &back).ok());
+  EXPECT_EQ(back.samples, 7);
+  EXPECT_TRUE(back.show_markers);
+  EXPECT_EQ(back.loop, LoopMode::kRange);
+  auto e = applySettingsJson(R"({"samples": "ten"})", &back, "s.json");
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().message(), "s.json: samples: expected a whole number, got \"ten\"");
+  // Every key is its flag; the ranges are the table's, and validate() checks them.
+  for (const auto& f : settingsFields().fields()) EXPECT_EQ(f.flag, f.key);
+  StudioSettings v;
+  v.ghost_count = 21;
+  EXPECT_EQ(v.validate().error().message(), "ghost-count: expected 0 to 20, got 21");
+  EXPECT_NE(settingsFlagsHelp().find("--loop off|all|range            loop mode [all]"),
+            std::string::npos);
 }
 
 }  // namespace
