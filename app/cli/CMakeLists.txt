@@ -1,4 +1,4 @@
-add_executable(mojo main.cpp command_line.cpp json_fields.cpp info_command.cpp body_command.cpp fit_command.cpp prepare_command.cpp prepare_summary.cpp prior_command.cpp)
+add_executable(mojo main.cpp command_line.cpp info_command.cpp body_command.cpp fit_command.cpp prepare_command.cpp prepare_summary.cpp prior_command.cpp)
 target_include_directories(mojo PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mojo PRIVATE MOJO_VERSION="${PROJECT_VERSION}" MOJO_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets" MOJO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mojo PRIVATE mojo_engine nlohmann_json::nlohmann_json mojo_warnings)

@@ -15,7 +15,8 @@ namespace mojo::app {
 struct EvalConfig {
   model::EvalOptions options;
   std::string title = "MOJO evaluation";
-  std::string paper;  // "" = the default paragraph of the report
+  std::string paper;                // "" = the default paragraph of the report
+  std::string measure = "markers";  // or "joints" (options.measure_joints)
   nlohmann::json claims = nlohmann::json::array();
   nlohmann::json raw;  // the config as read (paths resolved), for results.json
 };
