@@ -64,6 +64,20 @@ BodyModel sphereBody() {
   return std::move(*m);
 }
 
+// One triangle skinned to one joint "root": a body without the torso and hand joints.
+Expected<BodyModel> triangleBody() {
+  BodyModelArrays a;
+  a.name = "triangle";
+  a.num_vertices = 3, a.num_joints = 1;
+  a.v_template = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  a.faces = {0, 1, 2};
+  a.weights = {1, 1, 1};
+  a.j_regressor = {1, 0, 0};
+  a.parents = {-1};
+  a.joint_names = {"root"};
+  return BodyModel::fromArrays(a);
+}
+
 std::vector<Eigen::Vector3d> posed(const BodyModel& body, const PenetrationProbe& probe,
                                    double elbow_angle_about_y, double lift = 0) {
   BodyPose pose = body.restPose();
@@ -166,16 +180,7 @@ TEST(BodyPenetration, ContactsLiftVerticesBelowTheFloor) {
     EXPECT_LT(rest.y(), 0.9);
   }
   // A wrong body is an error, not a crash.
-  BodyModelArrays a;
-  a.name = "one";
-  a.num_vertices = 3, a.num_joints = 1;
-  a.v_template = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  a.faces = {0, 1, 2};
-  a.weights = {1, 1, 1};
-  a.j_regressor = {1, 0, 0};
-  a.parents = {-1};
-  a.joint_names = {"root"};
-  auto other = BodyModel::fromArrays(a);
+  auto other = triangleBody();
   ASSERT_TRUE(other.ok());
   EXPECT_FALSE(probe->contacts(*other, other->restPose(), 0, 0.01, 3).ok());
 }
@@ -190,16 +195,7 @@ TEST(BodyPenetration, RefusesBodiesWithoutTheJointsAndBadOptions) {
   bad = PenetrationOptions();
   bad.limb_stride = 0;
   EXPECT_FALSE(bad.validate().ok());
-  BodyModelArrays a;
-  a.name = "two";
-  a.num_vertices = 3, a.num_joints = 1;
-  a.v_template = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  a.faces = {0, 1, 2};
-  a.weights = {1, 1, 1};
-  a.j_regressor = {1, 0, 0};
-  a.parents = {-1};
-  a.joint_names = {"root"};
-  auto m = BodyModel::fromArrays(a);
+  auto m = triangleBody();
   ASSERT_TRUE(m.ok()) << m.error().message();
   auto p = PenetrationProbe::make(*m, PenetrationOptions());
   ASSERT_FALSE(p.ok());
