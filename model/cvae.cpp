@@ -71,27 +71,43 @@ torch::Tensor CvaeImpl::initialState(const torch::Tensor& h_x) {
   return decoder_init_->forward(h_x);
 }
 
+torch::Tensor CvaeImpl::output(const torch::Tensor& y_prev, const torch::Tensor& y_before,
+                               const torch::Tensor& delta) const {
+  if (!options_.residual) return delta;
+  if (!options_.carry_velocity) return y_prev + delta;
+  TORCH_CHECK(y_before.defined(), "carry_velocity needs the frame before y_prev");
+  const int64_t B = y_prev.size(0), D = y_prev.size(1);
+  // The centroid's step [B, 1, 3] with its vertical (z) part removed.
+  const auto step = (y_prev - y_before).view({B, D / 3, 3}).mean(1, /*keepdim=*/true);
+  const auto horizontal = torch::tensor({1.0f, 1.0f, 0.0f}, y_prev.options()).view({1, 1, 3});
+  return y_prev + delta + (step * horizontal).expand({B, D / 3, 3}).reshape({B, D});
+}
+
 torch::Tensor CvaeImpl::decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
-                                   const torch::Tensor& y_prev, torch::Tensor* state) {
+                                   const torch::Tensor& y_prev, const torch::Tensor& y_before,
+                                   torch::Tensor* state) {
   *state = cell_->forward(torch::cat({h_x, z_i, y_prev}, -1), *state);
   auto delta = out_->forward(decoder_mlp_->forward(*state));
-  return options_.residual ? y_prev + delta : delta;
+  return output(y_prev, y_before, delta);
 }
 
 torch::Tensor CvaeImpl::decode(const torch::Tensor& x, const torch::Tensor& h_x,
                                const torch::Tensor& z) {
   const auto zf = latentsPerFrame(z);
   torch::Tensor state = initialState(h_x);
-  torch::Tensor y_prev = x[x.size(0) - 1];
+  const int64_t P = x.size(0);
+  torch::Tensor y_prev = x[P - 1], y_before = P > 1 ? x[P - 2] : x[P - 1];
   std::vector<torch::Tensor> ys;
   for (int64_t i = 0; i < options_.future_frames; ++i) {
-    y_prev = decodeStep(h_x, zf[i], y_prev, &state);
-    ys.push_back(y_prev);
+    auto y = decodeStep(h_x, zf[i], y_prev, y_before, &state);
+    y_before = y_prev, y_prev = y;
+    ys.push_back(y);
   }
   return torch::stack(ys);
 }
 
-CvaeImpl::FastDecoder CvaeImpl::startFastDecode(const torch::Tensor& h_x, const torch::Tensor& z) {
+CvaeImpl::FastDecoder CvaeImpl::startFastDecode(const torch::Tensor& h_x, const torch::Tensor& z,
+                                                const torch::Tensor& y_before) {
   torch::NoGradGuard no_grad;
   const int64_t H = options_.hidden, L = options_.latent_dims;
   const auto& w_ih = cell_->weight_ih;  // [3H, H + L + D], input order [h_x, z_i, y_prev]
@@ -101,6 +117,9 @@ CvaeImpl::FastDecoder CvaeImpl::startFastDecode(const torch::Tensor& h_x, const 
   d.base = torch::addmm(cell_->bias_ih, h_x, w_ih.slice(1, 0, H).t());    // [B, 3H]
   d.gz = torch::matmul(latentsPerFrame(z), w_ih.slice(1, H, H + L).t());  // [F, B, 3H]
   d.state = initialState(h_x);
+  d.y_before = y_before;
+  TORCH_CHECK(!options_.carry_velocity || y_before.defined(),
+              "carry_velocity needs the frame before the first y_prev");
   return d;
 }
 
@@ -114,7 +133,9 @@ torch::Tensor CvaeImpl::fastStep(FastDecoder* d, int64_t i, const torch::Tensor&
   const auto n = torch::tanh(gi3[2] + r * gh3[2]);
   d->state = (1 - u) * n + u * d->state;
   const auto delta = out_->forward(decoder_mlp_->forward(d->state));
-  return options_.residual ? y_prev + delta : delta;
+  auto y = output(y_prev, d->y_before, delta);
+  d->y_before = y_prev;
+  return y;
 }
 
 namespace {
@@ -155,24 +176,29 @@ DecoderKernelWeights CvaeImpl::kernelWeights() {
   }
   w.head.push_back(kernelLayer(*out_, false));
   w.residual = options_.residual;
+  w.carry_velocity = options_.carry_velocity;
   return w;
 }
 
 DecoderKernel::Batch CvaeImpl::startKernel(const DecoderKernel& kernel, const torch::Tensor& h_x,
-                                           const torch::Tensor& z) {
+                                           const torch::Tensor& z, const torch::Tensor& y_before) {
   torch::NoGradGuard no_grad;
   const auto h = h_x.contiguous();
   const auto latents = latentsPerFrame(z).contiguous();  // [F, K, L]
   const auto state = initialState(h).contiguous();       // [K, H]
+  torch::Tensor before;
+  if (y_before.defined()) before = y_before.to(torch::kFloat32).contiguous();
   return kernel.start(static_cast<int>(h.size(0)), static_cast<int>(latents.size(0)),
-                      h.data_ptr<float>(), latents.data_ptr<float>(), state.data_ptr<float>());
+                      h.data_ptr<float>(), latents.data_ptr<float>(), state.data_ptr<float>(),
+                      before.defined() ? before.data_ptr<float>() : nullptr);
 }
 
 torch::Tensor CvaeImpl::decodeFast(const torch::Tensor& x, const torch::Tensor& h_x,
                                    const torch::Tensor& z) {
   torch::NoGradGuard no_grad;
-  FastDecoder d = startFastDecode(h_x, z);
-  torch::Tensor y_prev = x[x.size(0) - 1];
+  const int64_t P = x.size(0);
+  FastDecoder d = startFastDecode(h_x, z, P > 1 ? x[P - 2] : x[P - 1]);
+  torch::Tensor y_prev = x[P - 1];
   std::vector<torch::Tensor> ys;
   for (int64_t i = 0; i < options_.future_frames; ++i) {
     y_prev = fastStep(&d, i, y_prev);

@@ -43,20 +43,25 @@ class CvaeImpl : public torch::nn::Module {
   torch::Tensor decodeFast(const torch::Tensor& x, const torch::Tensor& h_x,
                            const torch::Tensor& z);
   // decodeFast one step at a time (recursive projection changes y_prev between steps).
+  // y_before [B, D]: the frame before the first y_prev (x[-2]); needed with carry_velocity.
   struct FastDecoder {
-    torch::Tensor base, gz, w_y_t, w_hh_t, state;
+    torch::Tensor base, gz, w_y_t, w_hh_t, state, y_before;
   };
-  FastDecoder startFastDecode(const torch::Tensor& h_x, const torch::Tensor& z);
+  FastDecoder startFastDecode(const torch::Tensor& h_x, const torch::Tensor& z,
+                              const torch::Tensor& y_before = {});
   torch::Tensor fastStep(FastDecoder* d, int64_t i, const torch::Tensor& y_prev);
   // The decoder's weights for DecoderKernel (a copy, for inference; decoder_kernel.h).
   DecoderKernelWeights kernelWeights();
   // A kernel batch for the K samples of h_x [K, H] and latents z [S, K, L]: the same numbers
   // as startFastDecode, the recurrence on Eigen (the kernel must come from kernelWeights()).
+  // y_before [K, D] as for startFastDecode.
   DecoderKernel::Batch startKernel(const DecoderKernel& kernel, const torch::Tensor& h_x,
-                                   const torch::Tensor& z);
-  // One decoder step (for projection between steps): state [B, H] in/out; returns y_i [B, D].
+                                   const torch::Tensor& z, const torch::Tensor& y_before = {});
+  // One decoder step: state [B, H] in/out; y_before [B, D] the frame before y_prev (used with
+  // carry_velocity); returns y_i [B, D].
   torch::Tensor decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
-                           const torch::Tensor& y_prev, torch::Tensor* state);
+                           const torch::Tensor& y_prev, const torch::Tensor& y_before,
+                           torch::Tensor* state);
   torch::Tensor initialState(const torch::Tensor& h_x);
   // The per-frame latent z_i [F, B, L] of latents z [S, B, L] (the inverse DCT for MOJO).
   torch::Tensor latentsPerFrame(const torch::Tensor& z);
@@ -72,6 +77,10 @@ class CvaeImpl : public torch::nn::Module {
   const CvaeOptions& options() const { return options_; }
 
  private:
+  // y_prev + delta (+ the centroid's horizontal step with carry_velocity), or delta.
+  torch::Tensor output(const torch::Tensor& y_prev, const torch::Tensor& y_before,
+                       const torch::Tensor& delta) const;
+
   CvaeOptions options_;
   torch::nn::GRU past_{nullptr}, future_{nullptr};
   torch::nn::Sequential encoder_mlp_{nullptr}, decoder_init_{nullptr}, decoder_mlp_{nullptr};

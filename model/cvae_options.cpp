@@ -62,6 +62,8 @@ const engine::OptionTable<CvaeOptions>& cvaeOptionTable() {
     t.integer("latent_dims", &O::latent_dims, 1, 1024, "N", "per band, or in total (global)");
     t.boolean("dct", &O::dct, "sequence latents in DCT bands (MOJO)");
     t.boolean("residual", &O::residual, "y_i = y_prev + delta");
+    t.boolean("carry_velocity", &O::carry_velocity,
+              "residual decoder adds the centroid's last horizontal step to every point");
     t.choice("reconstruction", &O::reconstruction, {"l1_mean", "sse_batch"}, "LOSS",
              "mean |Y - Y_rec|, or the squared error summed over the batch");
     t.number("velocity_weight", &O::velocity_weight, 0, 1e6, "W", "weight of the velocity loss");
@@ -76,6 +78,10 @@ const engine::OptionTable<CvaeOptions>& cvaeOptionTable() {
 engine::Status CvaeOptions::validate() const {
   MOJO_RETURN_IF_ERROR(cvaeOptionTable().checkRanges(*this));
   if (dct && latent_mode != "sequence") return Error("cvae: dct needs latent_mode 'sequence'");
+  if (carry_velocity && !residual) return Error("cvae: carry_velocity needs residual");
+  if (carry_velocity && input_dims % 3 != 0)
+    return Error("cvae: carry_velocity needs input_dims = 3 x points, got " +
+                 std::to_string(input_dims));
   return engine::Status::Ok();
 }
 

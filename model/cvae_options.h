@@ -29,6 +29,11 @@ struct CvaeOptions {
   int latent_dims = 16;  // per band (sequence) or in total (global)
   bool dct = true;       // sequence latents live in DCT bands (MOJO); false: per frame (MOJO-DCT)
   bool residual = true;  // y_i = y_prev + delta
+  // With residual: y_i = y_prev + delta + v, v = the horizontal (x, y) step of the centroid of
+  // y_prev's points (y_prev - y_before, y_before = x[-2] at the first frame), added to every
+  // point: a zero delta carries the body on at its current ground velocity instead of stopping
+  // (issue 13's diagnosis: the history pathway learns to stand). Needs D = 3 x points.
+  bool carry_velocity = false;
   // Loss: reconstruction "l1_mean" (mean |Y - Y_rec|) or "sse_batch" (squared error summed,
   // divided by the batch); velocity_weight * mean |dY - dY_rec|; first_frame_weight *
   // |x_M - y_0|^2 (summed over dims, batch mean); kld_weight * KLD, robust (sqrt(1 + s^2) - 1) or

@@ -41,6 +41,8 @@ std::string DecoderKernelWeights::check() const {
     in = l.out;
   }
   if (in != dims) return "decoder kernel: the output layer is not D wide";
+  if (carry_velocity && (!residual || dims % 3 != 0))
+    return "decoder kernel: carry_velocity needs a residual output of 3 x points";
   return {};
 }
 
@@ -58,6 +60,7 @@ struct DecoderKernel::Batch::Buffers {
   RowMatrix state, gh, gi;          // [K, H], [K, 3H], [K, 3H]
   RowArray r, z, n;                 // the gates, [K, H] each
   std::vector<RowMatrix> head_out;  // [K, out] per layer
+  RowMatrix before;                 // [K, D]: the frame before y_prev (carry_velocity)
 };
 
 DecoderKernel::DecoderKernel(DecoderKernelWeights w)
@@ -92,15 +95,18 @@ const char* DecoderKernel::instructionSet() {
 }
 
 DecoderKernel::Batch DecoderKernel::start(int samples, int frames, const float* h_x,
-                                          const float* latents, const float* state) const {
-  return Batch(this, samples, frames, h_x, latents, state);
+                                          const float* latents, const float* state,
+                                          const float* y_before) const {
+  return Batch(this, samples, frames, h_x, latents, state, y_before);
 }
 
 DecoderKernel::Batch::Batch(const DecoderKernel* kernel, int samples, int frames, const float* h_x,
-                            const float* latents, const float* state)
+                            const float* latents, const float* state, const float* y_before)
     : kernel_(kernel), samples_(samples), frames_(frames), buffers_(std::make_unique<Buffers>()) {
   if (samples < 1 || frames < 1)
     throw std::invalid_argument("decoder kernel: samples and frames must be positive");
+  if (kernel->weights_.carry_velocity && !y_before)
+    throw std::invalid_argument("decoder kernel: carry_velocity needs the frame before y_prev");
   const DecoderKernelWeights& w = kernel->weights_;
   const Weights& k = *kernel->eigen_;
   const int H = w.hidden, L = w.latent_dims;
@@ -114,6 +120,7 @@ DecoderKernel::Batch::Batch(const DecoderKernel* kernel, int samples, int frames
   b.r.resize(samples, H), b.z.resize(samples, H), b.n.resize(samples, H);
   b.head_out.resize(w.head.size());
   for (std::size_t l = 0; l < w.head.size(); ++l) b.head_out[l].resize(samples, w.head[l].out);
+  if (w.carry_velocity) b.before = ConstMap(y_before, samples, w.dims);
 }
 
 DecoderKernel::Batch::Batch(Batch&&) noexcept = default;
@@ -148,10 +155,29 @@ void DecoderKernel::Batch::step(int i, const float* y_prev, float* y) {
     in = &out;
   }
   Eigen::Map<RowMatrix> yo(y, K, D);
-  if (w.residual)
+  if (w.carry_velocity) {
+    // The centroid's horizontal step per sample, then y = y_prev + head + step; y_prev is kept
+    // as the next step's frame before (copied first: y may alias y_prev).
+    const int points = D / 3;
+    for (int k = 0; k < K; ++k) {
+      float sx = 0, sy = 0;
+      for (int p = 0; p < points; ++p) {
+        sx += yp(k, 3 * p) - b.before(k, 3 * p);
+        sy += yp(k, 3 * p + 1) - b.before(k, 3 * p + 1);
+      }
+      b.before.row(k) = yp.row(k);
+      sx /= points, sy /= points;
+      for (int p = 0; p < points; ++p) {
+        yo(k, 3 * p) = b.before(k, 3 * p) + (*in)(k, 3 * p) + sx;
+        yo(k, 3 * p + 1) = b.before(k, 3 * p + 1) + (*in)(k, 3 * p + 1) + sy;
+        yo(k, 3 * p + 2) = b.before(k, 3 * p + 2) + (*in)(k, 3 * p + 2);
+      }
+    }
+  } else if (w.residual) {
     yo = yp + *in;  // element-wise, so y may alias y_prev
-  else
+  } else {
     yo = *in;
+  }
 }
 
 void DecoderKernel::Batch::run(const float* y0, float* out) {

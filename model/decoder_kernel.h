@@ -36,6 +36,9 @@ struct DecoderKernelWeights {
   };
   std::vector<Layer> head;  // the decoder MLP (tanh) and the output layer (no tanh), in order
   bool residual = true;     // y_i = y_prev + head(state) instead of head(state)
+  // With residual: also + the horizontal (x, y) step of y_prev's point centroid since the frame
+  // before (CvaeOptions::carry_velocity; D = 3 x points).
+  bool carry_velocity = false;
 
   // Empty when consistent, else what is wrong (shapes of every array).
   std::string check() const;
@@ -66,17 +69,18 @@ class DecoderKernel {
     friend class DecoderKernel;
     struct Buffers;
     Batch(const DecoderKernel* kernel, int samples, int frames, const float* h_x,
-          const float* latents, const float* state);
+          const float* latents, const float* state, const float* y_before);
     const DecoderKernel* kernel_;  // not owned: the kernel outlives its batches
     int samples_ = 0, frames_ = 0;
     std::unique_ptr<Buffers> buffers_;  // Eigen work matrices (defined in the .cpp only)
   };
 
   // Begins K samples of F frames: h_x [K, H] the history's encoding, latents [F, K, L] the
-  // per-frame latents (CvaeImpl::latentsPerFrame), state [K, H] the initial hidden state.
-  // Copies what it needs.
-  Batch start(int samples, int frames, const float* h_x, const float* latents,
-              const float* state) const;
+  // per-frame latents (CvaeImpl::latentsPerFrame), state [K, H] the initial hidden state,
+  // y_before [K, D] the frame before the first y_prev (required with carry_velocity, else
+  // ignored). Copies what it needs.
+  Batch start(int samples, int frames, const float* h_x, const float* latents, const float* state,
+              const float* y_before = nullptr) const;
 
   int hidden() const { return weights_.hidden; }
   int dims() const { return weights_.dims; }

@@ -372,7 +372,8 @@ engine::Expected<std::shared_ptr<const PredictionResult>> PredictionRun::run(
   so.samples = K_, so.bands = o_.bands, so.dlow = o_.dlow;
   const auto z = drawLatents(impl_.model, x1, so, gen);
   const auto h = cvae->encodePast(x1).expand({K_, -1}).contiguous();
-  auto decoder = cvae->startKernel(*impl_.model.kernel, h, z);
+  const auto before = x1[P_ > 1 ? P_ - 2 : P_ - 1].expand({K_, D_}).contiguous();
+  auto decoder = cvae->startKernel(*impl_.model.kernel, h, z, before);
   std::vector<float> y_prev(static_cast<std::size_t>(K_) * D_), y(y_prev.size());  // [K, D]
   for (int k = 0; k < K_; ++k)
     std::copy_n(history_.data() + (P_ - 1) * D_, D_, y_prev.data() + k * D_);

@@ -78,7 +78,8 @@ engine::Expected<SampleSet> Sampler::sample(const std::vector<float>& history,
   const auto h = h1.expand({K, -1}).contiguous();
   const torch::Tensor z = drawLatents(*impl_, x1, o, gen);
   // The recurrence on the Eigen kernel (the same numbers as cvae->decodeFast).
-  auto batch = cvae->startKernel(*impl_->kernel, h, z);
+  const auto before = x1[P > 1 ? P - 2 : P - 1].expand({K, D}).contiguous();
+  auto batch = cvae->startKernel(*impl_->kernel, h, z, before);
   const auto y0 = x1[P - 1].expand({K, D}).contiguous();
   std::vector<float> y(static_cast<std::size_t>(F) * K * D);  // [F, K, D]
   batch.run(y0.data_ptr<float>(), y.data());
