@@ -1,8 +1,8 @@
 // `mojo info FILE...`: a summary of each motion file, or a readable error for a bad one.
 //
 // The steps: the reading options (readInfoOptions) and the body model of --model, then per
-// file its summary (fileSummary: amassSummary with amassStature, or clipSummary) printed as
-// JSON or text (printText).
+// file its summary (fileSummary: amassSummary with amassStature, datasetSummary for a MOJO
+// dataset, or clipSummary) printed as JSON or text (printText, printDatasetText).
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -12,9 +12,11 @@
 #include "app/cli/commands.h"
 #include "engine/body/body_model_file.h"
 #include "engine/io/file_io.h"
+#include "engine/io/npz.h"
 #include "engine/motion/amass_reader.h"
 #include "engine/motion/clip_loader.h"
 #include "engine/motion/forward_kinematics.h"
+#include "engine/motion/motion_dataset.h"
 
 namespace mojo::app {
 namespace {
@@ -74,6 +76,67 @@ json amassSummary(const engine::AmassMotion& m) {
   return j;
 }
 
+// A MOJO dataset (mojo prepare's output): what it was made from and its windows per split.
+json datasetSummary(const engine::MotionDataset& d, const std::string& path) {
+  json j;
+  j["file"] = path;
+  j["format"] = "MOJO dataset (mojo prepare; motion windows, not a clip)";
+  j["body_model"] = d.body_model;
+  j["body_model_hash"] = d.body_model_hash;
+  j["fps"] = d.fps;
+  j["past_frames"] = d.past_frames, j["future_frames"] = d.future_frames, j["stride"] = d.stride;
+  j["layouts"] = json::array();
+  for (const auto& l : d.layouts)
+    j["layouts"].push_back({{"name", l.name}, {"markers", l.markers.size()}});
+  j["clips"] = d.clips.size();
+  j["skipped"] = d.skipped.size();
+  j["windows"] = d.numWindows();
+  j["splits"] = json::array();
+  for (std::size_t s = 0; s < d.splits.size(); ++s) {
+    int windows = 0, mirrored = 0, clips = 0;
+    for (int w = 0; w < d.numWindows(); ++w) {
+      if (d.window_split[w] == static_cast<int>(s)) ++windows, mirrored += d.window_mirrored[w];
+    }
+    for (const auto& c : d.clips) clips += c.split == d.splits[s];
+    j["splits"].push_back(
+        {{"name", d.splits[s]}, {"clips", clips}, {"windows", windows}, {"mirrored", mirrored}});
+  }
+  j["sequence_minutes"] = d.sequenceFrames() / d.fps / 60.0;
+  j["created_by"] = d.created_by;
+  return j;
+}
+
+void printDatasetText(const json& j) {
+  std::printf("%s\n", j["file"].get<std::string>().c_str());
+  auto row = [](const char* k, const std::string& v) { std::printf("  %-10s %s\n", k, v.c_str()); };
+  char buf[256];
+  row("format", j["format"]);
+  row("body", j["body_model"].get<std::string>() + " (hash " +
+                  j["body_model_hash"].get<std::string>() + ")");
+  std::snprintf(buf, sizeof(buf), "%d past + %d future frames at %g fps, stride %d",
+                j["past_frames"].get<int>(), j["future_frames"].get<int>(), j["fps"].get<double>(),
+                j["stride"].get<int>());
+  row("windows", buf);
+  std::string layouts;
+  for (const auto& l : j["layouts"])
+    layouts += (layouts.empty() ? "" : ", ") + l["name"].get<std::string>() + " (" +
+               std::to_string(l["markers"].get<int>()) + " markers)";
+  row("layouts", layouts);
+  for (const auto& s : j["splits"]) {
+    if (s["clips"].get<int>() == 0) continue;
+    std::snprintf(buf, sizeof(buf), "%d clips, %d windows (%d mirrored)", s["clips"].get<int>(),
+                  s["windows"].get<int>(), s["mirrored"].get<int>());
+    row(s["name"].get<std::string>().c_str(), buf);
+  }
+  std::snprintf(buf, sizeof(buf), "%.1f minutes of whole clips (mirrored copies included)",
+                j["sequence_minutes"].get<double>());
+  row("sequences", buf);
+  std::snprintf(buf, sizeof(buf), "%zu clips or windows (listed in the file's metadata)",
+                j["skipped"].get<std::size_t>());
+  row("skipped", buf);
+  if (!j["created_by"].get<std::string>().empty()) row("created by", j["created_by"]);
+}
+
 void printText(const json& j) {
   std::printf("%s\n", j["file"].get<std::string>().c_str());
   auto row = [](const char* k, const std::string& v) { std::printf("  %-10s %s\n", k, v.c_str()); };
@@ -128,7 +191,8 @@ CommandLine infoCommandLine() {
       "mojo info [options] FILE...",
       "Prints each motion file's format, joints, frames, true frame rate, duration,\n"
       "units, skeleton height in metres and detected glitches (BVH, ASF/AMC, AMASS npz;\n"
-      "any of them gzip-compressed). Exits 1 if any file cannot be read.",
+      "any of them gzip-compressed); for a MOJO dataset (mojo prepare's .npz) its body,\n"
+      "layouts, frame rate and windows per split. Exits 1 if any file cannot be read.",
       {{"units", "UNIT",
         "length unit of BVH/ASF files: auto, m, cm, mm, inch, cmu or metres per unit", "auto"},
        {"fps", "FPS", "true frame rate, overriding the file and the tables", ""},
@@ -176,6 +240,13 @@ engine::Expected<json> fileSummary(const CommandLine& cl, const std::string& pat
                                    const engine::ClipLoadOptions& options,
                                    const std::optional<engine::BodyModel>& model) {
   if (engine::formatExtension(path) == "npz") {
+    // A MOJO dataset holds window arrays; anything else is read as an AMASS motion.
+    auto npz = engine::NpzFile::read(path);
+    if (npz.ok() && npz->has("window_clip") && npz->has("meta")) {
+      auto dataset = engine::motionDatasetFromNpz(*npz, path);
+      if (!dataset.ok()) return dataset.error();
+      return datasetSummary(*dataset, path);
+    }
     auto motion = engine::readAmass(path);
     if (!motion.ok()) return motion.error();
     json summary = amassSummary(*motion);
@@ -213,6 +284,8 @@ int runInfoCommand(const std::vector<std::string>& args) {
     if (cl.has("json")) {
       std::printf("%s\n",
                   summary->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    } else if (summary->contains("windows")) {
+      printDatasetText(*summary);
     } else {
       printText(*summary);
     }

@@ -34,6 +34,14 @@ TEST(MojoPrepare, DemoClipToDatasetAndPrior) {
   EXPECT_GE(d->clips[0].windows, 1);
   EXPECT_EQ(d->layouts.size(), 2u);
   EXPECT_NE(d->created_by.find("--mirror"), std::string::npos);
+  // mojo info describes the dataset (not "not an AMASS file"): its windows and body hash.
+  auto info = run("info " + dir.file("demo.npz"));
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("MOJO dataset"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find(d->body_model_hash), std::string::npos) << info.output;
+  const std::string windows = std::to_string(d->numWindows()) + " windows (" +
+                              std::to_string(d->clips[0].windows) + " mirrored)";
+  EXPECT_NE(info.output.find(windows), std::string::npos) << info.output;
   auto p = run("prior " + dir.file("demo.npz") + " --out " + dir.file("prior.json"));
   ASSERT_EQ(p.exit_code, 0) << p.output;
   auto prior = mojo::engine::loadPosePrior(dir.file("prior.json"));
