@@ -71,24 +71,29 @@ torch::Tensor CvaeImpl::initialState(const torch::Tensor& h_x) {
   return decoder_init_->forward(h_x);
 }
 
-torch::Tensor CvaeImpl::output(const torch::Tensor& y_prev, const torch::Tensor& y_before,
+torch::Tensor CvaeImpl::carryStep(const torch::Tensor& y_prev,
+                                  const torch::Tensor& y_before) const {
+  const int64_t B = y_prev.size(0), D = y_prev.size(1);
+  // The centroid's step [B, 1, 3] with its vertical (z) part removed, for every point.
+  const auto step = (y_prev - y_before).reshape({B, D / 3, 3}).mean(1, /*keepdim=*/true);
+  const auto horizontal = torch::tensor({1.0f, 1.0f, 0.0f}, y_prev.options()).view({1, 1, 3});
+  return (step * horizontal).expand({B, D / 3, 3}).reshape({B, D});
+}
+
+torch::Tensor CvaeImpl::output(const torch::Tensor& y_prev, const torch::Tensor& carry,
                                const torch::Tensor& delta) const {
   if (!options_.residual) return delta;
   if (!options_.carry_velocity) return y_prev + delta;
-  TORCH_CHECK(y_before.defined(), "carry_velocity needs the frame before y_prev");
-  const int64_t B = y_prev.size(0), D = y_prev.size(1);
-  // The centroid's step [B, 1, 3] with its vertical (z) part removed.
-  const auto step = (y_prev - y_before).view({B, D / 3, 3}).mean(1, /*keepdim=*/true);
-  const auto horizontal = torch::tensor({1.0f, 1.0f, 0.0f}, y_prev.options()).view({1, 1, 3});
-  return y_prev + delta + (step * horizontal).expand({B, D / 3, 3}).reshape({B, D});
+  TORCH_CHECK(carry.defined(), "carry_velocity needs the frame before y_prev");
+  return y_prev + delta + carry;
 }
 
 torch::Tensor CvaeImpl::decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
-                                   const torch::Tensor& y_prev, const torch::Tensor& y_before,
+                                   const torch::Tensor& y_prev, const torch::Tensor& carry,
                                    torch::Tensor* state) {
   *state = cell_->forward(torch::cat({h_x, z_i, y_prev}, -1), *state);
   auto delta = out_->forward(decoder_mlp_->forward(*state));
-  return output(y_prev, y_before, delta);
+  return output(y_prev, carry, delta);
 }
 
 torch::Tensor CvaeImpl::decode(const torch::Tensor& x, const torch::Tensor& h_x,
@@ -96,11 +101,14 @@ torch::Tensor CvaeImpl::decode(const torch::Tensor& x, const torch::Tensor& h_x,
   const auto zf = latentsPerFrame(z);
   torch::Tensor state = initialState(h_x);
   const int64_t P = x.size(0);
-  torch::Tensor y_prev = x[P - 1], y_before = P > 1 ? x[P - 2] : x[P - 1];
+  torch::Tensor y_prev = x[P - 1], carry;
+  const bool running = options_.carry_velocity && options_.carry_mode == "running";
+  if (options_.carry_velocity) carry = carryStep(y_prev, P > 1 ? x[P - 2] : x[P - 1]);
   std::vector<torch::Tensor> ys;
   for (int64_t i = 0; i < options_.future_frames; ++i) {
-    auto y = decodeStep(h_x, zf[i], y_prev, y_before, &state);
-    y_before = y_prev, y_prev = y;
+    auto y = decodeStep(h_x, zf[i], y_prev, carry, &state);
+    if (running) carry = carryStep(y, y_prev);
+    y_prev = y;
     ys.push_back(y);
   }
   return torch::stack(ys);
@@ -133,7 +141,9 @@ torch::Tensor CvaeImpl::fastStep(FastDecoder* d, int64_t i, const torch::Tensor&
   const auto n = torch::tanh(gi3[2] + r * gh3[2]);
   d->state = (1 - u) * n + u * d->state;
   const auto delta = out_->forward(decoder_mlp_->forward(d->state));
-  auto y = output(y_prev, d->y_before, delta);
+  if (options_.carry_velocity && (!d->carry.defined() || options_.carry_mode == "running"))
+    d->carry = carryStep(y_prev, d->y_before);
+  auto y = output(y_prev, d->carry, delta);
   d->y_before = y_prev;
   return y;
 }
@@ -177,6 +187,7 @@ DecoderKernelWeights CvaeImpl::kernelWeights() {
   w.head.push_back(kernelLayer(*out_, false));
   w.residual = options_.residual;
   w.carry_velocity = options_.carry_velocity;
+  w.carry_history = options_.carry_mode == "history";
   return w;
 }
 

@@ -46,6 +46,7 @@ class CvaeImpl : public torch::nn::Module {
   // y_before [B, D]: the frame before the first y_prev (x[-2]); needed with carry_velocity.
   struct FastDecoder {
     torch::Tensor base, gz, w_y_t, w_hh_t, state, y_before;
+    torch::Tensor carry;  // [B, D]: what carry_velocity adds (set at the first step)
   };
   FastDecoder startFastDecode(const torch::Tensor& h_x, const torch::Tensor& z,
                               const torch::Tensor& y_before = {});
@@ -57,11 +58,14 @@ class CvaeImpl : public torch::nn::Module {
   // y_before [K, D] as for startFastDecode.
   DecoderKernel::Batch startKernel(const DecoderKernel& kernel, const torch::Tensor& h_x,
                                    const torch::Tensor& z, const torch::Tensor& y_before = {});
-  // One decoder step: state [B, H] in/out; y_before [B, D] the frame before y_prev (used with
-  // carry_velocity); returns y_i [B, D].
+  // One decoder step: state [B, H] in/out; carry [B, D] what carry_velocity adds (carryStep;
+  // undefined without it); returns y_i [B, D].
   torch::Tensor decodeStep(const torch::Tensor& h_x, const torch::Tensor& z_i,
-                           const torch::Tensor& y_prev, const torch::Tensor& y_before,
+                           const torch::Tensor& y_prev, const torch::Tensor& carry,
                            torch::Tensor* state);
+  // carry_velocity's term [B, D]: the horizontal step of the points' centroid from y_before to
+  // y_prev ([B, D] each), added to every point.
+  torch::Tensor carryStep(const torch::Tensor& y_prev, const torch::Tensor& y_before) const;
   torch::Tensor initialState(const torch::Tensor& h_x);
   // The per-frame latent z_i [F, B, L] of latents z [S, B, L] (the inverse DCT for MOJO).
   torch::Tensor latentsPerFrame(const torch::Tensor& z);
@@ -77,8 +81,8 @@ class CvaeImpl : public torch::nn::Module {
   const CvaeOptions& options() const { return options_; }
 
  private:
-  // y_prev + delta (+ the centroid's horizontal step with carry_velocity), or delta.
-  torch::Tensor output(const torch::Tensor& y_prev, const torch::Tensor& y_before,
+  // y_prev + delta (+ carry with carry_velocity), or delta.
+  torch::Tensor output(const torch::Tensor& y_prev, const torch::Tensor& carry,
                        const torch::Tensor& delta) const;
 
   CvaeOptions options_;

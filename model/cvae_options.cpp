@@ -64,6 +64,8 @@ const engine::OptionTable<CvaeOptions>& cvaeOptionTable() {
     t.boolean("residual", &O::residual, "y_i = y_prev + delta");
     t.boolean("carry_velocity", &O::carry_velocity,
               "residual decoder adds the centroid's last horizontal step to every point");
+    t.choice("carry_mode", &O::carry_mode, {"running", "history"}, "MODE",
+             "carry_velocity's step: the decoder's own last one, or the history's last one");
     t.choice("reconstruction", &O::reconstruction, {"l1_mean", "sse_batch"}, "LOSS",
              "mean |Y - Y_rec|, or the squared error summed over the batch");
     t.number("velocity_weight", &O::velocity_weight, 0, 1e6, "W", "weight of the velocity loss");

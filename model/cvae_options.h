@@ -34,6 +34,10 @@ struct CvaeOptions {
   // point: a zero delta carries the body on at its current ground velocity instead of stopping
   // (issue 13's diagnosis: the history pathway learns to stand). Needs D = 3 x points.
   bool carry_velocity = false;
+  // Which step carry_velocity adds: "running" = the decoder's own last step (y_prev - y_before,
+  // so a velocity error persists), "history" = the history's last step (x[-1] - x[-2]) at every
+  // frame (the decoder's delta then says how the motion departs from constant velocity).
+  std::string carry_mode = "running";
   // Loss: reconstruction "l1_mean" (mean |Y - Y_rec|) or "sse_batch" (squared error summed,
   // divided by the batch); velocity_weight * mean |dY - dY_rec|; first_frame_weight *
   // |x_M - y_0|^2 (summed over dims, batch mean); kld_weight * KLD, robust (sqrt(1 + s^2) - 1) or

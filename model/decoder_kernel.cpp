@@ -61,6 +61,7 @@ struct DecoderKernel::Batch::Buffers {
   RowArray r, z, n;                 // the gates, [K, H] each
   std::vector<RowMatrix> head_out;  // [K, out] per layer
   RowMatrix before;                 // [K, D]: the frame before y_prev (carry_velocity)
+  RowMatrix carry;                  // [K, 2]: the horizontal step carry_velocity adds
 };
 
 DecoderKernel::DecoderKernel(DecoderKernelWeights w)
@@ -120,7 +121,10 @@ DecoderKernel::Batch::Batch(const DecoderKernel* kernel, int samples, int frames
   b.r.resize(samples, H), b.z.resize(samples, H), b.n.resize(samples, H);
   b.head_out.resize(w.head.size());
   for (std::size_t l = 0; l < w.head.size(); ++l) b.head_out[l].resize(samples, w.head[l].out);
-  if (w.carry_velocity) b.before = ConstMap(y_before, samples, w.dims);
+  if (w.carry_velocity) {
+    b.before = ConstMap(y_before, samples, w.dims);
+    b.carry.setZero(samples, 2);
+  }
 }
 
 DecoderKernel::Batch::Batch(Batch&&) noexcept = default;
@@ -159,14 +163,18 @@ void DecoderKernel::Batch::step(int i, const float* y_prev, float* y) {
     // The centroid's horizontal step per sample, then y = y_prev + head + step; y_prev is kept
     // as the next step's frame before (copied first: y may alias y_prev).
     const int points = D / 3;
+    const bool measure = i == 0 || !w.carry_history;
     for (int k = 0; k < K; ++k) {
-      float sx = 0, sy = 0;
-      for (int p = 0; p < points; ++p) {
-        sx += yp(k, 3 * p) - b.before(k, 3 * p);
-        sy += yp(k, 3 * p + 1) - b.before(k, 3 * p + 1);
+      if (measure) {
+        float sx = 0, sy = 0;
+        for (int p = 0; p < points; ++p) {
+          sx += yp(k, 3 * p) - b.before(k, 3 * p);
+          sy += yp(k, 3 * p + 1) - b.before(k, 3 * p + 1);
+        }
+        b.carry(k, 0) = sx / points, b.carry(k, 1) = sy / points;
       }
       b.before.row(k) = yp.row(k);
-      sx /= points, sy /= points;
+      const float sx = b.carry(k, 0), sy = b.carry(k, 1);
       for (int p = 0; p < points; ++p) {
         yo(k, 3 * p) = b.before(k, 3 * p) + (*in)(k, 3 * p) + sx;
         yo(k, 3 * p + 1) = b.before(k, 3 * p + 1) + (*in)(k, 3 * p + 1) + sy;

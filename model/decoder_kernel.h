@@ -39,6 +39,7 @@ struct DecoderKernelWeights {
   // With residual: also + the horizontal (x, y) step of y_prev's point centroid since the frame
   // before (CvaeOptions::carry_velocity; D = 3 x points).
   bool carry_velocity = false;
+  bool carry_history = false;  // the step of the first frame (x[-1] - x[-2]) at every frame
 
   // Empty when consistent, else what is wrong (shapes of every array).
   std::string check() const;

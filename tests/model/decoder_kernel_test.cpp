@@ -21,12 +21,14 @@ double maxDifference(const std::vector<float>& a, const torch::Tensor& b) {
 }
 
 TEST(DecoderKernel, MatchesDecodeFastForEveryVariant) {
-  for (const char* v : {"mojo", "mojo_dct", "vae_dct", "vanilla", "dlow", "mojo+carry"}) {
+  for (const char* v :
+       {"mojo", "mojo_dct", "vae_dct", "vanilla", "dlow", "mojo+carry", "mojo+carry history"}) {
     torch::manual_seed(3);
     const std::string name = v;
-    const bool carry = name == "mojo+carry";
+    const bool carry = name.rfind("mojo+carry", 0) == 0;
     auto o = *CvaeOptions::preset(carry ? "mojo" : name, 123);
     o.carry_velocity = carry;
+    if (name == "mojo+carry history") o.carry_mode = "history";
     Cvae m(o);
     m->eval();
     torch::NoGradGuard g;
@@ -49,10 +51,11 @@ TEST(DecoderKernel, MatchesDecodeFastForEveryVariant) {
 }
 
 TEST(DecoderKernel, StepByStepWithAChangedInputMatchesFastStep) {
-  for (bool carry : {false, true}) {
+  for (int carry : {0, 1, 2}) {  // off, running, history
     torch::manual_seed(5);
     auto o = *CvaeOptions::preset("mojo", 123);
-    o.carry_velocity = carry;
+    o.carry_velocity = carry > 0;
+    if (carry == 2) o.carry_mode = "history";
     Cvae m(o);
     m->eval();
     torch::NoGradGuard g;
@@ -76,48 +79,65 @@ TEST(DecoderKernel, StepByStepWithAChangedInputMatchesFastStep) {
   }
 }
 
-// With a zero output layer the decoder's delta is 0: a plain residual decoder stands still and
-// carry_velocity moves every point on by the history's last horizontal centroid step (computed
-// here by hand), in decode (training), decodeFast and the kernel alike.
-TEST(DecoderKernel, CarryVelocityContinuesTheCentroidsGroundStep) {
-  torch::manual_seed(7);
-  auto o = *CvaeOptions::preset("mojo", 9);  // 3 points
-  o.hidden = 8, o.decoder_mlp = {6}, o.encoder_mlp = {6}, o.future_frames = 5, o.past_frames = 3;
-  o.carry_velocity = true;
-  Cvae m(o);
-  m->eval();
-  torch::NoGradGuard g;
-  for (auto& p : m->named_parameters()) {
-    if (p.key().rfind("decoder_out.", 0) == 0) p.value().zero_();
+// The output layer set to a constant delta c = (0.05, 0, 0) per point: carry_velocity adds the
+// horizontal centroid step v of the history's last frame (computed here by hand) to c. With
+// carry_mode "history" every frame moves by v + c; with "running" the carried step is the
+// decoder's own last one, so it grows by c a frame. The same numbers in decode (training),
+// decodeFast and the kernel; a plain residual decoder moves by c alone.
+TEST(DecoderKernel, CarryVelocityAddsTheCentroidsGroundStep) {
+  for (const char* mode : {"history", "running", "off"}) {
+    torch::manual_seed(7);
+    auto o = *CvaeOptions::preset("mojo", 9);  // 3 points
+    o.hidden = 8, o.decoder_mlp = {6}, o.encoder_mlp = {6}, o.future_frames = 5, o.past_frames = 3;
+    o.carry_velocity = std::string(mode) != "off";
+    if (o.carry_velocity) o.carry_mode = mode;
+    Cvae m(o);
+    m->eval();
+    torch::NoGradGuard g;
+    for (auto& p : m->named_parameters()) {
+      if (p.key() == "decoder_out.weight") p.value().zero_();
+      if (p.key() == "decoder_out.bias")
+        p.value().copy_(torch::tensor({0.05f, 0.0f, 0.0f}).repeat({3}));
+    }
+    // The last observed step moves the points by (+0.1, -0.2, +0.3), (0, 0, 0) and (+0.2, +0.2,
+    // -0.3): centroid step (0.1, 0, 0) once the vertical part is dropped.
+    auto x = torch::zeros({3, 1, 9});
+    x[1] = torch::tensor({1.0f, 2.0f, 0.5f, -1.0f, 0.0f, 1.5f, 0.0f, 1.0f, 0.9f});
+    x[2] = x[1] + torch::tensor({0.1f, -0.2f, 0.3f, 0.0f, 0.0f, 0.0f, 0.2f, 0.2f, -0.3f});
+    auto h = m->encodePast(x);
+    auto z = torch::randn({o.latentSteps(), 1, o.latent_dims});
+    auto expected = torch::zeros({5, 1, 9});
+    for (int i = 0; i < 5; ++i) {
+      const double n = i + 1;
+      double dx = 0.05 * n;  // off: c per frame
+      if (std::string(mode) == "history") dx = 0.15 * n;
+      if (std::string(mode) == "running") dx = 0.1 * n + 0.05 * n * (n + 1) / 2;
+      expected[i] = x[2];
+      for (int p = 0; p < 3; ++p) expected[i][0][3 * p] += dx;
+    }
+    EXPECT_TRUE(torch::allclose(m->decode(x, h, z), expected, 1e-5, 1e-6)) << mode;
+    EXPECT_TRUE(torch::allclose(m->decodeFast(x, h, z), expected, 1e-5, 1e-6)) << mode;
+    DecoderKernel kernel(m->kernelWeights());
+    auto batch = m->startKernel(kernel, h, z, x[1]);
+    std::vector<float> y(5 * 9);
+    batch.run(x[2].contiguous().data_ptr<float>(), y.data());
+    EXPECT_LT(maxDifference(y, expected), 1e-6) << mode;
+    // Without the frame before, a carrying kernel refuses to start.
+    if (o.carry_velocity) {
+      EXPECT_THROW(m->startKernel(kernel, h, z), std::invalid_argument);
+    }
   }
-  // Three points; the last observed step moves them by (+0.1, -0.2, +0.3), (0, 0, 0) and
-  // (+0.2, +0.2, -0.3): centroid step (0.1, 0, 0) once the vertical part is dropped.
-  auto x = torch::zeros({3, 1, 9});
-  x[1] = torch::tensor({1.0f, 2.0f, 0.5f, -1.0f, 0.0f, 1.5f, 0.0f, 1.0f, 0.9f});
-  x[2] = x[1] + torch::tensor({0.1f, -0.2f, 0.3f, 0.0f, 0.0f, 0.0f, 0.2f, 0.2f, -0.3f});
-  auto h = m->encodePast(x);
-  auto z = torch::randn({o.latentSteps(), 1, o.latent_dims});
-  auto expected = torch::zeros({5, 1, 9});
-  for (int i = 0; i < 5; ++i) {
-    expected[i] = x[2];
-    for (int p = 0; p < 3; ++p) expected[i][0][3 * p] += 0.1f * (i + 1);
-  }
-  EXPECT_TRUE(torch::allclose(m->decode(x, h, z), expected, 1e-5, 1e-6));
-  EXPECT_TRUE(torch::allclose(m->decodeFast(x, h, z), expected, 1e-5, 1e-6));
-  DecoderKernel kernel(m->kernelWeights());
-  auto batch = m->startKernel(kernel, h, z, x[1]);
-  std::vector<float> y(5 * 9);
-  batch.run(x[2].contiguous().data_ptr<float>(), y.data());
-  EXPECT_LT(maxDifference(y, expected), 1e-6);
-  // Without the frame before, the kernel refuses to start.
-  EXPECT_THROW(m->startKernel(kernel, h, z), std::invalid_argument);
   // The option is refused where it cannot apply.
+  auto o = *CvaeOptions::preset("mojo", 9);
+  o.carry_velocity = true;
+  EXPECT_TRUE(o.validate().ok());
   auto bad = o;
   bad.residual = false;
   EXPECT_FALSE(bad.validate().ok());
   bad = o;
   bad.input_dims = 10;
   EXPECT_FALSE(bad.validate().ok());
+  EXPECT_FALSE(CvaeOptions::fromJson(R"({"carry_mode": "sometimes"})").ok());
 }
 
 TEST(DecoderKernel, RefusesInconsistentWeightsAndInputs) {
