@@ -2,6 +2,8 @@
 // dataset split (docs/evaluation.md). The config is read by app/cli/eval_config.h, the runs are
 // evaluated by model/evaluation.h, the claims checked by app/cli/eval_claims.h and the report
 // written by app/cli/eval_report.h; this file only connects them.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -55,12 +57,19 @@ engine::Expected<EvalConfig> readConfig(const CommandLine& cl) {
 int evaluateAndReport(model::Evaluation& evaluation, const EvalConfig& config,
                       const std::string& out) {
   std::vector<model::EvalRunResult> runs;
+  // On a terminal the window count is redrawn in place; into a file or pipe (a log), a line per
+  // tenth of the windows, so the log stays readable.
+  const bool tty = isatty(fileno(stderr));
   for (std::size_t ri = 0; ri < config.options.runs.size(); ++ri) {
     const std::string& name = config.options.runs[ri].name;
     auto r = evaluation.evaluate(ri, [&](int w, int n) {
-      std::fprintf(stderr, "\r  %s: window %d/%d ", name.c_str(), w, n);
+      if (tty) {
+        std::fprintf(stderr, "\r  %s: window %d/%d ", name.c_str(), w, n);
+      } else if (w == n || (n >= 10 && w % (n / 10) == 0)) {
+        std::fprintf(stderr, "  %s: window %d/%d\n", name.c_str(), w, n);
+      }
     });
-    std::fprintf(stderr, "\n");
+    if (tty) std::fprintf(stderr, "\n");
     if (!r.ok()) return fail(r.error().message(), 1);
     runs.push_back(std::move(*r));
   }
