@@ -242,12 +242,13 @@ engine::Expected<json> fileSummary(const CommandLine& cl, const std::string& pat
   if (engine::formatExtension(path) == "npz") {
     // A MOJO dataset holds window arrays; anything else is read as an AMASS motion.
     auto npz = engine::NpzFile::read(path);
-    if (npz.ok() && npz->has("window_clip") && npz->has("meta")) {
+    if (!npz.ok()) return npz.error();
+    if (npz->has("window_clip") && npz->has("meta")) {
       auto dataset = engine::motionDatasetFromNpz(*npz, path);
       if (!dataset.ok()) return dataset.error();
       return datasetSummary(*dataset, path);
     }
-    auto motion = engine::readAmass(path);
+    auto motion = engine::parseAmass(*npz);
     if (!motion.ok()) return motion.error();
     json summary = amassSummary(*motion);
     if (model) amassStature(*model, *motion, cl.get("model"), &summary);
