@@ -24,6 +24,8 @@ const engine::OptionTable<TrainConfig>& trainConfigTable() {
     t.text("train_split", &C::train_split, "SPLIT", "the dataset split trained on");
     t.text("validation_split", &C::validation_split, "SPLIT", "the split validated on");
     t.boolean("use_mirrored", &C::use_mirrored, "mirrored windows of the dataset, if any");
+    t.boolean("use_shape_copies", &C::use_shape_copies,
+              "random windows: the dataset's body-shape copies too (mojo prepare --shape-copies)");
     t.choice("windows", &C::windows, {"auto", "random", "fixed"}, "MODE",
              "training windows: random starts (and time scales), the dataset's fixed ones, or "
              "auto (random when the dataset holds sequences)");

@@ -19,6 +19,9 @@ struct TrainConfig {
       "CMU41";  // a marker layout of the dataset, "joints", or "joints+LAYOUT"
   std::string train_split = "train", validation_split = "validation";
   bool use_mirrored = true;  // mirrored windows of the dataset, if any
+  // Random windows: also draw from the dataset's body-shape copies (mojo prepare
+  // --shape-copies), if any.
+  bool use_shape_copies = true;
   // Training windows: "random" = drawn anew every epoch at random start frames (and time
   // scales) from the dataset's sequences; "fixed" = the dataset's windows; "auto" = random when
   // the dataset holds sequences. Validation always uses the dataset's fixed windows.

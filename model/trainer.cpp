@@ -45,6 +45,9 @@ double lrAt(const TrainConfig& c, int epoch0) {
 std::string resumeKey(const TrainConfig& c) {
   auto j = Json::parse(c.toJson());
   for (const char* k : {"threads", "max_steps", "out", "device", "checkpoint_every"}) j.erase(k);
+  // Fields added later leave the key of a run at their default unchanged (runs started before
+  // them resume): use_shape_copies (2026-12-17; changes nothing on a dataset without copies).
+  if (j.value("use_shape_copies", true)) j.erase("use_shape_copies");
   j.erase("world_size"), j.erase("rank"), j.erase("master");
   return dumpJson(j);
 }
@@ -172,9 +175,10 @@ engine::Status Trainer::loadData() {
   random_windows_ =
       config_.windows == "random" || (config_.windows == "auto" && dataset_.hasSequences());
   if (random_windows_) {
-    MOJO_ASSIGN_OR_RETURN(WindowSampler s,
-                          WindowSampler::create(dataset_, config_.representation,
-                                                config_.train_split, config_.use_mirrored));
+    MOJO_ASSIGN_OR_RETURN(
+        WindowSampler s,
+        WindowSampler::create(dataset_, config_.representation, config_.train_split,
+                              config_.use_mirrored, config_.use_shape_copies));
     sampler_ = std::move(s);
     draw_.count = config_.windows_per_epoch > 0 ? config_.windows_per_epoch
                                                 : static_cast<int>(train_.windows.size(0));

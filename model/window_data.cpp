@@ -73,7 +73,8 @@ engine::Status WindowDrawOptions::validate() const {
 
 engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDataset& d,
                                                       const std::string& rep,
-                                                      const std::string& split, bool use_mirrored) {
+                                                      const std::string& split, bool use_mirrored,
+                                                      bool use_shape_copies) {
   MOJO_ASSIGN_OR_RETURN(Parts p, parse(d, rep));
   const int s = d.splitIndex(split);
   if (s < 0) return Error("the dataset has no split '" + split + "'");
@@ -92,7 +93,8 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
   int at = 0;
   w.cumulative_.push_back(0);
   for (const auto& q : d.sequences) {
-    if (q.split != s || (!use_mirrored && q.mirrored)) continue;
+    if (q.split != s || (!use_mirrored && q.mirrored) || (!use_shape_copies && q.shape > 0))
+      continue;
     w.first_.push_back(at);
     w.length_.push_back(q.frames);
     w.glitch_base_.push_back(static_cast<int>(w.glitches_before_.size()));

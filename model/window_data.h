@@ -40,11 +40,13 @@ struct WindowDrawOptions {
 
 class WindowSampler {
  public:
-  // The sequences of `split` (mirrored copies when use_mirrored); an error when the dataset has
-  // none (a dataset made with --no-sequences or by an older mojo prepare).
+  // The sequences of `split` (mirrored copies when use_mirrored, body-shape copies when
+  // use_shape_copies); an error when the dataset has none (a dataset made with --no-sequences
+  // or by an older mojo prepare).
   static engine::Expected<WindowSampler> create(const engine::MotionDataset& dataset,
                                                 const std::string& representation,
-                                                const std::string& split, bool use_mirrored);
+                                                const std::string& split, bool use_mirrored,
+                                                bool use_shape_copies = true);
   int dims() const { return dims_; }
   int windowFrames() const { return frames_; }
   int sequences() const { return static_cast<int>(first_.size()); }

@@ -101,7 +101,10 @@ json datasetSummary(const engine::MotionDataset& d, const std::string& path) {
     j["splits"].push_back(
         {{"name", d.splits[s]}, {"clips", clips}, {"windows", windows}, {"mirrored", mirrored}});
   }
-  j["sequence_minutes"] = d.sequenceFrames() / d.fps / 60.0;
+  long copy_frames = 0;  // frames of the body-shape copies (mojo prepare --shape-copies)
+  for (const auto& q : d.sequences) copy_frames += q.shape > 0 ? q.frames : 0;
+  j["sequence_minutes"] = (d.sequenceFrames() - copy_frames) / d.fps / 60.0;
+  j["shape_copy_minutes"] = copy_frames / d.fps / 60.0;
   j["created_by"] = d.created_by;
   return j;
 }
@@ -131,6 +134,11 @@ void printDatasetText(const json& j) {
   std::snprintf(buf, sizeof(buf), "%.1f minutes of whole clips (mirrored copies included)",
                 j["sequence_minutes"].get<double>());
   row("sequences", buf);
+  if (j["shape_copy_minutes"].get<double>() > 0) {
+    std::snprintf(buf, sizeof(buf), "%.1f minutes more: training clips on other performers' bodies",
+                  j["shape_copy_minutes"].get<double>());
+    row("shapes", buf);
+  }
   std::snprintf(buf, sizeof(buf), "%zu clips or windows (listed in the file's metadata)",
                 j["skipped"].get<std::size_t>());
   row("skipped", buf);

@@ -59,7 +59,7 @@ std::vector<std::string> splitComma(const std::string& s) {
 // The options of engine::PrepareOptions on the command line (engine/util/fit_option_tables.h;
 // their ranges are PrepareOptions::validate's), in the order of the help.
 const std::vector<std::string> kWindowFlags = {"fps",    "past_frames", "future_frames", "stride",
-                                               "mirror", "sequences",   "threads"};
+                                               "mirror", "sequences",   "shape_copies",  "threads"};
 const std::vector<std::string> kClipFlags = {"units", "amass_model"};
 const std::vector<std::string> kFilterFlags = {"max_marker_jump", "max_marker_accel", "ground",
                                                "shape_frames"};
@@ -169,10 +169,15 @@ void printPlan(const CommandLine& cl, const engine::PrepareInputs& in,
                const engine::PrepareOptions& options) {
   std::printf(
       "mojo prepare: %zu clip(s), body %s (fnv1a64 %s), layouts %s, %g fps, windows %d + %d,"
-      " stride %d%s, split rules: %s\n",
+      " stride %d%s%s, split rules: %s\n",
       in.clips.size(), in.model_path.c_str(), in.model_hash.c_str(), cl.get("layouts").c_str(),
       options.fps, options.past_frames, options.future_frames, options.windowStride(),
-      options.mirror ? ", mirrored copies" : "", in.split.name.c_str());
+      options.mirror ? ", mirrored copies" : "",
+      options.shape_copies > 0
+          ? (", " + std::to_string(options.shape_copies) + " shape copies of training clips")
+                .c_str()
+          : "",
+      in.split.name.c_str());
   std::fflush(stdout);
 }
 

@@ -67,12 +67,17 @@ void printSplits(const engine::MotionDataset& d, double seconds) {
     }
     for (const auto& c : d.clips) clips += c.split == d.splits[s];
     if (clips == 0) continue;
-    long frames = 0;
-    for (const auto& q : d.sequences) frames += q.split == static_cast<int>(s) ? q.frames : 0;
+    long frames = 0, copy_frames = 0;
+    for (const auto& q : d.sequences) {
+      if (q.split != static_cast<int>(s)) continue;
+      (q.shape > 0 ? copy_frames : frames) += q.frames;
+    }
     std::printf("  %-10s %4d clips, %5d windows (%d mirrored), %.1f minutes of windows",
                 d.splits[s].c_str(), clips, windows, mirrored, windows * T / d.fps / 60.0);
     if (d.hasSequences())
       std::printf(", %.1f minutes of sequences (mirrored copies included)", frames / d.fps / 60);
+    if (copy_frames > 0)
+      std::printf(", %.1f more on other bodies (shape copies)", copy_frames / d.fps / 60);
     std::printf("\n");
   }
 }

@@ -31,6 +31,7 @@ struct SequenceWork {
   std::vector<float> joints;                // [F * 22 * 3]
   std::vector<std::int32_t> glitch;         // [F]
   bool mirrored = false;
+  int shape = 0;  // 0: the performer's own body; k >= 1: shape copy k
 };
 
 struct ClipWork {
@@ -44,6 +45,8 @@ struct ClipWork {
   std::string signature;
   int group = -1;  // skeleton group (performer), -1 before the shape stage
   RetargetResult fit;
+  // The bodies (betas) of the clip's shape copies, [copies][S]: other training performers'.
+  std::vector<std::vector<double>> copy_shapes;
   std::vector<WindowData> windows;
   std::vector<SequenceWork> sequences;
   int dropped_windows = 0;

@@ -91,6 +91,7 @@ void appendSequences(const ClipWork& w, int clip_index, MotionDataset* d) {
     seq.clip = clip_index;
     seq.split = d->splitIndex(w.split);
     seq.mirrored = q.mirrored;
+    seq.shape = q.shape;
     for (std::size_t l = 0; l < q.markers.size(); ++l)
       d->sequence_markers[l].insert(d->sequence_markers[l].end(), q.markers[l].begin(),
                                     q.markers[l].end());

@@ -37,6 +37,39 @@ Expected<CopyFrames> evaluateCopy(const BodyModel& model, const std::vector<Body
   return c;
 }
 
+// The fitted frames (on the body `own`) on the body `betas`: the same joint rotations, the root's
+// path (world position of the pelvis, model frame) scaled by the ratio of the two bodies' pelvis
+// heights above their soles in the rest pose, so a longer-legged body takes longer strides at the
+// same cadence instead of sliding its feet. The caller grounds the result (clipGround).
+Expected<std::vector<BodyPose>> onShape(const BodyModel& model, const std::vector<BodyPose>& fitted,
+                                        const std::vector<double>& own,
+                                        const std::vector<double>& betas) {
+  if (fitted.empty()) return std::vector<BodyPose>{};
+  // Pelvis height above the lowest rest vertex (metres) and the rest pelvis, model frame (Y up).
+  auto pelvis = [&](const std::vector<double>& b, Eigen::Vector3d* root) -> Expected<double> {
+    BodyPose rest = model.restPose();
+    rest.betas = b;
+    MOJO_ASSIGN_OR_RETURN(auto body, model.evaluate(rest));
+    double lowest = 1e9;
+    for (const auto& v : body.vertices) lowest = std::min(lowest, v.y());
+    *root = model.restJoints(b)[0];
+    return root->y() - lowest;
+  };
+  Eigen::Vector3d own_root, new_root;
+  MOJO_ASSIGN_OR_RETURN(const double own_height, pelvis(own, &own_root));
+  MOJO_ASSIGN_OR_RETURN(const double new_height, pelvis(betas, &new_root));
+  if (!(own_height > 0.1 && new_height > 0.1))
+    return Error("shape copy: a body's pelvis is not above its soles");
+  const double scale = new_height / own_height;
+  std::vector<BodyPose> out = fitted;
+  for (auto& pose : out) {
+    pose.betas = betas;
+    // World pelvis = rest pelvis + translation ("added last").
+    pose.translation = scale * (own_root + pose.translation) - new_root;
+  }
+  return out;
+}
+
 // The clip's floor (world z, metres): with ground "clip", a low percentile of the per-frame
 // lowest marker (robust to a frame or two of glitches below the floor); else 0.
 double clipGround(const PrepareOptions& options, const CopyFrames& c) {
@@ -54,11 +87,12 @@ double clipGround(const PrepareOptions& options, const CopyFrames& c) {
 // The whole copy at the dataset rate, ground at z = 0, and its glitch frames (the same limits
 // as the windows').
 SequenceWork makeSequence(const PrepareOptions& options, const PrepareInputs& in,
-                          const CopyFrames& c, double ground, bool mirrored) {
+                          const CopyFrames& c, double ground, bool mirrored, int shape = 0) {
   const auto& p = c.points;
   const int F = static_cast<int>(p.size());
   SequenceWork q;
   q.mirrored = mirrored;
+  q.shape = shape;
   q.markers.resize(in.layouts.size());
   q.glitch.assign(F, 0);
   const Eigen::Vector3d up_ground(0, 0, ground);
@@ -153,6 +187,17 @@ Status makeWindows(const PrepareOptions& options, const PrepareInputs& in,
         continue;
       }
       w->windows.push_back(std::move(win));
+    }
+  }
+  // Shape copies: sequences only, each grounded on its own.
+  for (std::size_t k = 0; options.sequences && k < w->copy_shapes.size(); ++k) {
+    MOJO_ASSIGN_OR_RETURN(const std::vector<BodyPose> poses,
+                          onShape(*in.model, w->fit.poses, w->fit.betas, w->copy_shapes[k]));
+    for (int copy = 0; copy < (mirror_map ? 2 : 1); ++copy) {
+      MOJO_ASSIGN_OR_RETURN(CopyFrames c,
+                            evaluateCopy(*in.model, poses, ids, mirror_map, copy == 1));
+      w->sequences.push_back(
+          makeSequence(options, in, c, clipGround(options, c), copy == 1, static_cast<int>(k) + 1));
     }
   }
   return Status::Ok();

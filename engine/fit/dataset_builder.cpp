@@ -178,6 +178,37 @@ GroupShapes fitGroupShapes(const PrepareInputs& in, const PrepareOptions& option
   return s;
 }
 
+// Shape copies: each training clip gets the fitted bodies of options.shape_copies other
+// performers whose clips are all in the train split (never a validation or test body), spread
+// evenly over those performers sorted by stature and rotated by the clip's own group, so that
+// different performers' clips borrow different bodies. Fewer when fewer performers exist.
+void assignCopyShapes(const PrepareOptions& options, const std::vector<ClipWork*>& active,
+                      const GroupShapes& shapes) {
+  if (options.shape_copies <= 0 || !options.sequences) return;
+  const int groups = static_cast<int>(shapes.shapes.size());
+  std::vector<bool> donor(groups, true);
+  for (int g = 0; g < groups; ++g) donor[g] = shapes.errors[g].empty() && !shapes.shapes[g].empty();
+  for (const auto* w : active)
+    if (w->group >= 0 && w->split != "train") donor[w->group] = false;
+  std::vector<int> sorted;
+  for (int g = 0; g < groups; ++g)
+    if (donor[g]) sorted.push_back(g);
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [&](int a, int b) { return shapes.statures[a] < shapes.statures[b]; });
+  for (auto* w : active) {
+    if (!w->skip.empty() || w->split != "train" || w->group < 0) continue;
+    std::vector<int> others;
+    for (int g : sorted)
+      if (g != w->group) others.push_back(g);
+    const int n = std::min<int>(options.shape_copies, static_cast<int>(others.size()));
+    const int count = static_cast<int>(others.size());
+    for (int k = 0; k < n; ++k) {
+      const int at = (w->group + static_cast<int>((k + 0.5) * count / n)) % count;
+      w->copy_shapes.push_back(shapes.shapes[others[at]]);
+    }
+  }
+}
+
 // One clip's poses of every frame, then its markers and windows; w->skip says why not.
 void fitClip(const PrepareInputs& in, const PrepareOptions& options, const std::vector<int>& ids,
              const std::vector<int>* mirror_map, const std::vector<double>& shape, ClipWork* w) {
@@ -241,6 +272,12 @@ Status PrepareOptions::validate() const {
     return Error("prepare options: past and future frames must be 1 to 10000");
   if (stride < 0 || stride > 100000) return Error("prepare options: stride must be 0 to 100000");
   if (threads < 0 || threads > 1024) return Error("prepare options: threads must be 0 to 1024");
+  if (shape_copies < 0 || shape_copies > MotionDataset::kMaxShapeCopies)
+    return Error("prepare options: shape_copies must be 0 to " +
+                 std::to_string(MotionDataset::kMaxShapeCopies) + ", not " +
+                 std::to_string(shape_copies));
+  if (shape_copies > 0 && !sequences)
+    return Error("prepare options: shape copies are sequences: they need sequences on");
   if (!(max_mean_error > 0)) return Error("prepare options: max_mean_error must be positive (m)");
   if (!(max_marker_jump > 0)) return Error("prepare options: max_marker_jump must be positive (m)");
   if (!(max_marker_accel > 0))
@@ -258,6 +295,7 @@ std::string PrepareOptions::toJson() const {
   j["stride"] = windowStride();
   j["mirror"] = mirror;
   j["sequences"] = sequences;
+  j["shape_copies"] = shape_copies;
   j["units"] = units;
   j["source_fps"] = source_fps;
   j["amass_model"] = amass_model;
@@ -294,6 +332,7 @@ Expected<MotionDataset> prepareDataset(const PrepareInputs& in, const PrepareOpt
   if (run.cancelled()) return Error("prepare: cancelled");
   const GroupShapes shapes = fitGroupShapes(in, options, active, &run);
   if (run.cancelled()) return Error("prepare: cancelled");
+  assignCopyShapes(options, active, shapes);
   fitClips(in, options, active, shapes, options.mirror ? &mirror_map : nullptr, &run);
   if (run.cancelled()) return Error("prepare: cancelled");
   return dataset::assembleDataset(in, options, &work, shapes.statures);

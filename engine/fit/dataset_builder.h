@@ -30,6 +30,12 @@ struct PrepareOptions {
   // Also store every clip (and mirrored copy) whole as a sequence, for windows drawn at random
   // start frames and time scales during training (motion_dataset.h).
   bool sequences = true;
+  // Body-shape augmentation: every training-split clip (and its mirrored copy) is also stored
+  // as this many extra sequences, each the same motion on another training performer's fitted
+  // body (the same joint rotations; the root's path scaled by the ratio of the two bodies'
+  // pelvis heights, so strides follow the legs). Only sequences: the fixed windows, validation
+  // and test stay the performers' own bodies. Needs `sequences`.
+  int shape_copies = 0;
   int threads = 0;               // 0 = all cores
   std::string units = "auto";    // length unit of the clips (see mojo info)
   double source_fps = 0;         // > 0: the clips' true frame rate (overrides files and tables)

@@ -92,6 +92,10 @@ Status MotionDataset::validate() const {
                      std::to_string(s.clip) + " of " + std::to_string(clips.size()));
       if (s.split < 0 || s.split >= static_cast<int>(splits.size()))
         return Error("dataset: sequence " + std::to_string(q) + " has an unknown split");
+      if (s.shape < 0 || s.shape > kMaxShapeCopies)
+        return Error("dataset: sequence " + std::to_string(q) + " has shape copy " +
+                     std::to_string(s.shape) + " (expected 0 to " +
+                     std::to_string(kMaxShapeCopies) + ")");
     }
   } else if (!sequence_glitch.empty() || !sequence_joints.empty()) {
     return Error("dataset: sequence frames without sequences");
@@ -198,8 +202,8 @@ void setSequenceArrays(const MotionDataset& d, NpzFile* npz) {
   npz->set("sequence_glitch", makeNpyArray(d.sequence_glitch, dims({S})));
   std::vector<std::int32_t> info;
   for (const auto& q : d.sequences)
-    info.insert(info.end(), {q.first, q.frames, q.clip, q.split, q.mirrored ? 1 : 0});
-  npz->set("sequence_info", makeNpyArray(info, dims({Q, 5})));
+    info.insert(info.end(), {q.first, q.frames, q.clip, q.split, q.mirrored ? 1 : 0, q.shape});
+  npz->set("sequence_info", makeNpyArray(info, dims({Q, 6})));
 }
 
 // The 'meta' member as a JSON object of this format and version.
@@ -287,10 +291,13 @@ class NumericMembers {
     *out = a.toDoubles();
     return Status::Ok();
   }
-  Status ints(const std::string& key, std::vector<std::int32_t>* out) const {
+  // shape: when given, the array's shape.
+  Status ints(const std::string& key, std::vector<std::int32_t>* out,
+              std::vector<std::int64_t>* shape = nullptr) const {
     MOJO_ASSIGN_OR_RETURN(NpyArray a, numeric(key));
     auto v = a.toInt64();
     out->assign(v.begin(), v.end());
+    if (shape) *shape = a.shape;
     return Status::Ok();
   }
 
@@ -325,11 +332,16 @@ Status readWindowArrays(const NumericMembers& m, MotionDataset* d) {
 }
 
 Status readSequenceArrays(const NumericMembers& m, const std::string& path, MotionDataset* d) {
+  // [Q, 6]; [Q, 5] in files written before shape copies (every sequence shape 0).
   std::vector<std::int32_t> info;
-  MOJO_RETURN_IF_ERROR(m.ints("sequence_info", &info));
-  if (info.size() % 5 != 0) return Error(path + ": member 'sequence_info' must have shape [Q, 5]");
-  for (std::size_t i = 0; i < info.size(); i += 5)
-    d->sequences.push_back({info[i], info[i + 1], info[i + 2], info[i + 3], info[i + 4] != 0});
+  std::vector<std::int64_t> shape;
+  MOJO_RETURN_IF_ERROR(m.ints("sequence_info", &info, &shape));
+  const std::size_t columns = shape.size() == 2 ? static_cast<std::size_t>(shape[1]) : 0;
+  if ((columns != 5 && columns != 6) || info.size() % columns != 0)
+    return Error(path + ": member 'sequence_info' must have shape [Q, 6] (or [Q, 5])");
+  for (std::size_t i = 0; i < info.size(); i += columns)
+    d->sequences.push_back({info[i], info[i + 1], info[i + 2], info[i + 3], info[i + 4] != 0,
+                            columns == 6 ? info[i + 5] : 0});
   d->sequence_markers.resize(d->layouts.size());
   for (std::size_t l = 0; l < d->layouts.size(); ++l)
     MOJO_RETURN_IF_ERROR(

@@ -20,7 +20,10 @@
 //   sequence_joints   [S, 22, 3] float32  the same frame
 //   sequence_glitch   [S] int32: 1 where the frame's marker jump from the previous frame or its
 //                     second difference exceeds the prepare limits (no window may cover it)
-//   sequence_info     [Q, 5] int32: first frame (into S), frames, clip, split, mirrored (0/1)
+//   sequence_info     [Q, 6] int32: first frame (into S), frames, clip, split, mirrored (0/1),
+//                     shape (0: the performer's own fitted body; k >= 1: the k-th shape copy,
+//                     the same motion on another training performer's body, `--shape-copies`;
+//                     files with 5 columns, before shape copies, read as shape 0)
 // numpy reads it: d = np.load(f); json.loads(str(d["meta"])).
 #pragma once
 
@@ -62,6 +65,7 @@ struct DatasetClip {
 
 struct MotionDataset {
   static constexpr int kVersion = 1;
+  static constexpr int kMaxShapeCopies = 16;  // sequences' shape copies per clip and copy
   // Metadata.
   std::string body_model;       // path or name
   std::string body_model_hash;  // FNV-1a 64 of the model file, hex
@@ -89,6 +93,7 @@ struct MotionDataset {
   struct Sequence {
     int first = 0, frames = 0, clip = 0, split = 0;
     bool mirrored = false;
+    int shape = 0;  // 0: the performer's own body; k >= 1: shape copy k (another body)
   };
   std::vector<Sequence> sequences;
   std::vector<std::vector<float>> sequence_markers;  // per layout [S * M * 3]

@@ -51,6 +51,9 @@ const OptionTable<PrepareOptions>& prepareOptionTable() {
               "do not store the clips whole (training then uses the fixed windows only)")
         .withFlag("no-sequences")
         .negated();
+    t.integer("shape_copies", &O::shape_copies, "N",
+              "body-shape augmentation: also store every training clip as N sequences on other "
+              "training performers' bodies (0 to 16)");
     t.integer("threads", &O::threads, "N", "worker threads (0 = all cores)");
     t.text("units", &O::units, "UNIT", "length unit of the clips (see mojo info)");
     t.number("source_fps", &O::source_fps, "FPS",

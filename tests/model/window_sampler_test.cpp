@@ -175,5 +175,45 @@ TEST(WindowSampler, JointsAndRefusals) {
   EXPECT_NE(none.error().message().find("no sequences"), std::string::npos);
 }
 
+TEST(WindowSampler, ShapeCopiesAreDrawnOnlyWhenAsked) {
+  auto d = sequenceDataset();
+  // A shape copy of the first sequence: the same frames 5 m away and 10 % larger (another body).
+  const auto& s = d.sequences[0];
+  engine::MotionDataset::Sequence q = s;
+  q.first = d.sequenceFrames(), q.shape = 1;
+  for (int f = 0; f < s.frames; ++f) {
+    const std::size_t g = static_cast<std::size_t>(s.first) + f;
+    for (int k = 0; k < 22 * 3; ++k)
+      d.sequence_joints.push_back(1.1f * d.sequence_joints[g * 66 + k] + (k % 3 == 0 ? 5.f : 0.f));
+    for (int k = 0; k < 6; ++k)
+      d.sequence_markers[0].push_back(1.1f * d.sequence_markers[0][g * 6 + k] +
+                                      (k % 3 == 0 ? 5.f : 0.f));
+    d.sequence_glitch.push_back(d.sequence_glitch[g]);
+  }
+  d.sequences.push_back(q);
+  ASSERT_TRUE(d.validate().ok()) << d.validate().error().message();
+  auto with = WindowSampler::create(d, "L", "train", true, true);
+  auto without = WindowSampler::create(d, "L", "train", true, false);
+  ASSERT_TRUE(with.ok() && without.ok());
+  EXPECT_EQ(with->sequences(), 3);
+  EXPECT_EQ(without->sequences(), 2);
+  WindowDrawOptions o;
+  o.count = 60;
+  const int T = d.windowFrames();
+  int from_copy[2] = {0, 0};
+  for (int use = 0; use < 2; ++use) {
+    auto w = (use ? with : without)->draw(o, 7);
+    ASSERT_TRUE(w.ok());
+    for (int i = 0; i < o.count; ++i) {
+      int qq = -1, start = -1;
+      // A window of the copy matches no original sequence (its body is 10 % larger).
+      if (bestMatch(d, w->data_ptr<float>() + i * T * 6, T, 1.0, &qq, &start) > 1e-3)
+        ++from_copy[use];
+    }
+  }
+  EXPECT_EQ(from_copy[0], 0);
+  EXPECT_GT(from_copy[1], 5);  // about a third of 60
+}
+
 }  // namespace
 }  // namespace mojo::model

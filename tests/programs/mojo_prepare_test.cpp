@@ -63,6 +63,10 @@ TEST(MojoPrepare, BadInputAndOptions) {
   EXPECT_EQ(run("prepare " + kDemo + " --out x.npz --past 2.5").exit_code, 2);
   EXPECT_EQ(run("prepare " + kDemo + " --out x.npz --layouts NOPE").exit_code, 2);
   EXPECT_EQ(run("prepare " + kDemo + " --out x.npz --ground sky").exit_code, 2);
+  auto copies = run("prepare " + kDemo + " --out x.npz --shape-copies 17");
+  EXPECT_EQ(copies.exit_code, 2);
+  EXPECT_NE(copies.output.find("shape_copies must be 0 to 16"), std::string::npos) << copies.output;
+  EXPECT_EQ(run("prepare " + kDemo + " --out x.npz --shape-copies 2 --no-sequences").exit_code, 2);
   auto missing = run("prepare " + dir.file("none.bvh") + " --out " + dir.file("x.npz"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("none.bvh"), std::string::npos);

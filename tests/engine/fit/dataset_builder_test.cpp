@@ -173,6 +173,115 @@ TEST_F(DatasetBuilder, MirroredCopiesSwapSidesAndStrideOverlaps) {
   EXPECT_LT(worst, 0.01);  // metres: the built-in body is symmetric to mesh precision
 }
 
+// The horizontal distance (metres) the pelvis covers over sequence q, and its mean height.
+void pelvisPath(const MotionDataset& d, int q, double* travel, double* height) {
+  const auto& s = d.sequences[q];
+  auto pelvis = [&](int f) {
+    const float* p = d.sequence_joints.data() + static_cast<std::size_t>(s.first + f) * 22 * 3;
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  };
+  *travel = (pelvis(s.frames - 1) - pelvis(0)).head<2>().norm();
+  *height = 0;
+  for (int f = 0; f < s.frames; ++f) *height += pelvis(f).z() / s.frames;
+}
+
+// The lengths (metres) of the thighs and shins at frame f of sequence q.
+std::vector<double> legBones(const MotionDataset& d, int q, int f) {
+  auto joint = [&](int j) {
+    const float* p = d.sequence_joints.data() +
+                     (static_cast<std::size_t>(d.sequences[q].first + f) * 22 + j) * 3;
+    return Eigen::Vector3d(p[0], p[1], p[2]);
+  };
+  return {(joint(1) - joint(4)).norm(), (joint(2) - joint(5)).norm(), (joint(4) - joint(7)).norm(),
+          (joint(5) - joint(8)).norm()};
+}
+
+TEST_F(DatasetBuilder, ShapeCopiesPutTrainingClipsOnOtherPerformersBodies) {
+  // A second performer, taller (another skeleton: its own group and fitted shape).
+  const BodyModel& body = test::builtinBody();
+  std::vector<double> tall(body.numShapes(), 0.0);
+  tall[0] = 2.0;
+  ASSERT_TRUE(
+      writeBvh(test::walkingClip(body, 8.5, 30, 0.7, tall), dir_.file("clips/walk_tall.bvh")).ok());
+  in_.clips = *discoverClips({dir_.file("clips")});
+  auto plain = prepareDataset(in_, options_);
+  ASSERT_TRUE(plain.ok()) << plain.error().message();
+  ASSERT_EQ(plain->clips.size(), 2u);
+  ASSERT_EQ(plain->sequences.size(), 2u);
+  options_.shape_copies = 1;
+  auto d = prepareDataset(in_, options_);
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  // Every clip and its copy on the other's body; the fixed windows are unchanged.
+  ASSERT_EQ(d->sequences.size(), 4u);
+  EXPECT_EQ(d->markers, plain->markers);
+  EXPECT_EQ(d->joints, plain->joints);
+  int q_own[2] = {-1, -1}, q_copy[2] = {-1, -1};
+  for (int q = 0; q < 4; ++q)
+    (d->sequences[q].shape == 0 ? q_own : q_copy)[d->sequences[q].clip] = q;
+  for (int c = 0; c < 2; ++c) ASSERT_TRUE(q_own[c] >= 0 && q_copy[c] >= 0) << "clip " << c;
+  EXPECT_GT(d->clips[1].stature - d->clips[0].stature, 0.03) << "the second performer is taller";
+  for (int c = 0; c < 2; ++c) {
+    const int other = 1 - c;
+    // The copy's legs are the other performer's (its own sequence says how long they are).
+    const auto copy_bones = legBones(*d, q_copy[c], 10),
+               donor_bones = legBones(*d, q_own[other], 10);
+    for (int b = 0; b < 4; ++b) EXPECT_NEAR(copy_bones[b], donor_bones[b], 2e-3) << "bone " << b;
+    // Its stride follows its legs: the path scales with the pelvis height (both grounded).
+    double travel, height, copy_travel, copy_height;
+    pelvisPath(*d, q_own[c], &travel, &height);
+    pelvisPath(*d, q_copy[c], &copy_travel, &copy_height);
+    EXPECT_GT(travel, 5.0);
+    EXPECT_NEAR(copy_travel / travel, copy_height / height, 0.01);
+    EXPECT_GT(std::abs(copy_height - height), 0.02);
+    // Grounded on its own: the soles touch z = 0 (the lowest marker's 2nd percentile).
+    const auto& s = d->sequences[q_copy[c]];
+    const int M = static_cast<int>(d->layouts[0].markers.size());
+    std::vector<double> lowest;
+    for (int f = 0; f < s.frames; ++f) {
+      double lo = 1e9;
+      for (int m = 0; m < M; ++m)
+        lo = std::min(
+            lo,
+            double(
+                d->sequence_markers[0][(static_cast<std::size_t>(s.first + f) * M + m) * 3 + 2]));
+      lowest.push_back(lo);
+    }
+    std::sort(lowest.begin(), lowest.end());
+    EXPECT_NEAR(lowest[static_cast<std::size_t>(0.02 * (s.frames - 1))], 0, 1e-4);
+  }
+  // Written and read back with the copies marked.
+  ASSERT_TRUE(writeMotionDataset(*d, dir_.file("shapes.npz")).ok());
+  auto back = readMotionDataset(dir_.file("shapes.npz"));
+  ASSERT_TRUE(back.ok()) << back.error().message();
+  for (int q = 0; q < 4; ++q) EXPECT_EQ(back->sequences[q].shape, d->sequences[q].shape);
+  // A file from before shape copies ([Q, 5] sequence_info) reads as the performers' own bodies.
+  auto npz = NpzFile::read(dir_.file("shapes.npz"));
+  ASSERT_TRUE(npz.ok());
+  std::vector<std::int64_t> info5;
+  for (const auto& q : d->sequences)
+    info5.insert(info5.end(), {q.first, q.frames, q.clip, q.split, 0});
+  npz->set("sequence_info", makeNpyArray(info5, {4, 5}));
+  ASSERT_TRUE(npz->write(dir_.file("old.npz"), true).ok());
+  auto old = readMotionDataset(dir_.file("old.npz"));
+  ASSERT_TRUE(old.ok()) << old.error().message();
+  for (const auto& q : old->sequences) EXPECT_EQ(q.shape, 0);
+
+  // Validation and test performers never lend their bodies, nor get copies.
+  SplitRules rules;
+  rules.rules = {{"*walk_tall*", "validation", ""}};
+  rules.unmatched = "train";
+  in_.split = rules;
+  auto split = prepareDataset(in_, options_);
+  ASSERT_TRUE(split.ok()) << split.error().message();
+  EXPECT_EQ(split->sequences.size(), 2u);
+  for (const auto& q : split->sequences) EXPECT_EQ(q.shape, 0);
+  options_.sequences = false;
+  EXPECT_FALSE(prepareDataset(in_, options_).ok());
+  options_.sequences = true;
+  options_.shape_copies = 17;
+  EXPECT_FALSE(options_.validate().ok());
+}
+
 TEST_F(DatasetBuilder, SplitRulesAndCancellation) {
   SplitRules rules;
   rules.rules = {{"*walk_long*", "validation", ""}};

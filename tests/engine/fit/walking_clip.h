@@ -27,11 +27,12 @@ inline std::vector<double> walkPose(double t, double heading) {
   return p;
 }
 
-// `seconds` of walking at `fps`, as a Y-up skeleton clip in metres.
+// `seconds` of walking at `fps`, as a Y-up skeleton clip in metres, on the skeleton of the
+// body's shape `betas` (empty: the mean shape).
 inline engine::Clip walkingClip(const engine::BodyModel& model, double seconds, double fps,
-                                double heading = 0.7) {
+                                double heading = 0.7, const std::vector<double>& betas = {}) {
   using namespace engine;
-  const auto rest = model.restJoints({});
+  const auto rest = model.restJoints(betas);
   const auto& names = smplBodyJointNames();
   const auto& parents = smplBodyParents();
   Clip clip;
