@@ -65,6 +65,11 @@ struct EvalCategory {
   int windows = 0;
   double ade = 0, fde = 0;                        // means over the category's windows
   double travel_recorded = 0, travel_median = 0;  // metres, means
+  // Metres: the mean over the category's windows of the samples' interquartile range of travel
+  // (p75 - p25), and the correlation over its windows between the recording's travel and the
+  // samples' median (0 with fewer than 3 windows or no variation): whether the futures' travel
+  // follows the motion being continued within the category.
+  double travel_spread = 0, travel_correlation = 0;
   double cmd = 0;  // BeLFusion's CMD against the category's ground truth (m per frame)
   double motion = 0, motion_truth = 0;  // mean motion per frame of samples and truth (m/frame)
 };
@@ -76,7 +81,9 @@ struct EvalRunResult {
   int bands = -1;
   // Means over the windows. Always: diversity, ade, fde, mmade, mmfde, fse, zero_velocity_ade,
   // zero_velocity_fde, ade_vs_zero_velocity, fde_vs_zero_velocity, travel_recorded,
-  // travel_median, travel_correlation, moving_windows (and moving_travel_recorded /
+  // travel_median, travel_correlation, travel_spread, travel_spread_correlation (of the
+  // samples' interquartile range of travel with the recording's travel, over windows),
+  // moving_windows (and moving_travel_recorded /
   // _median / _ratio when there are moving windows), cmd, apd_truth, apde. With markers:
   // def_head, def_upper, def_lower (m), skating. With joints: bdf. With fitted bodies:
   // self_penetration, ground_penetration (shares of frames), ground_depth (m).

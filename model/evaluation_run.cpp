@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 
 #include "engine/body/smpl_skeleton.h"
 #include "engine/metrics/baselines.h"
@@ -265,22 +266,45 @@ engine::Expected<EvalRunResult> RunEvaluator::evaluateAll(
   return out;
 }
 
+// Pearson's correlation of y with x over the windows `travel` selects (0 with fewer than 3 or
+// without variation in either).
+double travelCorrelation(const std::vector<EvalWindowTravel>& travel,
+                         const std::function<bool(const EvalWindowTravel&)>& keep,
+                         const std::function<double(const EvalWindowTravel&)>& x,
+                         const std::function<double(const EvalWindowTravel&)>& y) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (const auto& t : travel) {
+    if (!keep(t)) continue;
+    const double a = x(t), b = y(t);
+    n += 1, sx += a, sy += b, sxx += a * a, syy += b * b, sxy += a * b;
+  }
+  if (n < 3) return 0;
+  const double cov = sxy / n - sx * sy / (n * n), va = sxx / n - sx * sx / (n * n),
+               vb = syy / n - sy * sy / (n * n);
+  return va > 1e-12 && vb > 1e-12 ? cov / std::sqrt(va * vb) : 0.0;
+}
+
+double recordedTravel(const EvalWindowTravel& t) { return t.recorded; }
+double medianTravel(const EvalWindowTravel& t) { return t.median; }
+double travelSpread(const EvalWindowTravel& t) { return t.p75 - t.p25; }
+
 // Travel over the future (3 s): all windows, and the moving ones (recorded >= 1 m).
 void RunEvaluator::finishTravel(EvalRunResult* out) const {
   const double n = static_cast<double>(travel_.size());
-  double rec = 0, med = 0, mrec = 0, mmed = 0, sxx = 0, syy = 0, sxy = 0;
+  double rec = 0, med = 0, spread = 0, mrec = 0, mmed = 0;
   int moving = 0;
   for (const auto& t : travel_) {
     const double a = t.recorded, b = t.median;
-    rec += a, med += b, sxx += a * a, syy += b * b, sxy += a * b;
+    rec += a, med += b, spread += travelSpread(t);
     if (a >= 1.0) ++moving, mrec += a, mmed += b;
   }
-  const double cov = sxy / n - rec * med / (n * n), va = sxx / n - rec * rec / (n * n),
-               vb = syy / n - med * med / (n * n);
+  auto all = [](const EvalWindowTravel&) { return true; };
   auto& m = out->metrics;
   m["travel_recorded"] = rec / n;
   m["travel_median"] = med / n;
-  m["travel_correlation"] = va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
+  m["travel_spread"] = spread / n;
+  m["travel_correlation"] = travelCorrelation(travel_, all, recordedTravel, medianTravel);
+  m["travel_spread_correlation"] = travelCorrelation(travel_, all, recordedTravel, travelSpread);
   m["moving_windows"] = moving;
   if (moving > 0) {
     m["moving_travel_recorded"] = mrec / moving;
@@ -301,6 +325,9 @@ void RunEvaluator::finishCategories(EvalRunResult* out) const {
     const double w = c.windows;
     r.ade = c.ade / w, r.fde = c.fde / w;
     r.travel_recorded = c.recorded / w, r.travel_median = c.median / w;
+    auto in_category = [&](const EvalWindowTravel& t) { return t.category == name; };
+    for (const auto& t : travel_) r.travel_spread += in_category(t) ? travelSpread(t) / w : 0.0;
+    r.travel_correlation = travelCorrelation(travel_, in_category, recordedTravel, medianTravel);
     std::vector<double> motion = c.motion, truth = c.motion_truth;
     for (double& x : motion) x /= w;
     for (double& x : truth) x /= w;

@@ -27,6 +27,8 @@ engine::Status checkClaims(const Json& claims, const std::set<std::string>& run_
                                                 "fde_vs_zero_velocity",
                                                 "travel_median",
                                                 "travel_correlation",
+                                                "travel_spread",
+                                                "travel_spread_correlation",
                                                 "moving_travel_median",
                                                 "moving_travel_ratio",
                                                 "cmd",
@@ -45,7 +47,8 @@ engine::Status checkClaims(const Json& claims, const std::set<std::string>& run_
       return Error("claim \"" + text + "\": no " + c.value("metric", std::string()) +
                    " metric (diversity, ade, fde, mmade, mmfde, fse, def_head, def_upper, "
                    "def_lower, skating, bdf, ade_vs_zero_velocity, fde_vs_zero_velocity, "
-                   "travel_median, travel_correlation, moving_travel_median, "
+                   "travel_median, travel_correlation, travel_spread, "
+                   "travel_spread_correlation, moving_travel_median, "
                    "moving_travel_ratio, cmd, apd_truth, apde, self_penetration, "
                    "ground_penetration, ground_depth)");
     for (const char* side : {"a", "b"}) {

@@ -98,10 +98,13 @@ std::string categoryTable(const std::vector<model::EvalRunResult>& runs) {
   std::string md =
       "\n## Per motion category\n\nCategories from the clips' names "
       "(engine/metrics/motion_category.h). Travel: horizontal distance covered in 3 s (m), the "
-      "recording's and the samples' median; motion: mean displacement per frame of samples / "
-      "recording (mm per frame).\n\n"
-      "| run | category | windows | ADE | FDE | travel recorded / median | motion samples / "
-      "recording | CMD |\n|---|---|---|---|---|---|---|---|\n";
+      "recording's and the samples' median; spread: the samples' interquartile range of travel "
+      "(m), a mean over windows; corr: correlation over the category's windows between the "
+      "recording's travel and the samples' median (does the travel follow the motion being "
+      "continued?); motion: mean displacement per frame of samples / recording (mm per "
+      "frame).\n\n"
+      "| run | category | windows | ADE | FDE | travel recorded / median | spread | corr | motion "
+      "samples / recording | CMD |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs)
     for (const auto& name : engine::motionCategories()) {
       const auto it = r.categories.find(name);
@@ -110,6 +113,7 @@ std::string categoryTable(const std::vector<model::EvalRunResult>& runs) {
       md += "| " + r.run.name + " | " + name + " | " + std::to_string(c.windows) + " | " +
             format("%.3f | %.3f | ", c.ade, c.fde) +
             format("%.2f / %.2f | ", c.travel_recorded, c.travel_median) +
+            format("%.2f | %.2f | ", c.travel_spread, c.travel_correlation) +
             format("%.1f / %.1f | %.4f |\n", 1e3 * c.motion, 1e3 * c.motion_truth, c.cmd);
     }
   return md;
@@ -151,6 +155,8 @@ Json evalRunJson(const model::EvalRunResult& r) {
                         {"fde", c.fde},
                         {"travel_recorded", c.travel_recorded},
                         {"travel_median", c.travel_median},
+                        {"travel_spread", c.travel_spread},
+                        {"travel_correlation", c.travel_correlation},
                         {"motion", c.motion},
                         {"motion_truth", c.motion_truth},
                         {"cmd", c.cmd}};

@@ -2,6 +2,7 @@
 // written with every metric; bad configs are refused.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -66,6 +67,31 @@ TEST(MojoEval, BaselinesAndTravel) {
   EXPECT_NEAR(zero["cmd"].get<double>(), 990 * walk["motion_truth"].get<double>(), 1e-9);
   EXPECT_LT(by["rigid_velocity"]["cmd"].get<double>(), 0.5 * zero["cmd"].get<double>());
   EXPECT_EQ(zero["travel"][0]["category"], "walk");
+  // Travel spread and its correlations, recomputed from the per-window travel: one sample has
+  // no spread; the 50 translations spread over 0-9 m in 3 s whatever the window.
+  EXPECT_EQ(by["rigid_velocity"]["travel_spread"].get<double>(), 0.0);
+  const auto& tr = by["rigid_translations"];
+  double spread = 0, n = 0;
+  for (const auto& t : tr["travel"])
+    spread += t["p75"].get<double>() - t["p25"].get<double>(), n += 1;
+  ASSERT_GT(n, 2);
+  EXPECT_NEAR(tr["travel_spread"].get<double>(), spread / n, 1e-9);
+  EXPECT_NEAR(tr["categories"]["walk"]["travel_spread"].get<double>(), spread / n, 1e-9);
+  EXPECT_GT(spread / n, 1.0);
+  {  // rigid velocity's median travel is its one sample's: the correlation of the recording's
+     // travel with it, by hand
+    const auto& rv = by["rigid_velocity"];
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0, k = 0;
+    for (const auto& t : rv["travel"]) {
+      const double a = t["recorded"].get<double>(), b = t["median"].get<double>();
+      sx += a, sy += b, sxx += a * a, syy += b * b, sxy += a * b, k += 1;
+    }
+    const double va = sxx / k - sx * sx / (k * k), vb = syy / k - sy * sy / (k * k);
+    const double want =
+        va > 1e-12 && vb > 1e-12 ? (sxy / k - sx * sy / (k * k)) / std::sqrt(va * vb) : 0;
+    EXPECT_NEAR(rv["categories"]["walk"]["travel_correlation"].get<double>(), want, 1e-9);
+    EXPECT_NEAR(rv["travel_correlation"].get<double>(), want, 1e-9);
+  }
   // Standing still is one of the 50 translations: never worse than zero velocity.
   EXPECT_LE(by["rigid_translations"]["ade"].get<double>(), zero["ade"].get<double>() + 1e-9);
   EXPECT_GT(by["rigid_translations"]["diversity"].get<double>(), 1.0);
