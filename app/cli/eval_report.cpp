@@ -101,7 +101,8 @@ std::string categoryTable(const std::vector<model::EvalRunResult>& runs) {
       "recording's and the samples' median; spread: the samples' interquartile range of travel "
       "(m), a mean over windows; corr: correlation over the category's windows between the "
       "recording's travel and the samples' median (does the travel follow the motion being "
-      "continued?); motion: mean displacement per frame of samples / recording (mm per "
+      "continued? - with fewer than 3 windows); motion: mean displacement per frame of samples / "
+      "recording (mm per "
       "frame).\n\n"
       "| run | category | windows | ADE | FDE | travel recorded / median | spread | corr | motion "
       "samples / recording | CMD |\n|---|---|---|---|---|---|---|---|---|---|\n";
@@ -113,7 +114,8 @@ std::string categoryTable(const std::vector<model::EvalRunResult>& runs) {
       md += "| " + r.run.name + " | " + name + " | " + std::to_string(c.windows) + " | " +
             format("%.3f | %.3f | ", c.ade, c.fde) +
             format("%.2f / %.2f | ", c.travel_recorded, c.travel_median) +
-            format("%.2f | %.2f | ", c.travel_spread, c.travel_correlation) +
+            format("%.2f | ", c.travel_spread) +
+            (c.windows >= 3 ? format("%.2f | ", c.travel_correlation) : std::string("- | ")) +
             format("%.1f / %.1f | %.4f |\n", 1e3 * c.motion, 1e3 * c.motion_truth, c.cmd);
     }
   return md;

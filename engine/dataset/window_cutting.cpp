@@ -189,15 +189,22 @@ Status makeWindows(const PrepareOptions& options, const PrepareInputs& in,
       w->windows.push_back(std::move(win));
     }
   }
-  // Shape copies: sequences only, each grounded on its own.
+  return Status::Ok();
+}
+
+Status makeShapeCopies(const PrepareOptions& options, const PrepareInputs& in,
+                       const std::vector<int>& ids, const std::vector<int>* mirror_map,
+                       ClipWork* w) {
   for (std::size_t k = 0; options.sequences && k < w->copy_shapes.size(); ++k) {
     MOJO_ASSIGN_OR_RETURN(const std::vector<BodyPose> poses,
                           onShape(*in.model, w->fit.poses, w->fit.betas, w->copy_shapes[k]));
+    double ground = 0;  // of the unmirrored copy, as the clip's own mirrored copy shares its
     for (int copy = 0; copy < (mirror_map ? 2 : 1); ++copy) {
       MOJO_ASSIGN_OR_RETURN(CopyFrames c,
                             evaluateCopy(*in.model, poses, ids, mirror_map, copy == 1));
+      if (copy == 0) ground = clipGround(options, c);
       w->sequences.push_back(
-          makeSequence(options, in, c, clipGround(options, c), copy == 1, static_cast<int>(k) + 1));
+          makeSequence(options, in, c, ground, copy == 1, static_cast<int>(k) + 1));
     }
   }
   return Status::Ok();

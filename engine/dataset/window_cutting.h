@@ -17,4 +17,13 @@ namespace mojo::engine::dataset {
 Status makeWindows(const PrepareOptions& options, const PrepareInputs& in,
                    const std::vector<int>& ids, const std::vector<int>* mirror_map, ClipWork* w);
 
+// Body-shape augmentation, after makeWindows: w's fitted frames on each body of
+// w->copy_shapes (the same joint rotations; the root's path scaled by the ratio of the bodies'
+// rest pelvis heights above their soles), and their mirrored copies when mirror_map is given,
+// appended to w->sequences with shape = 1, 2, ...; each copy grounded by clipGround on its
+// unmirrored frames.
+Status makeShapeCopies(const PrepareOptions& options, const PrepareInputs& in,
+                       const std::vector<int>& ids, const std::vector<int>* mirror_map,
+                       ClipWork* w);
+
 }  // namespace mojo::engine::dataset

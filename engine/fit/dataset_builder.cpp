@@ -19,7 +19,8 @@
 
 // prepareDataset's stages: the inputs checked, clips classified (split, duplicates), then on the
 // thread pool 1. every clip read (engine/dataset/clip_reading.h), 2. one shape per skeleton,
-// 3. every clip retargeted and cut into windows (engine/dataset/window_cutting.h), and 4. the
+// 3. every clip retargeted and cut into windows (engine/dataset/window_cutting.h), 4. with
+// --shape-copies, the kept training clips on other training performers' bodies, and 5. the
 // dataset gathered in clip order (engine/dataset/dataset_assembly.h).
 namespace mojo::engine {
 namespace {
@@ -178,16 +179,20 @@ GroupShapes fitGroupShapes(const PrepareInputs& in, const PrepareOptions& option
   return s;
 }
 
-// Shape copies: each training clip gets the fitted bodies of options.shape_copies other
-// performers whose clips are all in the train split (never a validation or test body), spread
+// Shape copies: each kept training clip gets the fitted bodies of options.shape_copies other
+// performers whose clips are all in the train split (never a validation or test body) and who
+// kept at least one clip (a body fitted only to clips skipped afterwards is not lent), spread
 // evenly over those performers sorted by stature and rotated by the clip's own group, so that
 // different performers' clips borrow different bodies. Fewer when fewer performers exist.
 void assignCopyShapes(const PrepareOptions& options, const std::vector<ClipWork*>& active,
                       const GroupShapes& shapes) {
   if (options.shape_copies <= 0 || !options.sequences) return;
   const int groups = static_cast<int>(shapes.shapes.size());
-  std::vector<bool> donor(groups, true);
-  for (int g = 0; g < groups; ++g) donor[g] = shapes.errors[g].empty() && !shapes.shapes[g].empty();
+  std::vector<bool> donor(groups, false);
+  for (const auto* w : active)
+    if (w->group >= 0 && w->skip.empty()) donor[w->group] = true;
+  for (int g = 0; g < groups; ++g)
+    if (!shapes.errors[g].empty() || shapes.shapes[g].empty()) donor[g] = false;
   for (const auto* w : active)
     if (w->group >= 0 && w->split != "train") donor[w->group] = false;
   std::vector<int> sorted;
@@ -256,6 +261,29 @@ void fitClips(const PrepareInputs& in, const PrepareOptions& options,
       guarded(w, [&] { fitClip(in, options, ids, mirror_map, shapes.shapes[w->group], w); });
     run->report("fitting", static_cast<int>(fitting.size()), w->skip.empty() ? 0 : 1,
                 static_cast<int>(w->windows.size()));
+  });
+}
+
+// 4. Body-shape copies of the kept training clips (after fitting: only bodies that kept a clip
+// are lent).
+void copyShapes(const PrepareInputs& in, const PrepareOptions& options,
+                const std::vector<ClipWork*>& active, const GroupShapes& shapes,
+                const std::vector<int>* mirror_map, StageRunner* run) {
+  assignCopyShapes(options, active, shapes);
+  std::vector<int> ids;
+  for (const auto* l : in.layouts)
+    ids.insert(ids.end(), l->vertex_ids.begin(), l->vertex_ids.end());
+  std::vector<ClipWork*> copying;
+  for (auto* w : active)
+    if (w->skip.empty() && !w->copy_shapes.empty()) copying.push_back(w);
+  run->parallelFor(copying.size(), [&](std::size_t i) {
+    ClipWork* w = copying[i];
+    if (!run->cancelled())
+      guarded(w, [&] {
+        auto st = dataset::makeShapeCopies(options, in, ids, mirror_map, w);
+        if (!st.ok()) w->skip = "shape copies failed: " + st.error().message();
+      });
+    run->report("copies", static_cast<int>(copying.size()), w->skip.empty() ? 0 : 1, 0);
   });
 }
 
@@ -332,8 +360,9 @@ Expected<MotionDataset> prepareDataset(const PrepareInputs& in, const PrepareOpt
   if (run.cancelled()) return Error("prepare: cancelled");
   const GroupShapes shapes = fitGroupShapes(in, options, active, &run);
   if (run.cancelled()) return Error("prepare: cancelled");
-  assignCopyShapes(options, active, shapes);
   fitClips(in, options, active, shapes, options.mirror ? &mirror_map : nullptr, &run);
+  if (run.cancelled()) return Error("prepare: cancelled");
+  copyShapes(in, options, active, shapes, options.mirror ? &mirror_map : nullptr, &run);
   if (run.cancelled()) return Error("prepare: cancelled");
   return dataset::assembleDataset(in, options, &work, shapes.statures);
 }

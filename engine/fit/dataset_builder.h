@@ -67,7 +67,7 @@ struct PrepareInputs {
 };
 
 struct PrepareProgress {
-  std::string stage;  // "reading", "shapes", "fitting"
+  std::string stage;  // "reading", "shapes", "fitting", "copies"
   int done = 0, total = 0;
   int windows = 0, skipped = 0;  // so far
 };

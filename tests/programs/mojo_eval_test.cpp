@@ -78,6 +78,8 @@ TEST(MojoEval, BaselinesAndTravel) {
   EXPECT_NEAR(tr["travel_spread"].get<double>(), spread / n, 1e-9);
   EXPECT_NEAR(tr["categories"]["walk"]["travel_spread"].get<double>(), spread / n, 1e-9);
   EXPECT_GT(spread / n, 1.0);
+  // The translations' spread is the same for every window: it cannot follow the recording.
+  EXPECT_EQ(tr["travel_spread_correlation"].get<double>(), 0.0);
   {  // rigid velocity's median travel is its one sample's: the correlation of the recording's
      // travel with it, by hand
     const auto& rv = by["rigid_velocity"];

@@ -200,7 +200,7 @@ TEST_F(DatasetBuilder, ShapeCopiesPutTrainingClipsOnOtherPerformersBodies) {
   // A second performer, taller (another skeleton: its own group and fitted shape).
   const BodyModel& body = test::builtinBody();
   std::vector<double> tall(body.numShapes(), 0.0);
-  tall[0] = 2.0;
+  tall[0] = 3.0;
   ASSERT_TRUE(
       writeBvh(test::walkingClip(body, 8.5, 30, 0.7, tall), dir_.file("clips/walk_tall.bvh")).ok());
   in_.clips = *discoverClips({dir_.file("clips")});
@@ -218,6 +218,12 @@ TEST_F(DatasetBuilder, ShapeCopiesPutTrainingClipsOnOtherPerformersBodies) {
   int q_own[2] = {-1, -1}, q_copy[2] = {-1, -1};
   for (int q = 0; q < 4; ++q)
     (d->sequences[q].shape == 0 ? q_own : q_copy)[d->sequences[q].clip] = q;
+  // Asking for more copies than there are other performers gives one each.
+  options_.shape_copies = 3;
+  auto capped = prepareDataset(in_, options_);
+  ASSERT_TRUE(capped.ok()) << capped.error().message();
+  EXPECT_EQ(capped->sequences.size(), 4u);
+  options_.shape_copies = 1;
   for (int c = 0; c < 2; ++c) ASSERT_TRUE(q_own[c] >= 0 && q_copy[c] >= 0) << "clip " << c;
   EXPECT_GT(d->clips[1].stature - d->clips[0].stature, 0.03) << "the second performer is taller";
   for (int c = 0; c < 2; ++c) {
@@ -265,6 +271,29 @@ TEST_F(DatasetBuilder, ShapeCopiesPutTrainingClipsOnOtherPerformersBodies) {
   auto old = readMotionDataset(dir_.file("old.npz"));
   ASSERT_TRUE(old.ok()) << old.error().message();
   for (const auto& q : old->sequences) EXPECT_EQ(q.shape, 0);
+
+  // Mirrored: each shape copy is mirrored too (the copy's left leg is the original copy's right
+  // one, reflected), and shares its copy's ground.
+  options_.mirror = true;
+  auto both = prepareDataset(in_, options_);
+  ASSERT_TRUE(both.ok()) << both.error().message();
+  ASSERT_EQ(both->sequences.size(), 8u);
+  for (int c = 0; c < 2; ++c) {
+    int straight = -1, mirrored = -1;
+    for (int q = 0; q < 8; ++q)
+      if (both->sequences[q].clip == c && both->sequences[q].shape == 1)
+        (both->sequences[q].mirrored ? mirrored : straight) = q;
+    ASSERT_TRUE(straight >= 0 && mirrored >= 0);
+    const auto a = legBones(*both, straight, 20), b = legBones(*both, mirrored, 20);
+    EXPECT_NEAR(a[0], b[1], 3e-3);  // left thigh of one = right thigh of the other
+    EXPECT_NEAR(a[2], b[3], 3e-3);
+    double ta, ha, tb, hb;
+    pelvisPath(*both, straight, &ta, &ha);
+    pelvisPath(*both, mirrored, &tb, &hb);
+    EXPECT_NEAR(ta, tb, 0.01);
+    EXPECT_NEAR(ha, hb, 0.005);
+  }
+  options_.mirror = false;
 
   // Validation and test performers never lend their bodies, nor get copies.
   SplitRules rules;
