@@ -31,6 +31,7 @@ engine::Status EvalOptions::validate() const {
   if (samples < 1 || samples > 1000 || threads < 0 || windows < 0)
     return engine::Error("samples 1-1000, threads >= 0, windows >= 0 expected");
   if (penetration_frame_stride < 1) return engine::Error("penetration_frame_stride must be >= 1");
+  if (seeds < 1 || seeds > 100) return engine::Error("seeds must be 1 to 100");
   if (dataset.empty() || runs.empty())
     return engine::Error("'dataset' and a non-empty 'runs' array are required");
   std::set<std::string> names;

@@ -43,6 +43,10 @@ struct EvalOptions {
   std::string split = "validation";
   int samples = 50;  // K
   unsigned long seed = 0;
+  // Sampling seeds seed, seed + 1, ..., seed + seeds - 1: a model run is evaluated with each and
+  // its numbers are the means over them (averageOverSeeds); baselines are deterministic and run
+  // once. 1-100.
+  int seeds = 1;
   int windows = 0;              // the first N windows only (0 = all)
   int threads = 0;              // fitting threads (0 = all cores)
   bool measure_joints = false;  // Diversity to FSE on the 22 joints instead of the markers
@@ -92,7 +96,15 @@ struct EvalRunResult {
   std::vector<EvalWindowTravel> travel;
   std::map<std::string, EvalCategory> categories;
   double seconds_per_window = 0;
+  // With several sampling seeds: each seed's ADE and FDE (the metrics above are the means).
+  std::vector<double> seed_ade, seed_fde;
 };
+
+// One run evaluated with several seeds -> one result: every metric, category number, window
+// travel and timing is the mean over the seeds; seed_ade / seed_fde list each seed's, and
+// metrics ade_seed_sd / fde_seed_sd hold their standard deviation (ddof 0). `seeds` non-empty,
+// all of one run.
+EvalRunResult averageOverSeeds(const std::vector<EvalRunResult>& seeds);
 
 // The ground truth's own deformation and skating (on the first marker run's layout; absent when
 // no run measures markers), bone deformation and penetration (of the dataset's fitted bodies).
@@ -119,8 +131,10 @@ class Evaluation {
 
   // Run `run` (an index into options().runs) on every window; progress(window, windows). The
   // first call loads the dataset's body (engine/util/assets.h bodyFor) and its pose prior.
+  // seed_offset: sample with options().seed + seed_offset.
   engine::Expected<EvalRunResult> evaluate(std::size_t run,
-                                           const std::function<void(int, int)>& progress = {});
+                                           const std::function<void(int, int)>& progress = {},
+                                           unsigned long seed_offset = 0);
   // After the runs (the marker layout of the first marker run evaluated).
   EvalGroundTruth groundTruth() const;
 

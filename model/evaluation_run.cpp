@@ -34,8 +34,8 @@ struct WindowFutures {
 
 class RunEvaluator {
  public:
-  RunEvaluator(Evaluation::Impl& e, std::size_t ri)
-      : e_(e), run_(e.o.runs[ri]), info_(e.infos[ri]) {}
+  RunEvaluator(Evaluation::Impl& e, std::size_t ri, unsigned long seed)
+      : e_(e), run_(e.o.runs[ri]), info_(e.infos[ri]), seed_(seed) {}
 
   engine::Status setUp();
   engine::Expected<EvalRunResult> evaluateAll(const std::function<void(int, int)>& progress);
@@ -52,6 +52,7 @@ class RunEvaluator {
   Evaluation::Impl& e_;
   const EvalRun& run_;
   const ModelInfo& info_;
+  unsigned long seed_ = 0;  // the sampling seed
   bool joints_model_ = false;
   int M_ = 0, D_ = 0, Dm_ = 0;  // the run's points, values a frame, measured values a frame
   const std::vector<float>* input_ = nullptr;     // the dataset's windows in the run's points
@@ -92,7 +93,7 @@ engine::Status RunEvaluator::setUp() {
         Predictor::load(run_.model, *e_.body, e_.hash, layout_ ? *layout_ : engine::MarkerLayout{});
     if (!loaded.ok()) return loaded.error();
     predictor_ = std::move(*loaded);
-    po_.samples = e_.o.samples, po_.seed = e_.o.seed, po_.threads = e_.o.threads;
+    po_.samples = e_.o.samples, po_.seed = seed_, po_.threads = e_.o.threads;
     po_.projection = run_.projection;
     po_.contacts = run_.contacts;
     // Joints of marker models are the fitted bodies' (fitted without feeding back when off).
@@ -341,12 +342,13 @@ void RunEvaluator::finishCategories(EvalRunResult* out) const {
 
 }  // namespace
 
-engine::Expected<EvalRunResult> Evaluation::evaluate(
-    std::size_t run, const std::function<void(int, int)>& progress) {
+engine::Expected<EvalRunResult> Evaluation::evaluate(std::size_t run,
+                                                     const std::function<void(int, int)>& progress,
+                                                     unsigned long seed_offset) {
   if (run >= impl_->o.runs.size()) return engine::Error("evaluate: no run " + std::to_string(run));
   if (auto st = impl_->checkRun(run); !st.ok()) return st.error();
   if (auto st = impl_->loadBody(); !st.ok()) return st.error();
-  RunEvaluator r(*impl_, run);
+  RunEvaluator r(*impl_, run, impl_->o.seed + seed_offset);
   if (auto st = r.setUp(); !st.ok()) return st.error();
   auto out = r.evaluateAll(progress);
   if (out.ok() && !impl_->gt_markers && out->has_deformation) {

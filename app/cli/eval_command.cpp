@@ -61,17 +61,29 @@ int evaluateAndReport(model::Evaluation& evaluation, const EvalConfig& config,
   // tenth of the windows, so the log stays readable.
   const bool tty = isatty(fileno(stderr));
   for (std::size_t ri = 0; ri < config.options.runs.size(); ++ri) {
-    const std::string& name = config.options.runs[ri].name;
-    auto r = evaluation.evaluate(ri, [&](int w, int n) {
-      if (tty) {
-        std::fprintf(stderr, "\r  %s: window %d/%d ", name.c_str(), w, n);
-      } else if (w == n || (n >= 10 && w % (n / 10) == 0)) {
-        std::fprintf(stderr, "  %s: window %d/%d\n", name.c_str(), w, n);
-      }
-    });
-    if (tty) std::fprintf(stderr, "\n");
-    if (!r.ok()) return fail(r.error().message(), 1);
-    runs.push_back(std::move(*r));
+    const model::EvalRun& run = config.options.runs[ri];
+    // Baselines are deterministic: one seed.
+    const int seeds = run.isBaseline() ? 1 : config.options.seeds;
+    std::vector<model::EvalRunResult> per_seed;
+    for (int s = 0; s < seeds; ++s) {
+      const std::string name =
+          seeds > 1 ? run.name + " (seed " + std::to_string(config.options.seed + s) + ")"
+                    : run.name;
+      auto r = evaluation.evaluate(
+          ri,
+          [&](int w, int n) {
+            if (tty) {
+              std::fprintf(stderr, "\r  %s: window %d/%d ", name.c_str(), w, n);
+            } else if (w == n || (n >= 10 && w % (n / 10) == 0)) {
+              std::fprintf(stderr, "  %s: window %d/%d\n", name.c_str(), w, n);
+            }
+          },
+          static_cast<unsigned long>(s));
+      if (tty) std::fprintf(stderr, "\n");
+      if (!r.ok()) return fail(r.error().message(), 1);
+      per_seed.push_back(std::move(*r));
+    }
+    runs.push_back(model::averageOverSeeds(per_seed));
   }
   const model::EvalGroundTruth truth = evaluation.groundTruth();
   Json results = {{"config", config.raw},

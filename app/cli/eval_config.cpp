@@ -24,6 +24,8 @@ const OptionTable<model::EvalOptions>& optionsTable() {
     t.text("split", &O::split, "SPLIT", "the split evaluated");
     t.integer("samples", &O::samples, 0, kCount, "K", "futures per window");
     t.integer("seed", &O::seed, "S", "random seed");
+    t.integer("seeds", &O::seeds, 0, kCount, "N",
+              "sampling seeds seed .. seed + N - 1, model runs' numbers averaged over them");
     t.integer("windows", &O::windows, 0, kCount, "N", "the first N windows only (0: all)");
     t.integer("threads", &O::threads, 0, kCount, "N", "fitting threads (0: all cores)");
     return t;

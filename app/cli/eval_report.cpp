@@ -23,8 +23,13 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0) {
 std::string header(const EvalConfig& c, std::size_t windows) {
   const auto& o = c.options;
   return "# " + c.title + "\n\nDataset " + o.dataset + ", split " + o.split + ", " +
-         std::to_string(windows) + " windows, K = " + std::to_string(o.samples) + ", seed " +
-         std::to_string(o.seed) + ". Metres unless marked; deformation in mm. " +
+         std::to_string(windows) + " windows, K = " + std::to_string(o.samples) +
+         (o.seeds > 1
+              ? ", seeds " + std::to_string(o.seed) + "-" + std::to_string(o.seed + o.seeds - 1) +
+                    " (a model run's numbers are the means over the seeds; the last "
+                    "table lists each seed's ADE and FDE)"
+              : ", seed " + std::to_string(o.seed)) +
+         ". Metres unless marked; deformation in mm. " +
          (o.measure_joints ? "Diversity to FSE are measured on the 22 joints (of the fitted "
                              "bodies for marker models; BDF likewise).\n\n"
                            : "Diversity to FSE are measured on the markers.\n\n") +
@@ -121,6 +126,27 @@ std::string categoryTable(const std::vector<model::EvalRunResult>& runs) {
   return md;
 }
 
+// Each seed's ADE and FDE of the runs evaluated with several, and their standard deviations.
+std::string seedTable(const std::vector<model::EvalRunResult>& runs) {
+  std::string md;
+  for (const auto& r : runs) {
+    if (r.seed_ade.size() < 2) continue;
+    if (md.empty())
+      md = "\n## Sampling seeds\n\nADE and FDE of every seed, and their standard deviation over "
+           "the seeds (ddof 0): differences between runs smaller than a few of these are "
+           "sampling noise.\n\n| run | ADE per seed | sd | FDE per seed | sd |\n"
+           "|---|---|---|---|---|\n";
+    std::string ade, fde;
+    for (std::size_t i = 0; i < r.seed_ade.size(); ++i) {
+      ade += (i ? " / " : "") + format("%.3f", r.seed_ade[i]);
+      fde += (i ? " / " : "") + format("%.3f", r.seed_fde[i]);
+    }
+    md += "| " + r.run.name + " | " + ade + " | " + format("%.3f", metric(r, "ade_seed_sd")) +
+          " | " + fde + " | " + format("%.3f", metric(r, "fde_seed_sd")) + " |\n";
+  }
+  return md;
+}
+
 }  // namespace
 
 Json evalRunJson(const model::EvalRunResult& r) {
@@ -163,6 +189,7 @@ Json evalRunJson(const model::EvalRunResult& r) {
                         {"motion_truth", c.motion_truth},
                         {"cmd", c.cmd}};
   row["categories"] = categories;
+  if (!r.seed_ade.empty()) row["seed_ade"] = r.seed_ade, row["seed_fde"] = r.seed_fde;
   return row;
 }
 
@@ -192,6 +219,7 @@ std::string evalReportMarkdown(const EvalConfig& config, std::size_t windows,
         "\n";
   md += realismTable(runs, truth);
   md += categoryTable(runs);
+  md += seedTable(runs);
   return md;
 }
 

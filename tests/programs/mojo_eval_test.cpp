@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "tests/programs/run_program.h"
 #include "tests/test_assets.h"
@@ -222,6 +223,46 @@ TEST(MojoEval, ReportWithAndWithoutProjection) {
   auto bc = run("eval " + dir.file("badclaim.json") + " --windows 1 --out " + dir.file("r3"));
   EXPECT_EQ(bc.exit_code, 2);
   EXPECT_NE(bc.output.find("no nonsense"), std::string::npos) << bc.output;
+  // Several sampling seeds: every number is the mean of the single-seed evaluations (run here
+  // one by one), each seed's ADE / FDE listed; the baseline runs once.
+  auto seedConfig = [&](int seed, int seeds) {
+    return "{\"dataset\": \"" + dir.file("demo.npz") +
+           "\", \"split\": \"train\", \"samples\": 3, \"threads\": 1, \"seed\": " +
+           std::to_string(seed) + ", \"seeds\": " + std::to_string(seeds) +
+           ", \"runs\": [{\"name\": \"plain\", \"model\": \"" + model +
+           "\"}, {\"baseline\": \"zero_velocity\"}]}";
+  };
+  std::vector<double> ades, fdes, divs;
+  for (int seed = 5; seed < 8; ++seed) {
+    mojo::test::writeFile(dir.file("one_seed.json"), seedConfig(seed, 1));
+    auto one =
+        run("eval " + dir.file("one_seed.json") + " --windows 2 --force --out " + dir.file("rs1"));
+    ASSERT_EQ(one.exit_code, 0) << one.output;
+    std::ifstream one_in(dir.file("rs1/results.json"));
+    const auto r1 = nlohmann::json::parse(one_in)["runs"][0];
+    ades.push_back(r1["ade"].get<double>());
+    fdes.push_back(r1["fde"].get<double>());
+    divs.push_back(r1["diversity"].get<double>());
+  }
+  EXPECT_NE(ades[0], ades[1]);  // the seeds do sample differently
+  mojo::test::writeFile(dir.file("seeds.json"), seedConfig(5, 3));
+  auto multi = run("eval " + dir.file("seeds.json") + " --windows 2 --out " + dir.file("rs3"));
+  ASSERT_EQ(multi.exit_code, 0) << multi.output;
+  std::ifstream multi_in(dir.file("rs3/results.json"));
+  const auto rs = nlohmann::json::parse(multi_in)["runs"];
+  EXPECT_NEAR(rs[0]["ade"].get<double>(), (ades[0] + ades[1] + ades[2]) / 3, 1e-9);
+  EXPECT_NEAR(rs[0]["fde"].get<double>(), (fdes[0] + fdes[1] + fdes[2]) / 3, 1e-9);
+  EXPECT_NEAR(rs[0]["diversity"].get<double>(), (divs[0] + divs[1] + divs[2]) / 3, 1e-9);
+  ASSERT_EQ(rs[0]["seed_ade"].size(), 3u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(rs[0]["seed_ade"][i].get<double>(), ades[i], 1e-12);
+  EXPECT_GT(rs[0]["ade_seed_sd"].get<double>(), 0.0);
+  EXPECT_FALSE(rs[1].contains("seed_ade"));  // zero velocity: once
+  std::ifstream rs_md(dir.file("rs3/report.md"));
+  const std::string seeds_md((std::istreambuf_iterator<char>(rs_md)), {});
+  EXPECT_NE(seeds_md.find("seeds 5-7"), std::string::npos) << seeds_md;
+  EXPECT_NE(seeds_md.find("## Sampling seeds"), std::string::npos) << seeds_md;
+  mojo::test::writeFile(dir.file("seeds0.json"), seedConfig(0, 0));
+  EXPECT_EQ(run("eval " + dir.file("seeds0.json") + " --out " + dir.file("rs0")).exit_code, 2);
   // Table 5's protocol: measured on joints, a joints model beside the marker model.
   const std::string joints_model = trainTiny(dir, dir.file("demo.npz"), "joints", "run_joints");
   const std::string joints_runs =
