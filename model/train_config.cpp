@@ -40,6 +40,8 @@ const engine::OptionTable<TrainConfig>& trainConfigTable() {
     t.integer("threads", &C::threads, 0, 1024, "N", "LibTorch threads (0 = all cores)");
     t.choice("device", &C::device, {"cpu", "cuda"}, "DEV", "cpu or cuda");
     t.integer("checkpoint_every", &C::checkpoint_every, 1, 100000, "N", "epochs per checkpoint");
+    t.integer("keep_every", &C::keep_every, 0, 100000, "N",
+              "keep the model of every N-th epoch as epochs/epoch_N.pt (0 = none)");
     t.integer("metrics_every", &C::metrics_every, 0, 100000, "N",
               "epochs between validation sampling metrics (0 = never)");
     t.integer("metrics_samples", &C::metrics_samples, 1, 1000, "K", "K of those metrics");

@@ -40,8 +40,11 @@ struct TrainConfig {
   int threads = 0;             // 0 = all cores
   std::string device = "cpu";  // "cpu" or "cuda" (a CUDA build of LibTorch)
   int checkpoint_every = 10;   // epochs
-  int metrics_every = 10;      // epochs between validation sampling metrics (0 = never)
-  int metrics_samples = 50;    // K of those metrics
+  // > 0: every this many epochs the model (weights only, like latest_model.pt) is also kept as
+  // OUT/epochs/epoch_N.pt (N = epochs done), for choosing an epoch on validation afterwards.
+  int keep_every = 0;
+  int metrics_every = 10;    // epochs between validation sampling metrics (0 = never)
+  int metrics_samples = 50;  // K of those metrics
   long max_steps = 0;  // stop (checkpointed, resumable) after this many steps in total; 0 = none
   // Data-parallel training (model/distributed.h): this process is `rank` of `world_size`, the
   // group meets at `master` ("HOST:PORT", served by rank 0). Each global batch of `batch`

@@ -44,7 +44,8 @@ double lrAt(const TrainConfig& c, int epoch0) {
 // The config fields that must match for a resume (not threads, max_steps, out, device).
 std::string resumeKey(const TrainConfig& c) {
   auto j = Json::parse(c.toJson());
-  for (const char* k : {"threads", "max_steps", "out", "device", "checkpoint_every"}) j.erase(k);
+  for (const char* k : {"threads", "max_steps", "out", "device", "checkpoint_every", "keep_every"})
+    j.erase(k);
   // Fields added later leave the key of a run at their default unchanged (runs started before
   // them resume): use_shape_copies (2026-12-17; changes nothing on a dataset without copies).
   if (j.value("use_shape_copies", true)) j.erase("use_shape_copies");
@@ -81,6 +82,7 @@ class Trainer {
   engine::Status writeConfigJson() const;
   engine::Status resume();
   engine::Status saveCheckpoint(int epoch, long batch_in_epoch) const;
+  engine::Status keepEpochModel(int epoch) const;
   std::vector<std::pair<std::string, const torch::nn::Module*>> modules() const;
   std::pair<torch::Tensor, torch::Tensor> batchTensors(const torch::Tensor& windows,
                                                        const torch::Tensor& idx) const;
@@ -573,7 +575,24 @@ engine::Status Trainer::finishEpoch(int epoch, double lr) {
   }
   if ((epoch + 1) % config_.checkpoint_every == 0 || epoch + 1 == config_.epochs)
     MOJO_RETURN_IF_ERROR(saveCheckpoint(epoch + 1, 0));
+  if (config_.keep_every > 0 && (epoch + 1) % config_.keep_every == 0 && lead_)
+    MOJO_RETURN_IF_ERROR(keepEpochModel(epoch + 1));
   return engine::Status::Ok();
+}
+
+// OUT/epochs/epoch_N.pt: this epoch's weights, as latest_model.pt holds them.
+engine::Status Trainer::keepEpochModel(int epoch) const {
+  std::error_code ec;
+  std::filesystem::create_directories(config_.out + "/epochs", ec);
+  if (ec) return Error(config_.out + "/epochs: " + ec.message());
+  Json kept = meta_;
+  kept.erase("resume_key");
+  kept["epoch"] = epoch;
+  kept["step"] = step_;
+  kept["validation"] = summary_.last_validation;
+  kept["complete"] = epoch == config_.epochs;
+  return saveModelFile(config_.out + "/epochs/epoch_" + std::to_string(epoch) + ".pt",
+                       dumpJson(kept), modules());
 }
 
 // The final model (weights only) for sampling.

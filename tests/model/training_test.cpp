@@ -166,6 +166,7 @@ TEST(Training, InterruptedAndResumedEqualsUninterrupted) {
   test::TempDir dir;
   writeTinyDataset(dir.file("tiny.npz"));
   TrainConfig a = tinyConfig(dir, "a");
+  a.keep_every = 2;  // epochs/epoch_2.pt and epoch_4.pt
   ASSERT_TRUE(runTraining(a).ok());
   TrainConfig b = tinyConfig(dir, "b");
   b.max_steps = 5;  // 3 steps per epoch: stops inside epoch 2
@@ -174,6 +175,7 @@ TEST(Training, InterruptedAndResumedEqualsUninterrupted) {
   EXPECT_TRUE(first->interrupted);
   EXPECT_FALSE(std::filesystem::exists(b.out + "/model.pt"));
   b.max_steps = 0;
+  b.keep_every = 2;  // changes nothing trained: the checkpoint still resumes
   auto second = runTraining(b);
   ASSERT_TRUE(second.ok()) << second.error().message();
   EXPECT_TRUE(second->resumed);
@@ -181,6 +183,20 @@ TEST(Training, InterruptedAndResumedEqualsUninterrupted) {
   auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
   ASSERT_EQ(wa.size(), wb.size());
   for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+  // The kept epochs: the last is the final model; epoch 2 is the same in both runs.
+  EXPECT_FALSE(std::filesystem::exists(a.out + "/epochs/epoch_1.pt"));
+  const auto a4 = weightsOf(a.out + "/epochs/epoch_4.pt");
+  ASSERT_EQ(a4.size(), wa.size());
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], a4[i])) << i;
+  const auto a2 = weightsOf(a.out + "/epochs/epoch_2.pt"),
+             b2 = weightsOf(b.out + "/epochs/epoch_2.pt");
+  ASSERT_EQ(a2.size(), b2.size());
+  bool moved = false;
+  for (std::size_t i = 0; i < a2.size(); ++i) {
+    EXPECT_TRUE(torch::equal(a2[i], b2[i])) << i;
+    moved = moved || !torch::equal(a2[i], wa[i]);
+  }
+  EXPECT_TRUE(moved);  // epoch 2's weights are not the final ones
   // And the same log: the interrupted epoch's row averages all its batches (timings aside).
   auto table = [](const std::string& path) {
     std::ifstream in(path);
