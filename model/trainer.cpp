@@ -83,6 +83,7 @@ class Trainer {
   engine::Status resume();
   engine::Status saveCheckpoint(int epoch, long batch_in_epoch) const;
   engine::Status keepEpochModel(int epoch) const;
+  Json weightsMeta(int epoch, bool complete) const;
   std::vector<std::pair<std::string, const torch::nn::Module*>> modules() const;
   std::pair<torch::Tensor, torch::Tensor> batchTensors(const torch::Tensor& windows,
                                                        const torch::Tensor& idx) const;
@@ -342,13 +343,8 @@ engine::Status Trainer::saveCheckpoint(int epoch, long batch_in_epoch) const {
   MOJO_RETURN_IF_ERROR(
       saveModelFile(config_.out + "/checkpoint.pt", dumpJson(m), modules(), optimizer_.get()));
   // The same weights without the optimizer state, usable for sampling before the run ends.
-  Json latest = meta_;
-  latest.erase("resume_key");
-  latest["epoch"] = epoch;
-  latest["step"] = step_;
-  latest["validation"] = summary_.last_validation;
-  latest["complete"] = false;
-  return saveModelFile(config_.out + "/latest_model.pt", dumpJson(latest), modules());
+  return saveModelFile(config_.out + "/latest_model.pt", dumpJson(weightsMeta(epoch, false)),
+                       modules());
 }
 
 // x [P, B, D] and y [F, B, D] of the windows idx.
@@ -585,26 +581,26 @@ engine::Status Trainer::keepEpochModel(int epoch) const {
   std::error_code ec;
   std::filesystem::create_directories(config_.out + "/epochs", ec);
   if (ec) return Error(config_.out + "/epochs: " + ec.message());
-  Json kept = meta_;
-  kept.erase("resume_key");
-  kept["epoch"] = epoch;
-  kept["step"] = step_;
-  kept["validation"] = summary_.last_validation;
-  kept["complete"] = epoch == config_.epochs;
   return saveModelFile(config_.out + "/epochs/epoch_" + std::to_string(epoch) + ".pt",
-                       dumpJson(kept), modules());
+                       dumpJson(weightsMeta(epoch, epoch == config_.epochs)), modules());
+}
+
+// The metadata of a weights-only model file (latest, kept epoch, final): no resume key.
+Json Trainer::weightsMeta(int epoch, bool complete) const {
+  Json m = meta_;
+  m.erase("resume_key");
+  m["epoch"] = epoch;
+  m["step"] = step_;
+  m["validation"] = summary_.last_validation;
+  m["complete"] = complete;
+  return m;
 }
 
 // The final model (weights only) for sampling.
 engine::Status Trainer::writeFinalModel() const {
-  Json final_meta = meta_;
-  final_meta.erase("resume_key");
-  final_meta["epoch"] = config_.epochs;
-  final_meta["step"] = step_;
-  final_meta["validation"] = summary_.last_validation;
-  final_meta["complete"] = true;
   if (!lead_) return engine::Status::Ok();
-  return saveModelFile(config_.out + "/model.pt", dumpJson(final_meta), modules());
+  return saveModelFile(config_.out + "/model.pt", dumpJson(weightsMeta(config_.epochs, true)),
+                       modules());
 }
 
 engine::Expected<TrainSummary> Trainer::run() {
