@@ -40,7 +40,7 @@ torch::Tensor DlowImpl::latents(const torch::Tensor& a, const torch::Tensor& b,
 
 DlowLossTerms DlowImpl::loss(Cvae& cvae, const torch::Tensor& x, const torch::Tensor& y,
                              const BatchShard* shard, const torch::Tensor& eps_given,
-                             const torch::Tensor& high) {
+                             const torch::Tensor& high, const DlowNeighbours* neighbours) {
   const int64_t B = x.size(1), K = options_.samples, F = y.size(0), D = y.size(2);
   auto [a, b] = forward(x);
   const auto eps =
@@ -62,16 +62,32 @@ DlowLossTerms DlowImpl::loss(Cvae& cvae, const torch::Tensor& x, const torch::Te
   // Reconstruction: the best of the K samples, L1 summed over time and dims, batch mean.
   const auto err = (yk - y.unsqueeze(2)).abs().sum(std::vector<int64_t>{0, 3});  // [B, K]
   const auto rec = std::get<0>(err.min(1)).mean();
+  // Neighbour futures [F, B, M, D]: each one's best sample, L1 summed over time and dims; the
+  // mean over an input's neighbours, then over the batch.
+  auto nb = torch::zeros({}, rec.options());
+  if (neighbours && neighbours->futures.defined() && neighbours->futures.size(2) > 0) {
+    const auto& yn = neighbours->futures;  // [F, B, M, D]
+    std::vector<torch::Tensor> best;       // M x [B]: one neighbour at a time (memory)
+    for (int64_t m = 0; m < yn.size(2); ++m) {
+      const auto e = (yk - yn.select(2, m).unsqueeze(2)).abs().sum(std::vector<int64_t>{0, 3});
+      best.push_back(std::get<0>(e.min(1)));  // [B, K] -> [B]
+    }
+    const auto mask = neighbours->mask.to(rec.options());    // [B, M]
+    const auto sum = (torch::stack(best, 1) * mask).sum(1);  // [B]
+    nb = (sum / mask.sum(1).clamp_min(1.0)).mean();
+  }
   // Every term is a batch mean: a shard's share is its fraction of it.
   const double f = shard ? shard->fraction : 1.0;
+  const double nb_weight = options_.reconstruction_weight * options_.neighbour_weight;
   const auto unscaled = options_.kl_weight * kl + options_.diversity_weight * div +
-                        options_.reconstruction_weight * rec;
+                        options_.reconstruction_weight * rec + nb_weight * nb;
   t.total = shard ? f * unscaled : unscaled;
-  std::vector<double> v = {f * kl.item<double>(), f * div.item<double>(), f * rec.item<double>()};
+  std::vector<double> v = {f * kl.item<double>(), f * div.item<double>(), f * rec.item<double>(),
+                           f * nb.item<double>()};
   if (shard && shard->sum) shard->sum(&v);
-  t.kl = v[0], t.diversity = v[1], t.reconstruction = v[2];
+  t.kl = v[0], t.diversity = v[1], t.reconstruction = v[2], t.neighbours = v[3];
   t.total_value = shard ? options_.kl_weight * v[0] + options_.diversity_weight * v[1] +
-                              options_.reconstruction_weight * v[2]
+                              options_.reconstruction_weight * v[2] + nb_weight * v[3]
                         : t.total.item<double>();
   return t;
 }

@@ -18,6 +18,13 @@ struct DlowLossTerms {
   torch::Tensor total;
   double total_value = 0;  // the global batch's loss (with a BatchShard: over all processes)
   double kl = 0, diversity = 0, reconstruction = 0;
+  double neighbours = 0;  // the neighbour futures' best-sample L1 (DlowOptions::neighbours)
+};
+
+// Other windows' futures for a batch (DlowOptions::neighbours): futures [F, B, M, D] and mask
+// [B, M] (1 where slot m of input b holds a neighbour, 0 where it is padding).
+struct DlowNeighbours {
+  torch::Tensor futures, mask;
 };
 
 class DlowImpl : public torch::nn::Module {
@@ -34,9 +41,12 @@ class DlowImpl : public torch::nn::Module {
   // The DLow losses for a frozen CVAE on a batch (x [P, B, D], y [F, B, D]).
   // With a shard (distributed.h): this process's part of a global batch's loss, eps [L, B, 16]
   // and high [S - L, B K, 16] its slices of the global batch's noise (undefined: drawn here).
+  // With `neighbours`: each input's neighbour futures are matched to their best sample as well
+  // (the mean over its neighbours, 0 for an input with none), weighted by neighbour_weight times
+  // reconstruction_weight.
   DlowLossTerms loss(Cvae& cvae, const torch::Tensor& x, const torch::Tensor& y,
                      const BatchShard* shard = nullptr, const torch::Tensor& eps = {},
-                     const torch::Tensor& high = {});
+                     const torch::Tensor& high = {}, const DlowNeighbours* neighbours = nullptr);
 
   const DlowOptions& options() const { return options_; }
 

@@ -20,6 +20,12 @@ const engine::OptionTable<DlowOptions>& dlowOptionTable() {
              "weight of the best sample's reconstruction");
     t.number("diversity_scale", &D::diversity_scale, 1e-9, 1e9, "S",
              "the diversity's scale: exp(-|Y_i - Y_j|^2 / scale)");
+    t.integer("neighbours", &D::neighbours, 0, 256, "M",
+              "other windows' futures matched to their best sample too (0: the paper's loss)");
+    t.number("neighbour_radius", &D::neighbour_radius, 1e-9, 1e9, "R",
+             "a neighbour's last observed frame within R (m, whole-frame norm)");
+    t.number("neighbour_weight", &D::neighbour_weight, 0, 1e6, "W",
+             "the neighbours' term as a multiple of the reconstruction's weight");
     return t;
   }();
   return table;

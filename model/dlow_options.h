@@ -18,6 +18,13 @@ struct DlowOptions {
   std::vector<int> mlp = {1024, 512};
   double kl_weight = 1.0, diversity_weight = 25.0, reconstruction_weight = 2.0;
   double diversity_scale = 100.0;  // exp(-|Y_i - Y_j|^2 / scale)
+  // Neighbour futures [ours, not the paper's; 0 = off]: the futures of up to `neighbours` other
+  // training windows of the same epoch whose last observed frame lies within `neighbour_radius`
+  // of the window's (whole-frame norm in the canonical frame, m: MMADE's test) are matched to
+  // their best sample too, at `neighbour_weight` times the reconstruction's weight, so that more
+  // of the K samples are futures that similar histories had.
+  int neighbours = 0;
+  double neighbour_radius = 0.5, neighbour_weight = 1.0;
   engine::Status validate(const CvaeOptions& cvae) const;
   std::string toJson() const;
   static engine::Expected<DlowOptions> fromJson(const std::string& json);

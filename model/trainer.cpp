@@ -20,6 +20,7 @@
 #include "model/cvae.h"
 #include "model/distributed.h"
 #include "model/dlow.h"
+#include "model/dlow_neighbours.h"
 #include "model/training.h"
 #include "model/training_log.h"
 #include "model/window_data.h"
@@ -49,6 +50,9 @@ std::string resumeKey(const TrainConfig& c) {
   // Fields added later leave the key of a run at their default unchanged (runs started before
   // them resume): use_shape_copies (2026-12-17; changes nothing on a dataset without copies).
   if (j.value("use_shape_copies", true)) j.erase("use_shape_copies");
+  // dlow.neighbours and its radius and weight (2026-12-17): out of the key while off.
+  if (j.contains("dlow") && j["dlow"].value("neighbours", 0) == 0)
+    for (const char* k : {"neighbours", "neighbour_radius", "neighbour_weight"}) j["dlow"].erase(k);
   j.erase("world_size"), j.erase("rank"), j.erase("master");
   return dumpJson(j);
 }
@@ -463,12 +467,20 @@ StepOutcome Trainer::step(const std::vector<int64_t>& order, long b) {
       if (rest > 0)
         high = torch::randn({rest, global * K, Ld}).slice(1, (slo - lo) * K, (shi - lo) * K);
     }
-    auto t = dlow_->loss(cvae_, x, y, group_ ? &shard : nullptr, eps, high);
+    // Neighbour futures among this epoch's training windows (DlowOptions::neighbours).
+    DlowNeighbours nb;
+    if (config_.dlow.neighbours > 0)
+      nb = findNeighbours(train_.windows, idx, P_, F_, config_.dlow.neighbours,
+                          config_.dlow.neighbour_radius);
+    if (nb.futures.defined()) nb.futures = nb.futures.to(device_), nb.mask = nb.mask.to(device_);
+    auto t = dlow_->loss(cvae_, x, y, group_ ? &shard : nullptr, eps, high,
+                         config_.dlow.neighbours > 0 ? &nb : nullptr);
     total = t.total;
     out.terms = {{"total", t.total_value},
                  {"kl", t.kl},
                  {"diversity", t.diversity},
                  {"reconstruction", t.reconstruction}};
+    if (config_.dlow.neighbours > 0) out.terms["neighbours"] = t.neighbours;
   }
   // The total is the global batch's: every process decides alike.
   out.finite = std::isfinite(out.terms["total"]);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "model/dlow_neighbours.h"
+
 namespace mojo::model {
 namespace {
 
@@ -61,6 +63,70 @@ TEST(Dlow, LossTermsAndOptions) {
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->toJson(), o.toJson());
   EXPECT_FALSE(DlowOptions::fromJson("{\"band\": 3}").ok());
+}
+
+// Neighbours by the last observed frame: itself excluded, the nearest first, within the radius.
+TEST(Dlow, NeighboursStartAlike) {
+  // 5 windows of 2 past + 1 future frames, D = 2; the last observed frames (frame 1) lie on a line
+  // at x = 0, 0.1, 0.3, 2, 2.05; each future frame holds (row, 10 row).
+  auto w = torch::zeros({5, 3, 2});
+  const float xs[5] = {0.f, 0.1f, 0.3f, 2.f, 2.05f};
+  for (int r = 0; r < 5; ++r) {
+    w[r][1][0] = xs[r];
+    w[r][2][0] = static_cast<float>(r), w[r][2][1] = 10.f * r;
+  }
+  const auto idx = torch::tensor(std::vector<int64_t>{0, 3}, torch::kInt64);
+  const auto nb = findNeighbours(w, idx, 2, 1, 3, 0.5);
+  ASSERT_EQ(nb.futures.sizes(), (std::vector<int64_t>{1, 2, 3, 2}));
+  ASSERT_EQ(nb.mask.sizes(), (std::vector<int64_t>{2, 3}));
+  // Window 0: rows 1 (0.1 away) and 2 (0.3); row 3 is 2 away, outside the radius.
+  EXPECT_EQ(nb.mask[0][0].item<float>(), 1.f);
+  EXPECT_EQ(nb.mask[0][1].item<float>(), 1.f);
+  EXPECT_EQ(nb.mask[0][2].item<float>(), 0.f);
+  EXPECT_EQ(nb.futures[0][0][0][0].item<float>(), 1.f);
+  EXPECT_EQ(nb.futures[0][0][1][1].item<float>(), 20.f);
+  EXPECT_EQ(nb.futures[0][0][2][0].item<float>(), 0.f);  // padding is zero
+  // Window 3: only row 4 (0.05 away).
+  EXPECT_EQ(nb.mask[1].sum().item<float>(), 1.f);
+  EXPECT_EQ(nb.futures[0][1][0][1].item<float>(), 40.f);
+  // More slots than other windows: the rest is padding.
+  const auto few = findNeighbours(w.slice(0, 0, 2), idx.slice(0, 0, 1), 2, 1, 3, 0.5);
+  EXPECT_EQ(few.mask.sum().item<float>(), 1.f);
+}
+
+// The neighbour term: a neighbour equal to the window's own future scores what the reconstruction
+// does; padding slots count for nothing; the total grows by its weighted value.
+TEST(Dlow, NeighbourTermIsTheBestSampleOfEachNeighbour) {
+  torch::manual_seed(3);
+  auto c = *CvaeOptions::preset("mojo", 6);
+  c.past_frames = 3, c.future_frames = 6;
+  Cvae cvae(c);
+  DlowOptions o;
+  o.bands = 2, o.samples = 4, o.neighbours = 2, o.neighbour_weight = 0.5;
+  Dlow q(o, c);
+  const auto x = torch::randn({3, 2, 6}), y = torch::randn({6, 2, 6});
+  const auto eps = torch::randn({2, 2, 16});
+  const auto high = torch::randn({c.latentSteps() - 2, 2 * 4, 16});
+  DlowNeighbours nb;
+  nb.futures = torch::stack({y, y + 100.0}, 2);  // [F, B, 2, D]
+  nb.mask = torch::tensor({1.f, 0.f, 1.f, 0.f}).view({2, 2});
+  const auto with = q->loss(cvae, x, y, nullptr, eps, high, &nb);
+  const auto without = q->loss(cvae, x, y, nullptr, eps, high);
+  EXPECT_NEAR(with.neighbours, with.reconstruction, 1e-4 * with.reconstruction);
+  EXPECT_NEAR(with.reconstruction, without.reconstruction, 1e-6 * with.reconstruction);
+  EXPECT_NEAR(with.total_value - without.total_value,
+              o.reconstruction_weight * o.neighbour_weight * with.neighbours,
+              1e-4 * with.total_value);
+  // The far neighbour, once counted, averages in: (rec + its best-sample error) / 2.
+  nb.mask = torch::ones({2, 2});
+  const auto both = q->loss(cvae, x, y, nullptr, eps, high, &nb);
+  DlowNeighbours far;
+  far.futures = torch::stack({y + 100.0, y}, 2);
+  far.mask = torch::tensor({1.f, 0.f, 1.f, 0.f}).view({2, 2});
+  const double far_best = q->loss(cvae, x, y, nullptr, eps, high, &far).neighbours;
+  EXPECT_GT(far_best, 100.0 * 6 * 6 * 0.9);
+  EXPECT_NEAR(both.neighbours, (with.reconstruction + far_best) / 2, 1e-4 * far_best);
+  EXPECT_EQ(without.neighbours, 0.0);
 }
 
 }  // namespace

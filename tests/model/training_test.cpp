@@ -295,6 +295,18 @@ TEST(Training, DlowOnTheTrainedCvae) {
   auto meta = nlohmann::json::parse(*readModelMeta(q.out + "/model.pt"));
   EXPECT_EQ(meta["kind"], "dlow");
   EXPECT_EQ(meta["dlow"]["bands"], 2);
+  // The neighbour term (radius large enough for every window): logged, positive, and the
+  // options recorded in the model.
+  TrainConfig n = q;
+  n.out = dir.file("dlow_nb");
+  n.dlow.neighbours = 2, n.dlow.neighbour_radius = 1e6;
+  std::vector<double> neighbour_terms;
+  ASSERT_TRUE(runTraining(n, [&](const TrainProgress& p) {
+                if (p.epoch_done) neighbour_terms.push_back(p.terms.at("neighbours"));
+              }).ok());
+  ASSERT_FALSE(neighbour_terms.empty());
+  EXPECT_GT(neighbour_terms.back(), 0);
+  EXPECT_EQ(nlohmann::json::parse(*readModelMeta(n.out + "/model.pt"))["dlow"]["neighbours"], 2);
   // A CVAE of another representation is refused.
   TrainConfig joints = q;
   joints.representation = "joints";
