@@ -469,12 +469,14 @@ StepOutcome Trainer::step(const std::vector<int64_t>& order, long b) {
     }
     // Neighbour futures among this epoch's training windows (DlowOptions::neighbours).
     DlowNeighbours nb;
-    if (config_.dlow.neighbours > 0)
+    const DlowNeighbours* neighbours = nullptr;
+    if (config_.dlow.neighbours > 0) {
       nb = findNeighbours(train_.windows, idx, P_, F_, config_.dlow.neighbours,
                           config_.dlow.neighbour_radius);
-    if (nb.futures.defined()) nb.futures = nb.futures.to(device_), nb.mask = nb.mask.to(device_);
-    auto t = dlow_->loss(cvae_, x, y, group_ ? &shard : nullptr, eps, high,
-                         config_.dlow.neighbours > 0 ? &nb : nullptr);
+      nb.futures = nb.futures.to(device_), nb.mask = nb.mask.to(device_);
+      neighbours = &nb;
+    }
+    auto t = dlow_->loss(cvae_, x, y, group_ ? &shard : nullptr, eps, high, neighbours);
     total = t.total;
     out.terms = {{"total", t.total_value},
                  {"kl", t.kl},
