@@ -6,8 +6,11 @@ APD, the mean distance of each sample to its nearest other sample and the mean k
 each scale; a kernel value near 0 means the term's gradient vanishes for those pairs.
 
 Usage: /usr/bin/python3 scripts/diversity_kernel.py FUTURES.npz... [--scales 100,1000]
-Example (every 6th validation window of data/mocap_mh_mirror.npz, which starts at window 1096):
-  for w in $(seq 1096 6 1173); do build/app/cli/mojo sample assets/models/dlow_makehuman_cmu41.pt \
+Example (every 6th validation window of data/mocap_mh_mirror.npz; the splits interleave, so the
+validation windows are the indices whose window_split is 1):
+  W=$(/usr/bin/python3 -c "import numpy as np; d = np.load('data/mocap_mh_mirror.npz'); \
+    print(*np.nonzero(d['window_split'] == 1)[0][::6])")
+  for w in $W; do build/app/cli/mojo sample assets/models/dlow_makehuman_cmu41.pt \
     --dataset data/mocap_mh_mirror.npz --window $w --out /tmp/ds/w$w.npz --force; done
   /usr/bin/python3 scripts/diversity_kernel.py /tmp/ds/*.npz
 """
