@@ -7,6 +7,7 @@
 #include "engine/io/file_io.h"
 #include "engine/util/json_reader.h"
 #include "model/distributed.h"
+#include "model/source_weights.h"
 
 namespace mojo::model {
 
@@ -31,6 +32,9 @@ const engine::OptionTable<TrainConfig>& trainConfigTable() {
              "auto (random when the dataset holds sequences)");
     t.integer("windows_per_epoch", &C::windows_per_epoch, 0, 10000000, "N",
               "random windows per epoch (0: as many as the fixed ones)");
+    t.text("source_weights", &C::source_weights, "PATTERN=W,...",
+           "random windows: draw a frame of the clips whose path matches PATTERN (fnmatch, e.g. "
+           "*/cmu_daz_dance/*) W times as often (0 to 100; others 1)");
     t.text("variant", &C::variant, "NAME", "the CVAE preset (cvae_options.h)");
     t.text("cvae_model", &C::cvae_model, "FILE", "kind dlow: the trained CVAE (model.pt)");
     t.integer("epochs", &C::epochs, 1, 100000, "N", "epochs");
@@ -86,6 +90,12 @@ engine::Status TrainConfig::validate() const {
   }
   if (!(time_scale_min <= time_scale_max))
     return Error("train config: time_scale must be [min, max] with 0.25 <= min <= max <= 4");
+  auto weights = parseSourceWeights(source_weights);
+  if (!weights.ok()) return Error("train config: " + weights.error().message());
+  if (!weights->empty() && windows == "fixed")
+    return Error(
+        "train config: source_weights weigh random windows: they need \"windows\": \"random\" "
+        "or \"auto\", not \"fixed\"");
   auto o = Json::parse(cvae_overrides, nullptr, false);
   if (o.is_discarded() || !o.is_object())
     return Error("train config: 'cvae' must be a JSON object");

@@ -28,6 +28,9 @@ struct TrainConfig {
   std::string windows = "auto";
   int windows_per_epoch = 0;  // random: windows per epoch (0 = as many as the fixed ones)
   double time_scale_min = 1, time_scale_max = 1;  // random: time-scale augmentation range
+  // Random windows: per-source weights, "PATTERN=W[,PATTERN=W...]" (model/source_weights.h):
+  // a frame of a clip whose path matches PATTERN is drawn W times as often ("" = uniform).
+  std::string source_weights;
   std::string variant = "mojo";       // CVAE preset (cvae_options.h); `cvae` overrides fields
   std::string cvae_overrides = "{}";  // JSON object of CvaeOptions fields
   DlowOptions dlow;                   // kind "dlow"

@@ -50,6 +50,8 @@ std::string resumeKey(const TrainConfig& c) {
   // Fields added later leave the key of a run at their default unchanged (runs started before
   // them resume): use_shape_copies (2026-12-17; changes nothing on a dataset without copies).
   if (j.value("use_shape_copies", true)) j.erase("use_shape_copies");
+  // source_weights (2026-12-24): out of the key while empty.
+  if (j.value("source_weights", std::string()).empty()) j.erase("source_weights");
   // dlow.neighbours and its radius and weight (2026-12-17): out of the key while off.
   if (j.contains("dlow") && j["dlow"].value("neighbours", 0) == 0)
     for (const char* k : {"neighbours", "neighbour_radius", "neighbour_weight"}) j["dlow"].erase(k);
@@ -181,11 +183,16 @@ engine::Status Trainer::loadData() {
   if (val_or.ok()) val_ = *val_or;
   random_windows_ =
       config_.windows == "random" || (config_.windows == "auto" && dataset_.hasSequences());
+  MOJO_ASSIGN_OR_RETURN(auto weights, parseSourceWeights(config_.source_weights));
+  if (!weights.empty() && !random_windows_)
+    return Error(config_.dataset +
+                 ": source_weights weigh random windows, and the dataset holds no sequences "
+                 "(made with --no-sequences or by an older mojo prepare): run mojo prepare again");
   if (random_windows_) {
     MOJO_ASSIGN_OR_RETURN(
         WindowSampler s,
         WindowSampler::create(dataset_, config_.representation, config_.train_split,
-                              config_.use_mirrored, config_.use_shape_copies));
+                              config_.use_mirrored, config_.use_shape_copies, weights));
     sampler_ = std::move(s);
     draw_.count = config_.windows_per_epoch > 0 ? config_.windows_per_epoch
                                                 : static_cast<int>(train_.windows.size(0));
@@ -273,6 +280,16 @@ Json Trainer::metadata() const {
                  {"train_valid_starts", sampler_ ? sampler_->validStarts(1.0) : 0},
                  {"validation_windows", val_.windows.defined() ? val_.windows.size(0) : 0},
                  {"clips", train_.clips}}}};
+  if (sampler_ && !sampler_->sourceShares().empty()) {
+    Json shares = Json::array();
+    for (const auto& s : sampler_->sourceShares())
+      shares.push_back({{"pattern", s.weight.pattern},
+                        {"weight", s.weight.weight},
+                        {"sequences", s.sequences},
+                        {"frames", s.frames},
+                        {"share", s.share}});
+    meta["data"]["source_weights"] = shares;
+  }
   if (config_.kind == "dlow") meta["dlow"] = Json::parse(config_.dlow.toJson());
   return meta;
 }

@@ -74,7 +74,8 @@ engine::Status WindowDrawOptions::validate() const {
 engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDataset& d,
                                                       const std::string& rep,
                                                       const std::string& split, bool use_mirrored,
-                                                      bool use_shape_copies) {
+                                                      bool use_shape_copies,
+                                                      const std::vector<SourceWeight>& weights) {
   MOJO_ASSIGN_OR_RETURN(Parts p, parse(d, rep));
   const int s = d.splitIndex(split);
   if (s < 0) return Error("the dataset has no split '" + split + "'");
@@ -92,9 +93,20 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
   const std::size_t J = d.joint_names.size();
   int at = 0;
   w.cumulative_.push_back(0);
-  for (const auto& q : d.sequences) {
+  w.weighted_cumulative_.push_back(0);
+  for (const auto& sw : weights) w.shares_.push_back({sw, 0, 0, 0});
+  for (int qi = 0; qi < static_cast<int>(d.sequences.size()); ++qi) {
+    const auto& q = d.sequences[qi];
     if (q.split != s || (!use_mirrored && q.mirrored) || (!use_shape_copies && q.shape > 0))
       continue;
+    int matched = -1;
+    const double weight = sourceWeightOf(weights, d.clips[q.clip].path, &matched);
+    if (matched >= 0) w.shares_[matched].sequences++, w.shares_[matched].frames += q.frames;
+    if (weight != 1) w.weighted_ = true;
+    if (weight == 0) continue;
+    w.dataset_sequence_.push_back(qi);
+    w.weight_.push_back(weight);
+    w.weighted_cumulative_.push_back(w.weighted_cumulative_.back() + weight * q.frames);
     w.first_.push_back(at);
     w.length_.push_back(q.frames);
     w.glitch_base_.push_back(static_cast<int>(w.glitches_before_.size()));
@@ -118,6 +130,18 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
     at += q.frames;
     w.cumulative_.push_back(at);
   }
+  for (auto& share : w.shares_) {
+    if (share.sequences == 0)
+      return Error("source_weights: the pattern \"" + share.weight.pattern +
+                   "\" matches no clip of split '" + split +
+                   "' (a clip's path as the dataset records it, e.g. \"" +
+                   (d.sequences.empty() ? std::string() : d.clips[d.sequences[0].clip].path) +
+                   "\")");
+    share.share =
+        share.weight.weight * share.frames / std::max(1e-300, w.weighted_cumulative_.back());
+  }
+  if (w.first_.empty() && !weights.empty())
+    return Error("source_weights: every clip of split '" + split + "' weighs 0");
   if (w.first_.empty()) return Error("the dataset has no sequences in split '" + split + "'");
   if (w.validStarts(1.0) == 0)
     return Error("no window of " + std::to_string(w.frames_) +
@@ -141,8 +165,8 @@ long WindowSampler::validStarts(double scale) const {
   return n;
 }
 
-engine::Expected<torch::Tensor> WindowSampler::draw(const WindowDrawOptions& o,
-                                                    std::uint64_t seed) const {
+engine::Expected<torch::Tensor> WindowSampler::draw(const WindowDrawOptions& o, std::uint64_t seed,
+                                                    std::vector<int>* drawn) const {
   MOJO_RETURN_IF_ERROR(o.validate());
   if (validStarts(o.max_scale) == 0)
     return Error("window draw: no window at time scale " + std::to_string(o.max_scale) +
@@ -153,20 +177,35 @@ engine::Expected<torch::Tensor> WindowSampler::draw(const WindowDrawOptions& o,
   auto out = torch::empty({o.count, T, D}, torch::kFloat32);
   float* dst = out.data_ptr<float>();
   const long total = cumulative_.back();
+  const double weighted_total = weighted_cumulative_.back();
+  if (drawn) drawn->assign(o.count, -1);
   const double log_lo = std::log(o.min_scale), log_hi = std::log(o.max_scale);
   for (int i = 0; i < o.count; ++i) {
     double scale = 1;
     int q = 0, start = 0;
     for (int tries = 0;; ++tries) {
       scale = std::exp(log_lo + (log_hi - log_lo) * uniform());
-      const long frame = std::min<long>(total - 1, static_cast<long>(uniform() * total));
-      q = static_cast<int>(std::upper_bound(cumulative_.begin(), cumulative_.end(), frame) -
-                           cumulative_.begin()) -
-          1;
-      start = static_cast<int>(frame - cumulative_[q]);
+      if (weighted_) {
+        // A point of the weighted frames: sequence q spans weight_[q] x its frames.
+        const double x = uniform() * weighted_total;
+        q = static_cast<int>(
+                std::upper_bound(weighted_cumulative_.begin(), weighted_cumulative_.end(), x) -
+                weighted_cumulative_.begin()) -
+            1;
+        q = std::clamp(q, 0, sequences() - 1);
+        start =
+            std::min(length_[q] - 1, static_cast<int>((x - weighted_cumulative_[q]) / weight_[q]));
+      } else {
+        const long frame = std::min<long>(total - 1, static_cast<long>(uniform() * total));
+        q = static_cast<int>(std::upper_bound(cumulative_.begin(), cumulative_.end(), frame) -
+                             cumulative_.begin()) -
+            1;
+        start = static_cast<int>(frame - cumulative_[q]);
+      }
       if (fits(q, start, scale)) break;
       if (tries > 100000) return Error("window draw: too few windows fit in the sequences");
     }
+    if (drawn) (*drawn)[i] = dataset_sequence_[q];
     // Frame t at sequence position start + scale t, linearly interpolated.
     auto sampleAt = [&](const std::vector<float>& v, int width, double pos, float* to) {
       const int a = std::min(static_cast<int>(std::floor(pos)), length_[q] - 1);

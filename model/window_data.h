@@ -11,6 +11,7 @@
 
 #include "engine/io/error.h"
 #include "engine/motion/motion_dataset.h"
+#include "model/source_weights.h"
 
 namespace mojo::model {
 
@@ -38,34 +39,59 @@ struct WindowDrawOptions {
   engine::Status validate() const;
 };
 
+// What one source weight matched in a sampler's split.
+struct SourceShare {
+  SourceWeight weight;
+  int sequences = 0;  // sequences of the split whose clip it weighs (mirrored, copies included)
+  long frames = 0;    // their frames
+  double share = 0;   // the expected share of drawn start frames, 0 to 1
+};
+
 class WindowSampler {
  public:
   // The sequences of `split` (mirrored copies when use_mirrored, body-shape copies when
   // use_shape_copies); an error when the dataset has none (a dataset made with --no-sequences
-  // or by an older mojo prepare).
+  // or by an older mojo prepare). `weights` weigh the sequences by their clip's path
+  // (source_weights.h); a weight of 0 leaves the clip out. An error when a pattern matches no
+  // clip of the split (a typo would otherwise weigh nothing) or every clip weighs 0.
   static engine::Expected<WindowSampler> create(const engine::MotionDataset& dataset,
                                                 const std::string& representation,
                                                 const std::string& split, bool use_mirrored,
-                                                bool use_shape_copies = true);
+                                                bool use_shape_copies = true,
+                                                const std::vector<SourceWeight>& weights = {});
   int dims() const { return dims_; }
   int windowFrames() const { return frames_; }
   int sequences() const { return static_cast<int>(first_.size()); }
+  // The dataset's index (MotionDataset::sequences) of the sampler's sequence q.
+  int datasetSequence(int q) const { return dataset_sequence_[q]; }
+  // Per weight given to create: what it matched.
+  const std::vector<SourceShare>& sourceShares() const { return shares_; }
   // Start frames at which a window of time scale `scale` fits without covering a glitch.
   long validStarts(double scale) const;
-  // [count, T, D] float32 windows, a function of the seed alone.
-  engine::Expected<torch::Tensor> draw(const WindowDrawOptions& options, std::uint64_t seed) const;
+  // [count, T, D] float32 windows, a function of the seed alone. Start frames are drawn
+  // uniformly over the sequences' frames (each frame times its clip's weight) until one fits.
+  // `drawn`, when given, receives the dataset's sequence index of each window ([count]).
+  engine::Expected<torch::Tensor> draw(const WindowDrawOptions& options, std::uint64_t seed,
+                                       std::vector<int>* drawn = nullptr) const;
 
  private:
   bool fits(int sequence, int start, double scale) const;
   int dims_ = 0, frames_ = 0;
   bool joints_ = false;
   int markers_ = 0;
-  std::vector<float> values_;         // [S, D] world frame minus ground (joints first)
-  std::vector<float> hips_;           // [S, 3, 3] pelvis, left hip, right hip
-  std::vector<int> first_, length_;   // per sequence, into the frames above
-  std::vector<int> glitches_before_;  // [S + Q] per sequence prefix counts of glitches
-  std::vector<int> glitch_base_;      // per sequence, into glitches_before_
-  std::vector<long> cumulative_;      // [Q + 1] frames before each sequence
+  std::vector<float> values_;          // [S, D] world frame minus ground (joints first)
+  std::vector<float> hips_;            // [S, 3, 3] pelvis, left hip, right hip
+  std::vector<int> first_, length_;    // per sequence, into the frames above
+  std::vector<int> glitches_before_;   // [S + Q] per sequence prefix counts of glitches
+  std::vector<int> glitch_base_;       // per sequence, into glitches_before_
+  std::vector<long> cumulative_;       // [Q + 1] frames before each sequence
+  std::vector<int> dataset_sequence_;  // [Q] index in the dataset
+  // Weighted draws (weighted_): [Q] the weight of each sequence, [Q + 1] weighted frames
+  // before each sequence. Unweighted draws keep the integer arithmetic above (the same windows
+  // as before source weights existed, so older runs resume exactly).
+  bool weighted_ = false;
+  std::vector<double> weight_, weighted_cumulative_;
+  std::vector<SourceShare> shares_;
 };
 
 }  // namespace mojo::model

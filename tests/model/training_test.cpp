@@ -273,6 +273,46 @@ TEST(Training, RandomWindowsFromSequencesResumeExactly) {
   EXPECT_FALSE(backwards->validate().ok());
 }
 
+// Source weights reach the sampler (the run's metadata records what each pattern matched) and are
+// refused where they would weigh nothing: fixed windows, a pattern matching no clip, bad text.
+TEST(Training, SourceWeightsWeighTheRandomWindows) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"), true);
+  TrainConfig a = tinyConfig(dir, "a");
+  a.windows_per_epoch = 20;
+  a.source_weights = "*train.bvh=2.5";
+  auto sa = runTraining(a);
+  ASSERT_TRUE(sa.ok()) << sa.error().message();
+  auto meta = nlohmann::json::parse(*readModelMeta(a.out + "/model.pt"));
+  ASSERT_EQ(meta["data"]["source_weights"].size(), 1u);
+  EXPECT_EQ(meta["data"]["source_weights"][0]["pattern"], "*train.bvh");
+  EXPECT_EQ(meta["data"]["source_weights"][0]["weight"], 2.5);
+  EXPECT_EQ(meta["data"]["source_weights"][0]["sequences"], 2);  // the clip and its mirror
+  EXPECT_DOUBLE_EQ(meta["data"]["source_weights"][0]["share"].get<double>(), 1.0);
+  EXPECT_EQ(meta["config"]["source_weights"], "*train.bvh=2.5");
+  TrainConfig typo = a;
+  typo.out = dir.file("typo");
+  typo.source_weights = "*dance*=0.3";
+  auto refused = runTraining(typo);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message().find("\"*dance*\" matches no clip of split 'train'"),
+            std::string::npos)
+      << refused.error().message();
+  TrainConfig fixed = a;
+  fixed.windows = "fixed";
+  ASSERT_FALSE(fixed.validate().ok());
+  EXPECT_NE(fixed.validate().error().message().find("need \"windows\""), std::string::npos);
+  auto bad = TrainConfig::fromJson(
+      R"({"dataset": "x.npz", "out": "r", "source_weights": "*dance*=-1"})", "cfg.json");
+  ASSERT_TRUE(bad.ok());
+  ASSERT_FALSE(bad->validate().ok());
+  EXPECT_NE(bad->validate().error().message().find("entry 1"), std::string::npos);
+  // Unweighted runs keep their resume key: a run of a = without weights resumes as before.
+  TrainConfig plain = a;
+  plain.source_weights = "";
+  EXPECT_EQ(nlohmann::json::parse(plain.toJson())["source_weights"], "");
+}
+
 TEST(Training, DlowOnTheTrainedCvae) {
   test::TempDir dir;
   writeTinyDataset(dir.file("tiny.npz"));

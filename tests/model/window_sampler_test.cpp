@@ -217,3 +217,136 @@ TEST(WindowSampler, ShapeCopiesAreDrawnOnlyWhenAsked) {
 
 }  // namespace
 }  // namespace mojo::model
+
+namespace mojo::model {
+namespace {
+
+TEST(SourceWeights, ParseAndPrint) {
+  auto w = parseSourceWeights(" */cmu_daz_dance/* = 0.25,*mb*=3");
+  ASSERT_TRUE(w.ok()) << w.error().message();
+  ASSERT_EQ(w->size(), 2u);
+  EXPECT_EQ((*w)[0].pattern, "*/cmu_daz_dance/*");
+  EXPECT_EQ((*w)[0].weight, 0.25);
+  EXPECT_EQ((*w)[1].pattern, "*mb*");
+  EXPECT_EQ((*w)[1].weight, 3);
+  auto again = parseSourceWeights(sourceWeightsText(*w));
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(sourceWeightsText(*again), sourceWeightsText(*w));
+  EXPECT_TRUE(parseSourceWeights("")->empty());
+  EXPECT_TRUE(parseSourceWeights("  ")->empty());
+  for (const char* bad : {"dance", "=1", "*a*=x", "*a*=", "*a*=-0.5", "*a*=101", "*a*=nan",
+                          "*a*=1e400", "*a*=1,*a*=2", "*a*=1,", "*a*=1 x"}) {
+    auto e = parseSourceWeights(bad);
+    EXPECT_FALSE(e.ok()) << bad;
+    if (!e.ok()) {
+      EXPECT_NE(e.error().message().find("source_weights"), std::string::npos);
+    }
+  }
+}
+
+TEST(SourceWeights, FirstMatchingPatternGivesTheWeight) {
+  auto w = *parseSourceWeights("*/dance/salsa*=0,*/dance/*=0.5");
+  int k = -2;
+  EXPECT_EQ(sourceWeightOf(w, "/data/mocap/dance/salsa_1.bvh", &k), 0);
+  EXPECT_EQ(k, 0);
+  EXPECT_EQ(sourceWeightOf(w, "/data/mocap/dance/tango.bvh", &k), 0.5);  // '*' crosses '/'
+  EXPECT_EQ(k, 1);
+  EXPECT_EQ(sourceWeightOf(w, "/data/mocap/walk/01.bvh", &k), 1);
+  EXPECT_EQ(k, -1);
+  EXPECT_EQ(sourceWeightOf({}, "anything"), 1);
+}
+
+// Two training clips of equal length ("walk" with its mirror, "dance"): the drawn windows'
+// sequences follow the weights.
+engine::MotionDataset twoClipDataset() {
+  auto d = sequenceDataset();
+  d.clips[0].path = "/mocap/walk/a.bvh";
+  d.clips[1].path = "/mocap/val/b.bvh";
+  d.clips.push_back(d.clips[0]);
+  d.clips[2].path = "/mocap/dance/c.bvh";
+  // A copy of the walk's frames (without its glitch) as clip 2's sequence.
+  const auto& s = d.sequences[0];
+  engine::MotionDataset::Sequence q = s;
+  q.first = d.sequenceFrames(), q.clip = 2;
+  for (int f = 0; f < s.frames; ++f) {
+    const std::size_t g = static_cast<std::size_t>(s.first) + f;
+    for (int k = 0; k < 66; ++k) d.sequence_joints.push_back(d.sequence_joints[g * 66 + k]);
+    for (int k = 0; k < 6; ++k) d.sequence_markers[0].push_back(d.sequence_markers[0][g * 6 + k]);
+    d.sequence_glitch.push_back(0);
+  }
+  d.sequences.push_back(q);
+  EXPECT_TRUE(d.validate().ok()) << d.validate().error().message();
+  return d;
+}
+
+TEST(SourceWeights, DrawsFollowTheWeights) {
+  const auto d = twoClipDataset();
+  WindowDrawOptions o;
+  o.count = 4000;
+  auto countDance = [&](const std::string& text, double* share) {
+    auto s = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights(text));
+    EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message());
+    if (!s.ok()) return -1;
+    std::vector<int> drawn;
+    auto w = s->draw(o, 11, &drawn);
+    EXPECT_TRUE(w.ok());
+    int dance = 0;
+    for (int q : drawn) {
+      EXPECT_TRUE(q == 0 || q == 1 || q == 3) << q;  // training sequences only
+      dance += q == 3;
+    }
+    if (share) *share = s->sourceShares().empty() ? -1 : s->sourceShares()[0].share;
+    return dance;
+  };
+  // Uniform: the walk has two sequences (itself and its mirror), the dance one, 200 frames each.
+  // A window of 8 frames fits at 193 starts of each, 186 of the walk's own (its glitch at frame
+  // 120 rejects 7): the dance gets 193 / 572 of the windows (binomial sd 0.0075 at 4000).
+  const int uniform = countDance("", nullptr);
+  EXPECT_NEAR(uniform / 4000.0, 193.0 / 572, 0.03);
+  // Weight 3 on the dance: 3 / (3 + 2) of the frames, 579 / 958 of the starts that fit.
+  double share = 0;
+  const int heavy = countDance("*/dance/*=3", &share);
+  EXPECT_NEAR(share, 0.6, 1e-12);
+  EXPECT_NEAR(heavy / 4000.0, 579.0 / 958, 0.03);
+  // Weight 0: never drawn; weight 0 on everything else: only the dance.
+  EXPECT_EQ(countDance("*/dance/*=0", &share), 0);
+  EXPECT_EQ(share, 0);
+  EXPECT_EQ(countDance("*/walk/*=0", &share), 4000);
+  // Weights of 1 draw exactly the unweighted windows.
+  auto plain = WindowSampler::create(d, "L", "train", true, true);
+  auto ones = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*=1"));
+  ASSERT_TRUE(plain.ok() && ones.ok());
+  EXPECT_TRUE(torch::equal(*plain->draw(o, 5), *ones->draw(o, 5)));
+  // A weighted draw is a function of the seed, and its windows are the sequences' frames.
+  auto w = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*/dance/*=3"));
+  ASSERT_TRUE(w.ok());
+  o.count = 20;
+  std::vector<int> drawn;
+  auto a = w->draw(o, 9, &drawn), b = w->draw(o, 9);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(torch::equal(*a, *b));
+  const int T = d.windowFrames();
+  for (int i = 0; i < o.count; ++i) {
+    int q = -1, start = -1;
+    EXPECT_LT(bestMatch(d, a->data_ptr<float>() + i * T * 6, T, 1.0, &q, &start), 1e-4);
+  }
+}
+
+TEST(SourceWeights, RefusedWhereTheyWeighNothing) {
+  const auto d = twoClipDataset();
+  auto typo =
+      WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*/danse/*=2"));
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.error().message().find("\"*/danse/*\" matches no clip of split 'train'"),
+            std::string::npos)
+      << typo.error().message();
+  // The validation clip is not in the training split.
+  EXPECT_FALSE(
+      WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*/val/*=2")).ok());
+  auto none = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*=0"));
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message().find("weighs 0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mojo::model

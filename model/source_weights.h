@@ -1,0 +1,38 @@
+// Per-source weights of the random training windows (TrainConfig::source_weights,
+// docs/training.md "Random windows"): how often windows are drawn from a clip, relative to its
+// frames. Torch-free.
+//
+// Text form (a training config's "source_weights" string):
+//   "PATTERN=W[,PATTERN=W...]"
+// PATTERN: a shell pattern (fnmatch: * ? [...]; '*' also matches '/') matched against a clip's
+// path as the dataset records it (absolute where `mojo prepare` was given absolute paths, so
+// start a pattern with '*': "*/cmu_daz_dance/*"). The first pattern that matches a clip gives
+// its weight; a clip no pattern matches weighs 1. W: a weight from 0 (never drawn) to 100. A
+// frame of a clip of weight W is drawn W times as often as a frame of a clip of weight 1.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/io/error.h"
+
+namespace mojo::model {
+
+struct SourceWeight {
+  std::string pattern;
+  double weight = 1;
+};
+
+// The weights of the text form above; an error naming the entry and what was expected. An empty
+// text is no weights (every clip weighs 1).
+engine::Expected<std::vector<SourceWeight>> parseSourceWeights(const std::string& text);
+
+// The text form of `weights` (parseSourceWeights(sourceWeightsText(w)) == w).
+std::string sourceWeightsText(const std::vector<SourceWeight>& weights);
+
+// The weight of the clip at `path`, and (matched != nullptr) the index of the pattern that gave
+// it (-1: none matched, weight 1).
+double sourceWeightOf(const std::vector<SourceWeight>& weights, const std::string& path,
+                      int* matched = nullptr);
+
+}  // namespace mojo::model
