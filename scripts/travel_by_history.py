@@ -8,12 +8,15 @@ model that is calibrated on its data. For each split, over the unmirrored window
 moves at least --speed m/s, it prints the recordings' median travel in the 3 s future (horizontal
 centroid distance, last observed frame to the last future frame) and its median ratio to
 "carrying on at the history's speed" (3 s x speed). With --sequences it does the same over every
-start frame of the stored clips (the random windows training draws). Given `mojo eval`
+start frame of the stored clips (the random windows training draws); --weight SOURCE=W (with
+--sequences, repeatable) adds a row "train / weighted" for the draws of a training config whose
+source_weights weigh that source's clips (the folder under mocap/, e.g. cmu_daz_dance) by W:
+the same statistics with each start frame weighted. Given `mojo eval`
 results.json files, it adds per run the median over the same windows of the recorded travel and
 of the samples' median travel (both as `mojo eval` measures them).
 
 Usage: /usr/bin/python3 scripts/travel_by_history.py DATASET.npz [--speed 0.6] [--sequences]
-           [--results RESULTS.json]...
+           [--weight SOURCE=W]... [--results RESULTS.json]...
 Example (the numbers in docs/training.md):
   /usr/bin/python3 scripts/travel_by_history.py data/mocap_mh_mirror.npz --sequences \
     --results docs/results/makehuman_train_travel_cmu41/results.json \
@@ -46,11 +49,21 @@ def source_of(path):
     return path.split("/mocap/")[1].split("/")[0] if "/mocap/" in path else path
 
 
-def summary(label, speed, travel):
+def weighted_percentile(x, w, q):
+    """The q-th percentiles (0-100) of x with weights w: the smallest x whose weight below and at
+    it reaches q % of the total."""
+    order = np.argsort(x)
+    cum = np.cumsum(w[order])
+    return [x[order][min(len(x) - 1, np.searchsorted(cum, p / 100.0 * cum[-1]))] for p in q]
+
+
+def summary(label, speed, travel, weight=None):
     ratio = travel / (3.0 * speed)
-    q = np.percentile(ratio, [25, 50, 75])
-    print(f"  {label:<34} {len(speed):6d} windows, history {speed.mean():.2f} m/s, "
-          f"travel median {np.median(travel):.2f} m, travel / (3 s x speed) "
+    w = np.ones_like(ratio) if weight is None else weight
+    q = weighted_percentile(ratio, w, [25, 50, 75])
+    count = f"{len(speed):6d} windows" if weight is None else f"{w.sum():8.0f} weighted"
+    print(f"  {label:<34} {count}, history {np.average(speed, weights=w):.2f} m/s, "
+          f"travel median {weighted_percentile(travel, w, [50])[0]:.2f} m, travel / (3 s x speed) "
           f"median {q[1]:.2f} (quartiles {q[0]:.2f}-{q[2]:.2f})")
 
 
@@ -58,7 +71,7 @@ def main(argv):
     if not argv or argv[0].startswith("-"):
         print(__doc__)
         return 2
-    dataset, min_speed, sequences, results = argv[0], 0.6, False, []
+    dataset, min_speed, sequences, results, weights = argv[0], 0.6, False, [], {}
     i = 1
     while i < len(argv):
         if argv[i] == "--speed" and i + 1 < len(argv):
@@ -67,6 +80,17 @@ def main(argv):
         elif argv[i] == "--sequences":
             sequences = True
             i += 1
+        elif argv[i] == "--weight" and i + 1 < len(argv) and "=" in argv[i + 1]:
+            source, w = argv[i + 1].rsplit("=", 1)
+            try:
+                weights[source] = float(w)
+            except ValueError:
+                print(f"travel_by_history.py: --weight {argv[i + 1]!r}: expected SOURCE=NUMBER")
+                return 2
+            if not weights[source] >= 0:
+                print(f"travel_by_history.py: --weight {argv[i + 1]!r}: the weight must be >= 0")
+                return 2
+            i += 2
         elif argv[i] == "--results" and i + 1 < len(argv):
             results.append(argv[i + 1])
             i += 2
@@ -98,15 +122,25 @@ def main(argv):
             v = history_speed(windows)
             keep = v >= min_speed
             t = future_travel(windows)
-            for key in [(SPLITS[s], "all"), (SPLITS[s], source_of(clips[clip]["path"]))]:
-                groups.setdefault(key, ([], []))
+            source = source_of(clips[clip]["path"])
+            w = np.full(int(keep.sum()), weights.get(source, 1.0))
+            keys = [(SPLITS[s], "all"), (SPLITS[s], source)]
+            if weights and SPLITS[s] == "train":
+                keys.append((SPLITS[s], "weighted"))
+            for key in keys:
+                groups.setdefault(key, ([], [], []))
                 groups[key][0].append(v[keep])
                 groups[key][1].append(t[keep])
+                groups[key][2].append(w if key[1] == "weighted" else np.ones_like(w))
         print("every start frame of the stored clips (random windows), by split and source:")
+        unknown = set(weights) - {key[1] for key in groups}
+        if unknown:
+            print(f"travel_by_history.py: --weight: no clip of the dataset is from {sorted(unknown)}")
+            return 2
         for key in sorted(groups):
-            v, t = np.concatenate(groups[key][0]), np.concatenate(groups[key][1])
-            if len(v):
-                summary(f"{key[0]} / {key[1]}", v, t)
+            v, t, w = (np.concatenate(g) for g in groups[key])
+            if w.sum() > 0:
+                summary(f"{key[0]} / {key[1]}", v, t, w if key[1] == "weighted" else None)
     for path in results:
         r = json.load(open(path))
         print(f"{path} (split {r['config'].get('split', '?')}): median over the windows above")
