@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/io/text_parser.h"
+
 namespace mojo::model {
 
 using engine::Error;
@@ -20,18 +22,10 @@ engine::Expected<std::vector<SourceWeight>> parseSourceWeights(const std::string
     if (eq == std::string::npos)
       return Error(where + ": expected PATTERN=WEIGHT, e.g. \"*/cmu_daz_dance/*=0.3\"");
     SourceWeight w;
-    w.pattern = entry.substr(0, eq);
-    const auto first = w.pattern.find_first_not_of(" \t");
-    if (first == std::string::npos) return Error(where + ": the pattern is empty");
-    w.pattern = w.pattern.substr(first, w.pattern.find_last_not_of(" \t") - first + 1);
-    const std::string number = entry.substr(eq + 1);
-    std::size_t used = 0;
-    try {
-      w.weight = std::stod(number, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used == 0 || number.find_first_not_of(" \t", used) != std::string::npos)
+    w.pattern = std::string(engine::trim(std::string_view(entry).substr(0, eq)));
+    if (w.pattern.empty()) return Error(where + ": the pattern is empty");
+    const std::string number(engine::trim(std::string_view(entry).substr(eq + 1)));
+    if (!engine::parseDouble(number, &w.weight))
       return Error(where + ": the weight must be a number from 0 to 100, not \"" + number + "\"");
     if (!(std::isfinite(w.weight) && w.weight >= 0 && w.weight <= 100))
       return Error(where + ": the weight must be 0 to 100, not " + number);
@@ -45,21 +39,14 @@ engine::Expected<std::vector<SourceWeight>> parseSourceWeights(const std::string
   return out;
 }
 
-std::string sourceWeightsText(const std::vector<SourceWeight>& weights) {
-  std::string out;
-  for (const auto& w : weights) {
-    std::ostringstream number;
-    number.precision(17);
-    number << w.weight;
-    out += (out.empty() ? "" : ",") + w.pattern + "=" + number.str();
-  }
-  return out;
+bool sourcePatternMatches(const SourceWeight& weight, const std::string& path) {
+  return fnmatch(weight.pattern.c_str(), path.c_str(), 0) == 0;
 }
 
 double sourceWeightOf(const std::vector<SourceWeight>& weights, const std::string& path,
                       int* matched) {
   for (std::size_t k = 0; k < weights.size(); ++k)
-    if (fnmatch(weights[k].pattern.c_str(), path.c_str(), 0) == 0) {
+    if (sourcePatternMatches(weights[k], path)) {
       if (matched) *matched = static_cast<int>(k);
       return weights[k].weight;
     }

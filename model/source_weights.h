@@ -4,11 +4,12 @@
 //
 // Text form (a training config's "source_weights" string):
 //   "PATTERN=W[,PATTERN=W...]"
-// PATTERN: a shell pattern (fnmatch: * ? [...]; '*' also matches '/') matched against a clip's
-// path as the dataset records it (absolute where `mojo prepare` was given absolute paths, so
-// start a pattern with '*': "*/cmu_daz_dance/*"). The first pattern that matches a clip gives
-// its weight; a clip no pattern matches weighs 1. W: a weight from 0 (never drawn) to 100. A
-// frame of a clip of weight W is drawn W times as often as a frame of a clip of weight 1.
+// PATTERN: a shell pattern (fnmatch: * ? [...], \ escapes; '*' also matches '/'; no ',', which
+// separates the entries) matched against a clip's path as the dataset records it (absolute
+// where `mojo prepare` was given absolute paths, so start a pattern with '*':
+// "*/cmu_daz_dance/*"). The first pattern that matches a clip gives its weight; a clip no
+// pattern matches weighs 1. W: a weight from 0 (never drawn) to 100. A frame of a clip of weight
+// W is drawn W times as often as a frame of a clip of weight 1.
 #pragma once
 
 #include <string>
@@ -27,12 +28,12 @@ struct SourceWeight {
 // text is no weights (every clip weighs 1).
 engine::Expected<std::vector<SourceWeight>> parseSourceWeights(const std::string& text);
 
-// The text form of `weights` (parseSourceWeights(sourceWeightsText(w)) == w).
-std::string sourceWeightsText(const std::vector<SourceWeight>& weights);
-
 // The weight of the clip at `path`, and (matched != nullptr) the index of the pattern that gave
 // it (-1: none matched, weight 1).
 double sourceWeightOf(const std::vector<SourceWeight>& weights, const std::string& path,
                       int* matched = nullptr);
+
+// Whether `weight`'s pattern matches the clip at `path`.
+bool sourcePatternMatches(const SourceWeight& weight, const std::string& path);
 
 }  // namespace mojo::model

@@ -95,15 +95,26 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
   w.cumulative_.push_back(0);
   w.weighted_cumulative_.push_back(0);
   for (const auto& sw : weights) w.shares_.push_back({sw, 0, 0, 0});
+  // Per pattern: the split's sequences it matches at all (the first match gives the weight) and
+  // (first_pattern) the pattern giving each sampler sequence's weight.
+  std::vector<int> matches_any(weights.size(), 0), first_pattern;
+  std::string example_path;  // a clip path of the split, for the messages
+  int split_sequences = 0;
   for (int qi = 0; qi < static_cast<int>(d.sequences.size()); ++qi) {
     const auto& q = d.sequences[qi];
     if (q.split != s || (!use_mirrored && q.mirrored) || (!use_shape_copies && q.shape > 0))
       continue;
+    ++split_sequences;
+    const std::string& path = d.clips[q.clip].path;
+    if (example_path.empty()) example_path = path;
+    for (std::size_t k = 0; k < weights.size(); ++k)
+      matches_any[k] += sourcePatternMatches(weights[k], path);
     int matched = -1;
-    const double weight = sourceWeightOf(weights, d.clips[q.clip].path, &matched);
+    const double weight = sourceWeightOf(weights, path, &matched);
     if (matched >= 0) w.shares_[matched].sequences++, w.shares_[matched].frames += q.frames;
     if (weight != 1) w.weighted_ = true;
     if (weight == 0) continue;
+    first_pattern.push_back(matched);
     w.dataset_sequence_.push_back(qi);
     w.weight_.push_back(weight);
     w.weighted_cumulative_.push_back(w.weighted_cumulative_.back() + weight * q.frames);
@@ -130,22 +141,40 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
     at += q.frames;
     w.cumulative_.push_back(at);
   }
-  for (auto& share : w.shares_) {
-    if (share.sequences == 0)
-      return Error("source_weights: the pattern \"" + share.weight.pattern +
-                   "\" matches no clip of split '" + split +
-                   "' (a clip's path as the dataset records it, e.g. \"" +
-                   (d.sequences.empty() ? std::string() : d.clips[d.sequences[0].clip].path) +
-                   "\")");
-    share.share =
-        share.weight.weight * share.frames / std::max(1e-300, w.weighted_cumulative_.back());
+  if (split_sequences == 0) return Error("the dataset has no sequences in split '" + split + "'");
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    const std::string pattern = "source_weights: the pattern \"" + weights[k].pattern + "\"";
+    if (matches_any[k] == 0)
+      return Error(pattern + " matches no clip of split '" + split +
+                   "' (it is matched against a clip's path as the dataset records it, e.g. \"" +
+                   example_path + "\")");
+    if (w.shares_[k].sequences == 0)
+      return Error(pattern +
+                   " weighs nothing: an earlier pattern matches every clip it matches (the "
+                   "first matching pattern gives a clip's weight: put the more specific first)");
   }
-  if (w.first_.empty() && !weights.empty())
+  if (w.first_.empty())
     return Error("source_weights: every clip of split '" + split + "' weighs 0");
-  if (w.first_.empty()) return Error("the dataset has no sequences in split '" + split + "'");
-  if (w.validStarts(1.0) == 0)
+  // The expected share of the drawn windows at time scale 1: a draw proposes start frames in
+  // proportion to weight x frames and keeps those where a window fits.
+  double total = 0;
+  std::vector<double> fitting(weights.size(), 0);
+  for (int q = 0; q < w.sequences(); ++q) {
+    long starts = 0;
+    for (int f = 0; f < w.length_[q]; ++f) starts += w.fits(q, f, 1.0);
+    total += w.weight_[q] * starts;
+    if (first_pattern[q] >= 0) fitting[first_pattern[q]] += w.weight_[q] * starts;
+  }
+  if (total == 0)
     return Error("no window of " + std::to_string(w.frames_) +
                  " frames fits in the sequences of split '" + split + "' without a glitch");
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    if (weights[k].weight > 0 && fitting[k] == 0)
+      return Error("source_weights: the pattern \"" + weights[k].pattern +
+                   "\" matches only clips in which no window of " + std::to_string(w.frames_) +
+                   " frames fits without a glitch: it would weigh nothing");
+    w.shares_[k].share = fitting[k] / total;
+  }
   return w;
 }
 

@@ -52,8 +52,9 @@ class WindowSampler {
   // The sequences of `split` (mirrored copies when use_mirrored, body-shape copies when
   // use_shape_copies); an error when the dataset has none (a dataset made with --no-sequences
   // or by an older mojo prepare). `weights` weigh the sequences by their clip's path
-  // (source_weights.h); a weight of 0 leaves the clip out. An error when a pattern matches no
-  // clip of the split (a typo would otherwise weigh nothing) or every clip weighs 0.
+  // (source_weights.h); a weight of 0 leaves the clip out. An error when a pattern would weigh
+  // nothing (it matches no clip of the split, as a typo would; an earlier pattern takes every
+  // clip it matches; no window fits in its clips) or every clip weighs 0.
   static engine::Expected<WindowSampler> create(const engine::MotionDataset& dataset,
                                                 const std::string& representation,
                                                 const std::string& split, bool use_mirrored,

@@ -307,10 +307,29 @@ TEST(Training, SourceWeightsWeighTheRandomWindows) {
   ASSERT_TRUE(bad.ok());
   ASSERT_FALSE(bad->validate().ok());
   EXPECT_NE(bad->validate().error().message().find("entry 1"), std::string::npos);
-  // Unweighted runs keep their resume key: a run of a = without weights resumes as before.
+  // A weighted run resumes exactly, and its resume key holds the weights; an unweighted run's
+  // key does not mention them (so runs from before source weights resume).
+  TrainConfig b = a;
+  b.out = dir.file("b");
+  b.max_steps = 4;  // inside epoch 2
+  ASSERT_TRUE(runTraining(b).ok());
+  auto key = [](const std::string& run) {
+    auto j = nlohmann::json::parse(*readModelMeta(run + "/checkpoint.pt"));
+    return nlohmann::json::parse(j["resume_key"].get<std::string>());
+  };
+  EXPECT_EQ(key(b.out)["source_weights"], "*train.bvh=2.5");
+  b.max_steps = 0;
+  auto sb = runTraining(b);
+  ASSERT_TRUE(sb.ok()) << sb.error().message();
+  EXPECT_TRUE(sb->resumed);
+  auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
   TrainConfig plain = a;
   plain.source_weights = "";
-  EXPECT_EQ(nlohmann::json::parse(plain.toJson())["source_weights"], "");
+  plain.out = dir.file("plain");
+  plain.max_steps = 2;
+  ASSERT_TRUE(runTraining(plain).ok());
+  EXPECT_FALSE(key(plain.out).contains("source_weights"));
 }
 
 TEST(Training, DlowOnTheTrainedCvae) {

@@ -79,11 +79,12 @@ std::vector<float> expectedWindow(const engine::MotionDataset& d, int q, double 
   return out;
 }
 
-// The (sequence, start) whose expected window matches w best, and the max difference.
+// The (sequence, start) whose expected window matches w best, and the max difference; over the
+// first `sequences` sequences of d.
 double bestMatch(const engine::MotionDataset& d, const float* w, int T, double step, int* q_out,
-                 int* start_out) {
+                 int* start_out, int sequences = 2) {
   double best = 1e9;
-  for (int q = 0; q < 2; ++q)
+  for (int q = 0; q < sequences; ++q)
     for (int s = 0; s + step * (T - 1) < kFrames; ++s) {
       auto e = expectedWindow(d, q, s, step, T);
       double worst = 0;
@@ -229,18 +230,29 @@ TEST(SourceWeights, ParseAndPrint) {
   EXPECT_EQ((*w)[0].weight, 0.25);
   EXPECT_EQ((*w)[1].pattern, "*mb*");
   EXPECT_EQ((*w)[1].weight, 3);
-  auto again = parseSourceWeights(sourceWeightsText(*w));
-  ASSERT_TRUE(again.ok());
-  EXPECT_EQ(sourceWeightsText(*again), sourceWeightsText(*w));
   EXPECT_TRUE(parseSourceWeights("")->empty());
   EXPECT_TRUE(parseSourceWeights("  ")->empty());
-  for (const char* bad : {"dance", "=1", "*a*=x", "*a*=", "*a*=-0.5", "*a*=101", "*a*=nan",
-                          "*a*=1e400", "*a*=1,*a*=2", "*a*=1,", "*a*=1 x"}) {
-    auto e = parseSourceWeights(bad);
-    EXPECT_FALSE(e.ok()) << bad;
-    if (!e.ok()) {
-      EXPECT_NE(e.error().message().find("source_weights"), std::string::npos);
-    }
+  // Each refusal names the entry and what was expected.
+  const std::vector<std::pair<const char*, const char*>> bad = {
+      {"dance", "entry 1 (\"dance\"): expected PATTERN=WEIGHT"},
+      {"*a*=1,=1", "entry 2 (\"=1\"): the pattern is empty"},
+      {"*a*=x", "entry 1 (\"*a*=x\"): the weight must be a number from 0 to 100, not \"x\""},
+      {"*a*=", "the weight must be a number from 0 to 100, not \"\""},
+      {"*a*=1 x", "not \"1 x\""},
+      {"*a*=0x1p-2", "not \"0x1p-2\""},
+      {"*a*=nan", "not \"nan\""},
+      {"*a*=1e400", "not \"1e400\""},
+      {"*a*=-0.5", "the weight must be 0 to 100, not -0.5"},
+      {"*a*=101", "the weight must be 0 to 100, not 101"},
+      {"*a*=1,*b*=2,*a*=2", "entry 3 (\"*a*=2\"): the pattern \"*a*\" is given twice"},
+      {"*a*=1,", "a trailing ','"},
+  };
+  for (const auto& [text, message] : bad) {
+    auto e = parseSourceWeights(text);
+    ASSERT_FALSE(e.ok()) << text;
+    EXPECT_NE(e.error().message().find(std::string("source_weights: ")), std::string::npos);
+    EXPECT_NE(e.error().message().find(message), std::string::npos)
+        << text << ": " << e.error().message();
   }
 }
 
@@ -257,7 +269,8 @@ TEST(SourceWeights, FirstMatchingPatternGivesTheWeight) {
 }
 
 // Two training clips of equal length ("walk" with its mirror, "dance"): the drawn windows'
-// sequences follow the weights.
+// sequences follow the weights. The dance is the walk's frames with its markers 0.3 m higher, so
+// a window tells which sequence it came from.
 engine::MotionDataset twoClipDataset() {
   auto d = sequenceDataset();
   d.clips[0].path = "/mocap/walk/a.bvh";
@@ -271,7 +284,8 @@ engine::MotionDataset twoClipDataset() {
   for (int f = 0; f < s.frames; ++f) {
     const std::size_t g = static_cast<std::size_t>(s.first) + f;
     for (int k = 0; k < 66; ++k) d.sequence_joints.push_back(d.sequence_joints[g * 66 + k]);
-    for (int k = 0; k < 6; ++k) d.sequence_markers[0].push_back(d.sequence_markers[0][g * 6 + k]);
+    for (int k = 0; k < 6; ++k)
+      d.sequence_markers[0].push_back(d.sequence_markers[0][g * 6 + k] + (k % 3 == 2 ? 0.3f : 0.f));
     d.sequence_glitch.push_back(0);
   }
   d.sequences.push_back(q);
@@ -303,20 +317,25 @@ TEST(SourceWeights, DrawsFollowTheWeights) {
   // 120 rejects 7): the dance gets 193 / 572 of the windows (binomial sd 0.0075 at 4000).
   const int uniform = countDance("", nullptr);
   EXPECT_NEAR(uniform / 4000.0, 193.0 / 572, 0.03);
-  // Weight 3 on the dance: 3 / (3 + 2) of the frames, 579 / 958 of the starts that fit.
+  // Weight 3 on the dance: 3 / (3 + 2) of the frames, 579 / 958 of the starts that fit (the
+  // expected share the sampler reports).
   double share = 0;
   const int heavy = countDance("*/dance/*=3", &share);
-  EXPECT_NEAR(share, 0.6, 1e-12);
+  EXPECT_NEAR(share, 579.0 / 958, 1e-12);
   EXPECT_NEAR(heavy / 4000.0, 579.0 / 958, 0.03);
   // Weight 0: never drawn; weight 0 on everything else: only the dance.
   EXPECT_EQ(countDance("*/dance/*=0", &share), 0);
   EXPECT_EQ(share, 0);
   EXPECT_EQ(countDance("*/walk/*=0", &share), 4000);
-  // Weights of 1 draw exactly the unweighted windows.
+  // Weights of 1 take the unweighted draw (so runs from before source weights resume exactly);
+  // weights of 2 everywhere take the weighted arithmetic, which is exact at a power of 2: the
+  // same windows.
   auto plain = WindowSampler::create(d, "L", "train", true, true);
   auto ones = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*=1"));
-  ASSERT_TRUE(plain.ok() && ones.ok());
+  auto twos = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*=2"));
+  ASSERT_TRUE(plain.ok() && ones.ok() && twos.ok());
   EXPECT_TRUE(torch::equal(*plain->draw(o, 5), *ones->draw(o, 5)));
+  EXPECT_TRUE(torch::equal(*plain->draw(o, 5), *twos->draw(o, 5)));
   // A weighted draw is a function of the seed, and its windows are the sequences' frames.
   auto w = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*/dance/*=3"));
   ASSERT_TRUE(w.ok());
@@ -326,10 +345,14 @@ TEST(SourceWeights, DrawsFollowTheWeights) {
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_TRUE(torch::equal(*a, *b));
   const int T = d.windowFrames();
+  int from_dance = 0;
   for (int i = 0; i < o.count; ++i) {
     int q = -1, start = -1;
-    EXPECT_LT(bestMatch(d, a->data_ptr<float>() + i * T * 6, T, 1.0, &q, &start), 1e-4);
+    EXPECT_LT(bestMatch(d, a->data_ptr<float>() + i * T * 6, T, 1.0, &q, &start, 4), 1e-4);
+    EXPECT_EQ(q, drawn[i]) << i;  // the window is the reported sequence's
+    from_dance += q == 3;
   }
+  EXPECT_GT(from_dance, 5);
 }
 
 TEST(SourceWeights, RefusedWhereTheyWeighNothing) {
@@ -345,7 +368,36 @@ TEST(SourceWeights, RefusedWhereTheyWeighNothing) {
       WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*/val/*=2")).ok());
   auto none = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*=0"));
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().message().find("weighs 0"), std::string::npos);
+  EXPECT_NE(none.error().message().find("every clip of split 'train' weighs 0"), std::string::npos);
+  // A pattern behind a broader one weighs nothing.
+  auto shadowed = WindowSampler::create(d, "L", "train", true, true,
+                                        *parseSourceWeights("*/mocap/*=0.5,*/dance/*=2"));
+  ASSERT_FALSE(shadowed.ok());
+  EXPECT_NE(shadowed.error().message().find(
+                "\"*/dance/*\" weighs nothing: an earlier pattern matches every clip it matches"),
+            std::string::npos)
+      << shadowed.error().message();
+  // A clip too short for a window weighs nothing either.
+  auto d2 = d;
+  d2.clips.push_back(d.clips[0]);
+  d2.clips.back().path = "/mocap/short/d.bvh";
+  engine::MotionDataset::Sequence q = d.sequences[0];
+  q.first = d2.sequenceFrames(), q.frames = 5, q.clip = 3, q.mirrored = false;
+  for (int f = 0; f < 5; ++f) {
+    for (int k = 0; k < 66; ++k) d2.sequence_joints.push_back(d.sequence_joints[f * 66 + k]);
+    for (int k = 0; k < 6; ++k) d2.sequence_markers[0].push_back(d.sequence_markers[0][f * 6 + k]);
+    d2.sequence_glitch.push_back(0);
+  }
+  d2.sequences.push_back(q);
+  ASSERT_TRUE(d2.validate().ok()) << d2.validate().error().message();
+  auto short_clip =
+      WindowSampler::create(d2, "L", "train", true, true, *parseSourceWeights("*/short/*=2"));
+  ASSERT_FALSE(short_clip.ok());
+  EXPECT_NE(short_clip.error().message().find("matches only clips in which no window of 8 frames"),
+            std::string::npos)
+      << short_clip.error().message();
+  EXPECT_TRUE(
+      WindowSampler::create(d2, "L", "train", true, true, *parseSourceWeights("*/short/*=0")).ok());
 }
 
 }  // namespace
