@@ -19,7 +19,9 @@ std::string assetsDir() {
 }
 
 std::string defaultBodyPath() { return assetsDir() + "/body/mojo_makehuman.npz"; }
-std::string defaultModelPath() { return assetsDir() + "/models/dlow_makehuman_kl4_dance025_cmu41.pt"; }
+std::string defaultModelPath() {
+  return assetsDir() + "/models/dlow_makehuman_kl4_dance025_cmu41.pt";
+}
 
 std::string bodyStem(const std::string& body_path) {
   std::string base = body_path.substr(body_path.find_last_of('/') + 1);
