@@ -160,8 +160,7 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
   double total = 0;
   std::vector<double> fitting(weights.size(), 0);
   for (int q = 0; q < w.sequences(); ++q) {
-    long starts = 0;
-    for (int f = 0; f < w.length_[q]; ++f) starts += w.fits(q, f, 1.0);
+    const long starts = w.validStartsIn(q, 1.0);
     total += w.weight_[q] * starts;
     if (first_pattern[q] >= 0) fitting[first_pattern[q]] += w.weight_[q] * starts;
   }
@@ -187,10 +186,15 @@ bool WindowSampler::fits(int q, int start, double scale) const {
   return g[end + 1] - g[start + 1] == 0;
 }
 
+long WindowSampler::validStartsIn(int q, double scale) const {
+  long n = 0;
+  for (int f = 0; f < length_[q]; ++f) n += fits(q, f, scale);
+  return n;
+}
+
 long WindowSampler::validStarts(double scale) const {
   long n = 0;
-  for (int q = 0; q < sequences(); ++q)
-    for (int f = 0; f < length_[q]; ++f) n += fits(q, f, scale);
+  for (int q = 0; q < sequences(); ++q) n += validStartsIn(q, scale);
   return n;
 }
 

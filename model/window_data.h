@@ -77,6 +77,7 @@ class WindowSampler {
 
  private:
   bool fits(int sequence, int start, double scale) const;
+  long validStartsIn(int sequence, double scale) const;  // validStarts of one sequence
   int dims_ = 0, frames_ = 0;
   bool joints_ = false;
   int markers_ = 0;
