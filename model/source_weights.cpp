@@ -3,6 +3,8 @@
 #include <fnmatch.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "engine/io/text_parser.h"
@@ -36,6 +38,24 @@ engine::Expected<std::vector<SourceWeight>> parseSourceWeights(const std::string
   }
   if (!text.empty() && text.back() == ',')
     return Error("source_weights: a trailing ',' (expected PATTERN=WEIGHT after it)");
+  return out;
+}
+
+std::string formatSourceWeights(const std::vector<SourceWeight>& weights) {
+  std::string out;
+  for (const auto& w : weights) {
+    char number[32] = "";
+    if (w.weight == std::floor(w.weight)) {  // weights are 0 to 100: "10", not "1e+01"
+      std::snprintf(number, sizeof number, "%.0f", w.weight);
+    } else {
+      for (int digits = 1; digits <= 17; ++digits) {  // the shortest form that reads back
+        std::snprintf(number, sizeof number, "%.*g", digits, w.weight);
+        if (std::strtod(number, nullptr) == w.weight) break;
+      }
+    }
+    if (!out.empty()) out += ',';
+    out += w.pattern + '=' + number;
+  }
   return out;
 }
 

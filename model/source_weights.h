@@ -33,6 +33,11 @@ engine::Expected<std::vector<SourceWeight>> parseSourceWeights(const std::string
 double sourceWeightOf(const std::vector<SourceWeight>& weights, const std::string& path,
                       int* matched = nullptr);
 
+// The canonical text form of `weights`: "PATTERN=W" entries joined by ',' without spaces, each
+// weight in the shortest decimal form that reads back to it ("0.25", "3"). Texts that parse to
+// the same weights print the same (the resume key compares this form).
+std::string formatSourceWeights(const std::vector<SourceWeight>& weights);
+
 // Whether `weight`'s pattern matches the clip at `path`.
 bool sourcePatternMatches(const SourceWeight& weight, const std::string& path);
 

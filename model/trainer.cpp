@@ -21,6 +21,7 @@
 #include "model/distributed.h"
 #include "model/dlow.h"
 #include "model/dlow_neighbours.h"
+#include "model/source_weights.h"
 #include "model/training.h"
 #include "model/training_log.h"
 #include "model/window_data.h"
@@ -50,8 +51,13 @@ std::string resumeKey(const TrainConfig& c) {
   // Fields added later leave the key of a run at their default unchanged (runs started before
   // them resume): use_shape_copies (2026-12-17; changes nothing on a dataset without copies).
   if (j.value("use_shape_copies", true)) j.erase("use_shape_copies");
-  // source_weights (2026-12-24): out of the key while empty.
-  if (j.value("source_weights", std::string()).empty()) j.erase("source_weights");
+  // source_weights (2026-12-24): out of the key while empty; in its canonical form otherwise, so
+  // that " */a/* = 0.250" resumes a run started with "*/a/*=0.25".
+  if (j.value("source_weights", std::string()).empty()) {
+    j.erase("source_weights");
+  } else if (auto weights = parseSourceWeights(c.source_weights); weights.ok()) {
+    j["source_weights"] = formatSourceWeights(*weights);
+  }
   // dlow.neighbours and its radius and weight (2026-12-17): out of the key while off.
   if (j.contains("dlow") && j["dlow"].value("neighbours", 0) == 0)
     for (const char* k : {"neighbours", "neighbour_radius", "neighbour_weight"}) j["dlow"].erase(k);

@@ -319,6 +319,7 @@ TEST(Training, SourceWeightsWeighTheRandomWindows) {
   };
   EXPECT_EQ(key(b.out)["source_weights"], "*train.bvh=2.5");
   b.max_steps = 0;
+  b.source_weights = " *train.bvh = 2.50";  // the same weights spelled otherwise still resume
   auto sb = runTraining(b);
   ASSERT_TRUE(sb.ok()) << sb.error().message();
   EXPECT_TRUE(sb->resumed);

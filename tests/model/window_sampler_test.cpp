@@ -232,6 +232,13 @@ TEST(SourceWeights, ParseAndPrint) {
   EXPECT_EQ((*w)[1].weight, 3);
   EXPECT_TRUE(parseSourceWeights("")->empty());
   EXPECT_TRUE(parseSourceWeights("  ")->empty());
+  // The canonical form: no spaces, the shortest decimal that reads back, and it parses back.
+  EXPECT_EQ(formatSourceWeights(*w), "*/cmu_daz_dance/*=0.25,*mb*=3");
+  EXPECT_EQ(formatSourceWeights(*parseSourceWeights("*a* = 0.250, *b*=1e1,*c*=0.1")),
+            "*a*=0.25,*b*=10,*c*=0.1");
+  EXPECT_EQ(formatSourceWeights(*parseSourceWeights("*a*=0.30000000000000004")),
+            "*a*=0.30000000000000004");
+  EXPECT_EQ(formatSourceWeights({}), "");
   // Each refusal names the entry and what was expected.
   const std::vector<std::pair<const char*, const char*>> bad = {
       {"dance", "entry 1 (\"dance\"): expected PATTERN=WEIGHT"},
@@ -336,6 +343,28 @@ TEST(SourceWeights, DrawsFollowTheWeights) {
   ASSERT_TRUE(plain.ok() && ones.ok() && twos.ok());
   EXPECT_TRUE(torch::equal(*plain->draw(o, 5), *ones->draw(o, 5)));
   EXPECT_TRUE(torch::equal(*plain->draw(o, 5), *twos->draw(o, 5)));
+  // The unweighted draw itself is pinned: the sequences and first frames of seed 5's first
+  // windows, recorded in session 16 (the unweighted arithmetic is unchanged since random windows
+  // came in: earlier runs resume exactly). A change to it would break those resumes.
+  {
+    WindowDrawOptions few;
+    few.count = 6;
+    std::vector<int> drawn;
+    auto p = plain->draw(few, 5, &drawn);
+    ASSERT_TRUE(p.ok());
+    const int T = d.windowFrames();
+    std::vector<int> starts;
+    for (int i = 0; i < few.count; ++i) {
+      int q = -1, start = -1;
+      EXPECT_LT(bestMatch(d, p->data_ptr<float>() + i * T * 6, T, 1.0, &q, &start, 4), 1e-4);
+      EXPECT_EQ(q, drawn[i]);
+      starts.push_back(start);
+    }
+    std::string got;
+    for (int i = 0; i < few.count; ++i)
+      got += std::to_string(drawn[i]) + ":" + std::to_string(starts[i]) + " ";
+    EXPECT_EQ(got, "0:23 3:5 0:57 3:12 0:131 1:143 ");
+  }
   // A weighted draw is a function of the seed, and its windows are the sequences' frames.
   auto w = WindowSampler::create(d, "L", "train", true, true, *parseSourceWeights("*/dance/*=3"));
   ASSERT_TRUE(w.ok());
