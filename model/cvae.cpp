@@ -230,7 +230,7 @@ CvaeForward CvaeImpl::forward(const torch::Tensor& x, const torch::Tensor& y,
 }
 
 CvaeLossTerms CvaeImpl::loss(const torch::Tensor& x, const torch::Tensor& y, const CvaeForward& out,
-                             const BatchShard* shard) const {
+                             const BatchShard* shard, double kld_scale) const {
   const auto& o = options_;
   // With a shard: mean terms scaled by the shard's fraction, sums divided by the global batch,
   // so the processes' terms add up to the global batch's.
@@ -239,6 +239,7 @@ CvaeLossTerms CvaeImpl::loss(const torch::Tensor& x, const torch::Tensor& y, con
       shard && shard->global_batch > 0 ? shard->global_batch : static_cast<double>(y.size(1));
   const double live = f > 0 ? 1.0 : 0.0;
   CvaeLossTerms t;
+  const double kld_weight = o.kld_weight * kld_scale;
   torch::Tensor rec, kld;
   if (o.reconstruction == "l1_mean") {
     rec = (y - out.y).abs().mean();
@@ -270,12 +271,12 @@ CvaeLossTerms CvaeImpl::loss(const torch::Tensor& x, const torch::Tensor& y, con
     // the gradient of s, which is the sum of the shards' kld terms.
     const double s = v[3];
     const double slope = o.robust_kld ? s / std::sqrt(1 + s * s) : 1.0;
-    total = total + o.kld_weight * slope * kld;
+    total = total + kld_weight * slope * kld;
     t.total_value = v[0] + o.velocity_weight * v[1] + o.first_frame_weight * v[2] +
-                    o.kld_weight * (o.robust_kld ? std::sqrt(1 + s * s) - 1 : s);
+                    kld_weight * (o.robust_kld ? std::sqrt(1 + s * s) - 1 : s);
   } else {
     const auto k = o.robust_kld ? torch::sqrt(1 + kld.pow(2)) - 1 : kld;
-    total = total + o.kld_weight * k;
+    total = total + kld_weight * k;
     t.total_value = total.item<double>();
   }
   t.reconstruction = v[0], t.velocity = v[1], t.first_frame = v[2], t.kld = v[3];

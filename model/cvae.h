@@ -75,8 +75,10 @@ class CvaeImpl : public torch::nn::Module {
                       const torch::Tensor& eps = {});
   // With a shard (distributed.h), this process's part of a global batch's loss: its gradient
   // summed over the processes is the global batch's gradient; the values are global.
+  // kld_scale multiplies the options' kld_weight (a KL warm-up, kldWarmupScale in
+  // train_config.h); the terms report the KLD unweighted, the total with the scaled weight.
   CvaeLossTerms loss(const torch::Tensor& x, const torch::Tensor& y, const CvaeForward& out,
-                     const BatchShard* shard = nullptr) const;
+                     const BatchShard* shard = nullptr, double kld_scale = 1.0) const;
 
   const CvaeOptions& options() const { return options_; }
 

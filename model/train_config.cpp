@@ -53,6 +53,9 @@ const engine::OptionTable<TrainConfig>& trainConfigTable() {
     t.text("out", &C::out, "DIR", "the run folder (required)");
     t.integer("lr_fixed_epochs", &C::lr_fixed_epochs, 0, 100000, "N",
               "epochs at a constant learning rate, then a linear decay (at most epochs)");
+    t.integer(
+        "kld_warmup_epochs", &C::kld_warmup_epochs, 0, 100000, "N",
+        "kind cvae: the KLD's weight rises linearly from 0 over the first N epochs (0 = off)");
     // In the JSON as "time_scale": [min, max] (fromJson, toJson).
     t.number("time_scale_min", &C::time_scale_min, 0.25, 4, "X", "random: shortest time scale")
         .notInJson();
@@ -78,6 +81,11 @@ engine::Status TrainConfig::validate() const {
   if (kind == "dlow" && cvae_model.empty())
     return Error("train config: kind 'dlow' needs 'cvae_model' (the trained CVAE's model.pt)");
   if (lr_fixed_epochs > epochs) return Error("train config: lr_fixed_epochs must be 0 to epochs");
+  if (kld_warmup_epochs > epochs)
+    return Error("train config: kld_warmup_epochs must be 0 to epochs (" + std::to_string(epochs) +
+                 "), not " + std::to_string(kld_warmup_epochs));
+  if (kld_warmup_epochs > 0 && kind != "cvae")
+    return Error("train config: kld_warmup_epochs warms up the CVAE's KLD: it needs kind 'cvae'");
   if (out.empty()) return Error("train config: 'out' (the run folder) is required");
   if (rank >= world_size)
     return Error("train config: expected 1 <= world size <= 256 and 0 <= rank < world size");
@@ -164,6 +172,12 @@ engine::Expected<TrainConfig> TrainConfig::load(const std::string& path) {
     *p = (folder / *p).lexically_normal().string();
   }
   return c;
+}
+
+double kldWarmupScale(const TrainConfig& config, long step, long steps_per_epoch) {
+  if (config.kld_warmup_epochs <= 0 || steps_per_epoch <= 0) return 1.0;
+  const double ramp = static_cast<double>(config.kld_warmup_epochs) * steps_per_epoch;
+  return std::min(1.0, (static_cast<double>(step) + 1) / ramp);
 }
 
 }  // namespace mojo::model

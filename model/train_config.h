@@ -39,6 +39,9 @@ struct TrainConfig {
   int batch = 64;
   double lr = 1e-3;           // 1e-4 for DLow (the paper)
   int lr_fixed_epochs = 100;  // constant, then linear decay to lr / (epochs - fixed + 1)
+  // kind cvae: KL warm-up, the KLD's weight rising linearly from 0 to the CVAE's kld_weight over
+  // the first this many epochs, step by step (kldWarmupScale); 0 = the full weight from the start.
+  int kld_warmup_epochs = 0;
   unsigned long seed = 1;
   int threads = 0;             // 0 = all cores
   std::string device = "cpu";  // "cpu" or "cuda" (a CUDA build of LibTorch)
@@ -71,5 +74,10 @@ struct TrainConfig {
 // Every field of a config, declared once (engine/util/option_table.h): its JSON key, range and
 // help; `mojo train`'s overriding flags come from it too. toJson adds time_scale, cvae, dlow.
 const engine::OptionTable<TrainConfig>& trainConfigTable();
+
+// The factor of the CVAE's KLD weight at step `step` (0-based, counted over the whole run) of a
+// run with `steps_per_epoch` steps an epoch: (step + 1) / (kld_warmup_epochs x steps_per_epoch),
+// at most 1; 1 without a warm-up.
+double kldWarmupScale(const TrainConfig& config, long step, long steps_per_epoch);
 
 }  // namespace mojo::model

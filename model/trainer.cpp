@@ -51,6 +51,8 @@ std::string resumeKey(const TrainConfig& c) {
   // Fields added later leave the key of a run at their default unchanged (runs started before
   // them resume): use_shape_copies (2026-12-17; changes nothing on a dataset without copies).
   if (j.value("use_shape_copies", true)) j.erase("use_shape_copies");
+  // kld_warmup_epochs (2026-12-24): out of the key while 0.
+  if (j.value("kld_warmup_epochs", 0) == 0) j.erase("kld_warmup_epochs");
   // source_weights (2026-12-24): out of the key while empty; in its canonical form otherwise, so
   // that " */a/* = 0.250" resumes a run started with "*/a/*=0.25".
   if (j.value("source_weights", std::string()).empty()) {
@@ -474,7 +476,9 @@ StepOutcome Trainer::step(const std::vector<int64_t>& order, long b) {
       eps = torch::randn({cvae_options_.latentSteps(), global, cvae_options_.latent_dims})
                 .slice(1, slo - lo, shi - lo);
     auto fwd = cvae_->forward(x, y, eps);
-    auto t = cvae_->loss(x, y, fwd, group_ ? &shard : nullptr);
+    // KL warm-up (TrainConfig::kld_warmup_epochs): a function of the step, so resumes stay exact.
+    auto t = cvae_->loss(x, y, fwd, group_ ? &shard : nullptr,
+                         kldWarmupScale(config_, step_, steps_per_epoch_));
     total = t.total;
     out.terms = {{"total", t.total_value},
                  {"reconstruction", t.reconstruction},

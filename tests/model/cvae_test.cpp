@@ -95,6 +95,13 @@ TEST(Cvae, LossTermsOnHandComputedCases) {
   t = m->loss(x, y, out);
   EXPECT_DOUBLE_EQ(t.kld, 0.5);
   EXPECT_NEAR(t.total.item<double>(), 4.0 + std::sqrt(1.25) - 1, 1e-6);
+  // A KL warm-up's scale multiplies the KLD's weight only: the terms stay unweighted.
+  t = m->loss(x, y, out, nullptr, 0.25);
+  EXPECT_DOUBLE_EQ(t.kld, 0.5);
+  EXPECT_NEAR(t.total.item<double>(), 4.0 + 0.25 * (std::sqrt(1.25) - 1), 1e-6);
+  EXPECT_NEAR(t.total_value, 4.0 + 0.25 * (std::sqrt(1.25) - 1), 1e-6);
+  t = m->loss(x, y, out, nullptr, 0.0);
+  EXPECT_NEAR(t.total.item<double>(), 4.0, 1e-6);
 }
 
 TEST(Cvae, LatentDctIsOrthonormal) {

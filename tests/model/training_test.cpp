@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -331,6 +332,87 @@ TEST(Training, SourceWeightsWeighTheRandomWindows) {
   plain.max_steps = 2;
   ASSERT_TRUE(runTraining(plain).ok());
   EXPECT_FALSE(key(plain.out).contains("source_weights"));
+}
+
+// KL warm-up: the KLD's weight rises with the step, the run differs from one without it and
+// resumes exactly; the field is in the resume key only when set.
+TEST(Training, KldWarmupRampsTheWeightAndResumes) {
+  TrainConfig w;
+  w.epochs = 10;
+  EXPECT_EQ(kldWarmupScale(w, 0, 5), 1.0);  // off
+  w.kld_warmup_epochs = 2;                  // 10 steps
+  EXPECT_DOUBLE_EQ(kldWarmupScale(w, 0, 5), 0.1);
+  EXPECT_DOUBLE_EQ(kldWarmupScale(w, 4, 5), 0.5);
+  EXPECT_DOUBLE_EQ(kldWarmupScale(w, 9, 5), 1.0);
+  EXPECT_DOUBLE_EQ(kldWarmupScale(w, 40, 5), 1.0);
+  w.dataset = "x.npz", w.out = "r", w.lr_fixed_epochs = 5;
+  EXPECT_TRUE(w.validate().ok()) << w.validate().error().message();
+  w.kld_warmup_epochs = 11;
+  ASSERT_FALSE(w.validate().ok());
+  EXPECT_NE(w.validate().error().message().find("kld_warmup_epochs must be 0 to epochs (10)"),
+            std::string::npos)
+      << w.validate().error().message();
+  w.kld_warmup_epochs = 2, w.kind = "dlow", w.cvae_model = "m.pt";
+  ASSERT_FALSE(w.validate().ok());
+  EXPECT_NE(w.validate().error().message().find("needs kind 'cvae'"), std::string::npos)
+      << w.validate().error().message();
+
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"));
+  TrainConfig plain = tinyConfig(dir, "plain");
+  plain.cvae_overrides =
+      R"({"hidden": 16, "encoder_mlp": [16], "decoder_mlp": [16], "latent_dims": 4,
+          "robust_kld": false, "kld_weight": 4})";
+  ASSERT_TRUE(runTraining(plain).ok());
+  TrainConfig a = plain;
+  a.out = dir.file("a");
+  a.kld_warmup_epochs = 3;
+  ASSERT_TRUE(runTraining(a).ok());
+  TrainConfig b = a;
+  b.out = dir.file("b");
+  b.max_steps = 4;  // inside epoch 2 of the warm-up
+  ASSERT_TRUE(runTraining(b).ok());
+  auto key = [](const std::string& run) {
+    auto j = nlohmann::json::parse(*readModelMeta(run + "/checkpoint.pt"));
+    return nlohmann::json::parse(j["resume_key"].get<std::string>());
+  };
+  EXPECT_EQ(key(b.out)["kld_warmup_epochs"], 3);
+  EXPECT_FALSE(key(plain.out).contains("kld_warmup_epochs"));
+  b.max_steps = 0;
+  auto sb = runTraining(b);
+  ASSERT_TRUE(sb.ok()) << sb.error().message();
+  EXPECT_TRUE(sb->resumed);
+  auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt"),
+       wp = weightsOf(plain.out + "/model.pt");
+  bool differs = false;
+  for (std::size_t i = 0; i < wa.size(); ++i) {
+    EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+    differs = differs || !torch::equal(wa[i], wp[i]);
+  }
+  EXPECT_TRUE(differs);  // the warm-up changed the training
+  // The log's total carries the ramped weight: in epoch 1 (scales 1/9, 2/9, 3/9) it is below
+  // reconstruction + velocity + 4 x KLD, at the end (scale 1) equal to it.
+  std::ifstream in(a.out + "/log.csv");
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> cols;
+  std::stringstream hs(header);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, double> row;
+    int i = 0;
+    for (std::string v; std::getline(ls, v, ','); ++i)
+      if (!v.empty()) row[cols[i]] = std::stod(v);
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 4u);
+  auto full = [](std::map<std::string, double>& r) {
+    return r["train_reconstruction"] + 3.0 * r["train_velocity"] + 4.0 * r["train_kld"];
+  };
+  EXPECT_LT(rows[0]["train_total"], full(rows[0]) - 1e-6);
+  EXPECT_NEAR(rows[3]["train_total"], full(rows[3]), 1e-5 * full(rows[3]));
 }
 
 TEST(Training, DlowOnTheTrainedCvae) {
