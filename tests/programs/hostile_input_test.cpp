@@ -65,15 +65,25 @@ TEST(HostileInput, CompressionBombsFailFast) {
   const std::string zeros(256u << 20, '\0');
   mojo::test::writeFile(dir.file("bomb.npz.gz"), mojo::test::gzipBytes(zeros));
   mojo::test::writeFile(dir.file("bomb.bvh.gz"), mojo::test::gzipBytes(zeros));
+  auto timed = [](const std::string& cmd, Result* r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    *r = mojo::test::run(cmd);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // The bound scales with what a small valid file costs right now (the program's start-up on a
+  // loaded machine can take seconds): refusing a bomb must not cost more than a few of those.
+  Result ok;
+  const double baseline = timed("info " + mojo::test::demoClipPath(), &ok);
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
   for (const std::string cmd :
        {"info " + dir.file("bomb.npz.gz"), "info " + dir.file("bomb.bvh.gz"),
         "export " + dir.file("bomb.npz.gz") + " --out " + dir.file("x.glb")}) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const Result r = mojo::test::run(cmd);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Result r;
+    const double s = timed(cmd, &r);
     EXPECT_EQ(r.exit_code, 1) << cmd << "\n" << r.output;
     EXPECT_NE(r.output.find("bomb"), std::string::npos) << r.output;
-    EXPECT_LT(s, 10.0) << cmd;  // generous for a loaded machine; typically under 1 s
+    // Typically under 1 s; inflating the 256 MiB would take far longer than this.
+    EXPECT_LT(s, 5.0 + 4 * baseline) << cmd << " (a valid clip's info: " << baseline << " s)";
   }
   EXPECT_FALSE(fs::exists(dir.file("x.glb")));
 }
