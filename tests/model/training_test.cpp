@@ -103,6 +103,25 @@ TrainConfig tinyConfig(const test::TempDir& dir, const std::string& out) {
   return c;
 }
 
+// A run's log.csv: one map per row, column -> value as written ("" where a row has none).
+std::vector<std::map<std::string, std::string>> readLogCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> cols;
+  std::stringstream hs(header);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, std::string> row;
+    std::size_t i = 0;
+    for (std::string v; std::getline(ls, v, ',') && i < cols.size(); ++i) row[cols[i]] = v;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 std::vector<torch::Tensor> weightsOf(const std::string& model_file) {
   auto meta = nlohmann::json::parse(*readModelMeta(model_file));
   Cvae m(*CvaeOptions::fromJson(meta["cvae"].dump()));
@@ -200,18 +219,11 @@ TEST(Training, InterruptedAndResumedEqualsUninterrupted) {
   EXPECT_TRUE(moved);  // epoch 2's weights are not the final ones
   // And the same log: the interrupted epoch's row averages all its batches (timings aside).
   auto table = [](const std::string& path) {
-    std::ifstream in(path);
-    std::string line, header;
-    std::getline(in, header);
-    std::vector<std::string> cols, rows;
-    std::stringstream hs(header);
-    for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
-    while (std::getline(in, line)) {
-      std::stringstream ls(line);
+    std::vector<std::string> rows;
+    for (const auto& row : readLogCsv(path)) {
       std::string kept;
-      int i = 0;
-      for (std::string v; std::getline(ls, v, ','); ++i)
-        if (cols[i] != "windows_per_second") kept += v + ",";
+      for (const auto& [column, value] : row)
+        if (column != "windows_per_second") kept += column + "=" + value + ",";
       rows.push_back(kept);
     }
     return rows;
@@ -392,27 +404,16 @@ TEST(Training, KldWarmupRampsTheWeightAndResumes) {
   EXPECT_TRUE(differs);  // the warm-up changed the training
   // The log's total carries the ramped weight: in epoch 1 (scales 1/9, 2/9, 3/9) it is below
   // reconstruction + velocity + 4 x KLD, at the end (scale 1) equal to it.
-  std::ifstream in(a.out + "/log.csv");
-  std::string header, line;
-  std::getline(in, header);
-  std::vector<std::string> cols;
-  std::stringstream hs(header);
-  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::map<std::string, double> row;
-    int i = 0;
-    for (std::string v; std::getline(ls, v, ','); ++i)
-      if (!v.empty()) row[cols[i]] = std::stod(v);
-    rows.push_back(row);
-  }
+  auto rows = readLogCsv(a.out + "/log.csv");
   ASSERT_EQ(rows.size(), 4u);
-  auto full = [](std::map<std::string, double>& r) {
-    return r["train_reconstruction"] + 3.0 * r["train_velocity"] + 4.0 * r["train_kld"];
+  auto at = [](std::map<std::string, std::string>& r, const char* column) {
+    return std::stod(r[column]);
   };
-  EXPECT_LT(rows[0]["train_total"], full(rows[0]) - 1e-6);
-  EXPECT_NEAR(rows[3]["train_total"], full(rows[3]), 1e-5 * full(rows[3]));
+  auto full = [&](std::map<std::string, std::string>& r) {
+    return at(r, "train_reconstruction") + 3.0 * at(r, "train_velocity") + 4.0 * at(r, "train_kld");
+  };
+  EXPECT_LT(at(rows[0], "train_total"), full(rows[0]) - 1e-6);
+  EXPECT_NEAR(at(rows[3], "train_total"), full(rows[3]), 1e-5 * full(rows[3]));
 }
 
 TEST(Training, DlowOnTheTrainedCvae) {
