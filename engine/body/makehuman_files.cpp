@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "engine/io/text_parser.h"
 
@@ -20,6 +21,17 @@ Expected<Json> parseJson(const std::string& text, const std::string& name) {
 
 bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 
+// Parses tok[first .. first + out->size()) into *out (the caller checked the count). Returns
+// the first token that is not a number, nothing when all are.
+template <class Vector>
+std::optional<std::string_view> parseNumbers(const std::vector<std::string_view>& tok,
+                                             std::size_t first, Vector* out) {
+  for (int k = 0; k < out->size(); ++k) {
+    if (!parseDouble(tok[first + k], &(*out)[k])) return tok[first + k];
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Expected<MakeHumanMesh> parseMakeHumanObj(const std::string& text, const std::string& name) {
@@ -34,20 +46,16 @@ Expected<MakeHumanMesh> parseMakeHumanObj(const std::string& text, const std::st
     if (tok[0] == "v") {
       if (tok.size() < 4) return bad("a vertex needs x y z");
       Eigen::Vector3d p;
-      for (int k = 0; k < 3; ++k) {
-        if (!parseDouble(tok[1 + k], &p[k]))
-          return bad("'" + std::string(tok[1 + k]) + "' is not a number");
-      }
+      if (auto nan = parseNumbers(tok, 1, &p))
+        return bad("'" + std::string(*nan) + "' is not a number");
       if (!finite3(p) || p.cwiseAbs().maxCoeff() > 1e4)
         return bad("vertex coordinates out of range");
       mesh.vertices.push_back(p);
     } else if (tok[0] == "vt") {
       if (tok.size() < 3) return bad("a texture coordinate needs u v");
       Eigen::Vector2d uv;
-      for (int k = 0; k < 2; ++k) {
-        if (!parseDouble(tok[1 + k], &uv[k]))
-          return bad("'" + std::string(tok[1 + k]) + "' is not a number");
-      }
+      if (auto nan = parseNumbers(tok, 1, &uv))
+        return bad("'" + std::string(*nan) + "' is not a number");
       mesh.uvs.push_back(uv);
     } else if (tok[0] == "f") {
       if (tok.size() < 4 || tok.size() > 5) return bad("faces must have 3 or 4 corners");
@@ -96,10 +104,8 @@ Expected<MakeHumanTarget> parseMakeHumanTarget(const std::string& text, const st
     if (!parseLong(tok[0], &index) || index < 0 || index >= num_vertices)
       return bad("vertex index '" + std::string(tok[0]) + "' is not in [0, " +
                  std::to_string(num_vertices) + ")");
-    for (int k = 0; k < 3; ++k) {
-      if (!parseDouble(tok[1 + k], &d[k]))
-        return bad("'" + std::string(tok[1 + k]) + "' is not a number");
-    }
+    if (auto nan = parseNumbers(tok, 1, &d))
+      return bad("'" + std::string(*nan) + "' is not a number");
     if (!finite3(d) || d.cwiseAbs().maxCoeff() > 100) return bad("offset beyond 100 dm");
     target.offsets.emplace_back(static_cast<int>(index), d);
   }

@@ -103,6 +103,16 @@ TrainConfig tinyConfig(const test::TempDir& dir, const std::string& out) {
   return c;
 }
 
+// A tiny DLow run on the CVAE of `cvae` (trained by tinyConfig), written to `out`.
+TrainConfig tinyDlowConfig(const test::TempDir& dir, const TrainConfig& cvae,
+                           const std::string& out) {
+  TrainConfig q = tinyConfig(dir, out);
+  q.kind = "dlow";
+  q.cvae_model = cvae.out + "/model.pt";
+  q.dlow.bands = 2, q.dlow.samples = 4, q.dlow.hidden = 8, q.dlow.mlp = {16, 8};
+  return q;
+}
+
 // A run's log.csv: one map per row, column -> value as written ("" where a row has none).
 std::vector<std::map<std::string, std::string>> readLogCsv(const std::string& path) {
   std::ifstream in(path);
@@ -421,13 +431,7 @@ TEST(Training, DlowOnTheTrainedCvae) {
   writeTinyDataset(dir.file("tiny.npz"));
   TrainConfig c = tinyConfig(dir, "cvae");
   ASSERT_TRUE(runTraining(c).ok());
-  TrainConfig q = tinyConfig(dir, "dlow");
-  q.kind = "dlow";
-  q.cvae_model = c.out + "/model.pt";
-  q.dlow.bands = 2;
-  q.dlow.samples = 4;
-  q.dlow.hidden = 8;
-  q.dlow.mlp = {16, 8};
+  TrainConfig q = tinyDlowConfig(dir, c, "dlow");
   q.lr = 1e-3;
   std::vector<double> diversity;
   auto s = runTraining(q, [&](const TrainProgress& p) {
@@ -464,10 +468,7 @@ TEST(Sampler, DeterministicFuturesWithDlowAndWithout) {
   writeTinyDataset(dir.file("tiny.npz"));
   TrainConfig c = tinyConfig(dir, "cvae");
   ASSERT_TRUE(runTraining(c).ok());
-  TrainConfig q = tinyConfig(dir, "dlow");
-  q.kind = "dlow";
-  q.cvae_model = c.out + "/model.pt";
-  q.dlow.bands = 2, q.dlow.samples = 4, q.dlow.hidden = 8, q.dlow.mlp = {16, 8};
+  TrainConfig q = tinyDlowConfig(dir, c, "dlow");
   q.epochs = 2;
   ASSERT_TRUE(runTraining(q).ok());
   auto plain = Sampler::load(c.out + "/model.pt");

@@ -31,6 +31,14 @@ TEST(MakeHumanObj, RefusalsNameTheLine) {
   EXPECT_NE(bad.error().message().find("3"), std::string::npos);
   EXPECT_FALSE(parseMakeHumanObj("v 0 nan 0\nf 1 1 1\n", "x.obj").ok());
   EXPECT_FALSE(parseMakeHumanObj("v 0 0 0\n", "x.obj").ok());  // no faces
+  // A word where a number belongs: the message names it and its line.
+  for (const char* text : {"v 0 0 0\nv 1 zed 0\nf 1 2 2\n", "v 0 0 0\nvt zed 1\nvt 0 0\n"}) {
+    auto word = parseMakeHumanObj(text, "w.obj");
+    ASSERT_FALSE(word.ok());
+    EXPECT_NE(word.error().message().find("'zed' is not a number"), std::string::npos)
+        << word.error().message();
+    EXPECT_NE(word.error().message().find(":2"), std::string::npos) << word.error().message();
+  }
 }
 
 TEST(MakeHumanTarget, SparseOffsetsWithStrippedSpellings) {
@@ -46,6 +54,10 @@ TEST(MakeHumanTarget, SparseOffsetsWithStrippedSpellings) {
   EXPECT_NE(out.error().message().find(":2"), std::string::npos) << out.error().message();
   EXPECT_FALSE(parseMakeHumanTarget("0 1 2\n", "c.target", 4).ok());
   EXPECT_FALSE(parseMakeHumanTarget("0 1 2 1e9\n", "d.target", 4).ok());
+  auto word = parseMakeHumanTarget("0 1 2 3\n1 0 x1 0\n", "e.target", 4);
+  ASSERT_FALSE(word.ok());
+  EXPECT_NE(word.error().message().find("'x1' is not a number"), std::string::npos)
+      << word.error().message();
 }
 
 TEST(MakeHumanSkeleton, ParentsComeFirstAndCyclesAreRefused) {
