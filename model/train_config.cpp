@@ -35,6 +35,9 @@ const engine::OptionTable<TrainConfig>& trainConfigTable() {
     t.text("source_weights", &C::source_weights, "PATTERN=W,...",
            "random windows: draw a frame of the clips whose path matches PATTERN (fnmatch, e.g. "
            "*/cmu_daz_dance/*) W times as often (0 to 100; others 1)");
+    t.number("loop_locomotion_seconds", &C::loop_locomotion_seconds, 0, 30, "S",
+             "random windows: carry clips that end in a walk or run on by S seconds of their "
+             "last gait cycle (0 = off)");
     t.text("variant", &C::variant, "NAME", "the CVAE preset (cvae_options.h)");
     t.text("cvae_model", &C::cvae_model, "FILE", "kind dlow: the trained CVAE (model.pt)");
     t.integer("epochs", &C::epochs, 1, 100000, "N", "epochs");

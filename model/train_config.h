@@ -31,6 +31,10 @@ struct TrainConfig {
   // Random windows: per-source weights, "PATTERN=W[,PATTERN=W...]" (model/source_weights.h):
   // a frame of a clip whose path matches PATTERN is drawn W times as often ("" = uniform).
   std::string source_weights;
+  // Random windows: clips of the training split that end while the performer walks or runs are
+  // carried on by this many seconds of their own last gait cycle, repeated
+  // (engine/motion/locomotion_loop.h); 0 = off.
+  double loop_locomotion_seconds = 0;
   std::string variant = "mojo";       // CVAE preset (cvae_options.h); `cvae` overrides fields
   std::string cvae_overrides = "{}";  // JSON object of CvaeOptions fields
   DlowOptions dlow;                   // kind "dlow"

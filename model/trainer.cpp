@@ -53,6 +53,8 @@ std::string resumeKey(const TrainConfig& c) {
   if (j.value("use_shape_copies", true)) j.erase("use_shape_copies");
   // kld_warmup_epochs (2026-12-24): out of the key while 0.
   if (j.value("kld_warmup_epochs", 0) == 0) j.erase("kld_warmup_epochs");
+  // loop_locomotion_seconds (2026-12-24): out of the key while 0.
+  if (j.value("loop_locomotion_seconds", 0.0) == 0) j.erase("loop_locomotion_seconds");
   // source_weights (2026-12-24): out of the key while empty; in its canonical form otherwise, so
   // that " */a/* = 0.250" resumes a run started with "*/a/*=0.25".
   if (j.value("source_weights", std::string()).empty()) {
@@ -200,7 +202,8 @@ engine::Status Trainer::loadData() {
     MOJO_ASSIGN_OR_RETURN(
         WindowSampler s,
         WindowSampler::create(dataset_, config_.representation, config_.train_split,
-                              config_.use_mirrored, config_.use_shape_copies, weights));
+                              config_.use_mirrored, config_.use_shape_copies, weights,
+                              config_.loop_locomotion_seconds));
     sampler_ = std::move(s);
     draw_.count = config_.windows_per_epoch > 0 ? config_.windows_per_epoch
                                                 : static_cast<int>(train_.windows.size(0));
@@ -286,6 +289,8 @@ Json Trainer::metadata() const {
                  {"train_windows", random_windows_ ? draw_.count : train_.windows.size(0)},
                  {"train_sequences", sampler_ ? sampler_->sequences() : 0},
                  {"train_valid_starts", sampler_ ? sampler_->validStarts(1.0) : 0},
+                 {"train_looped_sequences", sampler_ ? sampler_->loopedSequences() : 0},
+                 {"train_looped_frames", sampler_ ? sampler_->loopedFrames() : 0},
                  {"validation_windows", val_.windows.defined() ? val_.windows.size(0) : 0},
                  {"clips", train_.clips}}}};
   if (sampler_ && !sampler_->sourceShares().empty()) {
@@ -329,6 +334,10 @@ std::vector<std::pair<std::string, const torch::nn::Module*>> Trainer::modules()
 // epoch's running sums (so its log row equals an uninterrupted run's).
 engine::Status Trainer::resume() {
   summary_.train_windows = random_windows_ ? draw_.count : static_cast<int>(train_.windows.size(0));
+  if (sampler_) {
+    summary_.looped_sequences = sampler_->loopedSequences();
+    summary_.looped_frames = sampler_->loopedFrames();
+  }
   summary_.validation_windows = val_.windows.defined() ? static_cast<int>(val_.windows.size(0)) : 0;
   const std::string ckpt = config_.out + "/checkpoint.pt";
   if (std::filesystem::exists(ckpt)) {

@@ -37,6 +37,9 @@ struct TrainSummary {
   bool interrupted = false;  // stopped by the cancel flag or max_steps (checkpoint written)
   bool resumed = false;
   int train_windows = 0, validation_windows = 0;
+  // loop_locomotion_seconds: training sequences carried on, and the frames that added.
+  int looped_sequences = 0;
+  long looped_frames = 0;
   std::map<std::string, double> last_validation;
   double seconds = 0;
 };

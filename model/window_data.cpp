@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/body/smpl_skeleton.h"
+#include "engine/motion/locomotion_loop.h"
 #include "engine/motion/representation.h"
 
 namespace mojo::model {
@@ -75,8 +76,11 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
                                                       const std::string& rep,
                                                       const std::string& split, bool use_mirrored,
                                                       bool use_shape_copies,
-                                                      const std::vector<SourceWeight>& weights) {
+                                                      const std::vector<SourceWeight>& weights,
+                                                      double loop_seconds) {
   MOJO_ASSIGN_OR_RETURN(Parts p, parse(d, rep));
+  if (!(loop_seconds >= 0 && loop_seconds <= 30))
+    return Error("window draw: loop_seconds must be 0 to 30, not " + std::to_string(loop_seconds));
   const int s = d.splitIndex(split);
   if (s < 0) return Error("the dataset has no split '" + split + "'");
   if (!d.hasSequences())
@@ -109,36 +113,56 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
     if (example_path.empty()) example_path = path;
     for (std::size_t k = 0; k < weights.size(); ++k)
       matches_any[k] += sourcePatternMatches(weights[k], path);
+    // The sequence's frames: values [frames, D], hips [frames, 3 x 3], glitch flags.
+    std::vector<float> values, hips;
+    std::vector<int> glitch;
+    for (int f = 0; f < q.frames; ++f) {
+      const std::size_t g = static_cast<std::size_t>(q.first) + f;
+      if (p.joints) {
+        const float* j = d.sequence_joints.data() + g * J * 3;
+        values.insert(values.end(), j, j + engine::kBodyJointValues);
+      }
+      if (p.layout >= 0) {
+        const float* m = d.sequence_markers[p.layout].data() + g * w.markers_ * 3;
+        values.insert(values.end(), m, m + 3 * w.markers_);
+      }
+      const float* h = d.sequence_joints.data() + g * J * 3;
+      hips.insert(hips.end(), h, h + 9);
+      glitch.push_back(d.sequence_glitch[g] != 0);
+    }
+    if (loop_seconds > 0) {
+      const std::size_t g0 = static_cast<std::size_t>(q.first);
+      auto loop =
+          engine::findLocomotionLoop(d.sequence_joints.data() + g0 * J * 3, q.frames,
+                                     static_cast<int>(J), d.fps, {}, d.sequence_glitch.data() + g0);
+      if (loop) {
+        const int extra = static_cast<int>(std::lround(loop_seconds * d.fps));
+        engine::extendByLoop(*loop, w.dims_ / 3, extra, &values);
+        engine::extendByLoop(*loop, 3, extra, &hips);
+        glitch.resize(loop->to + 1 + extra, 0);  // the cycle copied holds no glitch
+        w.looped_sequences_++;
+        w.looped_frames_ += loop->to + 1 + extra - q.frames;
+      }
+    }
+    const int frames = static_cast<int>(glitch.size());
     int matched = -1;
     const double weight = sourceWeightOf(weights, path, &matched);
-    if (matched >= 0) w.shares_[matched].sequences++, w.shares_[matched].frames += q.frames;
+    if (matched >= 0) w.shares_[matched].sequences++, w.shares_[matched].frames += frames;
     if (weight != 1) w.weighted_ = true;
     if (weight == 0) continue;
     first_pattern.push_back(matched);
     w.dataset_sequence_.push_back(qi);
     w.weight_.push_back(weight);
-    w.weighted_cumulative_.push_back(w.weighted_cumulative_.back() + weight * q.frames);
+    w.weighted_cumulative_.push_back(w.weighted_cumulative_.back() + weight * frames);
     w.first_.push_back(at);
-    w.length_.push_back(q.frames);
+    w.length_.push_back(frames);
     w.glitch_base_.push_back(static_cast<int>(w.glitches_before_.size()));
+    w.values_.insert(w.values_.end(), values.begin(), values.end());
+    w.hips_.insert(w.hips_.end(), hips.begin(), hips.end());
     int count = 0;
     w.glitches_before_.push_back(0);
-    for (int f = 0; f < q.frames; ++f) {
-      const std::size_t g = static_cast<std::size_t>(q.first) + f;
-      if (p.joints) {
-        const float* j = d.sequence_joints.data() + g * J * 3;
-        w.values_.insert(w.values_.end(), j, j + engine::kBodyJointValues);
-      }
-      if (p.layout >= 0) {
-        const float* m = d.sequence_markers[p.layout].data() + g * w.markers_ * 3;
-        w.values_.insert(w.values_.end(), m, m + 3 * w.markers_);
-      }
-      const float* h = d.sequence_joints.data() + g * J * 3;
-      w.hips_.insert(w.hips_.end(), h, h + 9);
-      count += d.sequence_glitch[g] != 0;
-      w.glitches_before_.push_back(count);
-    }
-    at += q.frames;
+    for (int flag : glitch) w.glitches_before_.push_back(count += flag);
+    at += frames;
     w.cumulative_.push_back(at);
   }
   if (split_sequences == 0) return Error("the dataset has no sequences in split '" + split + "'");

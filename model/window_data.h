@@ -54,12 +54,16 @@ class WindowSampler {
   // or by an older mojo prepare). `weights` weigh the sequences by their clip's path
   // (source_weights.h); a weight of 0 leaves the clip out. An error when a pattern would weigh
   // nothing (it matches no clip of the split, as a typo would; an earlier pattern takes every
-  // clip it matches; no window fits in its clips) or every clip weighs 0.
+  // clip it matches; no window fits in its clips) or every clip weighs 0. `loop_seconds` > 0:
+  // each sequence that ends in a walk or run (findLocomotionLoop with its default options, on
+  // the sequence's joints) is carried on by this many seconds of its last gait cycle
+  // (extendByLoop; the frames after the cycle's end are replaced).
   static engine::Expected<WindowSampler> create(const engine::MotionDataset& dataset,
                                                 const std::string& representation,
                                                 const std::string& split, bool use_mirrored,
                                                 bool use_shape_copies = true,
-                                                const std::vector<SourceWeight>& weights = {});
+                                                const std::vector<SourceWeight>& weights = {},
+                                                double loop_seconds = 0);
   int dims() const { return dims_; }
   int windowFrames() const { return frames_; }
   int sequences() const { return static_cast<int>(first_.size()); }
@@ -67,6 +71,10 @@ class WindowSampler {
   int datasetSequence(int q) const { return dataset_sequence_[q]; }
   // Per weight given to create: what it matched.
   const std::vector<SourceShare>& sourceShares() const { return shares_; }
+  // Sequences carried on by a locomotion loop, and the frames that added (after the frames
+  // each loop replaced).
+  int loopedSequences() const { return looped_sequences_; }
+  long loopedFrames() const { return looped_frames_; }
   // Start frames at which a window of time scale `scale` fits without covering a glitch.
   long validStarts(double scale) const;
   // [count, T, D] float32 windows, a function of the seed alone. Start frames are drawn
@@ -94,6 +102,8 @@ class WindowSampler {
   bool weighted_ = false;
   std::vector<double> weight_, weighted_cumulative_;
   std::vector<SourceShare> shares_;
+  int looped_sequences_ = 0;
+  long looped_frames_ = 0;
 };
 
 }  // namespace mojo::model

@@ -226,6 +226,9 @@ void printTrainSummary(const model::TrainSummary& summary, const model::TrainCon
               summary.epochs_done, summary.steps, duration(summary.seconds).c_str(),
               summary.train_windows, summary.validation_windows,
               summary.resumed ? " (resumed)" : "");
+  if (config.loop_locomotion_seconds > 0)
+    std::printf("locomotion loops: %d training sequences carried on, %ld frames added\n",
+                summary.looped_sequences, summary.looped_frames);
   std::printf("run folder: %s (config.json, log.csv, loss.svg, checkpoint.pt%s)\n",
               config.out.c_str(), summary.interrupted ? "" : ", model.pt");
 }

@@ -356,6 +356,36 @@ TEST(Training, SourceWeightsWeighTheRandomWindows) {
   EXPECT_FALSE(key(plain.out).contains("source_weights"));
 }
 
+// Locomotion loops: read and range-checked from the config, recorded in the model's data and
+// the resume key (only when set). The tiny dataset's clip circles in place: nothing to loop.
+TEST(Training, LocomotionLoopsAreAnOptionOfTheRun) {
+  auto bad = TrainConfig::fromJson(
+      R"({"dataset": "x.npz", "out": "r", "loop_locomotion_seconds": 31})", "cfg.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message().find("loop_locomotion_seconds"), std::string::npos)
+      << bad.error().message();
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"), true);
+  TrainConfig a = tinyConfig(dir, "a");
+  a.windows_per_epoch = 20, a.max_steps = 2;
+  a.loop_locomotion_seconds = 1.5;
+  auto sa = runTraining(a);
+  ASSERT_TRUE(sa.ok()) << sa.error().message();
+  EXPECT_EQ(sa->looped_sequences, 0);
+  TrainConfig plain = a;
+  plain.out = dir.file("plain"), plain.loop_locomotion_seconds = 0;
+  ASSERT_TRUE(runTraining(plain).ok());
+  auto meta = [](const std::string& run) {
+    return nlohmann::json::parse(*readModelMeta(run + "/checkpoint.pt"));
+  };
+  auto key = [&](const std::string& run) {
+    return nlohmann::json::parse(meta(run)["resume_key"].get<std::string>());
+  };
+  EXPECT_EQ(key(a.out)["loop_locomotion_seconds"], 1.5);
+  EXPECT_FALSE(key(plain.out).contains("loop_locomotion_seconds"));
+  EXPECT_EQ(meta(a.out)["data"]["train_looped_sequences"], 0);
+}
+
 // KL warm-up: the KLD's weight rises with the step, the run differs from one without it and
 // resumes exactly; the field is in the resume key only when set.
 TEST(Training, KldWarmupRampsTheWeightAndResumes) {

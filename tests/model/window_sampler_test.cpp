@@ -216,6 +216,93 @@ TEST(WindowSampler, ShapeCopiesAreDrawnOnlyWhenAsked) {
   EXPECT_GT(from_copy[1], 5);  // about a third of 60
 }
 
+// A walk along a gentle curve at 1.3 m/s with a 1 s gait cycle (15 frames at 15 fps), `frames`
+// long, as one training sequence (22 joints: pelvis, left and right hip across the body, the
+// rest swinging; markers A and B on joints 5 and 9), followed by a standing sequence of the same
+// length that sways in the same cycle.
+engine::MotionDataset walkDataset(int frames) {
+  engine::MotionDataset d;
+  d.fps = 15, d.past_frames = 3, d.future_frames = 12;
+  d.layouts = {{"L", {"A", "B"}}};
+  for (int j = 0; j < 22; ++j) d.joint_names.push_back("j" + std::to_string(j));
+  d.clips.resize(2);
+  d.clips[0].split = "train", d.clips[1].split = "train";
+  d.markers.resize(1);
+  d.sequence_markers.resize(1);
+  for (int clip = 0; clip < 2; ++clip) {
+    engine::MotionDataset::Sequence q;
+    q.first = d.sequenceFrames(), q.frames = frames, q.clip = clip, q.split = 0;
+    const double speed = clip == 0 ? 1.3 : 0.0, turn = 0.2;
+    for (int f = 0; f < frames; ++f) {
+      const double t = f / d.fps, heading = 0.4 + turn * t;
+      const Eigen::Vector2d pelvis =
+          (speed / turn) *
+          Eigen::Vector2d(std::sin(heading) - std::sin(0.4), -(std::cos(heading) - std::cos(0.4)));
+      const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
+      const Eigen::Vector2d left(-std::sin(heading), std::cos(heading));
+      std::vector<Eigen::Vector3d> joints(22);
+      for (int j = 0; j < 22; ++j) {
+        const double phase = 2 * M_PI * t + 0.7 * j;
+        double side = 0.02 * (j % 5) - 0.04, ahead = 0.01 * j * std::sin(phase);
+        if (j == 0) side = 0, ahead = 0;
+        if (j == 1) side = 0.1, ahead = 0;   // left hip
+        if (j == 2) side = -0.1, ahead = 0;  // right hip
+        const Eigen::Vector2d xy = pelvis + ahead * forward + side * left;
+        joints[j] = {xy.x(), xy.y(), 0.9 + 0.03 * j + 0.02 * std::cos(phase)};
+        d.sequence_joints.insert(
+            d.sequence_joints.end(),
+            {float(joints[j].x()), float(joints[j].y()), float(joints[j].z())});
+      }
+      for (int j : {5, 9})
+        d.sequence_markers[0].insert(
+            d.sequence_markers[0].end(),
+            {float(joints[j].x()), float(joints[j].y()), float(joints[j].z())});
+      d.sequence_glitch.push_back(0);
+    }
+    d.sequences.push_back(q);
+  }
+  EXPECT_TRUE(d.validate().ok()) << d.validate().error().message();
+  return d;
+}
+
+TEST(WindowSampler, LocomotionLoopsCarryAWalkOnAsItWouldHaveGoneOn) {
+  // A 3 s walk carried on by 2 s of loops: every drawn window, those reaching into the loops
+  // included, is a window of the same walk recorded 6 s long.
+  const auto clip = walkDataset(45), truth = walkDataset(90);
+  const int T = clip.windowFrames();
+  auto plain = WindowSampler::create(clip, "L", "train", false);
+  auto looped = WindowSampler::create(clip, "L", "train", false, true, {}, 2.0);
+  ASSERT_TRUE(plain.ok() && looped.ok()) << looped.error().message();
+  EXPECT_EQ(plain->loopedSequences(), 0);
+  EXPECT_EQ(looped->loopedSequences(), 1);  // the walk, not the standing sway
+  // The loop ends within 0.5 s of the clip's end and adds 30 frames after it.
+  EXPECT_GE(looped->loopedFrames(), 30 - 8);
+  EXPECT_LE(looped->loopedFrames(), 30);
+  EXPECT_EQ(looped->validStarts(1.0), plain->validStarts(1.0) + looped->loopedFrames());
+  WindowDrawOptions o;
+  o.count = 80;
+  std::vector<int> drawn;
+  auto w = looped->draw(o, 3, &drawn);
+  ASSERT_TRUE(w.ok()) << w.error().message();
+  int beyond_the_clip = 0;
+  for (int i = 0; i < o.count; ++i) {
+    if (drawn[i] != 0) continue;  // the standing sequence
+    double best = 1e9;
+    int best_start = -1;
+    for (int start = 0; start + T <= 90; ++start) {
+      auto e = expectedWindow(truth, 0, start, 1.0, T);
+      double worst = 0;
+      for (std::size_t k = 0; k < e.size(); ++k)
+        worst = std::max(worst, double(std::abs(e[k] - w->data_ptr<float>()[i * T * 6 + k])));
+      if (worst < best) best = worst, best_start = start;
+    }
+    EXPECT_LT(best, 1e-4) << "window " << i << " (start " << best_start << ")";
+    beyond_the_clip += best_start + T > 45;
+  }
+  EXPECT_GT(beyond_the_clip, 10);
+  EXPECT_FALSE(WindowSampler::create(clip, "L", "train", false, true, {}, -1).ok());
+}
+
 }  // namespace
 }  // namespace mojo::model
 
