@@ -293,6 +293,8 @@ Json Trainer::metadata() const {
                  {"train_looped_frames", sampler_ ? sampler_->loopedFrames() : 0},
                  {"validation_windows", val_.windows.defined() ? val_.windows.size(0) : 0},
                  {"clips", train_.clips}}}};
+  if (sampler_ && config_.loop_locomotion_seconds > 0)
+    meta["data"]["train_looped_clips"] = sampler_->loopedClips();
   if (sampler_ && !sampler_->sourceShares().empty()) {
     Json shares = Json::array();
     for (const auto& s : sampler_->sourceShares())

@@ -141,6 +141,9 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
         engine::extendByLoop(*loop, 3, extra, &hips);
         glitch.resize(loop->to + 1 + extra, 0);  // the cycle copied holds no glitch
         w.looped_sequences_++;
+        if (std::find(w.looped_clips_.begin(), w.looped_clips_.end(), path) ==
+            w.looped_clips_.end())
+          w.looped_clips_.push_back(path);
         w.looped_frames_ += loop->to + 1 + extra - q.frames;
       }
     }

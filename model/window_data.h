@@ -75,6 +75,8 @@ class WindowSampler {
   // each loop replaced).
   int loopedSequences() const { return looped_sequences_; }
   long loopedFrames() const { return looped_frames_; }
+  // The clips (paths as the dataset records them) of those sequences, in dataset order, each once.
+  const std::vector<std::string>& loopedClips() const { return looped_clips_; }
   // Start frames at which a window of time scale `scale` fits without covering a glitch.
   long validStarts(double scale) const;
   // [count, T, D] float32 windows, a function of the seed alone. Start frames are drawn
@@ -104,6 +106,7 @@ class WindowSampler {
   std::vector<SourceShare> shares_;
   int looped_sequences_ = 0;
   long looped_frames_ = 0;
+  std::vector<std::string> looped_clips_;
 };
 
 }  // namespace mojo::model

@@ -384,6 +384,8 @@ TEST(Training, LocomotionLoopsAreAnOptionOfTheRun) {
   EXPECT_EQ(key(a.out)["loop_locomotion_seconds"], 1.5);
   EXPECT_FALSE(key(plain.out).contains("loop_locomotion_seconds"));
   EXPECT_EQ(meta(a.out)["data"]["train_looped_sequences"], 0);
+  EXPECT_TRUE(meta(a.out)["data"]["train_looped_clips"].empty());
+  EXPECT_FALSE(meta(plain.out)["data"].contains("train_looped_clips"));
 }
 
 // KL warm-up: the KLD's weight rises with the step, the run differs from one without it and

@@ -227,6 +227,7 @@ engine::MotionDataset walkDataset(int frames) {
   for (int j = 0; j < 22; ++j) d.joint_names.push_back("j" + std::to_string(j));
   d.clips.resize(2);
   d.clips[0].split = "train", d.clips[1].split = "train";
+  d.clips[0].path = "walk.bvh", d.clips[1].path = "sway.bvh";
   d.markers.resize(1);
   d.sequence_markers.resize(1);
   for (int clip = 0; clip < 2; ++clip) {
@@ -275,6 +276,7 @@ TEST(WindowSampler, LocomotionLoopsCarryAWalkOnAsItWouldHaveGoneOn) {
   ASSERT_TRUE(plain.ok() && looped.ok()) << looped.error().message();
   EXPECT_EQ(plain->loopedSequences(), 0);
   EXPECT_EQ(looped->loopedSequences(), 1);  // the walk, not the standing sway
+  EXPECT_EQ(looped->loopedClips(), std::vector<std::string>{"walk.bvh"});
   // The loop ends within 0.5 s of the clip's end and adds 30 frames after it.
   EXPECT_GE(looped->loopedFrames(), 30 - 8);
   EXPECT_LE(looped->loopedFrames(), 30);
