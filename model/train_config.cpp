@@ -36,8 +36,8 @@ const engine::OptionTable<TrainConfig>& trainConfigTable() {
            "random windows: draw a frame of the clips whose path matches PATTERN (fnmatch, e.g. "
            "*/cmu_daz_dance/*) W times as often (0 to 100; others 1)");
     t.number("loop_locomotion_seconds", &C::loop_locomotion_seconds, 0, 30, "S",
-             "random windows: carry clips that end in a walk or run on by S seconds of their "
-             "last gait cycle (0 = off)");
+             "random windows: carry clips that end in a walk or run on by S seconds (1 to 30) of "
+             "their last gait cycle (0 = off)");
     t.text("variant", &C::variant, "NAME", "the CVAE preset (cvae_options.h)");
     t.text("cvae_model", &C::cvae_model, "FILE", "kind dlow: the trained CVAE (model.pt)");
     t.integer("epochs", &C::epochs, 1, 100000, "N", "epochs");
@@ -87,6 +87,11 @@ engine::Status TrainConfig::validate() const {
   if (kld_warmup_epochs > epochs)
     return Error("train config: kld_warmup_epochs must be 0 to epochs (" + std::to_string(epochs) +
                  "), not " + std::to_string(kld_warmup_epochs));
+  if (loop_locomotion_seconds > 0 && loop_locomotion_seconds < 1)
+    return Error(
+        "train config: loop_locomotion_seconds must be 0 (off) or 1 to 30 (the loop "
+        "replaces up to 0.5 s of a clip's last frames), not " +
+        std::to_string(loop_locomotion_seconds));
   if (kld_warmup_epochs > 0 && kind != "cvae")
     return Error("train config: kld_warmup_epochs warms up the CVAE's KLD: it needs kind 'cvae'");
   if (out.empty()) return Error("train config: 'out' (the run folder) is required");

@@ -32,8 +32,8 @@ struct TrainConfig {
   // a frame of a clip whose path matches PATTERN is drawn W times as often ("" = uniform).
   std::string source_weights;
   // Random windows: clips of the training split that end while the performer walks or runs are
-  // carried on by this many seconds of their own last gait cycle, repeated
-  // (engine/motion/locomotion_loop.h); 0 = off.
+  // carried on past the end of their last whole gait cycle by this many seconds of that cycle,
+  // repeated (engine/motion/locomotion_loop.h); 0 = off, else 1 to 30.
   double loop_locomotion_seconds = 0;
   std::string variant = "mojo";       // CVAE preset (cvae_options.h); `cvae` overrides fields
   std::string cvae_overrides = "{}";  // JSON object of CvaeOptions fields

@@ -79,8 +79,9 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
                                                       const std::vector<SourceWeight>& weights,
                                                       double loop_seconds) {
   MOJO_ASSIGN_OR_RETURN(Parts p, parse(d, rep));
-  if (!(loop_seconds >= 0 && loop_seconds <= 30))
-    return Error("window draw: loop_seconds must be 0 to 30, not " + std::to_string(loop_seconds));
+  if (!(loop_seconds == 0 || (loop_seconds >= 1 && loop_seconds <= 30)))
+    return Error("window draw: loop_seconds must be 0 or 1 to 30, not " +
+                 std::to_string(loop_seconds));
   const int s = d.splitIndex(split);
   if (s < 0) return Error("the dataset has no split '" + split + "'");
   if (!d.hasSequences())
@@ -113,6 +114,13 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
     if (example_path.empty()) example_path = path;
     for (std::size_t k = 0; k < weights.size(); ++k)
       matches_any[k] += sourcePatternMatches(weights[k], path);
+    int matched = -1;
+    const double weight = sourceWeightOf(weights, path, &matched);
+    if (weight != 1) w.weighted_ = true;
+    if (weight == 0) {
+      if (matched >= 0) w.shares_[matched].sequences++, w.shares_[matched].frames += q.frames;
+      continue;
+    }
     // The sequence's frames: values [frames, D], hips [frames, 3 x 3], glitch flags.
     std::vector<float> values, hips;
     std::vector<int> glitch;
@@ -148,11 +156,7 @@ engine::Expected<WindowSampler> WindowSampler::create(const engine::MotionDatase
       }
     }
     const int frames = static_cast<int>(glitch.size());
-    int matched = -1;
-    const double weight = sourceWeightOf(weights, path, &matched);
     if (matched >= 0) w.shares_[matched].sequences++, w.shares_[matched].frames += frames;
-    if (weight != 1) w.weighted_ = true;
-    if (weight == 0) continue;
     first_pattern.push_back(matched);
     w.dataset_sequence_.push_back(qi);
     w.weight_.push_back(weight);

@@ -76,26 +76,39 @@ Eigen::Vector3d LocomotionLoop::apply(const Eigen::Vector3d& p, int repeat) cons
 std::optional<LocomotionLoop> findLocomotionLoop(const float* joints, int frames, int num_joints,
                                                  double fps, const LocomotionLoopOptions& options,
                                                  const std::int32_t* glitch) {
-  if (!(fps > 0) || num_joints < 1 || frames < 4 || !options.validate().ok()) return std::nullopt;
+  if (!(fps > 0 && fps <= 1000) || num_joints < 3 || frames < 4 || !options.validate().ok())
+    return std::nullopt;
   const int shortest = std::max(2, static_cast<int>(std::ceil(options.min_period * fps - 1e-9)));
   const int longest = static_cast<int>(std::floor(options.max_period * fps + 1e-9));
   const int trim = static_cast<int>(std::floor(options.max_trim * fps + 1e-9));
-  // glitch_before[f]: glitch frames among 0 .. f - 1.
-  std::vector<int> glitch_before(frames + 1, 0);
-  for (int f = 0; f < frames; ++f)
+  // Prefix counts over frames 0 .. f - 1: glitch frames, and frames holding a coordinate that
+  // is not finite (a cycle copies every frame it spans).
+  std::vector<int> glitch_before(frames + 1, 0), nonfinite_before(frames + 1, 0);
+  const std::size_t frame_values = static_cast<std::size_t>(num_joints) * 3;
+  for (int f = 0; f < frames; ++f) {
+    bool nonfinite = false;
+    for (std::size_t k = 0; k < frame_values && !nonfinite; ++k)
+      nonfinite = !std::isfinite(joints[f * frame_values + k]);
     glitch_before[f + 1] = glitch_before[f] + (glitch != nullptr && glitch[f] != 0);
+    nonfinite_before[f + 1] = nonfinite_before[f] + nonfinite;
+  }
   std::optional<LocomotionLoop> best;
+  // The cycle's last frame `to`: frame to + 1 is recorded (for the alignment), and at most
+  // trim + 1 recorded frames follow it (those a loop replaces).
   for (int to = frames - 2; to >= std::max(2, frames - 2 - trim); --to) {
     for (int period = shortest; period <= longest; ++period) {
       const int from = to - period;
       if (from < 1) break;
-      // No glitch on frames from .. to + 1 (a glitch frame jumps from its predecessor).
+      // No glitch on frames from .. to + 1 (a glitch frame jumps from its predecessor), and every
+      // coordinate of frames from - 1 .. to + 1 finite.
       if (glitch_before[to + 2] - glitch_before[from] != 0) continue;
+      if (nonfinite_before[to + 2] - nonfinite_before[from - 1] != 0) continue;
       const Eigen::Vector2d travel =
           point(joints, num_joints, to, 0).head<2>() - point(joints, num_joints, from, 0).head<2>();
-      if (travel.norm() * fps / period < options.min_speed) continue;
+      // Negated comparisons: a NaN speed or mismatch is refused.
+      if (!(travel.norm() * fps / period >= options.min_speed)) continue;
       LocomotionLoop loop = alignCycle(joints, num_joints, from, to);
-      if (loop.mismatch > options.max_mismatch) continue;
+      if (!(loop.mismatch <= options.max_mismatch)) continue;
       if (!best || loop.mismatch < best->mismatch) best = loop;
     }
   }
@@ -104,6 +117,9 @@ std::optional<LocomotionLoop> findLocomotionLoop(const float* joints, int frames
 
 void extendByLoop(const LocomotionLoop& loop, int points, int extra, std::vector<float>* sequence) {
   const std::size_t frame_values = static_cast<std::size_t>(points) * 3;
+  if (loop.period() < 1 || loop.from < 0 || points < 1 || extra < 0 ||
+      sequence->size() < (static_cast<std::size_t>(loop.to) + 1) * frame_values)
+    return;
   sequence->resize((static_cast<std::size_t>(loop.to) + 1 + extra) * frame_values);
   const Eigen::Rotation2Dd turn(loop.yaw);
   for (int f = loop.to + 1; f <= loop.to + extra; ++f) {

@@ -20,7 +20,7 @@ struct LocomotionLoopOptions {
   double min_speed = 0.5;      // m/s: the pelvis's mean horizontal speed over the last cycle
   double min_period = 0.5;     // s: the shortest gait cycle (two steps) searched
   double max_period = 1.6;     // s: the longest
-  double max_trim = 0.5;       // s: the cycle may end this long before the clip's last frame
+  double max_trim = 0.5;       // s: the cycle may end this long (and one frame) before the last
   double max_mismatch = 0.03;  // m: RMS joint distance of the aligned frames (three at each end)
   Status validate() const;
 };
@@ -38,18 +38,22 @@ struct LocomotionLoop {
   Eigen::Vector3d apply(const Eigen::Vector3d& p, int repeat = 1) const;
 };
 
-// The latest gait cycle ending within max_trim of the clip's end with the smallest mismatch,
-// or nothing when the clip does not end in locomotion (too slow, too short, or no cycle under
-// max_mismatch). joints: [frames, num_joints, 3] world frame, Z up, metres; joint 0 is the
-// pelvis. `glitch` (optional, [frames], nonzero = a frame that jumps from its predecessor):
-// a cycle never spans one.
+// Of the gait cycles whose last frame `to` is followed by 1 to floor(max_trim x fps) + 1
+// recorded frames (those a loop replaces; 8 at most at 15 fps), the one with the smallest
+// mismatch; nothing when the clip does not end in
+// locomotion (too slow, too short, no cycle under max_mismatch, NaN) or the arguments are out of
+// range (fps in (0, 1000], num_joints >= 3). joints: [frames, num_joints, 3] world frame, Z up,
+// metres; joint 0 is the pelvis. `glitch` (optional, [frames], nonzero = a frame that jumps from
+// its predecessor): a cycle never spans one.
 std::optional<LocomotionLoop> findLocomotionLoop(const float* joints, int frames, int num_joints,
                                                  double fps, const LocomotionLoopOptions& options,
                                                  const std::int32_t* glitch = nullptr);
 
 // Carries `sequence` ([frames, points, 3] world frame, frames >= loop.to + 1) on past frame
 // loop.to by `extra` frames of the loop: frame to + k is frame to + k - period moved by the
-// loop's motion. The frames after loop.to are replaced.
+// loop's motion (frames it wrote itself included, so each cycle moves on once more). The frames
+// after loop.to are replaced: the sequence ends up loop.to + 1 + extra frames long. Leaves the
+// sequence as it is when the loop does not fit it (period < 1, from < 0, too few frames).
 void extendByLoop(const LocomotionLoop& loop, int points, int extra, std::vector<float>* sequence);
 
 }  // namespace mojo::engine

@@ -364,6 +364,11 @@ TEST(Training, LocomotionLoopsAreAnOptionOfTheRun) {
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message().find("loop_locomotion_seconds"), std::string::npos)
       << bad.error().message();
+  TrainConfig shorter;
+  shorter.dataset = "x.npz", shorter.out = "r", shorter.loop_locomotion_seconds = 0.5;
+  ASSERT_FALSE(shorter.validate().ok());
+  EXPECT_NE(shorter.validate().error().message().find("0 (off) or 1 to 30"), std::string::npos)
+      << shorter.validate().error().message();
   test::TempDir dir;
   writeTinyDataset(dir.file("tiny.npz"), true);
   TrainConfig a = tinyConfig(dir, "a");

@@ -71,7 +71,7 @@ TEST(LocomotionLoop, CarriesAWalkOnAsItWouldHaveGoneOn) {
     EXPECT_EQ(loop->period(), 15);
     EXPECT_LT(loop->mismatch, 1e-5);
     EXPECT_NEAR(loop->yaw, turn_rate * 1.0, 1e-5);
-    EXPECT_GE(loop->to, 45 - 2 - 7);  // within max_trim of the end
+    EXPECT_GE(loop->to, 45 - 2 - 7);  // followed by at most 0.5 s and a frame
     const int extra = 89 - loop->to;
     extendByLoop(*loop, kJoints, extra, &clip);
     ASSERT_EQ(clip.size(), truth.size());
@@ -130,6 +130,44 @@ TEST(LocomotionLoop, OnlyClipsThatEndInLocomotion) {
   glitch[40] = 1;
   EXPECT_FALSE(
       findLocomotionLoop(walk.data(), 45, kJoints, kFps, options, glitch.data()).has_value());
+  // A glitch on the last frame: the frame after the cycle is aligned too, so the cycle ends by
+  // frame 42.
+  std::fill(glitch.begin(), glitch.end(), 0);
+  glitch[44] = 1;
+  loop = findLocomotionLoop(walk.data(), 45, kJoints, kFps, options, glitch.data());
+  ASSERT_TRUE(loop.has_value());
+  EXPECT_LE(loop->to, 42);
+  // A NaN pelvis at frame 40 rules out the cycles that reach it, not the others.
+  std::vector<float> hole = walk;
+  hole[40 * kJoints * 3] = std::nanf("");
+  loop = findLocomotionLoop(hole.data(), 45, kJoints, kFps, options);
+  ASSERT_TRUE(loop.has_value());
+  EXPECT_TRUE(std::isfinite(loop->mismatch));
+  EXPECT_LT(loop->to + 1, 40);
+  // Out-of-range arguments.
+  EXPECT_FALSE(findLocomotionLoop(walk.data(), 45, 2, kFps, options).has_value());
+  EXPECT_FALSE(findLocomotionLoop(walk.data(), 45, kJoints, 0, options).has_value());
+}
+
+TEST(LocomotionLoop, ExtendReplacesTheFramesAfterTheCycle) {
+  // One point; the loop: frames 1 .. 3 repeat, each time turned by 90 degrees about the origin
+  // and moved 1 m along x. Frames 4 and 5 are replaced.
+  std::vector<float> seq = {0, 0, 0, 1, 0, 0.1f, 2, 0, 0.2f, 3, 0, 0.3f, 99, 99, 99, 98, 98, 98};
+  const LocomotionLoop loop{1, 3, M_PI / 2, Eigen::Vector2d(1, 0), 0};
+  extendByLoop(loop, 1, 4, &seq);
+  ASSERT_EQ(seq.size(), 3u * 8);
+  auto at = [&](int f) { return Eigen::Vector3d(seq[3 * f], seq[3 * f + 1], seq[3 * f + 2]); };
+  for (int f = 4; f <= 7; ++f) {
+    const int repeat = (f - 2) / 2;  // frames 4, 5 from the recording, 6, 7 from frames 4, 5
+    const int source = f - 2 * repeat;
+    const Eigen::Vector3d want = loop.apply(Eigen::Vector3d(source, 0, 0.1 * source), repeat);
+    EXPECT_TRUE(at(f).isApprox(want, 1e-6)) << f << ": " << at(f).transpose();
+  }
+  EXPECT_TRUE(at(3).isApprox(Eigen::Vector3d(3, 0, 0.3), 1e-6));  // the cycle's end is kept
+  // A loop that does not fit leaves the sequence alone.
+  std::vector<float> short_seq = {0, 0, 0, 1, 0, 0};
+  extendByLoop(loop, 1, 4, &short_seq);
+  EXPECT_EQ(short_seq.size(), 6u);
 }
 
 TEST(LocomotionLoop, OptionsAreChecked) {
