@@ -13,15 +13,67 @@ cycles under --mismatch (default 0.03 m, the C++ bound) and the next few above i
 the pelvis speed, the turn per cycle, the mismatch, the largest joint step across the seam
 (frame to -> the moved frame from + 1) and the median and largest joint steps of the clip.
 
+With --png OUT it also draws, for the clips whose paths contain the --clips names (comma
+separated; default: the three that match best), a side view of every third frame along the
+direction of travel: the recording in blue up to the cycle's end, 3 s of the loop in red, the
+22 joints as a stick figure (SMPL joint order), 1 m = up to 120 pixels.
+
 Usage: /usr/bin/python3 scripts/locomotion_loops.py DATASET.npz [--split train] [--mismatch 0.03]
-Example (the numbers in docs/training.md):
+           [--png OUT.png [--clips NAME,NAME]]
+Examples (the numbers and the picture in docs/training.md):
   /usr/bin/python3 scripts/locomotion_loops.py data/mocap_mh_mirror.npz
+  /usr/bin/python3 scripts/locomotion_loops.py data/mocap_mh_mirror.npz \
+    --png docs/images/locomotion_loops.png --clips walking_28,12_03,06_03
 """
 import json
 import math
+import os
+import struct
 import sys
+import zlib
 
 import numpy as np
+
+# The parent of each of the 22 SMPL body joints (the dataset's joint order).
+PARENTS = [-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19]
+
+
+def write_png(image, path):
+    """An RGB uint8 [H, W, 3] image as PNG, written to a temporary file and renamed."""
+    raw = b"".join(b"\x00" + image[y].tobytes() for y in range(image.shape[0]))
+
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data +
+                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+
+    header = struct.pack(">IIBBBBB", image.shape[1], image.shape[0], 8, 2, 0, 0, 0)
+    tmp = path + ".tmp"
+    with open(tmp, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw)) +
+                chunk(b"IEND", b""))
+    os.replace(tmp, path)
+
+
+def draw_strips(strips, path, fps):
+    """strips: (name, frames [T, 22, 3], cycle end) per row; see the docstring."""
+    width, row_height = 1500, 300
+    image = np.full((row_height * len(strips), width, 3), 255, np.uint8)
+    for row, (_name, seq, end) in enumerate(strips):
+        travel = seq[-1, 0, :2] - seq[0, 0, :2]
+        travel = travel / max(np.linalg.norm(travel), 1e-9)
+        ahead, up = seq[:, :, :2] @ travel, seq[:, :, 2]
+        scale = min((width - 40) / max(ahead.max() - ahead.min(), 1e-9), 120.0)
+        for f in range(0, len(seq), 3):
+            colour = (0, 0, 200) if f <= end else (200, 0, 0)
+            for j in range(1, len(PARENTS)):
+                q = PARENTS[j]
+                x0, y0 = 20 + (ahead[f, q] - ahead.min()) * scale, row_height - 10 - up[f, q] * scale
+                x1, y1 = 20 + (ahead[f, j] - ahead.min()) * scale, row_height - 10 - up[f, j] * scale
+                for t in np.linspace(0, 1, int(max(abs(x1 - x0), abs(y1 - y0))) + 1):
+                    x, y = int(x0 + (x1 - x0) * t), int(y0 + (y1 - y0) * t)
+                    if 0 <= x < width and 0 <= y < row_height:
+                        image[row * row_height + y, x] = colour
+    write_png(image, path)
 
 
 def align(x, a, b):
@@ -64,7 +116,7 @@ def main(argv):
     if len(argv) < 2 or argv[1].startswith("-"):
         print(__doc__)
         return 2
-    path, split_name, bound = argv[1], "train", 0.03
+    path, split_name, bound, png, wanted = argv[1], "train", 0.03, None, None
     args = argv[2:]
     while args:
         flag = args.pop(0)
@@ -76,8 +128,12 @@ def main(argv):
             except ValueError:
                 print("--mismatch: expected metres")
                 return 2
+        elif flag == "--png" and args:
+            png = args.pop(0)
+        elif flag == "--clips" and args:
+            wanted = [c for c in args.pop(0).split(",") if c]
         else:
-            print(f"{flag}: expected --split NAME or --mismatch M")
+            print(f"{flag}: expected --split NAME, --mismatch M, --png OUT or --clips NAMES")
             return 2
     try:
         d = np.load(path)
@@ -90,7 +146,7 @@ def main(argv):
         print(f"{path}: no split '{split_name}' (it has {', '.join(meta['splits'])})")
         return 1
     split, fps = meta["splits"].index(split_name), float(meta["fps"])
-    rows = []
+    rows, strips = [], []
     for first, frames, clip, s, mirrored, shape in info:
         if s != split or mirrored or shape:
             continue
@@ -106,6 +162,13 @@ def main(argv):
         name = meta["clips"][clip]["path"].split("/mocap/")[-1]
         rows.append((mismatch, name, (to - start) / fps, speed, math.degrees(yaw), seam,
                      float(np.median(steps)), float(steps.max())))
+        if png and mismatch <= bound:
+            seq = list(x[:to + 1])
+            for f in range(to + 1, to + 1 + int(round(3 * fps))):
+                frame = seq[f - (to - start)].copy()
+                frame[:, :2] = frame[:, :2] @ rot.T + shift
+                seq.append(frame)
+            strips.append((mismatch, name, np.array(seq), to))
     rows.sort()
     print(f"{path}, split {split_name}: {sum(r[0] <= bound for r in rows)} clips loop "
           f"(mismatch <= {bound} m); the next 5 above the bound follow")
@@ -120,6 +183,21 @@ def main(argv):
             break
         print(f"| {name} | {'yes' if loops else 'no'} | {period:.2f} | {speed:.2f} | {turn:.1f} | "
               f"{mismatch:.3f} | {seam:.3f} | {med:.3f} / {big:.3f} |")
+    if png:
+        strips.sort(key=lambda r: r[0])
+        if wanted:
+            chosen = [r for w in wanted for r in strips if w in r[1]][:len(wanted)]
+            missing = [w for w in wanted if not any(w in r[1] for r in strips)]
+            if missing:
+                print(f"--clips: no looped clip matches {', '.join(missing)}")
+                return 1
+        else:
+            chosen = strips[:3]
+        if not chosen:
+            print("--png: no clip loops")
+            return 1
+        draw_strips([(r[1], r[2], r[3]) for r in chosen], png, fps)
+        print(f"wrote {png} ({', '.join(r[1] for r in chosen)})")
     return 0
 
 
