@@ -20,7 +20,7 @@ std::string assetsDir() {
 
 std::string defaultBodyPath() { return assetsDir() + "/body/mojo_makehuman.npz"; }
 std::string defaultModelPath() {
-  return assetsDir() + "/models/dlow_makehuman_kl4_dance025_cmu41.pt";
+  return assetsDir() + "/models/dlow_makehuman_kl4_dance025_loop3_walk3_cmu41.pt";
 }
 
 std::string bodyStem(const std::string& body_path) {

@@ -19,8 +19,8 @@ std::string assetsDir();
 // assets/body/mojo_makehuman.npz
 std::string defaultBodyPath();
 // The model `mojo predict`, `mojo render` and the Studio use when none is given:
-// assets/models/dlow_makehuman_kl4_dance025_cmu41.pt (a DLow file, which carries its CVAE; on
-// the default body; assets/README.md).
+// assets/models/dlow_makehuman_kl4_dance025_loop3_walk3_cmu41.pt (a DLow file, which carries its
+// CVAE; on the default body; assets/README.md).
 std::string defaultModelPath();
 // "mojo_makehuman" for ".../mojo_makehuman.npz".
 std::string bodyStem(const std::string& body_path);
