@@ -27,31 +27,14 @@ Examples (the numbers and the picture in docs/training.md):
 """
 import json
 import math
-import os
-import struct
 import sys
-import zlib
 
 import numpy as np
 
+from png_file import write_png
+
 # The parent of each of the 22 SMPL body joints (the dataset's joint order).
 PARENTS = [-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19]
-
-
-def write_png(image, path):
-    """An RGB uint8 [H, W, 3] image as PNG, written to a temporary file and renamed."""
-    raw = b"".join(b"\x00" + image[y].tobytes() for y in range(image.shape[0]))
-
-    def chunk(kind, data):
-        return (struct.pack(">I", len(data)) + kind + data +
-                struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
-
-    header = struct.pack(">IIBBBBB", image.shape[1], image.shape[0], 8, 2, 0, 0, 0)
-    tmp = path + ".tmp"
-    with open(tmp, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw)) +
-                chunk(b"IEND", b""))
-    os.replace(tmp, path)
 
 
 def draw_strips(strips, path, fps):

@@ -6,7 +6,8 @@ Usage: python3 scripts/render_obj_preview.py [--front] OUT.png MESH.obj [MESH.ob
 (one row of three views per mesh; --front: one front view per mesh, side by side).
 Needs numpy (Debian python3-numpy).
 """
-import sys, numpy as np, zlib, struct
+import sys, numpy as np
+from png_file import write_png
 def load(p):
     V=[];F=[];obj=0;FO=[]
     for l in open(p):
@@ -43,10 +44,7 @@ def render(V,F,FO,yaw,W=360,H=480):
         sub=zb[y0:y1+1,x0:x1+1]; upd=m&(z>sub)
         sub[upd]=z[upd]; img[y0:y1+1,x0:x1+1][upd]=col*shade
     return img
-def png(img,path):
-    h,w,_=img.shape; raw=b''.join(b'\x00'+(np.clip(img[y],0,1)*255).astype(np.uint8).tobytes() for y in range(h))
-    def chunk(t,d): return struct.pack('>I',len(d))+t+d+struct.pack('>I',zlib.crc32(t+d)&0xffffffff)
-    open(path,'wb').write(b'\x89PNG\r\n\x1a\n'+chunk(b'IHDR',struct.pack('>IIBBBBB',w,h,8,2,0,0,0))+chunk(b'IDAT',zlib.compress(raw))+chunk(b'IEND',b''))
+def png(img,path): write_png((np.clip(img,0,1)*255).astype(np.uint8),path)
 args=sys.argv[1:]
 front=args[0]=='--front'
 if front: args=args[1:]
