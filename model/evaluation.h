@@ -31,6 +31,8 @@ struct EvalRun {
   bool projection = false;
   // PredictOptions::contacts (projection fits with contacts); off: the paper's projection.
   bool contacts = false;
+  // PredictOptions::normalize_size (the network at its training body size; model/body_size.h).
+  bool normalize_size = true;
   bool dlow = true;
   int bands = -1;  // -1 = the model's L
   bool prior = true;
@@ -82,6 +84,7 @@ struct EvalRunResult {
   EvalRun run;
   ModelInfo info;  // of the model ("baseline" kind for a baseline)
   bool projection = false, contacts = false, dlow = false;
+  bool normalize_size = false;  // the model records a size reference and the run used it
   int bands = -1;
   // Means over the windows. Always: diversity, ade, fde, mmade, mmfde, fse, zero_velocity_ade,
   // zero_velocity_fde, ade_vs_zero_velocity, fde_vs_zero_velocity, travel_recorded,

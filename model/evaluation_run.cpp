@@ -96,6 +96,7 @@ engine::Status RunEvaluator::setUp() {
     po_.samples = e_.o.samples, po_.seed = seed_, po_.threads = e_.o.threads;
     po_.projection = run_.projection;
     po_.contacts = run_.contacts;
+    po_.normalize_size = run_.normalize_size;
     // Joints of marker models are the fitted bodies' (fitted without feeding back when off).
     po_.fit_unprojected = e_.o.measure_joints && !joints_model_ && !po_.projection;
     po_.dlow = run_.dlow, po_.bands = run_.bands;
@@ -245,6 +246,7 @@ engine::Expected<EvalRunResult> RunEvaluator::evaluateAll(
   out.run = run_, out.info = info_;
   out.projection = predictor_ && po_.projection, out.dlow = predictor_ && po_.dlow;
   out.contacts = predictor_ && po_.contacts && (po_.projection || po_.fit_unprojected);
+  out.normalize_size = predictor_ && po_.normalize_size && info_.size_reference > 0;
   out.bands = po_.bands;
   const double n = static_cast<double>(e_.ws.size());
   out.seconds_per_window =

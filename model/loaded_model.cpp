@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/body/smpl_skeleton.h"
+#include "engine/motion/representation.h"
 #include "model/checkpoint.h"
 #include "model/model_meta.h"
 
@@ -24,12 +26,44 @@ engine::Expected<LoadedModel> loadTrainedModel(const std::string& path) {
     lm.dlow->eval();
   }
   lm.cvae->eval();
+  if (lm.info.size_reference > 0) {
+    auto measure = bodySizeMeasure(sizePointNames(lm.info));
+    if (!measure.ok()) return Error(path + ": size_reference: " + measure.error().message());
+    lm.size_measure = std::move(*measure);
+  }
   try {
     lm.kernel = std::make_shared<const DecoderKernel>(lm.cvae->kernelWeights());
   } catch (const std::exception& e) {
     return Error(path + ": " + e.what());
   }
   return lm;
+}
+
+engine::Status rewriteModelMeta(const std::string& path, const std::string& out,
+                                const std::string& meta_json) {
+  MOJO_ASSIGN_OR_RETURN(LoadedModel lm, loadTrainedModel(path));
+  MOJO_ASSIGN_OR_RETURN(ModelMeta meta, parseModelMeta(meta_json, out));
+  if (meta.info.kind != lm.info.kind || meta.cvae.toJson() != lm.cvae->options().toJson())
+    return Error(out + ": the new metadata describes other networks than " + path);
+  if (lm.dlow)
+    return saveModelFile(out, meta_json, {{"model", lm.dlow.get()}, {"cvae", lm.cvae.get()}});
+  return saveModelFile(out, meta_json, {{"model", lm.cvae.get()}});
+}
+
+std::vector<std::string> sizePointNames(const ModelInfo& info) {
+  const auto r = engine::Representation::named(info.representation);
+  std::vector<std::string> names;
+  if (r.joints) names = engine::smplBodyJointNames();
+  if (!r.jointsOnly())
+    names.insert(names.end(), info.marker_names.begin(), info.marker_names.end());
+  return names;
+}
+
+engine::Expected<double> historySizeScale(const LoadedModel& m, const std::vector<float>& history,
+                                          bool normalize) {
+  if (!normalize || !m.size_measure) return 1.0;
+  MOJO_ASSIGN_OR_RETURN(double size, m.size_measure->measure(history));
+  return sizeScale(m.info.size_reference, size);
 }
 
 torch::Tensor drawLatents(LoadedModel& m, const torch::Tensor& x1, const SampleOptions& o,

@@ -1,5 +1,6 @@
 #include "model/model_meta.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "engine/motion/representation.h"
@@ -32,6 +33,8 @@ engine::Expected<ModelMeta> parse(const std::string& text, const std::string& pa
     info.fps = meta.value("fps", 15.0);
     info.past_frames = meta.at("past_frames").get<int>();
     info.future_frames = meta.at("future_frames").get<int>();
+    if (meta.contains("size_reference"))
+      info.size_reference = meta.at("size_reference").at("size_m").get<double>();
   } catch (const std::exception& e) {
     return Error(path + ": malformed model metadata: " + e.what());
   }
@@ -50,6 +53,10 @@ engine::Expected<ModelMeta> parse(const std::string& text, const std::string& pa
                  " markers, the network reads " + std::to_string(cvae.input_dims) + " values");
   if (!(info.fps > 0 && info.fps <= 1000))
     return Error(path + ": metadata fps " + std::to_string(info.fps) + " (expected 0 to 1000)");
+  if (!(std::isfinite(info.size_reference) && info.size_reference >= 0 &&
+        info.size_reference < 100))
+    return Error(path + ": metadata size_reference.size_m " + std::to_string(info.size_reference) +
+                 " (expected 0 to 100 metres)");
   info.variant = cvae.variant;
   info.dims = cvae.input_dims;
   info.latent_steps = cvae.latentSteps();

@@ -363,18 +363,25 @@ engine::Expected<std::shared_ptr<const PredictionResult>> PredictionRun::run(
   if (fitting_on_) MOJO_RETURN_IF_ERROR(fitHistory());
   result_->seconds_shape = std::chrono::duration<double>(clock::now() - t0).count();
   // The network, step by step (the Eigen recurrence), with the projection in between.
+  // The network runs at its training body size (body_size.h): its inputs are scaled by r, its
+  // outputs by 1 / r before the projection, which fits the body in the history's size.
+  MOJO_ASSIGN_OR_RETURN(const double r, historySizeScale(impl_.model, history_, o_.normalize_size));
+  const float rf = static_cast<float>(r);
+  result_->size_scale = r;
   torch::NoGradGuard no_grad;
   auto gen = at::detail::createCPUGenerator(o_.seed);
   auto x1 =
       torch::from_blob(const_cast<float*>(history_.data()), {P_, 1, D_}, torch::kFloat32).clone();
+  if (r != 1.0) x1.mul_(rf);
   auto& cvae = impl_.model.cvae;
   SampleOptions so;
-  so.samples = K_, so.bands = o_.bands, so.dlow = o_.dlow;
+  so.samples = K_, so.bands = o_.bands, so.dlow = o_.dlow, so.normalize_size = o_.normalize_size;
   const auto z = drawLatents(impl_.model, x1, so, gen);
   const auto h = cvae->encodePast(x1).expand({K_, -1}).contiguous();
   const auto before = x1[P_ > 1 ? P_ - 2 : P_ - 1].expand({K_, D_}).contiguous();
   auto decoder = cvae->startKernel(*impl_.model.kernel, h, z, before);
-  std::vector<float> y_prev(static_cast<std::size_t>(K_) * D_), y(y_prev.size());  // [K, D]
+  // [K, D] each, in the history's size; y_in is y_prev at the network's size.
+  std::vector<float> y_prev(static_cast<std::size_t>(K_) * D_), y(y_prev.size()), y_in(y.size());
   for (int k = 0; k < K_; ++k)
     std::copy_n(history_.data() + (P_ - 1) * D_, D_, y_prev.data() + k * D_);
   allocateOutputs();
@@ -383,7 +390,13 @@ engine::Expected<std::shared_ptr<const PredictionResult>> PredictionRun::run(
   for (int i = 0; i < F_; ++i) {
     if (cancel && cancel->load()) return Error("predict: cancelled");
     const auto s0 = clock::now();
-    decoder.step(i, y_prev.data(), y.data());
+    if (r == 1.0) {
+      decoder.step(i, y_prev.data(), y.data());
+    } else {
+      for (std::size_t v = 0; v < y_prev.size(); ++v) y_in[v] = y_prev[v] * rf;
+      decoder.step(i, y_in.data(), y.data());
+      for (float& v : y) v /= rf;
+    }
     const auto s1 = clock::now();
     network += std::chrono::duration<double>(s1 - s0).count();
     if (!fitting_on_) {

@@ -45,6 +45,9 @@ struct PredictOptions {
   // Nice increment (0..19) of the fitting threads other than the calling one: the Studio uses
   // 10, so its viewport keeps the cores while futures are fitted on them between frames.
   int fit_thread_nice = 0;
+  // Scale the history to the model's training body size for the network and its outputs back
+  // (model/body_size.h; our addition); no effect on a model without a size reference.
+  bool normalize_size = true;
   int shape_frames = 8;  // observed frames used to estimate the shape (spread, the last included)
   // The projection fit (also used for the shape estimate on the observed frames). `mojo predict`
   // sets the learned prior (assets/prior) with weight 1e-3 and limit weight 0.1.
@@ -71,6 +74,7 @@ struct PredictionResult {
   bool hasBodies() const { return !poses.empty(); }
   std::vector<std::string> sample_errors;  // [K] "" or why the sample's projection stopped
   double history_fit_rmse = 0;             // metres, of the shape estimate on the history
+  double size_scale = 1;  // r: the network saw the history scaled by it (model/body_size.h)
   double seconds_shape = 0, seconds_network = 0, seconds_fitting = 0;
   PredictOptions options;
 };

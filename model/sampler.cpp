@@ -68,10 +68,13 @@ engine::Expected<SampleSet> Sampler::sample(const std::vector<float>& history,
   for (float v : history) {
     if (!std::isfinite(v)) return Error("sample: the history holds a non-finite value");
   }
+  // The network sees the history at its training body size (body_size.h).
+  MOJO_ASSIGN_OR_RETURN(const double r, historySizeScale(*impl_, history, o.normalize_size));
   torch::NoGradGuard no_grad;
   auto gen = at::detail::createCPUGenerator(o.seed);
   auto x1 =
       torch::from_blob(const_cast<float*>(history.data()), {P, 1, D}, torch::kFloat32).clone();
+  if (r != 1.0) x1.mul_(static_cast<float>(r));
   auto& cvae = impl_->cvae;
   // The history is the same for all K samples: encode it once.
   const auto h1 = cvae->encodePast(x1);
@@ -83,8 +86,11 @@ engine::Expected<SampleSet> Sampler::sample(const std::vector<float>& history,
   const auto y0 = x1[P - 1].expand({K, D}).contiguous();
   std::vector<float> y(static_cast<std::size_t>(F) * K * D);  // [F, K, D]
   batch.run(y0.data_ptr<float>(), y.data());
+  if (r != 1.0)
+    for (float& v : y) v = static_cast<float>(v / r);
   SampleSet out;
   out.samples = K, out.frames = F, out.dims = D;
+  out.size_scale = r;
   out.futures.resize(y.size());  // [K, F, D]
   for (int i = 0; i < F; ++i)
     for (int k = 0; k < K; ++k)

@@ -20,6 +20,9 @@ struct ModelInfo {
   int past_frames = 15, future_frames = 45, dims = 0;
   int dlow_bands = 0, dlow_samples = 0;  // 0 without DLow
   int latent_steps = 45, latent_dims = 16;
+  // The median body size of the training windows (model/body_size.h), metres; 0 when the model
+  // records none (no size normalisation). `mojo calibrate-size` adds it to an older model.
+  double size_reference = 0;
   std::string meta_json;
 };
 
@@ -27,6 +30,9 @@ struct SampleOptions {
   int samples = 50;  // K; with DLow at most the Q network's K
   int bands = -1;    // L: bands driven by DLow (-1: all of the model's; 0: plain N(0, I))
   bool dlow = true;  // use the Q network when the model has one
+  // Scale the history to the model's training body size and the futures back (model/
+  // body_size.h); no effect on a model without a size reference.
+  bool normalize_size = true;
   unsigned long seed = 0;
   engine::Status validate(const ModelInfo& info) const;
 };
@@ -34,6 +40,7 @@ struct SampleOptions {
 struct SampleSet {
   int samples = 0, frames = 0, dims = 0;
   std::vector<float> futures;  // [K, F, D] canonical frame, metres
+  double size_scale = 1;       // r: the network saw the history scaled by it (body_size.h)
 };
 
 // What a CVAE does with a set of windows (`mojo model-info --diagnose`, docs/training.md): does

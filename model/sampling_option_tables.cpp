@@ -12,6 +12,10 @@ const engine::OptionTable<SampleOptions>& sampleOptionTable() {
     t.boolean("dlow", &O::dlow, "sample every band from N(0, I) even with a DLow model")
         .withFlag("no-dlow")
         .negated();
+    t.boolean("normalize_size", &O::normalize_size,
+              "do not scale the history to the model's training body size")
+        .withFlag("no-normalize-size")
+        .negated();
     t.integer("seed", &O::seed, "S", "random seed");
     return t;
   }();
@@ -28,6 +32,9 @@ const engine::OptionTable<PredictOptions>& predictOptionTable() {
     t.boolean("projection", &O::projection, "recursive projection").onOff();
     t.boolean("contacts", &O::contacts,
               "contacts in the projection fit: hands out of the torso, the body above the floor")
+        .onOff();
+    t.boolean("normalize_size", &O::normalize_size,
+              "scale the history to the model's training body size for the network (body size)")
         .onOff();
     t.boolean("fit_unprojected", &O::fit_unprojected,
               "with projection off, still fit a body to every output frame");

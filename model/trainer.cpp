@@ -16,11 +16,13 @@
 #include "engine/io/file_io.h"
 #include "engine/metrics/prediction_metrics.h"
 #include "engine/motion/motion_dataset.h"
+#include "model/body_size.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
 #include "model/distributed.h"
 #include "model/dlow.h"
 #include "model/dlow_neighbours.h"
+#include "model/loaded_model.h"
 #include "model/source_weights.h"
 #include "model/training.h"
 #include "model/training_log.h"
@@ -123,6 +125,7 @@ class Trainer {
   // Data.
   engine::MotionDataset dataset_;
   WindowData train_, val_;
+  double size_reference_ = 0;  // median body size of the training windows (body_size.h), m
   bool random_windows_ = false;
   std::optional<WindowSampler> sampler_;
   WindowDrawOptions draw_;
@@ -216,6 +219,17 @@ engine::Status Trainer::loadData() {
     return Error(config_.dataset + ": split '" + config_.train_split + "' holds no windows");
   }
   D_ = train_.dims, P_ = dataset_.past_frames, F_ = dataset_.future_frames;
+  // The training bodies' size, recorded in the model files (inference scales histories to it).
+  ModelInfo names_of;
+  names_of.representation = config_.representation, names_of.marker_names = train_.marker_names;
+  auto measure = bodySizeMeasure(sizePointNames(names_of));
+  if (measure.ok() && train_.windows.defined() && train_.windows.size(0) > 0) {
+    const auto w = train_.windows.contiguous();
+    std::vector<float> v(w.data_ptr<float>(), w.data_ptr<float>() + w.numel());
+    auto size = medianHistorySize(*measure, v, static_cast<int>(w.size(0)),
+                                  static_cast<int>(w.size(1)), P_);
+    if (size.ok()) size_reference_ = *size;
+  }
   return engine::Status::Ok();
 }
 
@@ -293,6 +307,13 @@ Json Trainer::metadata() const {
                  {"train_looped_frames", sampler_ ? sampler_->loopedFrames() : 0},
                  {"validation_windows", val_.windows.defined() ? val_.windows.size(0) : 0},
                  {"clips", train_.clips}}}};
+  if (size_reference_ > 0)
+    meta["size_reference"] = {{"size_m", size_reference_},
+                              {"measure", "shanks + thighs + trunk, mean over the history"},
+                              {"dataset", config_.dataset},
+                              {"split", config_.train_split},
+                              {"windows", train_.windows.size(0)},
+                              {"made_by", "mojo train"}};
   if (sampler_ && config_.loop_locomotion_seconds > 0)
     meta["data"]["train_looped_clips"] = sampler_->loopedClips();
   if (sampler_ && !sampler_->sourceShares().empty()) {

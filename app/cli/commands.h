@@ -23,6 +23,7 @@ int runTrainCommand(const std::vector<std::string>& args);
 int runTrainDlowCommand(const std::vector<std::string>& args);
 int runSampleCommand(const std::vector<std::string>& args);
 int runModelInfoCommand(const std::vector<std::string>& args);
+int runCalibrateSizeCommand(const std::vector<std::string>& args);
 int runPredictCommand(const std::vector<std::string>& args);
 int runBenchCommand(const std::vector<std::string>& args);
 int runEvalCommand(const std::vector<std::string>& args);

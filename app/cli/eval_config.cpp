@@ -54,6 +54,9 @@ const OptionTable<model::EvalRun>& runTable() {
     t.text("model", &R::model, "FILE", "the model (relative: to the config)");
     t.boolean("projection", &R::projection, "recursive projection");
     t.boolean("contacts", &R::contacts, "projection fits with contacts");
+    t.boolean("normalize_size", &R::normalize_size,
+              "the network sees the history at its training body size (models with a size "
+              "reference)");
     t.boolean("dlow", &R::dlow, "DLow sampling on the lowest bands");
     t.integer("bands", &R::bands, -1, kCount, "L", "DLow band threshold (-1: the model's)");
     t.boolean("prior", &R::prior, "the pose prior in projection fits");

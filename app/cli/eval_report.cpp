@@ -156,6 +156,7 @@ Json evalRunJson(const model::EvalRunResult& r) {
               {"representation", r.info.representation},
               {"projection", r.projection},
               {"contacts", r.contacts},
+              {"normalize_size", r.normalize_size},
               {"dlow", r.dlow},
               {"bands", r.bands},
               {"seconds_per_window", r.seconds_per_window}};

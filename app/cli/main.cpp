@@ -37,6 +37,8 @@ const std::vector<CliCommand>& cliCommands() {
        "K futures of a trained model for a dataset window (DLow or N(0, I), no projection)",
        runSampleCommand},
       {"model-info", "a trained model's metadata and latent spectrum", runModelInfoCommand},
+      {"calibrate-size", "a copy of a model that records its training bodies' size",
+       runCalibrateSizeCommand},
       {"predict", "K futures with recursive projection for a clip frame or a dataset window",
        runPredictCommand},
       {"bench", "time the projection fit, predictions with and without projection, sampling",

@@ -45,8 +45,8 @@ const CommandFailure fail{"predict"};
 
 // The options of the structs that own them: the prediction's, the projection fit's weights (with
 // a learned prior: `mojo predict`'s weight, not MarkerFitOptions' own) and how a clip is read.
-const std::vector<std::string> kPredictFlags = {"samples",  "bands", "dlow",   "projection",
-                                                "contacts", "seed",  "threads"};
+const std::vector<std::string> kPredictFlags = {"samples",  "bands",          "dlow", "projection",
+                                                "contacts", "normalize_size", "seed", "threads"};
 const std::vector<std::string> kFitFlags = {"learned_prior_weight", "joint_limit_weight"};
 const std::vector<std::string> kClipFlags = {"units", "source_fps"};
 
@@ -331,6 +331,9 @@ void printPredictionSummary(const PredictSetup& s, const PredictWindow& w,
       o.projection ? "on" : "off", seconds, r.seconds_shape, r.seconds_network, r.seconds_fitting);
   std::printf("  against the recorded future: diversity %.3f, ADE %.3f, FDE %.3f (metres)\n",
               m.diversity, m.ade, m.fde);
+  if (info.size_reference > 0)
+    std::printf("  body size: the network saw the history scaled by %.3f (%s)\n", r.size_scale,
+                o.normalize_size ? "normalised to the training bodies" : "normalisation off");
   printBodyDeformation(r, F, s.layout);
   if (o.projection) {
     double sum = 0, worst = 0;  // metres

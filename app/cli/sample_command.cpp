@@ -14,6 +14,7 @@
 
 #include "app/cli/command_line.h"
 #include "app/cli/commands.h"
+#include "app/cli/window_values.h"
 #include "engine/body/smpl_skeleton.h"
 #include "engine/io/npz.h"
 #include "engine/metrics/prediction_metrics.h"
@@ -23,33 +24,6 @@
 
 namespace mojo::app {
 namespace {
-
-// The D values per frame of a dataset window in the model's representation.
-engine::Expected<std::vector<float>> windowValues(const engine::MotionDataset& d, int w,
-                                                  const model::ModelInfo& info) {
-  const int T = d.windowFrames();
-  bool joints = info.representation == "joints" || info.representation.rfind("joints+", 0) == 0;
-  int layout = info.layout.empty() ? -1 : d.layoutIndex(info.layout);
-  if (!info.layout.empty() && layout < 0)
-    return engine::Error("the dataset has no '" + info.layout + "' markers (the model's layout)");
-  const int M = layout >= 0 ? static_cast<int>(d.layouts[layout].markers.size()) : 0;
-  std::vector<float> v;
-  for (int t = 0; t < T; ++t) {
-    if (joints) {
-      const float* j =
-          d.joints.data() + (static_cast<std::size_t>(w) * T + t) * engine::kBodyJointValues;
-      v.insert(v.end(), j, j + engine::kBodyJointValues);
-    }
-    if (layout >= 0) {
-      const float* m = d.markers[layout].data() + (static_cast<std::size_t>(w) * T + t) * M * 3;
-      v.insert(v.end(), m, m + 3 * M);
-    }
-  }
-  if (static_cast<int>(v.size()) != T * info.dims)
-    return engine::Error("the dataset's frames have " + std::to_string(v.size() / T) +
-                         " values, the model expects " + std::to_string(info.dims));
-  return v;
-}
 
 const CommandFailure fail{"sample"};
 const CommandFailure failInfo{"model-info"};  // mojo model-info (also in this file)
@@ -285,6 +259,9 @@ int runModelInfoCommand(const std::vector<std::string>& args) {
               info.fps, info.body_model_hash.c_str());
   if (info.dlow_bands > 0)
     std::printf("  DLow: L = %d bands, K = %d\n", info.dlow_bands, info.dlow_samples);
+  if (info.size_reference > 0)
+    std::printf("  body size reference %.4f m (histories scaled to it; docs/method.md)\n",
+                info.size_reference);
   std::printf("  trained %d epochs, %ld steps on %s\n", meta.value("epoch", 0),
               meta.value("step", 0L), meta["data"].value("dataset", "").c_str());
   if (meta.contains("validation"))

@@ -45,6 +45,7 @@ model::PredictOptions predictOptionsFor(const StudioSettings& s, const StudioMod
   o.dlow = s.dlow;
   o.projection = s.projection;
   o.contacts = s.contacts;
+  o.normalize_size = s.normalize_size;
   o.fit_unprojected = true;  // bodies to show even without projection
   o.seed = static_cast<unsigned long>(s.seed);
   o.threads = s.threads;

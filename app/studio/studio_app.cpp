@@ -173,10 +173,10 @@ std::vector<float> StudioApp::currentHistory() const {
 
 std::string StudioApp::predictionKey() const {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%p/%p/%d/%d/%d/%d/%d/%d/%d/",
+  std::snprintf(buf, sizeof buf, "%p/%p/%d/%d/%d/%d/%d/%d/%d/%d/",
                 static_cast<const void*>(model_.get()), static_cast<const void*>(document_.get()),
                 window_index_, s_.samples, s_.bands, int(s_.dlow), int(s_.projection),
-                int(s_.contacts), s_.seed);
+                int(s_.contacts), int(s_.normalize_size), s_.seed);
   return buf + editor_.edits().key();
 }
 

@@ -189,6 +189,10 @@ void StudioApp::registerSamplesCommands() {
       "samples.contacts", "Samples", "Contacts in the projection",
       "keep hands out of the torso and the body above the floor", {},
       [this] { s_.contacts = !s_.contacts; }, [this] { return s_.contacts; });
+  add(
+      "samples.normalize_size", "Samples", "Body-size normalisation",
+      "the network sees the history at its training bodies' size (models with a size reference)",
+      {}, [this] { s_.normalize_size = !s_.normalize_size; }, [this] { return s_.normalize_size; });
   add("samples.cancel", "Samples", "Cancel prediction", "", {{GLFW_KEY_ESCAPE, 0}},
       [this] { worker_.cancel(JobKind::kPredict); });
   add("samples.layout", "Samples", "Cycle layout", "overlay, line-up, grid", {{GLFW_KEY_TAB, 0}},

@@ -37,6 +37,7 @@ std::string predictionExtras(const StudioModel& m, const model::PredictionResult
                         {"seed", o.seed},
                         {"projection", o.projection},
                         {"contacts", o.projection && o.contacts},
+                        {"normalize_size", o.normalize_size && m.info().size_reference > 0},
                         {"fps", m.info().fps},
                         {"history_frames", m.info().past_frames},
                         {"future_frames", r.frames},

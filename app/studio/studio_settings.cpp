@@ -68,6 +68,9 @@ SettingsTable makeTable() {
   t.boolean("projection", &S::projection, "recursive projection");
   t.boolean("contacts", &S::contacts,
             "contacts in the projection fit (hands out of the torso, the body above the floor)");
+  t.boolean("normalize-size", &S::normalize_size,
+            "the network sees the history at its training body size (models with a size "
+            "reference)");
   t.integer("seed", &S::seed, "S", "random seed");
   t.integer("threads", &S::threads, 0, 256, "N", "fitting threads (0: all cores)");
   t.enumeration("layout", &S::layout,

@@ -33,6 +33,7 @@ struct StudioSettings {
   bool dlow = true;            // DLow sampling on the lowest L bands
   bool projection = true;      // recursive projection
   bool contacts = true;  // projection fits keep hands out of the torso, the body above the floor
+  bool normalize_size = true;  // the network at its training body size (model/body_size.h)
   int seed = 0;
   int threads = 0;  // fitting threads (0: all cores)
   // What to show.

@@ -84,6 +84,7 @@ void StudioApp::drawPredictionControls() {
   ImGui::Checkbox("DLow sampling", &s_.dlow);
   toggleBox(commands_, "samples.projection");
   toggleBox(commands_, "samples.contacts");
+  toggleBox(commands_, "samples.normalize_size");
   ImGui::InputInt("seed", &s_.seed);
   s_.seed = std::max(0, s_.seed);
   ImGui::SameLine();

@@ -4,10 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <nlohmann/json.hpp>
+
 #include "engine/fit/dataset_builder.h"
 #include "engine/io/file_io.h"
 #include "engine/metrics/body_deformation.h"
 #include "engine/metrics/motion_metrics.h"
+#include "model/checkpoint.h"
+#include "model/loaded_model.h"
+#include "model/sampler.h"
 #include "model/training.h"
 #include "tests/test_assets.h"
 #include "tests/test_util.h"
@@ -167,6 +173,103 @@ TEST(Predictor, BadInputIsRefused) {
   EXPECT_FALSE(Predictor::load(t.model, t.body, "0123456789abcdef", t.layout).ok());
   const engine::MarkerLayout& ssm = test::builtinLayout("SSM2_67");
   EXPECT_FALSE(Predictor::load(t.model, t.body, t.hash, ssm).ok());
+}
+
+// The largest |a - s b| over the values, relative to the largest |a|.
+double relativeGap(const std::vector<float>& a, const std::vector<float>& b, double s) {
+  double gap = 0, top = 1e-12;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    gap = std::max(gap, std::abs(double(a[i]) - s * double(b[i])));
+    top = std::max(top, std::abs(double(a[i])));
+  }
+  return gap / top;
+}
+
+// With normalisation the network sees every body at the training bodies' size, so a body 1.2
+// times as large gets futures 1.2 times as large (the same futures, scaled); without it, it
+// does not, which is what the taller test performers suffered from.
+TEST(Predictor, SizeNormalisationScalesTheFuturesWithTheBody) {
+  const Trained& t = trained();
+  auto p = Predictor::load(t.model, t.body, t.hash, t.layout);
+  ASSERT_TRUE(p.ok());
+  EXPECT_GT((*p)->info().size_reference, 1.0);  // mojo train records the training bodies' size
+  PredictOptions o;
+  o.samples = 3, o.threads = 1, o.projection = false;
+  const auto h = history(t, 0);
+  auto big = h;
+  for (float& v : big) v *= 1.2f;
+  auto r = (*p)->predict(h, o), rb = (*p)->predict(big, o);
+  ASSERT_TRUE(r.ok() && rb.ok());
+  EXPECT_LT(relativeGap((*rb)->marker_positions, (*r)->marker_positions, 1.2), 1e-4);
+  EXPECT_NEAR((*r)->size_scale / (*rb)->size_scale, 1.2, 1e-6);
+  o.normalize_size = false;
+  auto off = (*p)->predict(h, o), off_big = (*p)->predict(big, o);
+  ASSERT_TRUE(off.ok() && off_big.ok());
+  EXPECT_EQ((*off)->size_scale, 1.0);
+  EXPECT_GT(relativeGap((*off_big)->marker_positions, (*off)->marker_positions, 1.2), 1e-3);
+  // The Sampler (mojo sample) does the same.
+  auto sampler = Sampler::load(t.model);
+  ASSERT_TRUE(sampler.ok());
+  SampleOptions so;
+  so.samples = 3;
+  auto s = (*sampler)->sample(h, so), sb = (*sampler)->sample(big, so);
+  ASSERT_TRUE(s.ok() && sb.ok());
+  EXPECT_LT(relativeGap(sb->futures, s->futures, 1.2), 1e-4);
+  // The Predictor without projection and the Sampler give the same futures.
+  EXPECT_LT(relativeGap(s->futures, (*r)->marker_positions, 1.0), 1e-5);
+  // With projection the body is fitted, in the history's size, to the futures scaled back:
+  // every sample is projected and fitted about as closely as without normalisation (this
+  // 3-epoch network's futures are far from bodies either way).
+  o.projection = true;
+  double mean_residual[2] = {0, 0};
+  for (bool normalize : {true, false}) {
+    o.normalize_size = normalize;
+    auto proj = (*p)->predict(big, o);
+    ASSERT_TRUE(proj.ok()) << proj.error().message();
+    for (const auto& e : (*proj)->sample_errors) EXPECT_EQ(e, "");
+    for (float v : (*proj)->marker_positions) ASSERT_TRUE(std::isfinite(v));
+    for (float e : (*proj)->residuals)
+      mean_residual[normalize] += e / double((*proj)->residuals.size());
+  }
+  EXPECT_LT(mean_residual[1], 1.5 * mean_residual[0] + 0.01);
+}
+
+// A model file without a size reference (trained before it was recorded) predicts as before,
+// and rewriteModelMeta (mojo calibrate-size) keeps the weights and refuses other networks.
+TEST(Predictor, ModelsWithoutSizeReferenceAreNotScaled) {
+  const Trained& t = trained();
+  auto text = readModelMeta(t.model);
+  ASSERT_TRUE(text.ok());
+  auto meta = nlohmann::json::parse(*text);
+  ASSERT_TRUE(meta.contains("size_reference"));
+  meta.erase("size_reference");
+  test::TempDir dir;
+  const std::string plain = dir.file("plain.pt");
+  ASSERT_TRUE(rewriteModelMeta(t.model, plain, meta.dump()).ok());
+  auto sampler = Sampler::load(plain);
+  ASSERT_TRUE(sampler.ok()) << sampler.error().message();
+  EXPECT_EQ((*sampler)->info().size_reference, 0.0);
+  SampleOptions on, off;
+  on.samples = off.samples = 2;
+  off.normalize_size = false;
+  const auto h = history(t, 1);
+  auto a = (*sampler)->sample(h, on), b = (*sampler)->sample(h, off);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->futures, b->futures);
+  EXPECT_EQ(a->size_scale, 1.0);
+  // The same weights as the original, with normalisation off there.
+  auto orig = Sampler::load(t.model);
+  ASSERT_TRUE(orig.ok());
+  auto c = (*orig)->sample(h, off);
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c->futures, b->futures);
+  // Other networks, or a broken reference, are refused.
+  auto other = meta;
+  other["cvae"]["hidden"] = 64;
+  EXPECT_FALSE(rewriteModelMeta(t.model, dir.file("other.pt"), other.dump()).ok());
+  auto bad = nlohmann::json::parse(*text);
+  bad["size_reference"]["size_m"] = -1;
+  ASSERT_TRUE(rewriteModelMeta(t.model, dir.file("bad.pt"), bad.dump()).ok() == false);
 }
 
 }  // namespace

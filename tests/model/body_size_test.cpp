@@ -1,0 +1,110 @@
+// Body-size normalisation (model/body_size.h): the size measured on hand-made frames, its
+// scaling with the body, the points it needs, and bad input.
+#include "model/body_size.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "engine/body/smpl_skeleton.h"
+
+namespace mojo::model {
+namespace {
+
+// Five named points and one unrelated: LKNE, LANK, RKNE, RANK, LFWT, RFWT, C7, LBWT, RBWT, X.
+const std::vector<std::string> kNames = {"LKNE", "LANK", "RKNE", "RANK", "LFWT",
+                                         "RFWT", "C7",   "LBWT", "RBWT", "X"};
+
+// One frame [10 points x 3]: shanks 0.4 (vertical), thighs 0.5 (3-4-5 in x and z: 0.3, 0.4),
+// trunk 0.6 from C7 to the middle of the back waist.
+std::vector<float> frame() {
+  return {
+      0.1f,  0, 0.5f,  // LKNE
+      0.1f,  0, 0.1f,  // LANK: 0.4 below
+      -0.1f, 0, 0.5f,  // RKNE
+      -0.1f, 0, 0.1f,  // RANK
+      0.4f,  0, 0.9f,  // LFWT: (0.3, 0, 0.4) from LKNE
+      -0.4f, 0, 0.9f,  // RFWT
+      0,     0, 1.5f,  // C7
+      0.1f,  0, 0.9f,  // LBWT
+      -0.1f, 0, 0.9f,  // RBWT: the middle (0, 0, 0.9) is 0.6 below C7
+      5,     5, 5,     // X: not measured
+  };
+}
+
+TEST(BodySize, MeasuresShanksThighsAndTrunk) {
+  auto m = bodySizeMeasure(kNames);
+  ASSERT_TRUE(m.ok()) << m.error().message();
+  EXPECT_EQ(m->points, 10);
+  auto s = m->measure(frame());
+  ASSERT_TRUE(s.ok()) << s.error().message();
+  EXPECT_NEAR(*s, 0.4 + 0.4 + 0.5 + 0.5 + 0.6, 1e-6);
+  // The mean over frames: a second frame at twice the size gives 1.5 times the first's.
+  std::vector<float> two = frame();
+  for (float v : frame()) two.push_back(2 * v);
+  EXPECT_NEAR(*m->measure(two), 1.5 * 2.4, 1e-6);
+}
+
+TEST(BodySize, ScalesWithTheBodyAndNotWithItsPlace) {
+  auto m = bodySizeMeasure(kNames);
+  ASSERT_TRUE(m.ok());
+  std::vector<float> big = frame(), moved = frame();
+  for (float& v : big) v *= 1.25f;
+  for (std::size_t i = 0; i < moved.size(); ++i) moved[i] += i % 3 == 0 ? 3.0f : -1.0f;
+  EXPECT_NEAR(*m->measure(big), 1.25 * *m->measure(frame()), 1e-5);
+  EXPECT_NEAR(*m->measure(moved), *m->measure(frame()), 1e-5);
+}
+
+TEST(BodySize, ScaleIsTheReferenceOverTheSizeClamped) {
+  EXPECT_DOUBLE_EQ(sizeScale(2.0, 2.5), 0.8);
+  EXPECT_DOUBLE_EQ(sizeScale(2.0, 0.5), kMaxSizeScale);
+  EXPECT_DOUBLE_EQ(sizeScale(2.0, 100.0), kMinSizeScale);
+  EXPECT_DOUBLE_EQ(sizeScale(0.0, 2.0), 1.0);  // no reference: no scaling
+}
+
+TEST(BodySize, MedianOverWindowHistories) {
+  auto m = bodySizeMeasure(kNames);
+  ASSERT_TRUE(m.ok());
+  // Three windows of 3 frames, the history their first 2: sizes 2.4 x 1, x 3, x 2 (the third
+  // frame of each, x 10, is not history).
+  std::vector<float> windows;
+  for (float s : {1.0f, 3.0f, 2.0f})
+    for (float f : {s, s, 10.0f})
+      for (float v : frame()) windows.push_back(f * v);
+  auto med = medianHistorySize(*m, windows, 3, 3, 2);
+  ASSERT_TRUE(med.ok()) << med.error().message();
+  EXPECT_NEAR(*med, 2.0 * 2.4, 1e-5);
+  EXPECT_FALSE(medianHistorySize(*m, windows, 4, 3, 2).ok());  // not 4 windows
+  EXPECT_FALSE(medianHistorySize(*m, windows, 3, 3, 4).ok());  // history longer than a window
+}
+
+TEST(BodySize, SmplJointsWhenThereAreNoMarkers) {
+  auto m = bodySizeMeasure(engine::smplBodyJointNames());
+  ASSERT_TRUE(m.ok()) << m.error().message();
+  EXPECT_EQ(m->points, 22);
+  EXPECT_EQ(m->segments.size(), 5u);
+}
+
+TEST(BodySize, RefusesMissingPointsAndBadFrames) {
+  std::vector<std::string> no_c7 = kNames;
+  no_c7[6] = "CLAV";
+  auto m = bodySizeMeasure(no_c7);
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().message().find("'C7'"), std::string::npos) << m.error().message();
+  auto ok = bodySizeMeasure(kNames);
+  ASSERT_TRUE(ok.ok());
+  std::vector<float> f = frame();
+  f.pop_back();
+  EXPECT_FALSE(ok->measure(f).ok());   // not whole frames
+  EXPECT_FALSE(ok->measure({}).ok());  // no frames
+  f = frame();
+  f[0] = std::numeric_limits<float>::quiet_NaN();
+  auto nan = ok->measure(f);
+  ASSERT_FALSE(nan.ok());
+  EXPECT_NE(nan.error().message().find("non-finite"), std::string::npos);
+  EXPECT_FALSE(ok->measure(std::vector<float>(30, 0.5f)).ok());  // every point in one place
+}
+
+}  // namespace
+}  // namespace mojo::model
