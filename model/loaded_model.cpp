@@ -29,6 +29,9 @@ engine::Expected<LoadedModel> loadTrainedModel(const std::string& path) {
   if (lm.info.size_reference > 0) {
     auto measure = bodySizeMeasure(sizePointNames(lm.info));
     if (!measure.ok()) return Error(path + ": size_reference: " + measure.error().message());
+    if (3 * measure->points != lm.info.dims)
+      return Error(path + ": size_reference: " + std::to_string(measure->points) +
+                   " named points, the network reads " + std::to_string(lm.info.dims) + " values");
     lm.size_measure = std::move(*measure);
   }
   try {
@@ -43,8 +46,13 @@ engine::Status rewriteModelMeta(const std::string& path, const std::string& out,
                                 const std::string& meta_json) {
   MOJO_ASSIGN_OR_RETURN(LoadedModel lm, loadTrainedModel(path));
   MOJO_ASSIGN_OR_RETURN(ModelMeta meta, parseModelMeta(meta_json, out));
-  if (meta.info.kind != lm.info.kind || meta.cvae.toJson() != lm.cvae->options().toJson())
-    return Error(out + ": the new metadata describes other networks than " + path);
+  const bool same_dlow = meta.dlow.has_value() == static_cast<bool>(lm.dlow) &&
+                         (!meta.dlow || meta.dlow->toJson() == lm.dlow->options().toJson());
+  if (meta.info.kind != lm.info.kind || meta.cvae.toJson() != lm.cvae->options().toJson() ||
+      !same_dlow || meta.info.representation != lm.info.representation ||
+      meta.info.layout != lm.info.layout || meta.info.marker_names != lm.info.marker_names ||
+      meta.info.body_model_hash != lm.info.body_model_hash)
+    return Error(out + ": the new metadata describes another model than " + path);
   if (lm.dlow)
     return saveModelFile(out, meta_json, {{"model", lm.dlow.get()}, {"cvae", lm.cvae.get()}});
   return saveModelFile(out, meta_json, {{"model", lm.cvae.get()}});
@@ -62,8 +70,11 @@ std::vector<std::string> sizePointNames(const ModelInfo& info) {
 engine::Expected<double> historySizeScale(const LoadedModel& m, const std::vector<float>& history,
                                           bool normalize) {
   if (!normalize || !m.size_measure) return 1.0;
-  MOJO_ASSIGN_OR_RETURN(double size, m.size_measure->measure(history));
-  return sizeScale(m.info.size_reference, size);
+  auto size = m.size_measure->measure(history);
+  if (!size.ok())
+    return Error("the history's " + size.error().message() +
+                 " (body-size normalisation; --normalize-size off skips it)");
+  return sizeScale(m.info.size_reference, *size);
 }
 
 torch::Tensor drawLatents(LoadedModel& m, const torch::Tensor& x1, const SampleOptions& o,

@@ -33,8 +33,18 @@ engine::Expected<ModelMeta> parse(const std::string& text, const std::string& pa
     info.fps = meta.value("fps", 15.0);
     info.past_frames = meta.at("past_frames").get<int>();
     info.future_frames = meta.at("future_frames").get<int>();
-    if (meta.contains("size_reference"))
-      info.size_reference = meta.at("size_reference").at("size_m").get<double>();
+    if (meta.contains("size_reference")) {
+      const auto& ref = meta["size_reference"];
+      if (!ref.is_object() || !ref.contains("size_m") || !ref["size_m"].is_number())
+        return Error(path +
+                     ": metadata size_reference: expected an object with a number size_m "
+                     "(metres)");
+      info.size_reference = ref["size_m"].get<double>();
+      if (!(std::isfinite(info.size_reference) && info.size_reference >= 0.1 &&
+            info.size_reference <= 100))
+        return Error(path + ": metadata size_reference.size_m " +
+                     std::to_string(info.size_reference) + " (expected 0.1 to 100 metres)");
+    }
   } catch (const std::exception& e) {
     return Error(path + ": malformed model metadata: " + e.what());
   }
@@ -53,10 +63,6 @@ engine::Expected<ModelMeta> parse(const std::string& text, const std::string& pa
                  " markers, the network reads " + std::to_string(cvae.input_dims) + " values");
   if (!(info.fps > 0 && info.fps <= 1000))
     return Error(path + ": metadata fps " + std::to_string(info.fps) + " (expected 0 to 1000)");
-  if (!(std::isfinite(info.size_reference) && info.size_reference >= 0 &&
-        info.size_reference < 100))
-    return Error(path + ": metadata size_reference.size_m " + std::to_string(info.size_reference) +
-                 " (expected 0 to 100 metres)");
   info.variant = cvae.variant;
   info.dims = cvae.input_dims;
   info.latent_steps = cvae.latentSteps();

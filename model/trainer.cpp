@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -228,7 +229,13 @@ engine::Status Trainer::loadData() {
     std::vector<float> v(w.data_ptr<float>(), w.data_ptr<float>() + w.numel());
     auto size = medianHistorySize(*measure, v, static_cast<int>(w.size(0)),
                                   static_cast<int>(w.size(1)), P_);
-    if (size.ok()) size_reference_ = *size;
+    if (size.ok())
+      size_reference_ = *size;
+    else
+      std::fprintf(stderr,
+                   "mojo train: no body-size reference recorded (the model will not be size-"
+                   "normalised): %s\n",
+                   size.error().message().c_str());
   }
   return engine::Status::Ok();
 }

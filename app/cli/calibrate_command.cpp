@@ -2,7 +2,9 @@
 // records the median body size of its training windows (model/body_size.h), so that the Sampler
 // and the Predictor show the network every history at that size. Models trained since
 // 2026-12-25 record it themselves; this gives it to older ones.
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "app/cli/command_line.h"
@@ -37,7 +39,9 @@ int runCalibrateSizeCommand(const std::vector<std::string>& args) {
   if (!cl.has("dataset")) return fail("--dataset: expected the training dataset", 2);
   if (!cl.has("out")) return fail("--out: expected the calibrated model's path", 2);
   const std::string in = cl.positional()[0], out = cl.get("out");
-  if (out == in) return fail("--out: " + out + " is the model itself (its file is kept)", 2);
+  std::error_code ec;
+  if (out == in || std::filesystem::equivalent(out, in, ec))
+    return fail("--out: " + out + " is the model itself (its file is kept)", 2);
   if (auto why = refuseExistingOutput(out, cl.has("force")); !why.empty()) return fail(why, 1);
   auto sampler = model::Sampler::load(in);
   if (!sampler.ok()) return fail(sampler.error().message(), 1);
@@ -56,6 +60,13 @@ int runCalibrateSizeCommand(const std::vector<std::string>& args) {
       d->body_model_hash != info.body_model_hash)
     return fail(cl.get("dataset") + ": made on another body model (hash " + d->body_model_hash +
                     ") than " + in + " (" + info.body_model_hash + ")",
+                1);
+  if (d->past_frames != info.past_frames || d->future_frames != info.future_frames ||
+      std::abs(d->fps - info.fps) > 1e-9)
+    return fail(cl.get("dataset") + ": windows of " + std::to_string(d->past_frames) + " + " +
+                    std::to_string(d->future_frames) + " frames at " + std::to_string(d->fps) +
+                    " fps; the model's are " + std::to_string(info.past_frames) + " + " +
+                    std::to_string(info.future_frames) + " at " + std::to_string(info.fps),
                 1);
   const int s = d->splitIndex(split);
   if (s < 0) return fail(cl.get("dataset") + ": no split '" + split + "'", 2);

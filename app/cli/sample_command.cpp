@@ -81,10 +81,11 @@ int readSampleWindow(const CommandLine& cl, const model::Sampler& sampler, long 
 }
 
 // The file --help describes: futures [K, F, M, 3] for markers ([K, F, D] otherwise), history,
-// ground_truth, marker names, the window's canonical transform, fps and the representation.
+// ground_truth, marker names, the window's canonical transform, fps, the representation and
+// size_scale (r of body-size normalisation; 1 without).
 engine::NpzFile futuresFile(const model::ModelInfo& info, const engine::MotionDataset& d, long w,
                             const std::vector<float>& futures, const std::vector<float>& history,
-                            const std::vector<float>& truth, int samples) {
+                            const std::vector<float>& truth, int samples, double size_scale) {
   const std::int64_t K = samples, P = info.past_frames, F = info.future_frames, D = info.dims;
   const bool markers = info.representation == info.layout;
   engine::NpzFile npz;
@@ -107,6 +108,7 @@ engine::NpzFile futuresFile(const model::ModelInfo& info, const engine::MotionDa
   npz.set("canonical_origin", engine::makeNpyArray(org, {3}));
   npz.set("fps", engine::makeNpyArray(std::vector<double>{info.fps}, {}));
   npz.set("representation", engine::makeNpyString(info.representation));
+  npz.set("size_scale", engine::makeNpyArray(std::vector<double>{size_scale}, {}));
   return npz;
 }
 
@@ -160,11 +162,14 @@ int runSampleCommand(const std::vector<std::string>& args) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (!set.ok()) return fail(set.error().message(), 1);
   auto m = engine::sampleSetMetrics(set->futures.data(), truth.data(), o->samples, F, D);
-  if (auto st = futuresFile(info, *d, w, set->futures, history, truth, o->samples)
+  if (auto st = futuresFile(info, *d, w, set->futures, history, truth, o->samples, set->size_scale)
                     .write(cl.get("out"), true);
       !st.ok())
     return fail(st.error().message(), 1);
   printSampleSummary(cl, info, *o, *d, w, ms, m);
+  if (info.size_reference > 0)
+    std::printf("  body size: the network saw the history scaled by %.3f (%s)\n", set->size_scale,
+                o->normalize_size ? "normalised to the training bodies" : "normalisation off");
   std::printf("wrote %s\n", cl.get("out").c_str());
   return 0;
 }

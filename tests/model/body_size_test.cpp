@@ -43,7 +43,9 @@ TEST(BodySize, MeasuresShanksThighsAndTrunk) {
   // The mean over frames: a second frame at twice the size gives 1.5 times the first's.
   std::vector<float> two = frame();
   for (float v : frame()) two.push_back(2 * v);
-  EXPECT_NEAR(*m->measure(two), 1.5 * 2.4, 1e-6);
+  auto s2 = m->measure(two);
+  ASSERT_TRUE(s2.ok());
+  EXPECT_NEAR(*s2, 1.5 * 2.4, 1e-6);
 }
 
 TEST(BodySize, ScalesWithTheBodyAndNotWithItsPlace) {
@@ -52,8 +54,10 @@ TEST(BodySize, ScalesWithTheBodyAndNotWithItsPlace) {
   std::vector<float> big = frame(), moved = frame();
   for (float& v : big) v *= 1.25f;
   for (std::size_t i = 0; i < moved.size(); ++i) moved[i] += i % 3 == 0 ? 3.0f : -1.0f;
-  EXPECT_NEAR(*m->measure(big), 1.25 * *m->measure(frame()), 1e-5);
-  EXPECT_NEAR(*m->measure(moved), *m->measure(frame()), 1e-5);
+  auto a = m->measure(frame()), b = m->measure(big), c = m->measure(moved);
+  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+  EXPECT_NEAR(*b, 1.25 * *a, 1e-5);
+  EXPECT_NEAR(*c, *a, 1e-5);
 }
 
 TEST(BodySize, ScaleIsTheReferenceOverTheSizeClamped) {
@@ -75,6 +79,13 @@ TEST(BodySize, MedianOverWindowHistories) {
   auto med = medianHistorySize(*m, windows, 3, 3, 2);
   ASSERT_TRUE(med.ok()) << med.error().message();
   EXPECT_NEAR(*med, 2.0 * 2.4, 1e-5);
+  // An even count: the mean of the middle two (sizes x 1, 2, 3, 4 -> x 2.5).
+  std::vector<float> four = windows;
+  for (float f : {4.0f, 4.0f, 10.0f})
+    for (float v : frame()) four.push_back(f * v);
+  auto even = medianHistorySize(*m, four, 4, 3, 2);
+  ASSERT_TRUE(even.ok());
+  EXPECT_NEAR(*even, 2.5 * 2.4, 1e-5);
   EXPECT_FALSE(medianHistorySize(*m, windows, 4, 3, 2).ok());  // not 4 windows
   EXPECT_FALSE(medianHistorySize(*m, windows, 3, 3, 4).ok());  // history longer than a window
 }

@@ -267,9 +267,18 @@ TEST(Predictor, ModelsWithoutSizeReferenceAreNotScaled) {
   auto other = meta;
   other["cvae"]["hidden"] = 64;
   EXPECT_FALSE(rewriteModelMeta(t.model, dir.file("other.pt"), other.dump()).ok());
-  auto bad = nlohmann::json::parse(*text);
-  bad["size_reference"]["size_m"] = -1;
-  ASSERT_TRUE(rewriteModelMeta(t.model, dir.file("bad.pt"), bad.dump()).ok() == false);
+  for (const char* bad_ref :
+       {R"({"size_m": -1})", R"({"size_m": 0.01})", R"({"size_m": "big"})", R"(2.0)", R"({})"}) {
+    auto bad = nlohmann::json::parse(*text);
+    bad["size_reference"] = nlohmann::json::parse(bad_ref);
+    auto st = rewriteModelMeta(t.model, dir.file("bad.pt"), bad.dump());
+    ASSERT_FALSE(st.ok()) << bad_ref;
+    EXPECT_NE(st.error().message().find("size_reference"), std::string::npos)
+        << st.error().message();
+  }
+  auto other_markers = meta;
+  other_markers["marker_names"][0] = "XYZ";
+  EXPECT_FALSE(rewriteModelMeta(t.model, dir.file("other2.pt"), other_markers.dump()).ok());
 }
 
 }  // namespace
