@@ -100,4 +100,31 @@ double sizeScale(double reference, double size) {
   return std::clamp(reference / size, kMinSizeScale, kMaxSizeScale);
 }
 
+engine::Expected<std::vector<double>> normalizeWindowSizes(const BodySizeMeasure& measure,
+                                                           double reference, float* windows,
+                                                           std::size_t values, int n, int T,
+                                                           int P) {
+  if (!(reference > 0) || !std::isfinite(reference))
+    return Error("body size: the reference must be a positive size in metres, not " +
+                 std::to_string(reference));
+  const std::size_t per_frame = static_cast<std::size_t>(measure.points) * 3;
+  const std::size_t per_window = static_cast<std::size_t>(std::max(T, 0)) * per_frame;
+  if (n < 0 || P < 1 || P > T || values != static_cast<std::size_t>(n) * per_window ||
+      (n > 0 && windows == nullptr))
+    return Error("body size: expected " + std::to_string(n) + " windows of " + std::to_string(T) +
+                 " frames x " + std::to_string(measure.points) + " points (" +
+                 std::to_string(static_cast<std::size_t>(n) * per_window) + " values), got " +
+                 std::to_string(values) + " values and " + std::to_string(P) + " history frames");
+  std::vector<double> scales(static_cast<std::size_t>(n), 1.0);
+  for (int w = 0; w < n; ++w) {
+    float* first = windows + static_cast<std::size_t>(w) * per_window;
+    auto size = measure.measure(std::vector<float>(first, first + P * per_frame));
+    if (!size.ok()) continue;  // left as it is (the trainer skips non-finite batches)
+    const double r = sizeScale(reference, *size);
+    scales[static_cast<std::size_t>(w)] = r;
+    for (std::size_t i = 0; i < per_window; ++i) first[i] = static_cast<float>(first[i] * r);
+  }
+  return scales;
+}
+
 }  // namespace mojo::model

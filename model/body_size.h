@@ -11,6 +11,7 @@
 // (C7 or neck to the middle of the back waist or the pelvis), in metres. Torch-free.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -49,5 +50,14 @@ engine::Expected<double> medianHistorySize(const BodySizeMeasure& measure,
 
 // The scale r = reference / size, clamped to [kMinSizeScale, kMaxSizeScale].
 double sizeScale(double reference, double size);
+
+// Training on normalised histories (TrainConfig::normalize_size): scales each of n windows
+// [n, T, 3 points] in place, history and future alike, by r_i = sizeScale(reference, the size of
+// its first P frames) about the canonical origin, and returns the r_i. A window whose history
+// cannot be measured (non-finite values, coinciding points) keeps r_i = 1. An error for a
+// wrong length (`values` = the floats at `windows`) or reference <= 0.
+engine::Expected<std::vector<double>> normalizeWindowSizes(const BodySizeMeasure& measure,
+                                                           double reference, float* windows,
+                                                           std::size_t values, int n, int T, int P);
 
 }  // namespace mojo::model

@@ -44,6 +44,12 @@ engine::Expected<ModelMeta> parse(const std::string& text, const std::string& pa
             info.size_reference <= 100))
         return Error(path + ": metadata size_reference.size_m " +
                      std::to_string(info.size_reference) + " (expected 0.1 to 100 metres)");
+      if (ref.contains("trained_normalized")) {
+        if (!ref["trained_normalized"].is_boolean())
+          return Error(path +
+                       ": metadata size_reference.trained_normalized: expected true or false");
+        info.size_trained_normalized = ref["trained_normalized"].get<bool>();
+      }
     }
   } catch (const std::exception& e) {
     return Error(path + ": malformed model metadata: " + e.what());

@@ -23,6 +23,9 @@ struct ModelInfo {
   // The median body size of the training windows (model/body_size.h), metres; 0 when the model
   // records none (no size normalisation). `mojo calibrate-size` adds it to an older model.
   double size_reference = 0;
+  // Trained on windows scaled to that reference (TrainConfig::normalize_size): the network has
+  // only seen bodies of that size, so inference without normalisation is off its training data.
+  bool size_trained_normalized = false;
   std::string meta_json;
 };
 

@@ -38,6 +38,9 @@ const engine::OptionTable<TrainConfig>& trainConfigTable() {
     t.number("loop_locomotion_seconds", &C::loop_locomotion_seconds, 0, 30, "S",
              "random windows: carry clips that end in a walk or run on by S seconds (1 to 30) of "
              "their last gait cycle (0 = off)");
+    t.boolean("normalize_size", &C::normalize_size,
+              "scale every window to the training windows' median body size (kind dlow: as its "
+              "CVAE was trained)");
     t.text("variant", &C::variant, "NAME", "the CVAE preset (cvae_options.h)");
     t.text("cvae_model", &C::cvae_model, "FILE", "kind dlow: the trained CVAE (model.pt)");
     t.integer("epochs", &C::epochs, 1, 100000, "N", "epochs");

@@ -35,6 +35,11 @@ struct TrainConfig {
   // carried on past the end of their last whole gait cycle by this many seconds of that cycle,
   // repeated (engine/motion/locomotion_loop.h); 0 = off, else 1 to 30.
   double loop_locomotion_seconds = 0;
+  // Ours (docs/training.md, "Body size"): every window, training and validation, is scaled by
+  // r = the training windows' median body size / its history's size (body_size.h), so the
+  // networks only ever see bodies of one size; inference scales by the same reference. Kind
+  // dlow must match its CVAE's. Off = the paper's data.
+  bool normalize_size = false;
   std::string variant = "mojo";       // CVAE preset (cvae_options.h); `cvae` overrides fields
   std::string cvae_overrides = "{}";  // JSON object of CvaeOptions fields
   DlowOptions dlow;                   // kind "dlow"

@@ -24,6 +24,7 @@
 #include "model/dlow.h"
 #include "model/dlow_neighbours.h"
 #include "model/loaded_model.h"
+#include "model/model_meta.h"
 #include "model/source_weights.h"
 #include "model/training.h"
 #include "model/training_log.h"
@@ -58,6 +59,8 @@ std::string resumeKey(const TrainConfig& c) {
   if (j.value("kld_warmup_epochs", 0) == 0) j.erase("kld_warmup_epochs");
   // loop_locomotion_seconds (2026-12-24): out of the key while 0.
   if (j.value("loop_locomotion_seconds", 0.0) == 0) j.erase("loop_locomotion_seconds");
+  // normalize_size (2026-12-25): out of the key while off.
+  if (!j.value("normalize_size", false)) j.erase("normalize_size");
   // source_weights (2026-12-24): out of the key while empty; in its canonical form otherwise, so
   // that " */a/* = 0.250" resumes a run started with "*/a/*=0.25".
   if (j.value("source_weights", std::string()).empty()) {
@@ -95,6 +98,8 @@ class Trainer {
   engine::Status setUpDevice();
   engine::Status checkRunFolder() const;
   engine::Status loadData();
+  engine::Status checkCvaeNormalisation();
+  engine::Status normalizeSizes(torch::Tensor* windows, std::vector<double>* scales) const;
   engine::Expected<CvaeOptions> cvaeOptions() const;
   engine::Status buildNetworks();
   Json metadata() const;
@@ -127,6 +132,8 @@ class Trainer {
   engine::MotionDataset dataset_;
   WindowData train_, val_;
   double size_reference_ = 0;  // median body size of the training windows (body_size.h), m
+  std::optional<BodySizeMeasure> size_measure_;
+  std::vector<double> val_scales_;  // normalize_size: each validation window's scale r
   bool random_windows_ = false;
   std::optional<WindowSampler> sampler_;
   WindowDrawOptions draw_;
@@ -231,12 +238,65 @@ engine::Status Trainer::loadData() {
                                   static_cast<int>(w.size(1)), P_);
     if (size.ok())
       size_reference_ = *size;
-    else
+    else if (!config_.normalize_size)
       std::fprintf(stderr,
                    "mojo train: no body-size reference recorded (the model will not be size-"
                    "normalised): %s\n",
                    size.error().message().c_str());
+    else
+      return Error(config_.dataset + ": normalize_size: " + size.error().message());
   }
+  if (measure.ok()) size_measure_ = *measure;
+  MOJO_RETURN_IF_ERROR(checkCvaeNormalisation());
+  if (config_.normalize_size) {
+    if (!measure.ok())
+      return Error("normalize_size: " + measure.error().message() + " (representation '" +
+                   config_.representation + "')");
+    if (!(size_reference_ > 0))
+      return Error(config_.dataset + ": normalize_size needs training windows to measure");
+    // Fixed training windows once; random ones as each epoch draws them (trainEpoch).
+    if (!random_windows_) MOJO_RETURN_IF_ERROR(normalizeSizes(&train_.windows, nullptr));
+    if (val_.windows.defined() && val_.windows.size(0) > 0)
+      MOJO_RETURN_IF_ERROR(normalizeSizes(&val_.windows, &val_scales_));
+  }
+  return engine::Status::Ok();
+}
+
+// Kind dlow: DLow samples the frozen CVAE's latents, so it sees windows as the CVAE was trained
+// on them: normalize_size must match, and a normalised run takes the CVAE's size reference.
+engine::Status Trainer::checkCvaeNormalisation() {
+  if (config_.kind != "dlow") return engine::Status::Ok();
+  MOJO_ASSIGN_OR_RETURN(std::string text, readModelMeta(config_.cvae_model));
+  auto meta = Json::parse(text, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object())
+    return Error(config_.cvae_model + ": not a trained CVAE model file");
+  const bool cvae_normalised = meta.contains("config") && meta["config"].is_object() &&
+                               meta["config"].value("normalize_size", false);
+  if (cvae_normalised != config_.normalize_size)
+    return Error(config_.cvae_model + ": the CVAE was trained with normalize_size " +
+                 (cvae_normalised ? "true" : "false") + ", this config asks for " +
+                 (config_.normalize_size ? "true" : "false") +
+                 " (DLow must see the windows as its CVAE did)");
+  if (cvae_normalised) {
+    MOJO_ASSIGN_OR_RETURN(ModelMeta cvae_meta, parseModelMeta(text, config_.cvae_model));
+    if (!(cvae_meta.info.size_reference > 0))
+      return Error(config_.cvae_model +
+                   ": trained with normalize_size but records no size_reference.size_m");
+    size_reference_ = cvae_meta.info.size_reference;
+  }
+  return engine::Status::Ok();
+}
+
+// Scales every window of `windows` [N, T, D] to the size reference (body_size.h); the scales r
+// go to `scales` when given.
+engine::Status Trainer::normalizeSizes(torch::Tensor* windows, std::vector<double>* scales) const {
+  *windows = windows->to(torch::kCPU, torch::kFloat32).contiguous();
+  MOJO_ASSIGN_OR_RETURN(
+      auto r, normalizeWindowSizes(*size_measure_, size_reference_, windows->data_ptr<float>(),
+                                   static_cast<std::size_t>(windows->numel()),
+                                   static_cast<int>(windows->size(0)),
+                                   static_cast<int>(windows->size(1)), P_));
+  if (scales) *scales = std::move(r);
   return engine::Status::Ok();
 }
 
@@ -321,6 +381,10 @@ Json Trainer::metadata() const {
                               {"split", config_.train_split},
                               {"windows", train_.windows.size(0)},
                               {"made_by", "mojo train"}};
+  if (size_reference_ > 0 && config_.normalize_size) {
+    meta["size_reference"]["trained_normalized"] = true;
+    if (config_.kind == "dlow") meta["size_reference"]["from_cvae"] = config_.cvae_model;
+  }
   if (sampler_ && config_.loop_locomotion_seconds > 0)
     meta["data"]["train_looped_clips"] = sampler_->loopedClips();
   if (sampler_ && !sampler_->sourceShares().empty()) {
@@ -446,6 +510,7 @@ engine::Expected<bool> Trainer::trainEpoch(int epoch, double lr) {
     // This epoch's windows: a function of the seed and the epoch (so a resume draws the same).
     MOJO_ASSIGN_OR_RETURN(train_.windows,
                           sampler_->draw(draw_, config_.seed * 2654435761ull + 104729ull * epoch));
+    if (config_.normalize_size) MOJO_RETURN_IF_ERROR(normalizeSizes(&train_.windows, nullptr));
   }
   std::vector<int64_t> order(N_);
   std::iota(order.begin(), order.end(), 0);
@@ -626,7 +691,9 @@ std::map<std::string, double> Trainer::validationMetrics() {
     for (long i = 0; i < B; ++i) {
       auto m =
           engine::sampleSetMetrics(pk[i].data_ptr<float>(), gt[i].data_ptr<float>(), K, F_, D_);
-      div += m.diversity, ade += m.ade, fde += m.fde;
+      // normalize_size: back in the recording's metres (the metrics scale with the body).
+      const double r = val_scales_.empty() ? 1.0 : val_scales_[static_cast<std::size_t>(lo + i)];
+      div += m.diversity / r, ade += m.ade / r, fde += m.fde / r;
     }
   }
   return {{"diversity", div / V}, {"ade", ade / V}, {"fde", fde / V}, {"metrics_samples", K}};

@@ -334,6 +334,11 @@ void printPredictionSummary(const PredictSetup& s, const PredictWindow& w,
   if (info.size_reference > 0)
     std::printf("  body size: the network saw the history scaled by %.3f (%s)\n", r.size_scale,
                 o.normalize_size ? "normalised to the training bodies" : "normalisation off");
+  if (info.size_trained_normalized && !o.normalize_size)
+    std::fprintf(stderr,
+                 "warning: the model was trained on bodies of one size (%.3f m); without "
+                 "normalisation the network sees a size it was never trained on\n",
+                 info.size_reference);
   printBodyDeformation(r, F, s.layout);
   if (o.projection) {
     double sum = 0, worst = 0;  // metres

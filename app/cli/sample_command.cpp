@@ -170,6 +170,11 @@ int runSampleCommand(const std::vector<std::string>& args) {
   if (info.size_reference > 0)
     std::printf("  body size: the network saw the history scaled by %.3f (%s)\n", set->size_scale,
                 o->normalize_size ? "normalised to the training bodies" : "normalisation off");
+  if (info.size_trained_normalized && !o->normalize_size)
+    std::fprintf(stderr,
+                 "warning: %s was trained on bodies of one size (%.3f m); without normalisation "
+                 "the network sees a size it was never trained on\n",
+                 cl.positional()[0].c_str(), info.size_reference);
   std::printf("wrote %s\n", cl.get("out").c_str());
   return 0;
 }
@@ -265,8 +270,8 @@ int runModelInfoCommand(const std::vector<std::string>& args) {
   if (info.dlow_bands > 0)
     std::printf("  DLow: L = %d bands, K = %d\n", info.dlow_bands, info.dlow_samples);
   if (info.size_reference > 0)
-    std::printf("  body size reference %.4f m (histories scaled to it; docs/method.md)\n",
-                info.size_reference);
+    std::printf("  body size reference %.4f m (histories scaled to it%s; docs/method.md)\n",
+                info.size_reference, info.size_trained_normalized ? ", as in training" : "");
   std::printf("  trained %d epochs, %ld steps on %s\n", meta.value("epoch", 0),
               meta.value("step", 0L), meta["data"].value("dataset", "").c_str());
   if (meta.contains("validation"))

@@ -117,5 +117,48 @@ TEST(BodySize, RefusesMissingPointsAndBadFrames) {
   EXPECT_FALSE(ok->measure(std::vector<float>(30, 0.5f)).ok());  // every point in one place
 }
 
+// Training on normalised windows: each window, history and future, is scaled by its own r; a
+// window whose history cannot be measured is kept as it is.
+TEST(BodySize, NormalisesEachWindowByItsHistory) {
+  auto m = bodySizeMeasure(kNames);
+  ASSERT_TRUE(m.ok());
+  const std::vector<float> f = frame();  // size 2.4 m
+  auto scaled = [&](double s) {
+    std::vector<float> v = f;
+    for (float& x : v) x = static_cast<float>(x * s);
+    return v;
+  };
+  // 3 windows of 2 frames (history 1 + future 1): sizes 2.4, 4.8 and a NaN history.
+  std::vector<float> w;
+  for (const auto& fr : {f, scaled(3.0), scaled(2.0), scaled(2.0), f, f})
+    w.insert(w.end(), fr.begin(), fr.end());
+  const std::size_t per_window = 2 * f.size();
+  w[2 * per_window] = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> before = w;
+  auto r = normalizeWindowSizes(*m, 3.6, w.data(), w.size(), 3, 2, 1);
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  ASSERT_EQ(r->size(), 3u);
+  EXPECT_NEAR((*r)[0], 1.5, 1e-6);
+  EXPECT_NEAR((*r)[1], 0.75, 1e-6);
+  EXPECT_EQ((*r)[2], 1.0);
+  for (std::size_t i = 0; i < per_window; ++i) {
+    EXPECT_NEAR(w[i], before[i] * 1.5, 1e-5) << i;  // the future frame (x 3) too
+    EXPECT_NEAR(w[per_window + i], before[per_window + i] * 0.75, 1e-5) << i;
+  }
+  for (std::size_t i = 1; i < per_window; ++i)
+    EXPECT_EQ(w[2 * per_window + i], before[2 * per_window + i]);
+  // The scale is clamped (12 / 2.4 = 5 -> 2).
+  std::vector<float> one(f.begin(), f.end());
+  auto clamped = normalizeWindowSizes(*m, 12.0, one.data(), one.size(), 1, 1, 1);
+  ASSERT_TRUE(clamped.ok());
+  EXPECT_EQ((*clamped)[0], kMaxSizeScale);
+  // Bad arguments name what was expected.
+  auto short_buffer = normalizeWindowSizes(*m, 3.6, w.data(), w.size() - 1, 3, 2, 1);
+  ASSERT_FALSE(short_buffer.ok());
+  EXPECT_NE(short_buffer.error().message().find("values"), std::string::npos);
+  EXPECT_FALSE(normalizeWindowSizes(*m, 0.0, w.data(), w.size(), 3, 2, 1).ok());
+  EXPECT_FALSE(normalizeWindowSizes(*m, 3.6, w.data(), w.size(), 3, 2, 3).ok());  // P > T
+}
+
 }  // namespace
 }  // namespace mojo::model

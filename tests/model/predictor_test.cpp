@@ -268,7 +268,8 @@ TEST(Predictor, ModelsWithoutSizeReferenceAreNotScaled) {
   other["cvae"]["hidden"] = 64;
   EXPECT_FALSE(rewriteModelMeta(t.model, dir.file("other.pt"), other.dump()).ok());
   for (const char* bad_ref :
-       {R"({"size_m": -1})", R"({"size_m": 0.01})", R"({"size_m": "big"})", R"(2.0)", R"({})"}) {
+       {R"({"size_m": -1})", R"({"size_m": 0.01})", R"({"size_m": "big"})", R"(2.0)", R"({})",
+        R"({"size_m": 2.0, "trained_normalized": "yes"})"}) {
     auto bad = nlohmann::json::parse(*text);
     bad["size_reference"] = nlohmann::json::parse(bad_ref);
     auto st = rewriteModelMeta(t.model, dir.file("bad.pt"), bad.dump());

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,8 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "engine/body/smpl_skeleton.h"
 #include "engine/io/file_io.h"
 #include "engine/motion/motion_dataset.h"
+#include "model/body_size.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
 #include "model/sampler.h"
@@ -21,8 +24,16 @@
 namespace mojo::model {
 namespace {
 
+// The joints' values of window w at frame t (22 joints x 3 on a line through the origin).
+float tinyJoint(int w, int t, int k) {
+  const double phase = 0.37 * w, speed = 0.3 + 0.05 * (w % 5);
+  return float(0.01 * k * std::sin(phase + speed * t));
+}
+
 // 24 training and 6 validation windows of 8 frames (3 + 5) of two markers moving on circles.
-void writeTinyDataset(const std::string& path, bool sequences = false) {
+// `joint_scales` (one a window) multiply the windows' joints.
+void writeTinyDataset(const std::string& path, bool sequences = false,
+                      const std::vector<double>& joint_scales = {}) {
   engine::MotionDataset d;
   d.body_model = "tiny";
   d.body_model_hash = "00";
@@ -46,7 +57,10 @@ void writeTinyDataset(const std::string& path, bool sequences = false) {
       const float v[6] = {float(std::cos(a)),           float(std::sin(a)),       0.5f,
                           float(0.5 * std::cos(2 * a)), float(0.5 * std::sin(a)), 1.0f};
       d.markers[0].insert(d.markers[0].end(), v, v + 6);
-      for (int k = 0; k < 66; ++k) d.joints.push_back(float(0.01 * k * std::sin(a)));
+      for (int k = 0; k < 66; ++k)
+        d.joints.push_back(joint_scales.empty()
+                               ? tinyJoint(w, t, k)
+                               : static_cast<float>(tinyJoint(w, t, k) * joint_scales[w]));
       d.trans.insert(d.trans.end(), {0, 0, 0});
       d.poses.insert(d.poses.end(), {0, 0, 0});
     }
@@ -498,6 +512,86 @@ TEST(Training, DlowOnTheTrainedCvae) {
   auto refused = runTraining(joints);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message().find("trained on"), std::string::npos);
+}
+
+// normalize_size: a run equals a run on the same windows scaled beforehand by r = reference /
+// the size of each window's history (body_size.h), history and future, training and validation;
+// the model records its reference; DLow must match its CVAE, and a body without the measure's
+// points is refused.
+TEST(Training, NormalisedSizesAreTheWindowsScaledByTheirHistories) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"));
+  auto measure = bodySizeMeasure(engine::smplBodyJointNames());
+  ASSERT_TRUE(measure.ok());
+  const int N = 30, T = 8, P = 3;
+  std::vector<float> train_windows;
+  std::vector<double> sizes;
+  for (int w = 0; w < N; ++w) {
+    std::vector<float> v;
+    for (int t = 0; t < T; ++t)
+      for (int k = 0; k < 66; ++k) v.push_back(tinyJoint(w, t, k));
+    auto s = measure->measure(std::vector<float>(v.begin(), v.begin() + P * 66));
+    ASSERT_TRUE(s.ok()) << s.error().message();
+    sizes.push_back(*s);
+    if (w < 24) train_windows.insert(train_windows.end(), v.begin(), v.end());
+  }
+  auto reference = medianHistorySize(*measure, train_windows, 24, T, P);
+  ASSERT_TRUE(reference.ok());
+  std::vector<double> r;
+  for (double s : sizes) r.push_back(sizeScale(*reference, s));
+  ASSERT_GT(*std::max_element(r.begin(), r.end()), 1.05);  // the windows differ in size
+  ASSERT_LT(*std::min_element(r.begin(), r.end()), 0.95);
+  writeTinyDataset(dir.file("scaled.npz"), false, r);
+
+  TrainConfig a = tinyConfig(dir, "normalised");
+  a.representation = "joints";
+  a.normalize_size = true;
+  a.epochs = 2, a.lr_fixed_epochs = 1, a.metrics_every = 1;
+  TrainConfig b = a;
+  b.normalize_size = false;
+  b.dataset = dir.file("scaled.npz");
+  b.out = dir.file("prescaled");
+  auto sa = runTraining(a);
+  ASSERT_TRUE(sa.ok()) << sa.error().message();
+  ASSERT_TRUE(runTraining(b).ok());
+  const auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
+  ASSERT_EQ(wa.size(), wb.size());
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+  const auto la = readLogCsv(a.out + "/log.csv"), lb = readLogCsv(b.out + "/log.csv");
+  ASSERT_EQ(la.size(), 2u);
+  ASSERT_EQ(lb.size(), 2u);
+  EXPECT_EQ(la[1].at("val_loss"), lb[1].at("val_loss"));
+  // The sampling metrics are in the recordings' metres: those of the scaled windows differ.
+  EXPECT_NE(la[1].at("ade"), lb[1].at("ade"));
+  auto meta = nlohmann::json::parse(*readModelMeta(a.out + "/model.pt"));
+  EXPECT_TRUE(meta["config"]["normalize_size"].get<bool>());
+  EXPECT_NEAR(meta["size_reference"]["size_m"].get<double>(), *reference, 1e-9);
+  EXPECT_TRUE(meta["size_reference"]["trained_normalized"].get<bool>());
+
+  // DLow sees the windows as its CVAE did.
+  TrainConfig q = tinyDlowConfig(dir, a, "dlow");
+  q.representation = "joints";
+  q.epochs = 1, q.lr_fixed_epochs = 1;
+  auto mismatch = runTraining(q);
+  ASSERT_FALSE(mismatch.ok());
+  EXPECT_NE(mismatch.error().message().find("normalize_size"), std::string::npos)
+      << mismatch.error().message();
+  q.normalize_size = true;
+  auto dlow = runTraining(q);
+  ASSERT_TRUE(dlow.ok()) << dlow.error().message();
+  auto dmeta = nlohmann::json::parse(*readModelMeta(q.out + "/model.pt"));
+  EXPECT_NEAR(dmeta["size_reference"]["size_m"].get<double>(), *reference, 1e-9);
+  TrainConfig q2 = tinyDlowConfig(dir, b, "dlow2");  // b's CVAE was not normalised
+  q2.representation = "joints";
+  q2.epochs = 1, q2.lr_fixed_epochs = 1, q2.normalize_size = true;
+  EXPECT_FALSE(runTraining(q2).ok());
+
+  // Two markers named A and B have no knees to measure.
+  TrainConfig markers = tinyConfig(dir, "markers");
+  markers.normalize_size = true;
+  auto refused = runTraining(markers);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message().find("LKNE"), std::string::npos) << refused.error().message();
 }
 
 TEST(Sampler, DeterministicFuturesWithDlowAndWithout) {
