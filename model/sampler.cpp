@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "model/body_size.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
 #include "model/dlow.h"
@@ -99,14 +100,33 @@ engine::Expected<SampleSet> Sampler::sample(const std::vector<float>& history,
   return out;
 }
 
+namespace {
+
+// The windows [n, T, D] as the network was trained on them: a model trained on size-normalised
+// windows (TrainConfig::normalize_size) sees each scaled to its reference (body_size.h); others
+// see them as they are.
+engine::Expected<std::vector<float>> trainingSizes(const LoadedModel& m,
+                                                   const std::vector<float>& windows, int n) {
+  std::vector<float> out = windows;
+  if (!m.info.size_trained_normalized || !m.size_measure) return out;
+  const int P = m.info.past_frames, T = P + m.info.future_frames;
+  auto r =
+      normalizeWindowSizes(*m.size_measure, m.info.size_reference, out.data(), out.size(), n, T, P);
+  if (!r.ok()) return r.error();
+  return out;
+}
+
+}  // namespace
+
 engine::Expected<std::vector<double>> Sampler::latentSpectrum(const std::vector<float>& windows,
                                                               int n) const {
   const ModelInfo& info = impl_->info;
   const int T = info.past_frames + info.future_frames, D = info.dims;
   if (n < 1 || static_cast<long>(windows.size()) != static_cast<long>(n) * T * D)
     return Error("latent spectrum: windows must be [n, past + future, D]");
+  MOJO_ASSIGN_OR_RETURN(const std::vector<float> own, trainingSizes(*impl_, windows, n));
   torch::NoGradGuard no_grad;
-  auto w = torch::from_blob(const_cast<float*>(windows.data()), {n, T, D}, torch::kFloat32);
+  auto w = torch::from_blob(const_cast<float*>(own.data()), {n, T, D}, torch::kFloat32);
   auto x = w.slice(1, 0, info.past_frames).permute({1, 0, 2}).contiguous();
   auto y = w.slice(1, info.past_frames, T).permute({1, 0, 2}).contiguous();
   auto [mu, logvar] = impl_->cvae->encodeFuture(impl_->cvae->encodePast(x), y);
@@ -155,10 +175,11 @@ engine::Expected<ModelDiagnosis> Sampler::diagnose(const std::vector<float>& win
   if (n < 1 || static_cast<long>(windows.size()) != static_cast<long>(n) * T * D)
     return Error("diagnose: windows must be [n, past + future, D]");
   if (K < 1 || K > 1000) return Error("diagnose: samples must be 1 to 1000");
+  MOJO_ASSIGN_OR_RETURN(const std::vector<float> own, trainingSizes(*impl_, windows, n));
   torch::NoGradGuard no_grad;
   torch::manual_seed(seed);
   auto& cvae = impl_->cvae;
-  auto all = torch::from_blob(const_cast<float*>(windows.data()), {n, T, D}, torch::kFloat32);
+  auto all = torch::from_blob(const_cast<float*>(own.data()), {n, T, D}, torch::kFloat32);
   ModelDiagnosis d;
   d.windows = n, d.samples = K;
   std::vector<double> kl, rs, ps, qs, zs;

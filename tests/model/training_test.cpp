@@ -18,6 +18,7 @@
 #include "model/body_size.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
+#include "model/loaded_model.h"
 #include "model/sampler.h"
 #include "tests/test_util.h"
 
@@ -524,12 +525,13 @@ TEST(Training, NormalisedSizesAreTheWindowsScaledByTheirHistories) {
   auto measure = bodySizeMeasure(engine::smplBodyJointNames());
   ASSERT_TRUE(measure.ok());
   const int N = 30, T = 8, P = 3;
-  std::vector<float> train_windows;
+  std::vector<float> train_windows, all_windows;
   std::vector<double> sizes;
   for (int w = 0; w < N; ++w) {
     std::vector<float> v;
     for (int t = 0; t < T; ++t)
       for (int k = 0; k < 66; ++k) v.push_back(tinyJoint(w, t, k));
+    all_windows.insert(all_windows.end(), v.begin(), v.end());
     auto s = measure->measure(std::vector<float>(v.begin(), v.begin() + P * 66));
     ASSERT_TRUE(s.ok()) << s.error().message();
     sizes.push_back(*s);
@@ -567,6 +569,31 @@ TEST(Training, NormalisedSizesAreTheWindowsScaledByTheirHistories) {
   EXPECT_TRUE(meta["config"]["normalize_size"].get<bool>());
   EXPECT_NEAR(meta["size_reference"]["size_m"].get<double>(), *reference, 1e-9);
   EXPECT_TRUE(meta["size_reference"]["trained_normalized"].get<bool>());
+  // The diagnosis and the latent spectrum see the windows as the network was trained on them:
+  // the same numbers as the model marked unnormalised on the windows scaled beforehand.
+  {
+    auto unmarked = meta;
+    unmarked["size_reference"]["trained_normalized"] = false;
+    ASSERT_TRUE(
+        rewriteModelMeta(a.out + "/model.pt", dir.file("unmarked.pt"), unmarked.dump()).ok());
+    std::vector<float> prescaled = all_windows;
+    for (int w = 0; w < N; ++w)
+      for (int i = 0; i < T * 66; ++i) {
+        float& x = prescaled[static_cast<std::size_t>(w) * T * 66 + i];
+        x = static_cast<float>(x * r[w]);
+      }
+    auto na = Sampler::load(a.out + "/model.pt"), nb = Sampler::load(dir.file("unmarked.pt"));
+    ASSERT_TRUE(na.ok() && nb.ok());
+    auto da = (*na)->diagnose(all_windows, N, 3, 5), db = (*nb)->diagnose(prescaled, N, 3, 5);
+    ASSERT_TRUE(da.ok() && db.ok());
+    EXPECT_EQ(da->prior_ade, db->prior_ade);
+    EXPECT_EQ(da->posterior_fde, db->posterior_fde);
+    EXPECT_EQ(da->kl_per_band, db->kl_per_band);
+    auto dc = (*nb)->diagnose(all_windows, N, 3, 5);
+    ASSERT_TRUE(dc.ok());
+    EXPECT_NE(dc->posterior_fde, da->posterior_fde);
+    EXPECT_EQ(*(*na)->latentSpectrum(all_windows, N), *(*nb)->latentSpectrum(prescaled, N));
+  }
 
   // DLow sees the windows as its CVAE did.
   TrainConfig q = tinyDlowConfig(dir, a, "dlow");
