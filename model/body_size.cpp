@@ -85,10 +85,12 @@ engine::Expected<double> medianHistorySize(const BodySizeMeasure& measure,
   std::vector<double> sizes;
   for (int w = 0; w < n; ++w) {
     const auto first = windows.begin() + static_cast<std::ptrdiff_t>(w * T * per_frame);
-    MOJO_ASSIGN_OR_RETURN(double s,
-                          measure.measure(std::vector<float>(
-                              first, first + static_cast<std::ptrdiff_t>(P * per_frame))));
-    sizes.push_back(s);
+    auto s = measure.measure(
+        std::vector<float>(first, first + static_cast<std::ptrdiff_t>(P * per_frame)));
+    if (!s.ok())
+      return Error("window " + std::to_string(w) + " of " + std::to_string(n) + ": " +
+                   s.error().message());
+    sizes.push_back(*s);
   }
   std::sort(sizes.begin(), sizes.end());
   const std::size_t h = sizes.size() / 2;

@@ -134,6 +134,7 @@ class Trainer {
   double size_reference_ = 0;  // median body size of the training windows (body_size.h), m
   std::optional<BodySizeMeasure> size_measure_;
   std::vector<double> val_scales_;  // normalize_size: each validation window's scale r
+  Json cvae_size_reference_;        // kind dlow, normalize_size: the CVAE's size_reference
   bool random_windows_ = false;
   std::optional<WindowSampler> sampler_;
   WindowDrawOptions draw_;
@@ -231,7 +232,8 @@ engine::Status Trainer::loadData() {
   ModelInfo names_of;
   names_of.representation = config_.representation, names_of.marker_names = train_.marker_names;
   auto measure = bodySizeMeasure(sizePointNames(names_of));
-  if (measure.ok() && train_.windows.defined() && train_.windows.size(0) > 0) {
+  const bool from_cvae = config_.kind == "dlow" && config_.normalize_size;  // its CVAE's reference
+  if (measure.ok() && !from_cvae && train_.windows.defined() && train_.windows.size(0) > 0) {
     const auto w = train_.windows.contiguous();
     std::vector<float> v(w.data_ptr<float>(), w.data_ptr<float>() + w.numel());
     auto size = medianHistorySize(*measure, v, static_cast<int>(w.size(0)),
@@ -244,7 +246,10 @@ engine::Status Trainer::loadData() {
                    "normalised): %s\n",
                    size.error().message().c_str());
     else
-      return Error(config_.dataset + ": normalize_size: " + size.error().message());
+      return Error(config_.dataset +
+                   ": normalize_size: the size reference is the median over the "
+                   "fixed windows of split '" +
+                   config_.train_split + "': " + size.error().message());
   }
   if (measure.ok()) size_measure_ = *measure;
   MOJO_RETURN_IF_ERROR(checkCvaeNormalisation());
@@ -253,7 +258,10 @@ engine::Status Trainer::loadData() {
       return Error("normalize_size: " + measure.error().message() + " (representation '" +
                    config_.representation + "')");
     if (!(size_reference_ > 0))
-      return Error(config_.dataset + ": normalize_size needs training windows to measure");
+      return Error(config_.dataset +
+                   ": normalize_size: the size reference is the median over the "
+                   "fixed windows of split '" +
+                   config_.train_split + "', and it holds none (mojo prepare makes them)");
     // Fixed training windows once; random ones as each epoch draws them (trainEpoch).
     if (!random_windows_) MOJO_RETURN_IF_ERROR(normalizeSizes(&train_.windows, nullptr));
     if (val_.windows.defined() && val_.windows.size(0) > 0)
@@ -270,19 +278,17 @@ engine::Status Trainer::checkCvaeNormalisation() {
   auto meta = Json::parse(text, nullptr, false);
   if (meta.is_discarded() || !meta.is_object())
     return Error(config_.cvae_model + ": not a trained CVAE model file");
-  const bool cvae_normalised = meta.contains("config") && meta["config"].is_object() &&
-                               meta["config"].value("normalize_size", false);
+  MOJO_ASSIGN_OR_RETURN(ModelMeta cvae_meta, parseModelMeta(text, config_.cvae_model));
+  const bool cvae_normalised = cvae_meta.info.size_trained_normalized;
   if (cvae_normalised != config_.normalize_size)
     return Error(config_.cvae_model + ": the CVAE was trained with normalize_size " +
                  (cvae_normalised ? "true" : "false") + ", this config asks for " +
                  (config_.normalize_size ? "true" : "false") +
                  " (DLow must see the windows as its CVAE did)");
-  if (cvae_normalised) {
-    MOJO_ASSIGN_OR_RETURN(ModelMeta cvae_meta, parseModelMeta(text, config_.cvae_model));
-    if (!(cvae_meta.info.size_reference > 0))
-      return Error(config_.cvae_model +
-                   ": trained with normalize_size but records no size_reference.size_m");
+  if (cvae_normalised) {  // parseModelMeta checked size_reference.size_m
     size_reference_ = cvae_meta.info.size_reference;
+    cvae_size_reference_ = meta["size_reference"];
+    cvae_size_reference_["from_cvae"] = config_.cvae_model;
   }
   return engine::Status::Ok();
 }
@@ -381,10 +387,10 @@ Json Trainer::metadata() const {
                               {"split", config_.train_split},
                               {"windows", train_.windows.size(0)},
                               {"made_by", "mojo train"}};
-  if (size_reference_ > 0 && config_.normalize_size) {
+  if (size_reference_ > 0 && config_.normalize_size)
     meta["size_reference"]["trained_normalized"] = true;
-    if (config_.kind == "dlow") meta["size_reference"]["from_cvae"] = config_.cvae_model;
-  }
+  // A DLow network sees the windows as its CVAE did: the CVAE's reference, as it records it.
+  if (!cvae_size_reference_.is_null()) meta["size_reference"] = cvae_size_reference_;
   if (sampler_ && config_.loop_locomotion_seconds > 0)
     meta["data"]["train_looped_clips"] = sampler_->loopedClips();
   if (sampler_ && !sampler_->sourceShares().empty()) {

@@ -47,8 +47,7 @@ int runCalibrateSizeCommand(const std::vector<std::string>& args) {
   if (!sampler.ok()) return fail(sampler.error().message(), 1);
   const model::ModelInfo& info = (*sampler)->info();
   auto meta = nlohmann::json::parse(info.meta_json);
-  if (meta.contains("size_reference") && meta["size_reference"].is_object() &&
-      meta["size_reference"].value("trained_normalized", false))
+  if (info.size_trained_normalized)
     return fail(in + ": trained on size-normalised windows (normalize_size): its size reference "
                      "is the one it was trained at and cannot be calibrated again",
                 1);

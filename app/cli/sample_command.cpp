@@ -216,6 +216,11 @@ int diagnoseModel(const model::Sampler& sampler, const CommandLine& cl) {
   if (!r.ok()) return failInfo(r.error().message(), 1);
   std::printf("  diagnosis over %d %s windows (K = %d prior samples, whole-frame norms, m):\n",
               r->windows, cl.get("split").c_str(), r->samples);
+  if (sampler.info().size_trained_normalized)
+    std::printf(
+        "  (trained on size-normalised windows: every window scaled to the %.3f m reference "
+        "body, as in training; errors and speeds are of the scaled bodies)\n",
+        sampler.info().size_reference);
   std::printf("    reconstruction from the encoder's mean latents  ADE %.3f  FDE %.3f\n",
               r->posterior_ade, r->posterior_fde);
   std::printf("    best of K prior samples  ADE %.3f  FDE %.3f  diversity %.2f\n", r->prior_ade,

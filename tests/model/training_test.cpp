@@ -18,6 +18,7 @@
 #include "model/body_size.h"
 #include "model/checkpoint.h"
 #include "model/cvae.h"
+#include "model/dlow.h"
 #include "model/loaded_model.h"
 #include "model/sampler.h"
 #include "tests/test_util.h"
@@ -32,9 +33,10 @@ float tinyJoint(int w, int t, int k) {
 }
 
 // 24 training and 6 validation windows of 8 frames (3 + 5) of two markers moving on circles.
-// `joint_scales` (one a window) multiply the windows' joints.
+// Each of `joint_scales` (one a window) multiplies the windows' joints in turn, rounded to float
+// after each, as the trainer scales them.
 void writeTinyDataset(const std::string& path, bool sequences = false,
-                      const std::vector<double>& joint_scales = {}) {
+                      const std::vector<std::vector<double>>& joint_scales = {}) {
   engine::MotionDataset d;
   d.body_model = "tiny";
   d.body_model_hash = "00";
@@ -58,10 +60,11 @@ void writeTinyDataset(const std::string& path, bool sequences = false,
       const float v[6] = {float(std::cos(a)),           float(std::sin(a)),       0.5f,
                           float(0.5 * std::cos(2 * a)), float(0.5 * std::sin(a)), 1.0f};
       d.markers[0].insert(d.markers[0].end(), v, v + 6);
-      for (int k = 0; k < 66; ++k)
-        d.joints.push_back(joint_scales.empty()
-                               ? tinyJoint(w, t, k)
-                               : static_cast<float>(tinyJoint(w, t, k) * joint_scales[w]));
+      for (int k = 0; k < 66; ++k) {
+        float x = tinyJoint(w, t, k);
+        for (const auto& scales : joint_scales) x = static_cast<float>(x * scales[w]);
+        d.joints.push_back(x);
+      }
       d.trans.insert(d.trans.end(), {0, 0, 0});
       d.poses.insert(d.poses.end(), {0, 0, 0});
     }
@@ -521,20 +524,31 @@ TEST(Training, DlowOnTheTrainedCvae) {
 // points is refused.
 TEST(Training, NormalisedSizesAreTheWindowsScaledByTheirHistories) {
   test::TempDir dir;
-  writeTinyDataset(dir.file("tiny.npz"));
   auto measure = bodySizeMeasure(engine::smplBodyJointNames());
   ASSERT_TRUE(measure.ok());
   const int N = 30, T = 8, P = 3;
+  auto historySize = [&](int w, const std::vector<std::vector<double>>& scales) {
+    std::vector<float> v;
+    for (int t = 0; t < P; ++t)
+      for (int k = 0; k < 66; ++k) {
+        float x = tinyJoint(w, t, k);
+        for (const auto& s : scales) x = static_cast<float>(x * s[w]);
+        v.push_back(x);
+      }
+    return *measure->measure(v);
+  };
+  // Bodies of sizes 0.8 to 1.22 (so that no r is clamped).
+  std::vector<double> base(N);
+  for (int w = 0; w < N; ++w) base[w] = (0.8 + 0.07 * (w % 7)) / historySize(w, {});
+  writeTinyDataset(dir.file("tiny.npz"), false, {base});
   std::vector<float> train_windows, all_windows;
   std::vector<double> sizes;
   for (int w = 0; w < N; ++w) {
     std::vector<float> v;
     for (int t = 0; t < T; ++t)
-      for (int k = 0; k < 66; ++k) v.push_back(tinyJoint(w, t, k));
+      for (int k = 0; k < 66; ++k) v.push_back(static_cast<float>(tinyJoint(w, t, k) * base[w]));
     all_windows.insert(all_windows.end(), v.begin(), v.end());
-    auto s = measure->measure(std::vector<float>(v.begin(), v.begin() + P * 66));
-    ASSERT_TRUE(s.ok()) << s.error().message();
-    sizes.push_back(*s);
+    sizes.push_back(historySize(w, {base}));
     if (w < 24) train_windows.insert(train_windows.end(), v.begin(), v.end());
   }
   auto reference = medianHistorySize(*measure, train_windows, 24, T, P);
@@ -543,7 +557,7 @@ TEST(Training, NormalisedSizesAreTheWindowsScaledByTheirHistories) {
   for (double s : sizes) r.push_back(sizeScale(*reference, s));
   ASSERT_GT(*std::max_element(r.begin(), r.end()), 1.05);  // the windows differ in size
   ASSERT_LT(*std::min_element(r.begin(), r.end()), 0.95);
-  writeTinyDataset(dir.file("scaled.npz"), false, r);
+  writeTinyDataset(dir.file("scaled.npz"), false, {base, r});
 
   TrainConfig a = tinyConfig(dir, "normalised");
   a.representation = "joints";
@@ -563,8 +577,27 @@ TEST(Training, NormalisedSizesAreTheWindowsScaledByTheirHistories) {
   ASSERT_EQ(la.size(), 2u);
   ASSERT_EQ(lb.size(), 2u);
   EXPECT_EQ(la[1].at("val_loss"), lb[1].at("val_loss"));
-  // The sampling metrics are in the recordings' metres: those of the scaled windows differ.
-  EXPECT_NE(la[1].at("ade"), lb[1].at("ade"));
+  // The sampling metrics are in the recordings' metres. A third dataset whose validation windows
+  // are b's divided by c: normalised, the network sees b's validation windows, each with r = c,
+  // so its ADE and FDE are b's divided by c.
+  const double c = 1.25;
+  std::vector<double> val_only(N, 1.0);
+  for (int w = 24; w < N; ++w) {
+    ASSERT_GT(r[w], kMinSizeScale);  // not clamped: r = reference / size exactly
+    ASSERT_LT(r[w], kMaxSizeScale);
+    val_only[w] = r[w] / c;
+  }
+  writeTinyDataset(dir.file("val_only.npz"), false, {base, val_only});
+  TrainConfig v = a;
+  v.dataset = dir.file("val_only.npz");
+  v.out = dir.file("val_only");
+  ASSERT_TRUE(runTraining(v).ok());
+  const auto lv = readLogCsv(v.out + "/log.csv");
+  ASSERT_EQ(lv.size(), 2u);
+  for (const char* k : {"ade", "fde", "diversity"})
+    EXPECT_NEAR(std::stod(lv[1].at(k)), std::stod(lb[1].at(k)) / c, 1e-4 * std::stod(lb[1].at(k)))
+        << k;
+  EXPECT_EQ(la[1].at("train_reconstruction"), lv[1].at("train_reconstruction"));
   auto meta = nlohmann::json::parse(*readModelMeta(a.out + "/model.pt"));
   EXPECT_TRUE(meta["config"]["normalize_size"].get<bool>());
   EXPECT_NEAR(meta["size_reference"]["size_m"].get<double>(), *reference, 1e-9);
@@ -608,10 +641,33 @@ TEST(Training, NormalisedSizesAreTheWindowsScaledByTheirHistories) {
   ASSERT_TRUE(dlow.ok()) << dlow.error().message();
   auto dmeta = nlohmann::json::parse(*readModelMeta(q.out + "/model.pt"));
   EXPECT_NEAR(dmeta["size_reference"]["size_m"].get<double>(), *reference, 1e-9);
+  EXPECT_TRUE(dmeta["size_reference"]["trained_normalized"].get<bool>());
+  EXPECT_EQ(dmeta["size_reference"]["from_cvae"], q.cvae_model);
+  // And it is DLow on the pre-scaled windows, weight for weight.
+  TrainConfig qb = tinyDlowConfig(dir, b, "dlow_prescaled");
+  qb.representation = "joints";
+  qb.dataset = b.dataset;
+  qb.epochs = 1, qb.lr_fixed_epochs = 1;
+  ASSERT_TRUE(runTraining(qb).ok());
+  {
+    auto m1 = nlohmann::json::parse(*readModelMeta(q.out + "/model.pt"));
+    auto m2 = nlohmann::json::parse(*readModelMeta(qb.out + "/model.pt"));
+    auto cv = *CvaeOptions::fromJson(m1["cvae"].dump());
+    Dlow d1(*DlowOptions::fromJson(m1["dlow"].dump()), cv),
+        d2(*DlowOptions::fromJson(m2["dlow"].dump()), cv);
+    ASSERT_TRUE(loadModelWeights(q.out + "/model.pt", "model", d1.get()).ok());
+    ASSERT_TRUE(loadModelWeights(qb.out + "/model.pt", "model", d2.get()).ok());
+    const auto p1 = d1->parameters(), p2 = d2->parameters();
+    ASSERT_EQ(p1.size(), p2.size());
+    for (std::size_t i = 0; i < p1.size(); ++i) EXPECT_TRUE(torch::equal(p1[i], p2[i])) << i;
+  }
   TrainConfig q2 = tinyDlowConfig(dir, b, "dlow2");  // b's CVAE was not normalised
   q2.representation = "joints";
   q2.epochs = 1, q2.lr_fixed_epochs = 1, q2.normalize_size = true;
-  EXPECT_FALSE(runTraining(q2).ok());
+  auto unnormalised_cvae = runTraining(q2);
+  ASSERT_FALSE(unnormalised_cvae.ok());
+  EXPECT_NE(unnormalised_cvae.error().message().find("normalize_size false"), std::string::npos)
+      << unnormalised_cvae.error().message();
 
   // Two markers named A and B have no knees to measure.
   TrainConfig markers = tinyConfig(dir, "markers");
