@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "engine/body/smpl_skeleton.h"
@@ -97,6 +98,11 @@ engine::Status RunEvaluator::setUp() {
     po_.projection = run_.projection;
     po_.contacts = run_.contacts;
     po_.normalize_size = run_.normalize_size;
+    if (!run_.normalize_size && info_.size_trained_normalized)
+      std::fprintf(stderr,
+                   "mojo eval: warning: run '%s': %s was trained on bodies of one size (%.3f m) "
+                   "and runs here without normalisation\n",
+                   run_.name.c_str(), run_.model.c_str(), info_.size_reference);
     // Joints of marker models are the fitted bodies' (fitted without feeding back when off).
     po_.fit_unprojected = e_.o.measure_joints && !joints_model_ && !po_.projection;
     po_.dlow = run_.dlow, po_.bands = run_.bands;
