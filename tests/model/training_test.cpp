@@ -314,6 +314,40 @@ TEST(Training, RandomWindowsFromSequencesResumeExactly) {
   EXPECT_FALSE(backwards->validate().ok());
 }
 
+// normalize_size on random windows: each epoch's draw is scaled (the sequences' bodies measure
+// 0.2 m, the fixed windows' median is another size), and an interrupted run resumes exactly.
+TEST(Training, NormalisedRandomWindowsResumeExactly) {
+  test::TempDir dir;
+  writeTinyDataset(dir.file("tiny.npz"), true);
+  TrainConfig a = tinyConfig(dir, "a");
+  a.representation = "joints";
+  a.windows = "random";
+  a.windows_per_epoch = 20;
+  a.normalize_size = true;
+  ASSERT_TRUE(runTraining(a).ok());
+  auto meta = nlohmann::json::parse(*readModelMeta(a.out + "/model.pt"));
+  ASSERT_GT(std::abs(meta["size_reference"]["size_m"].get<double>() - 0.2), 0.01);
+  TrainConfig b = a;
+  b.out = dir.file("b");
+  b.max_steps = 4;  // 3 steps per epoch: stops inside epoch 2
+  ASSERT_TRUE(runTraining(b).ok());
+  b.max_steps = 0;
+  auto sb = runTraining(b);
+  ASSERT_TRUE(sb.ok()) << sb.error().message();
+  EXPECT_TRUE(sb->resumed);
+  const auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+  // Without normalisation the same draws give other weights: the draws were scaled.
+  TrainConfig raw = a;
+  raw.normalize_size = false;
+  raw.out = dir.file("raw");
+  ASSERT_TRUE(runTraining(raw).ok());
+  const auto wr = weightsOf(raw.out + "/model.pt");
+  bool differs = false;
+  for (std::size_t i = 0; i < wa.size(); ++i) differs = differs || !torch::equal(wa[i], wr[i]);
+  EXPECT_TRUE(differs);
+}
+
 // Source weights reach the sampler (the run's metadata records what each pattern matched) and are
 // refused where they would weigh nothing: fixed windows, a pattern matching no clip, bad text.
 TEST(Training, SourceWeightsWeighTheRandomWindows) {
