@@ -192,6 +192,16 @@ void StudioApp::maybeRequestPrediction(bool force) {
     return;
   }
   requested_key_ = key;
+  // A model trained on bodies of one size, run without normalisation: said once per model.
+  if (!s_.normalize_size && model_->info().size_trained_normalized &&
+      warned_unnormalised_ != model_.get()) {
+    logMessage(LogEntry::kWarning,
+               model_->model_path + " was trained on bodies of one size (" +
+                   std::to_string(model_->info().size_reference) +
+                   " m): without body-size normalisation the network sees sizes it was never "
+                   "trained on");
+    warned_unnormalised_ = model_.get();
+  }
   progress_what_ = "predicting";
   progress_step_ = 0, progress_steps_ = document_->windowFrames() - document_->pastFrames();
   predict_gen_ = worker_.predict(model_, currentHistory(), opts);

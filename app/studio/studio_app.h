@@ -147,6 +147,8 @@ class StudioApp {
   int window_index_ = 0;
   std::uint64_t model_gen_ = 0, clip_gen_ = 0, predict_gen_ = 0;
   std::string requested_key_;
+  const void* warned_unnormalised_ =
+      nullptr;  // the model last warned of (see maybeRequestPrediction)
   int progress_step_ = 0, progress_steps_ = 0;
   std::string progress_what_;
   double predict_seconds_ = 0, first_future_seconds_ = -1;

@@ -44,6 +44,29 @@ TEST(MojoStudioHeadless, DemoPredictsRendersAndExits) {
   EXPECT_NE(log->find("demo_walk.bvh: 121 frames"), std::string::npos) << *log;
 }
 
+// A model trained on size-normalised windows, run without normalisation: the log says so.
+TEST(MojoStudioHeadless, WarnsWhenASizeNormalisedModelRunsWithoutNormalisation) {
+  mojo::test::TempDir dir;
+  ASSERT_EQ(mojo::test::run("prepare " + kDemo + " --out " + dir.file("demo.npz")).exit_code, 0);
+  mojo::test::writeFile(dir.file("cfg.json"),
+                        "{\"dataset\": \"" + dir.file("demo.npz") +
+                            "\", \"epochs\": 1, \"batch\": 2, \"normalize_size\": true, "
+                            "\"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
+                            "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
+                            dir.file("run") + "\"}");
+  auto t = mojo::test::run("train " + dir.file("cfg.json"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  for (const bool normalised : {false, true}) {
+    const std::string log_file = dir.file(normalised ? "on.txt" : "off.txt");
+    auto r = studio("--headless --model " + dir.file("run/model.pt") + " --samples 2 --frame 40 " +
+                    (normalised ? "" : "--no-normalize-size ") + "--log " + log_file);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    auto log = mojo::engine::readFile(log_file);
+    ASSERT_TRUE(log.ok());
+    EXPECT_EQ(log->find("trained on bodies of one size") != std::string::npos, !normalised) << *log;
+  }
+}
+
 TEST(MojoStudioHeadless, BadFileIsLoggedAndTheAppKeepsRunning) {
   mojo::test::TempDir dir;
   mojo::test::writeFile(dir.file("broken.bvh"), "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");

@@ -17,6 +17,48 @@ namespace {
 
 using mojo::test::run;
 
+// A model trained on size-normalised windows: the programs that would run it at another size
+// say so, and calibrate-size refuses to give it another reference.
+TEST(MojoTrain, SizeNormalisedModelsAreRunNormalised) {
+  mojo::test::TempDir dir;
+  const std::string demo = mojo::test::demoClipPath();
+  ASSERT_EQ(run("prepare " + demo + " --mirror --out " + dir.file("demo.npz")).exit_code, 0);
+  mojo::test::writeFile(dir.file("cfg.json"),
+                        "{\"dataset\": \"" + dir.file("demo.npz") +
+                            "\", \"epochs\": 1, \"batch\": 2, \"normalize_size\": true, "
+                            "\"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
+                            "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
+                            dir.file("run") + "\"}");
+  auto t = run("train " + dir.file("cfg.json"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  const std::string model = dir.file("run/model.pt");
+  auto info = run("model-info " + model);
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("as in training"), std::string::npos) << info.output;
+  auto off = run("predict " + demo + " --frame 20 --model " + model +
+                 " --samples 2 --projection off --normalize-size off --out " + dir.file("p.npz"));
+  ASSERT_EQ(off.exit_code, 0) << off.output;
+  EXPECT_NE(off.output.find("trained on bodies of one size"), std::string::npos) << off.output;
+  auto on = run("predict " + demo + " --frame 20 --model " + model +
+                " --samples 2 --projection off --out " + dir.file("q.npz"));
+  ASSERT_EQ(on.exit_code, 0) << on.output;
+  EXPECT_EQ(on.output.find("trained on bodies of one size"), std::string::npos) << on.output;
+  auto sample = run("sample " + model + " --dataset " + dir.file("demo.npz") +
+                    " --window 0 --samples 2 --no-normalize-size --out " + dir.file("s.npz"));
+  ASSERT_EQ(sample.exit_code, 0) << sample.output;
+  EXPECT_NE(sample.output.find("trained on bodies of one size"), std::string::npos)
+      << sample.output;
+  auto diagnose = run("model-info " + model + " --diagnose " + dir.file("demo.npz") +
+                      " --split train --samples 2");
+  ASSERT_EQ(diagnose.exit_code, 0) << diagnose.output;
+  EXPECT_NE(diagnose.output.find("size-normalised windows"), std::string::npos) << diagnose.output;
+  auto calibrate = run("calibrate-size " + model + " --dataset " + dir.file("demo.npz") +
+                       " --out " + dir.file("c.pt"));
+  EXPECT_EQ(calibrate.exit_code, 1) << calibrate.output;
+  EXPECT_NE(calibrate.output.find("size-normalised"), std::string::npos) << calibrate.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.pt")));
+}
+
 TEST(MojoTrain, TrainSampleAndInspectOnTheDemoClip) {
   mojo::test::TempDir dir;
   const std::string demo = mojo::test::demoClipPath();
