@@ -157,6 +157,21 @@ std::vector<torch::Tensor> weightsOf(const std::string& model_file) {
   return m->parameters();
 }
 
+// `a` (finished) run again into `out`, stopped after 4 steps and resumed: the same weights.
+void expectResumesExactly(const TrainConfig& a, const std::string& out) {
+  TrainConfig b = a;
+  b.out = out;
+  b.max_steps = 4;
+  ASSERT_TRUE(runTraining(b).ok());
+  b.max_steps = 0;
+  auto sb = runTraining(b);
+  ASSERT_TRUE(sb.ok()) << sb.error().message();
+  EXPECT_TRUE(sb->resumed);
+  const auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
+  ASSERT_EQ(wa.size(), wb.size());
+  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+}
+
 // A run folder holding another run's files or the user's (no checkpoint) is refused before
 // anything is written, and replaced only with force; a checkpoint of another configuration
 // is refused even with force, and nothing in the folder changes.
@@ -280,16 +295,7 @@ TEST(Training, RandomWindowsFromSequencesResumeExactly) {
   auto meta = nlohmann::json::parse(*readModelMeta(a.out + "/model.pt"));
   EXPECT_EQ(meta["data"]["windows"], "random");
   EXPECT_EQ(meta["data"]["train_sequences"], 2);
-  TrainConfig b = a;
-  b.out = dir.file("b");
-  b.max_steps = 4;  // 3 steps per epoch: stops inside epoch 2
-  ASSERT_TRUE(runTraining(b).ok());
-  b.max_steps = 0;
-  auto sb = runTraining(b);
-  ASSERT_TRUE(sb.ok()) << sb.error().message();
-  EXPECT_TRUE(sb->resumed);
-  auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
-  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+  expectResumesExactly(a, dir.file("b"));  // 3 steps per epoch: stops inside epoch 2
   // "auto" draws random windows when the dataset has sequences, and fixed ones otherwise.
   TrainConfig c = tinyConfig(dir, "c");
   ASSERT_TRUE(runTraining(c).ok());
@@ -327,16 +333,8 @@ TEST(Training, NormalisedRandomWindowsResumeExactly) {
   ASSERT_TRUE(runTraining(a).ok());
   auto meta = nlohmann::json::parse(*readModelMeta(a.out + "/model.pt"));
   ASSERT_GT(std::abs(meta["size_reference"]["size_m"].get<double>() - 0.2), 0.01);
-  TrainConfig b = a;
-  b.out = dir.file("b");
-  b.max_steps = 4;  // 3 steps per epoch: stops inside epoch 2
-  ASSERT_TRUE(runTraining(b).ok());
-  b.max_steps = 0;
-  auto sb = runTraining(b);
-  ASSERT_TRUE(sb.ok()) << sb.error().message();
-  EXPECT_TRUE(sb->resumed);
-  const auto wa = weightsOf(a.out + "/model.pt"), wb = weightsOf(b.out + "/model.pt");
-  for (std::size_t i = 0; i < wa.size(); ++i) EXPECT_TRUE(torch::equal(wa[i], wb[i])) << i;
+  expectResumesExactly(a, dir.file("b"));  // 3 steps per epoch: stops inside epoch 2
+  const auto wa = weightsOf(a.out + "/model.pt");
   // Without normalisation the same draws give other weights: the draws were scaled.
   TrainConfig raw = a;
   raw.normalize_size = false;

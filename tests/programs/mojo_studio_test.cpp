@@ -49,11 +49,8 @@ TEST(MojoStudioHeadless, WarnsWhenASizeNormalisedModelRunsWithoutNormalisation) 
   mojo::test::TempDir dir;
   ASSERT_EQ(mojo::test::run("prepare " + kDemo + " --out " + dir.file("demo.npz")).exit_code, 0);
   mojo::test::writeFile(dir.file("cfg.json"),
-                        "{\"dataset\": \"" + dir.file("demo.npz") +
-                            "\", \"epochs\": 1, \"batch\": 2, \"normalize_size\": true, "
-                            "\"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
-                            "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
-                            dir.file("run") + "\"}");
+                        mojo::test::tinyTrainConfig(dir.file("demo.npz"), dir.file("run"), 1,
+                                                    "\"normalize_size\": true"));
   auto t = mojo::test::run("train " + dir.file("cfg.json"));
   ASSERT_EQ(t.exit_code, 0) << t.output;
   for (const bool normalised : {false, true}) {

@@ -24,11 +24,8 @@ TEST(MojoTrain, SizeNormalisedModelsAreRunNormalised) {
   const std::string demo = mojo::test::demoClipPath();
   ASSERT_EQ(run("prepare " + demo + " --mirror --out " + dir.file("demo.npz")).exit_code, 0);
   mojo::test::writeFile(dir.file("cfg.json"),
-                        "{\"dataset\": \"" + dir.file("demo.npz") +
-                            "\", \"epochs\": 1, \"batch\": 2, \"normalize_size\": true, "
-                            "\"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
-                            "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
-                            dir.file("run") + "\"}");
+                        mojo::test::tinyTrainConfig(dir.file("demo.npz"), dir.file("run"), 1,
+                                                    "\"normalize_size\": true"));
   auto t = run("train " + dir.file("cfg.json"));
   ASSERT_EQ(t.exit_code, 0) << t.output;
   const std::string model = dir.file("run/model.pt");
@@ -64,11 +61,7 @@ TEST(MojoTrain, TrainSampleAndInspectOnTheDemoClip) {
   const std::string demo = mojo::test::demoClipPath();
   ASSERT_EQ(run("prepare " + demo + " --mirror --out " + dir.file("demo.npz")).exit_code, 0);
   mojo::test::writeFile(dir.file("cfg.json"),
-                        "{\"dataset\": \"" + dir.file("demo.npz") +
-                            "\", \"epochs\": 3, \"batch\": 2, "
-                            "\"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
-                            "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
-                            dir.file("run") + "\"}");
+                        mojo::test::tinyTrainConfig(dir.file("demo.npz"), dir.file("run"), 3));
   auto t = run("train " + dir.file("cfg.json"));
   ASSERT_EQ(t.exit_code, 0) << t.output;
   EXPECT_NE(t.output.find("epoch 3/3"), std::string::npos) << t.output;

@@ -32,4 +32,15 @@ inline Result run(const std::string& args) {
   return runCommand(std::string(MOJO_BINARY) + " " + args);
 }
 
+// The JSON of a tiny CVAE training run on `dataset` into `out` (one thread, 16 hidden units),
+// with `extra` ("\"key\": value, ...") added.
+inline std::string tinyTrainConfig(const std::string& dataset, const std::string& out, int epochs,
+                                   const std::string& extra = "") {
+  return "{\"dataset\": \"" + dataset + "\", \"epochs\": " + std::to_string(epochs) +
+         ", \"batch\": 2, " + extra + (extra.empty() ? "" : ", ") +
+         "\"threads\": 1, \"cvae\": {\"hidden\": 16, \"encoder_mlp\": [16], "
+         "\"decoder_mlp\": [16]}, \"metrics_every\": 0, \"out\": \"" +
+         out + "\"}";
+}
+
 }  // namespace mojo::test
