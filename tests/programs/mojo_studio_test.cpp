@@ -56,7 +56,8 @@ TEST(MojoStudioHeadless, WarnsWhenASizeNormalisedModelRunsWithoutNormalisation) 
   for (const bool normalised : {false, true}) {
     const std::string log_file = dir.file(normalised ? "on.txt" : "off.txt");
     auto r = studio("--headless --model " + dir.file("run/model.pt") + " --samples 2 --frame 40 " +
-                    (normalised ? "" : "--no-normalize-size ") + "--log " + log_file);
+                    (normalised ? "" : "--no-normalize-size ") + "--log " + log_file +
+                    " --screenshot " + dir.file("shot.png"));  // none in the working folder
     ASSERT_EQ(r.exit_code, 0) << r.output;
     auto log = mojo::engine::readFile(log_file);
     ASSERT_TRUE(log.ok());
