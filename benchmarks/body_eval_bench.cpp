@@ -69,9 +69,9 @@ std::vector<int> markerIds(int n) {
   return ids;
 }
 
-void BM_MarkersDouble(benchmark::State& state) {
-  const BodyModel& m = smplxSizedModel();
-  auto ids = markerIds(static_cast<int>(state.range(0)));
+// Markers `ids` of model m at one pose (translation 0.1 m, every axis-angle 0.05 rad, every shape
+// coefficient 0.3), in double.
+void runMarkersDouble(benchmark::State& state, const BodyModel& m, const std::vector<int>& ids) {
   std::vector<double> t(3, 0.1), pose(3 * m.numJoints(), 0.05), betas(m.numShapes(), 0.3),
       out(3 * ids.size());
   for (auto _ : state) {
@@ -81,14 +81,12 @@ void BM_MarkersDouble(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
 }
-BENCHMARK(BM_MarkersDouble)->Arg(41)->Arg(67)->Unit(benchmark::kMicrosecond);
 
-// Markers and their derivatives with respect to translation, global orientation and the 21 body
-// joints (3 + 66 = 69 parameters: the projection fit's second stage), shape held fixed.
-void BM_MarkersWithBodyJacobian(benchmark::State& state) {
-  const BodyModel& m = smplxSizedModel();
+// The same markers and their derivatives with respect to translation, global orientation and the
+// 21 body joints (3 + 66 = 69 parameters: the projection fit's second stage), shape held fixed.
+void runMarkersWithBodyJacobian(benchmark::State& state, const BodyModel& m,
+                                const std::vector<int>& ids) {
   using Jet = ceres::Jet<double, 69>;
-  auto ids = markerIds(static_cast<int>(state.range(0)));
   std::vector<Jet> t(3), pose(3 * m.numJoints()), betas(m.numShapes()), out(3 * ids.size());
   for (int i = 0; i < 3; ++i) t[i] = Jet(0.1, i);
   for (int i = 0; i < 3 * m.numJoints(); ++i) pose[i] = i < 66 ? Jet(0.05, 3 + i) : Jet(0.05);
@@ -99,39 +97,30 @@ void BM_MarkersWithBodyJacobian(benchmark::State& state) {
                                           nullptr);
     benchmark::DoNotOptimize(out.data());
   }
+}
+
+// The built-in body's real CMU-41 (range 41) or SSM2-67 (range 67) marker vertices.
+const std::vector<int>& builtinMarkerIds(const benchmark::State& state) {
+  return state.range(0) == 41 ? builtin().cmu41.vertex_ids : builtin().ssm2_67.vertex_ids;
+}
+
+void BM_MarkersDouble(benchmark::State& state) {
+  runMarkersDouble(state, smplxSizedModel(), markerIds(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MarkersDouble)->Arg(41)->Arg(67)->Unit(benchmark::kMicrosecond);
+
+void BM_MarkersWithBodyJacobian(benchmark::State& state) {
+  runMarkersWithBodyJacobian(state, smplxSizedModel(), markerIds(static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_MarkersWithBodyJacobian)->Arg(41)->Arg(67)->Unit(benchmark::kMicrosecond);
 
 void BM_BuiltinMarkersDouble(benchmark::State& state) {
-  const BodyModel& m = builtinModel();
-  const auto& ids =
-      state.range(0) == 41 ? builtin().cmu41.vertex_ids : builtin().ssm2_67.vertex_ids;
-  std::vector<double> t(3, 0.1), pose(3 * m.numJoints(), 0.05), betas(m.numShapes(), 0.3),
-      out(3 * ids.size());
-  for (auto _ : state) {
-    mojo::engine::evaluateBodyPoints<double>(m, t.data(), pose.data(), betas.data(), m.numShapes(),
-                                             ids.data(), static_cast<int>(ids.size()), out.data(),
-                                             nullptr);
-    benchmark::DoNotOptimize(out.data());
-  }
+  runMarkersDouble(state, builtinModel(), builtinMarkerIds(state));
 }
 BENCHMARK(BM_BuiltinMarkersDouble)->Arg(41)->Arg(67)->Unit(benchmark::kMicrosecond);
 
 void BM_BuiltinMarkersWithBodyJacobian(benchmark::State& state) {
-  const BodyModel& m = builtinModel();
-  using Jet = ceres::Jet<double, 69>;
-  const auto& ids =
-      state.range(0) == 41 ? builtin().cmu41.vertex_ids : builtin().ssm2_67.vertex_ids;
-  std::vector<Jet> t(3), pose(3 * m.numJoints()), betas(m.numShapes()), out(3 * ids.size());
-  for (int i = 0; i < 3; ++i) t[i] = Jet(0.1, i);
-  for (int i = 0; i < 3 * m.numJoints(); ++i) pose[i] = i < 66 ? Jet(0.05, 3 + i) : Jet(0.05);
-  for (auto& b : betas) b = Jet(0.3);
-  for (auto _ : state) {
-    mojo::engine::evaluateBodyPoints<Jet>(m, t.data(), pose.data(), betas.data(), m.numShapes(),
-                                          ids.data(), static_cast<int>(ids.size()), out.data(),
-                                          nullptr);
-    benchmark::DoNotOptimize(out.data());
-  }
+  runMarkersWithBodyJacobian(state, builtinModel(), builtinMarkerIds(state));
 }
 BENCHMARK(BM_BuiltinMarkersWithBodyJacobian)->Arg(41)->Arg(67)->Unit(benchmark::kMicrosecond);
 
