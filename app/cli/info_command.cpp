@@ -13,6 +13,7 @@
 #include "engine/body/body_model_file.h"
 #include "engine/io/file_io.h"
 #include "engine/io/npz.h"
+#include "engine/metrics/dataset_categories.h"
 #include "engine/motion/amass_reader.h"
 #include "engine/motion/clip_loader.h"
 #include "engine/motion/forward_kinematics.h"
@@ -101,6 +102,20 @@ json datasetSummary(const engine::MotionDataset& d, const std::string& path) {
     j["splits"].push_back(
         {{"name", d.splits[s]}, {"clips", clips}, {"windows", windows}, {"mirrored", mirrored}});
   }
+  // Per split, the clips, unmirrored windows and minutes of each motion category.
+  const auto categories = engine::datasetCategories(d);
+  for (std::size_t s = 0; s < categories.size(); ++s) {
+    json per = json::array();
+    for (const auto& c : categories[s])
+      per.push_back({{"category", c.category},
+                     {"clips", c.clips},
+                     {"windows", c.windows},
+                     {"minutes", c.minutes}});
+    j["splits"][s]["categories"] = per;
+  }
+  j["skipped_by_reason"] = json::array();
+  for (const auto& [kind, n] : engine::skippedByReason(d))
+    j["skipped_by_reason"].push_back({{"reason", kind}, {"count", n}});
   long copy_frames = 0;  // frames of the body-shape copies (mojo prepare --shape-copies)
   for (const auto& q : d.sequences) copy_frames += q.shape > 0 ? q.frames : 0;
   j["sequence_minutes"] = (d.sequenceFrames() - copy_frames) / d.fps / 60.0;
@@ -139,9 +154,29 @@ void printDatasetText(const json& j) {
                   j["shape_copy_minutes"].get<double>());
     row("shapes", buf);
   }
+  std::printf(
+      "  by motion  (clips, unmirrored windows, minutes; categories from the file names)\n");
+  for (const auto& s : j["splits"]) {
+    std::string line;
+    for (const auto& c : s["categories"]) {
+      if (c["clips"].get<int>() == 0) continue;
+      std::snprintf(buf, sizeof(buf), "%s%s %d / %d / %.1f", line.empty() ? "" : ", ",
+                    c["category"].get<std::string>().c_str(), c["clips"].get<int>(),
+                    c["windows"].get<int>(), c["minutes"].get<double>());
+      line += buf;
+    }
+    if (!line.empty())
+      std::printf("    %-10s %s\n", s["name"].get<std::string>().c_str(), line.c_str());
+  }
   std::snprintf(buf, sizeof(buf), "%zu clips or windows (listed in the file's metadata)",
                 j["skipped"].get<std::size_t>());
-  row("skipped", buf);
+  std::string skipped = buf;
+  for (std::size_t k = 0; k < j["skipped_by_reason"].size(); ++k) {
+    const auto& r = j["skipped_by_reason"][k];
+    skipped += (k == 0 ? ": " : ", ") + std::to_string(r["count"].get<int>()) + " " +
+               r["reason"].get<std::string>();
+  }
+  row("skipped", skipped);
   if (!j["created_by"].get<std::string>().empty()) row("created by", j["created_by"]);
 }
 

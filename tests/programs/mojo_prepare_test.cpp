@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "engine/fit/pose_prior.h"
@@ -42,6 +44,19 @@ TEST(MojoPrepare, DemoClipToDatasetAndPrior) {
   const std::string windows = std::to_string(d->numWindows()) + " windows (" +
                               std::to_string(d->clips[0].windows) + " mirrored)";
   EXPECT_NE(info.output.find(windows), std::string::npos) << info.output;
+  // By motion category (the demo walk is a walk): clips / unmirrored windows / minutes.
+  char walk[64];
+  std::snprintf(walk, sizeof(walk), "walk 1 / %d / %.1f", d->clips[0].windows,
+                d->clips[0].frames / d->fps / 60.0);
+  EXPECT_NE(info.output.find(walk), std::string::npos) << info.output;
+  auto json_info = run("info --json " + dir.file("demo.npz"));
+  ASSERT_EQ(json_info.exit_code, 0) << json_info.output;
+  const auto j = nlohmann::json::parse(json_info.output);
+  int categorised = 0;
+  for (const auto& s : j["splits"])
+    for (const auto& c : s["categories"]) categorised += c["clips"].get<int>();
+  EXPECT_EQ(categorised, 1);
+  EXPECT_TRUE(j["skipped_by_reason"].is_array());
   auto p = run("prior " + dir.file("demo.npz") + " --out " + dir.file("prior.json"));
   ASSERT_EQ(p.exit_code, 0) << p.output;
   auto prior = mojo::engine::loadPosePrior(dir.file("prior.json"));
