@@ -154,8 +154,12 @@ void printDatasetText(const json& j) {
                   j["shape_copy_minutes"].get<double>());
     row("shapes", buf);
   }
-  std::printf(
-      "  by motion  (clips, unmirrored windows, minutes; categories from the file names)\n");
+  bool any_clip = false;
+  for (const auto& s : j["splits"]) any_clip = any_clip || s["clips"].get<int>() > 0;
+  if (any_clip)
+    std::printf(
+        "  by motion  (clips / unmirrored windows / minutes; categories from the file or "
+        "folder names)\n");
   for (const auto& s : j["splits"]) {
     std::string line;
     for (const auto& c : s["categories"]) {
@@ -168,13 +172,13 @@ void printDatasetText(const json& j) {
     if (!line.empty())
       std::printf("    %-10s %s\n", s["name"].get<std::string>().c_str(), line.c_str());
   }
-  std::snprintf(buf, sizeof(buf), "%zu clips or windows (listed in the file's metadata)",
+  std::snprintf(buf, sizeof(buf), "%zu entries (listed in the file's metadata)",
                 j["skipped"].get<std::size_t>());
   std::string skipped = buf;
   for (std::size_t k = 0; k < j["skipped_by_reason"].size(); ++k) {
     const auto& r = j["skipped_by_reason"][k];
-    skipped += (k == 0 ? ": " : ", ") + std::to_string(r["count"].get<int>()) + " " +
-               r["reason"].get<std::string>();
+    skipped += (k == 0 ? ": " : ", ") + r["reason"].get<std::string>() + " " +
+               std::to_string(r["count"].get<int>());
   }
   row("skipped", skipped);
   if (!j["created_by"].get<std::string>().empty()) row("created by", j["created_by"]);

@@ -1,6 +1,8 @@
 #include "engine/metrics/dataset_categories.h"
 
 #include <algorithm>
+#include <iterator>
+#include <set>
 
 #include "engine/metrics/motion_category.h"
 
@@ -17,6 +19,7 @@ std::vector<std::vector<DatasetCategoryCount>> datasetCategories(const MotionDat
     if (s < 0) continue;
     const std::string category = motionCategory(clip.path);
     auto it = std::find(categories.begin(), categories.end(), category);
+    if (it == categories.end()) it = std::prev(categories.end());  // "other"
     DatasetCategoryCount& count = out[s][it - categories.begin()];
     ++count.clips;
     count.windows += clip.windows;
@@ -26,9 +29,11 @@ std::vector<std::vector<DatasetCategoryCount>> datasetCategories(const MotionDat
 }
 
 std::vector<std::pair<std::string, int>> skippedByReason(const MotionDataset& dataset) {
+  std::set<std::string> kept;
+  for (const DatasetClip& c : dataset.clips) kept.insert(c.path);
   std::vector<std::pair<std::string, int>> out;
   for (const auto& [clip, reason] : dataset.skipped) {
-    const std::string kind = reason.substr(0, reason.find(':'));
+    const std::string kind = kept.count(clip) ? kKeptClipKind : reason.substr(0, reason.find(':'));
     auto it = std::find_if(out.begin(), out.end(), [&](const auto& k) { return k.first == kind; });
     if (it == out.end()) {
       out.emplace_back(kind, 1);

@@ -51,12 +51,15 @@ TEST(MojoPrepare, DemoClipToDatasetAndPrior) {
   EXPECT_NE(info.output.find(walk), std::string::npos) << info.output;
   auto json_info = run("info --json " + dir.file("demo.npz"));
   ASSERT_EQ(json_info.exit_code, 0) << json_info.output;
-  const auto j = nlohmann::json::parse(json_info.output);
+  const auto j = nlohmann::json::parse(json_info.output, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << json_info.output;
   int categorised = 0;
-  for (const auto& s : j["splits"])
-    for (const auto& c : s["categories"]) categorised += c["clips"].get<int>();
+  for (const auto& s : j.at("splits"))
+    for (const auto& c : s.at("categories")) categorised += c.at("clips").get<int>();
   EXPECT_EQ(categorised, 1);
-  EXPECT_TRUE(j["skipped_by_reason"].is_array());
+  std::size_t skipped = 0;
+  for (const auto& r : j.at("skipped_by_reason")) skipped += r.at("count").get<std::size_t>();
+  EXPECT_EQ(skipped, j.at("skipped").get<std::size_t>());
   auto p = run("prior " + dir.file("demo.npz") + " --out " + dir.file("prior.json"));
   ASSERT_EQ(p.exit_code, 0) << p.output;
   auto prior = mojo::engine::loadPosePrior(dir.file("prior.json"));
@@ -69,6 +72,34 @@ TEST(MojoPrepare, DemoClipToDatasetAndPrior) {
   EXPECT_EQ(run("prior " + dir.file("demo.npz") + " --split holdout --out " + dir.file("p2.json"))
                 .exit_code,
             2);
+}
+
+// mojo info counts what prepare left out by reason: a clip too short for one window beside the
+// demo walk.
+TEST(MojoPrepare, InfoCountsTheLeftOutClipsByReason) {
+  mojo::test::TempDir dir;
+  // The demo walk cut to its first 60 frames at 60 fps (1 s: too short for a 4 s window).
+  std::ifstream in(kDemo);
+  std::string text, line;
+  int frames_kept = -1;
+  while (std::getline(in, line)) {
+    if (line.rfind("Frames:", 0) == 0) line = "Frames: 60";
+    if (frames_kept >= 0 && frames_kept++ >= 60) break;
+    if (line.rfind("Frame Time:", 0) == 0) frames_kept = 0;
+    text += line + "\n";
+  }
+  mojo::test::writeFile(dir.file("short.bvh"), text);
+  auto r = run("prepare " + kDemo + " " + dir.file("short.bvh") + " --out " + dir.file("d.npz"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto d = mojo::engine::readMotionDataset(dir.file("d.npz"));
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  ASSERT_EQ(d->skipped.size(), 1u);
+  EXPECT_EQ(d->skipped[0].second.rfind("too short:", 0), 0u) << d->skipped[0].second;
+  auto info = run("info " + dir.file("d.npz"));
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("1 entries (listed in the file's metadata): too short 1"),
+            std::string::npos)
+      << info.output;
 }
 
 TEST(MojoPrepare, BadInputAndOptions) {

@@ -50,23 +50,31 @@ TEST(DatasetCategories, CountsClipsWindowsAndMinutesPerSplitAndCategory) {
   EXPECT_DOUBLE_EQ(find(0, "walk").minutes, 2.0);
   EXPECT_EQ(find(0, "other").clips, 1);
   EXPECT_EQ(find(0, "pick up").clips, 0);
-  EXPECT_EQ(find(0, "run").clips, 0);  // the holdout jog is in no split
-  int validation_clips = 0;
+  int runs = 0, validation_clips = 0;  // the holdout jog is in no split
+  for (const auto& split : counts) runs += split[0].clips;
   for (const auto& c : counts[1]) validation_clips += c.clips;
+  EXPECT_EQ(categories[0], "run");
+  EXPECT_EQ(runs, 0);
   EXPECT_EQ(validation_clips, 0);
 }
 
 TEST(DatasetCategories, SkippedClipsByTheKindOfTheirReason) {
   MotionDataset d;
+  d.clips = {clip("kept.bvh", "train", 900, 3)};
   d.skipped = {{"a.bvh", "too short: 46 frames at 15 fps (3.00 s); a window needs 60"},
                {"b.bvh", "duplicate: the same take as c.amc"},
+               {"kept.bvh", "glitches: 2 window(s) dropped (a marker jump above 0.3 m per frame)"},
                {"d.bvh", "too short: 18 frames at 15 fps (1.17 s); a window needs 60"},
+               {"g.bvh", "glitches: every window has a marker jump above 0.3 m per frame"},
                {"e.bvh", "unreadable"}};
   const auto kinds = mojo::engine::skippedByReason(d);
-  ASSERT_EQ(kinds.size(), 3u);
+  ASSERT_EQ(kinds.size(), 5u);
   EXPECT_EQ(kinds[0], std::make_pair(std::string("too short"), 2));
   EXPECT_EQ(kinds[1], std::make_pair(std::string("duplicate"), 1));
-  EXPECT_EQ(kinds[2], std::make_pair(std::string("unreadable"), 1));
+  // A kept clip that lost windows is not a left-out clip, whatever its reason says.
+  EXPECT_EQ(kinds[2], std::make_pair(std::string(mojo::engine::kKeptClipKind), 1));
+  EXPECT_EQ(kinds[3], std::make_pair(std::string("glitches"), 1));
+  EXPECT_EQ(kinds[4], std::make_pair(std::string("unreadable"), 1));
   EXPECT_TRUE(mojo::engine::skippedByReason(MotionDataset{}).empty());
 }
 
