@@ -77,7 +77,8 @@ json amassSummary(const engine::AmassMotion& m) {
   return j;
 }
 
-// A MOJO dataset (mojo prepare's output): what it was made from and its windows per split.
+// A MOJO dataset (mojo prepare's output): what it was made from, its windows per split, its
+// clips by motion category and what was left out by reason.
 json datasetSummary(const engine::MotionDataset& d, const std::string& path) {
   json j;
   j["file"] = path;
@@ -239,7 +240,9 @@ CommandLine infoCommandLine() {
       "Prints each motion file's format, joints, frames, true frame rate, duration,\n"
       "units, skeleton height in metres and detected glitches (BVH, ASF/AMC, AMASS npz;\n"
       "any of them gzip-compressed); for a MOJO dataset (mojo prepare's .npz) its body,\n"
-      "layouts, frame rate and windows per split. Exits 1 if any file cannot be read.",
+      "layouts, frame rate, windows per split, per split the clips, windows and minutes\n"
+      "of each motion category, and what mojo prepare left out, by reason. Exits 1 if\n"
+      "any file cannot be read.",
       {{"units", "UNIT",
         "length unit of BVH/ASF files: auto, m, cm, mm, inch, cmu or metres per unit", "auto"},
        {"fps", "FPS", "true frame rate, overriding the file and the tables", ""},
