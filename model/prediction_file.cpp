@@ -10,6 +10,7 @@ engine::NpzFile predictionNpz(const PredictionResult& r, const ModelInfo& info,
                               const engine::MarkerLayout& layout, const PredictionSource& s) {
   const PredictOptions& o = r.options;
   const std::int64_t K = r.samples, P = info.past_frames, F = info.future_frames, M = layout.size();
+  const std::int64_t R = M > 0 ? static_cast<std::int64_t>(s.truth.size()) / (3 * M) : 0;
   nlohmann::json meta = {{"format", "mojo-prediction"},
                          {"version", 1},
                          {"model", s.model_path},
@@ -32,13 +33,14 @@ engine::NpzFile predictionNpz(const PredictionResult& r, const ModelInfo& info,
                            {"shape", r.seconds_shape},
                            {"network", r.seconds_network},
                            {"fitting", r.seconds_fitting}}},
-                         {"sample_errors", r.sample_errors}};
+                         {"sample_errors", r.sample_errors},
+                         {"recorded_future_frames", R}};
   engine::NpzFile npz;
   npz.set("meta", engine::makeNpyString(
                       meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)));
   npz.set("markers", engine::makeNpyArray(r.marker_positions, {K, F, M, 3}));
   npz.set("history", engine::makeNpyArray(s.history, {P, M, 3}));
-  npz.set("ground_truth", engine::makeNpyArray(s.truth, {F, M, 3}));
+  npz.set("ground_truth", engine::makeNpyArray(s.truth, {R, M, 3}));
   npz.set("marker_names", engine::makeNpyStrings(layout.names));
   npz.set("canonical_rotation", engine::makeNpyArray(s.canonical_rotation, {3, 3}));
   npz.set("canonical_origin", engine::makeNpyArray(s.canonical_origin, {3}));

@@ -20,7 +20,9 @@ struct PredictionSource {
   std::string layout_name;     // "CMU41", ...
   std::string description;     // "clip.bvh frame 40", "clip.bvh (dataset window 3)"
   std::vector<float> history;  // [P, M, 3] the observed markers, canonical frame, metres
-  std::vector<float> truth;    // [F, M, 3] the recorded future, same frame
+  // [R, M, 3] the recorded future, same frame: R = F, or fewer (down to 0) when the clip ends
+  // before the future does (a prediction from near or at its end).
+  std::vector<float> truth;
   std::vector<double> canonical_rotation = std::vector<double>(9, 0.0);  // [3, 3] row-major
   std::vector<double> canonical_origin = std::vector<double>(3, 0.0);    // [3] metres
   double seconds_total = 0;  // the whole prediction, wall clock

@@ -139,8 +139,10 @@ namespace {
 // the body between steps. Canonical frame (Z up) outside, the body model frame (Y up) inside.
 class PredictionRun {
  public:
-  PredictionRun(Predictor::Impl& impl, const std::vector<float>& history, const PredictOptions& o)
-      : impl_(impl),
+  PredictionRun(Predictor::Impl& impl, const std::vector<float>& history, const PredictOptions& o,
+                const ObservedBodies* observed)
+      : observed_(observed),
+        impl_(impl),
         body_(*impl.body),
         layout_(impl.layout),
         history_(history),
@@ -169,13 +171,15 @@ class PredictionRun {
   engine::Status fitShapeOfJoints(const std::vector<std::vector<Eigen::Vector3d>>& observed);
   engine::Status fitShapeOfMarkers(const std::vector<std::vector<Eigen::Vector3d>>& observed);
   engine::Status fitHistory();
+  void takeObservedBodies();
   void allocateOutputs();
   void projectSample(int k, int i, const float* y, float* fed);
   float* frameOf(std::vector<float>& v, int k, int i) const {
     return v.data() + (static_cast<std::size_t>(k) * F_ + i) * 3 * M_;
   }
 
-  Predictor::Impl& impl_;  // not const: LibTorch modules run through non-const calls
+  const ObservedBodies* observed_;  // null: the shape and history poses are fitted
+  Predictor::Impl& impl_;           // not const: LibTorch modules run through non-const calls
   const engine::BodyModel& body_;
   const engine::MarkerLayout& layout_;
   const std::vector<float>& history_;  // [P * D] canonical frame
@@ -202,7 +206,55 @@ engine::Status PredictionRun::checkHistory() const {
   for (float v : history_) {
     if (!std::isfinite(v)) return Error("predict: the history holds a non-finite marker position");
   }
+  if (observed_) {
+    const int J3 = 3 * body_.numJoints();
+    if (static_cast<int>(observed_->betas.size()) > body_.numShapes() ||
+        static_cast<int>(observed_->poses.size()) != P_)
+      return Error("predict: the observed bodies need at most " +
+                   std::to_string(body_.numShapes()) + " betas and " + std::to_string(P_) +
+                   " poses, got " + std::to_string(observed_->betas.size()) + " and " +
+                   std::to_string(observed_->poses.size()));
+    for (const auto& p : observed_->poses) {
+      if (static_cast<int>(p.axis_angles.size()) != J3)
+        return Error("predict: an observed pose has " + std::to_string(p.axis_angles.size()) +
+                     " axis-angle values, expected " + std::to_string(J3));
+      for (double v : p.axis_angles)
+        if (!std::isfinite(v)) return Error("predict: an observed pose is not finite");
+      if (!p.translation.allFinite()) return Error("predict: an observed pose is not finite");
+    }
+    for (double v : observed_->betas)
+      if (!std::isfinite(v)) return Error("predict: the observed shape is not finite");
+  }
   return engine::Status::Ok();
+}
+
+// The caller's bodies of the observed frames: their shape, and the last one starts every
+// sample's projection (the history fit's RMSE is measured against the history's markers).
+void PredictionRun::takeObservedBodies() {
+  const int J = body_.numJoints();
+  result_->betas = observed_->betas;
+  result_->history_poses.assign(static_cast<std::size_t>(P_) * 3 * J, 0.f);
+  result_->history_translations.assign(static_cast<std::size_t>(P_) * 3, 0.f);
+  double sq = 0;
+  int n = 0;
+  for (int f = 0; f < P_; ++f) {
+    engine::BodyPose pose = observed_->poses[f];
+    pose.betas = result_->betas;
+    for (int q = 0; q < 3 * J; ++q)
+      result_->history_poses[f * 3 * J + q] = float(pose.axis_angles[q]);
+    for (int a = 0; a < 3; ++a)
+      result_->history_translations[f * 3 + a] = float(pose.translation[a]);
+    if (!impl_.joints) {
+      auto out = body_.evaluateSubset(pose, layout_.vertex_ids);
+      if (out.ok()) {
+        const double e = rmseOf(out->vertices, historyFrame(f));
+        sq += e * e, ++n;
+      }
+    }
+    if (f == 0) first_pose_ = pose;
+    if (f == P_ - 1) last_pose_ = pose;
+  }
+  result_->history_fit_rmse = n > 0 ? std::sqrt(sq / n) : 0.0;
 }
 
 std::vector<Eigen::Vector3d> PredictionRun::historyFrame(int f) const {
@@ -360,7 +412,10 @@ engine::Expected<std::shared_ptr<const PredictionResult>> PredictionRun::run(
   result_->samples = K_, result_->frames = F_, result_->markers = M_;
   result_->body_joints = body_.numJoints(), result_->shapes = body_.numShapes();
   const auto t0 = clock::now();
-  if (fitting_on_) MOJO_RETURN_IF_ERROR(fitHistory());
+  if (fitting_on_ && observed_)
+    takeObservedBodies();
+  else if (fitting_on_)
+    MOJO_RETURN_IF_ERROR(fitHistory());
   result_->seconds_shape = std::chrono::duration<double>(clock::now() - t0).count();
   // The network, step by step (the Eigen recurrence), with the projection in between.
   // The network runs at its training body size (body_size.h): its inputs are scaled by r, its
@@ -428,8 +483,8 @@ engine::Expected<std::shared_ptr<const PredictionResult>> PredictionRun::run(
 engine::Expected<std::shared_ptr<const PredictionResult>> Predictor::predict(
     const std::vector<float>& history, const PredictOptions& o,
     const std::function<void(int, int)>& progress, const std::atomic<bool>* cancel,
-    const PartialCallback& partial) const {
-  PredictionRun run(*impl_, history, o);
+    const PartialCallback& partial, const ObservedBodies* observed) const {
+  PredictionRun run(*impl_, history, o, observed);
   MOJO_RETURN_IF_ERROR(run.checkHistory());
   return run.run(progress, cancel, partial);
 }

@@ -79,6 +79,15 @@ struct PredictionResult {
   PredictOptions options;
 };
 
+// The bodies of the observed frames when the caller knows them (a take continued from the body
+// it kept, model/take_builder.h): the shape is not estimated from the history but taken, and
+// every sample's projection starts from the last observed pose, so a kept future continues the
+// body it follows without a pop. Body model frame of the history's canonical frame (Y up).
+struct ObservedBodies {
+  std::vector<double> betas;            // [S]
+  std::vector<engine::BodyPose> poses;  // [P] one per observed frame (their betas are ignored)
+};
+
 // The marker layout a model file was trained with ("CMU41", "SSM2_67"), read from its metadata
 // (torch-free callers pick the layout file before Predictor::load).
 engine::Expected<std::string> modelLayoutName(const std::string& model_path);
@@ -97,12 +106,13 @@ class Predictor {
   ~Predictor();
   const ModelInfo& info() const;
   // history: [P * 3M] markers, canonical frame. progress(step, steps) after every decoder step;
-  // partial(result so far, frames_ready < frames) every options.partial_every steps.
+  // partial(result so far, frames_ready < frames) every options.partial_every steps. observed:
+  // the history's bodies when known (ObservedBodies; null: estimated from the markers).
   using PartialCallback = std::function<void(std::shared_ptr<const PredictionResult>)>;
   engine::Expected<std::shared_ptr<const PredictionResult>> predict(
       const std::vector<float>& history, const PredictOptions& options,
       const std::function<void(int, int)>& progress = {}, const std::atomic<bool>* cancel = nullptr,
-      const PartialCallback& partial = {}) const;
+      const PartialCallback& partial = {}, const ObservedBodies* observed = nullptr) const;
 
  public:
   struct Impl;  // model/predictor.cpp

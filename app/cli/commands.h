@@ -25,6 +25,7 @@ int runSampleCommand(const std::vector<std::string>& args);
 int runModelInfoCommand(const std::vector<std::string>& args);
 int runCalibrateSizeCommand(const std::vector<std::string>& args);
 int runPredictCommand(const std::vector<std::string>& args);
+int runContinueCommand(const std::vector<std::string>& args);
 int runBenchCommand(const std::vector<std::string>& args);
 int runEvalCommand(const std::vector<std::string>& args);
 int runRenderCommand(const std::vector<std::string>& args);

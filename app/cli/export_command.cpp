@@ -18,6 +18,8 @@
 #include "engine/export/face_forward.h"
 #include "engine/export/gltf_writer.h"
 #include "engine/export/prediction_file.h"
+#include "engine/export/take_file.h"
+#include "engine/io/npz.h"
 #include "engine/motion/bvh_writer.h"
 #include "engine/util/assets.h"
 
@@ -32,14 +34,17 @@ const CommandFailure fail{"export"};
 
 CommandLine exportCommandLine() {
   return CommandLine(
-      "mojo export PRED.npz --out FILE.glb [--layout animations|side-by-side] | --bvh FILE",
+      "mojo export (PRED.npz | TAKE.npz) --out FILE.glb [--layout animations|side-by-side] | --bvh "
+      "FILE",
       "Exports a prediction (mojo predict, recursive projection on) as glTF 2.0 binary:\n"
       "a skinned mesh of the fitted body shape with the body model's skeleton; either\n"
       "one body with an animation per sample (the 15 observed frames, then the future)\n"
       "plus the history alone, or all samples side by side in one animation. Frames at\n"
       "k / fps seconds; the prediction's settings in the asset's extras. --bvh writes one\n"
       "sample's body (--sample K) as BVH instead. The armature is named after the body\n"
-      "(Blender's actions: sample_1_NAME); the frame rate is in the extras (\"fps\").",
+      "(Blender's actions: sample_1_NAME); the frame rate is in the extras (\"fps\").\n"
+      "A take (mojo continue) exports as the clip's frames (\"history\") and the whole take\n"
+      "(\"take\": the clip's frames, then every kept future); --bvh writes the whole take.",
       {{"out", "FILE.glb", "the glTF file: .glb binary, or .gltf JSON (written atomically)", ""},
        {"layout", "NAME", "animations | side-by-side", "animations"},
        {"spacing", "M", "metres between samples side by side", "1.0"},
@@ -92,13 +97,53 @@ struct ExportInputs {
   std::string body_path;
   std::optional<engine::BodyModel> body;
   engine::GltfMotion motion;  // the body poses to export, turned with --face-z
+  bool is_take = false;       // a take file: one sample, "take", after the source frames
 };
+
+// A take file (mojo continue, the Studio's Ctrl+S): the source frames as the history and the
+// kept futures as one sample, "take", so its animation is the whole take.
+bool isTakeFile(const std::string& path) {
+  auto npz = engine::NpzFile::read(path);
+  if (!npz.ok()) return false;
+  const engine::NpyArray* meta = npz->find("meta");
+  if (!meta || !meta->isString()) return false;
+  const auto text = meta->toStrings();
+  const auto j = nlohmann::json::parse(text.empty() ? "" : text[0], nullptr, false);
+  return j.is_object() && j.value("format", std::string()) == "mojo-take";
+}
+
+int loadTake(const std::string& path, ExportInputs* in) {
+  auto take = engine::readTake(path);
+  if (!take.ok()) return fail(take.error().message(), 1);
+  engine::PredictionBodies p;
+  p.meta_json = take->meta_json;
+  p.body_model_hash = take->body_model_hash;
+  p.fps = take->fps;
+  p.joints = take->numBodyJoints();
+  p.betas = take->betas;
+  p.history_frames = take->source_frames;
+  for (int f = 0; f < take->source_frames; ++f) p.history.push_back(take->bodyAt(f));
+  if (take->frames() > take->source_frames) {
+    p.futures.emplace_back();
+    for (int f = take->source_frames; f < take->frames(); ++f)
+      p.futures.back().push_back(take->bodyAt(f));
+  }
+  p.samples = static_cast<int>(p.futures.size());
+  p.frames = take->frames() - take->source_frames;
+  in->pred.emplace(std::move(p));
+  in->is_take = true;
+  return 0;
+}
 
 int loadExportInputs(const CommandLine& cl, ExportInputs* in) {
   const std::string& path = in->path;
-  auto pred = engine::readPredictionBodies(path);
-  if (!pred.ok()) return fail(pred.error().message(), 1);
-  in->pred.emplace(std::move(*pred));
+  if (isTakeFile(path)) {
+    if (int rc = loadTake(path, in)) return rc;
+  } else {
+    auto pred = engine::readPredictionBodies(path);
+    if (!pred.ok()) return fail(pred.error().message(), 1);
+    in->pred.emplace(std::move(*pred));
+  }
   in->meta = nlohmann::json::parse(in->pred->meta_json, nullptr, false);
   auto body_path = engine::bodyFor(cl.get("body"), in->pred->body_model_hash);
   if (!body_path.ok()) return fail(path + ": " + body_path.error().message(), 1);
@@ -117,6 +162,7 @@ int loadExportInputs(const CommandLine& cl, ExportInputs* in) {
                     " shape components",
                 1);
   in->motion = p.motion();
+  if (in->is_take && !in->motion.sample_names.empty()) in->motion.sample_names = {"take"};
   return 0;
 }
 
@@ -125,8 +171,13 @@ int writeBvhSample(const CommandLine& cl, const ExportInputs& in, const ExportRe
   const engine::BodyModel& body = *in.body;
   const int K = in.pred->samples;
   auto s = cl.getInt("sample");
-  if (!s.ok() || *s < 1 || *s > K) return fail("--sample: expected 1 to " + std::to_string(K), 2);
-  auto clip = engine::sampleClip(body, in.motion, static_cast<std::size_t>(*s - 1), r.gltf.fps);
+  if (in.is_take && K == 0)
+    s = 0;  // a take of source frames only: those
+  else if (!s.ok() || *s < 1 || *s > K)
+    return fail("--sample: expected 1 to " + std::to_string(K), 2);
+  auto clip =
+      K == 0 ? engine::bodyPosesToClip(body, in.motion.betas, in.motion.history, r.gltf.fps)
+             : engine::sampleClip(body, in.motion, static_cast<std::size_t>(*s - 1), r.gltf.fps);
   if (!clip.ok()) return fail(clip.error().message(), 1);
   engine::BvhWriteOptions bo;
   if (cl.get("units") == "cm")
@@ -148,6 +199,14 @@ int writeGltfFile(const ExportInputs& in, ExportRequest r) {
   r.gltf.extras_json = extras.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (auto st = engine::writeGltf(r.out, *in.body, in.motion, r.gltf); !st.ok())
     return fail(st.error().message(), 1);
+  if (in.is_take) {
+    std::printf(
+        "wrote %s: a take of %d frames (%d of the clip, %d predicted) at %g fps, %d joints, "
+        "%d vertices\n",
+        r.out.c_str(), in.pred->history_frames + in.pred->frames, in.pred->history_frames,
+        in.pred->frames, r.gltf.fps, in.body->numJoints(), in.body->numVertices());
+    return 0;
+  }
   std::printf("wrote %s: %s, %d samples of %d + %d frames at %g fps, %d joints, %d vertices\n",
               r.out.c_str(), r.layout.c_str(), in.pred->samples, in.pred->history_frames,
               in.pred->frames, r.gltf.fps, in.body->numJoints(), in.body->numVertices());

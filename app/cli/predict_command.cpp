@@ -32,7 +32,7 @@
 #include "engine/util/assets.h"
 #include "engine/util/fit_option_tables.h"
 #include "model/prediction_file.h"
-#include "model/predictor.h"
+#include "model/prediction_kit.h"
 #include "model/sampling_option_tables.h"
 
 namespace mojo::app {
@@ -69,7 +69,10 @@ CommandLine predictCommandLine() {
                    "the body model it was trained with (default: the shipped body whose hash the "
                    "model\nrecords)",
                    ""},
-                  {"frame", "N", "first predicted frame of the clip (at 15 fps; N >= 15)", ""},
+                  {"frame", "N|end",
+                   "first predicted frame of the clip (at 15 fps; 15 to the clip's frame count;\n"
+                   "'end': after the clip's last frame)",
+                   ""},
                   {"dataset", "D.npz", "take the history from a dataset window instead", ""},
                   {"window", "I", "the dataset window", "0"}},
                  optionSpecs(model::predictOptionTable(), kPredictFlags),
@@ -82,22 +85,41 @@ CommandLine predictCommandLine() {
                  {{"out", "FILE", "the prediction (npz, atomically)", ""}, forceOption()}}));
 }
 
-// The model, its body and the projection's prior, loaded. The Predictor points at `body` and
-// options.fit.pose_prior at `prior`: a PredictSetup stays where it was made (no copy, no move).
+// The model, its body, layout and the projection's prior, loaded (model/prediction_kit.h), and
+// the options checked against the model. options.fit.pose_prior points at kit.prior: a
+// PredictSetup stays where it was made (no copy, no move).
 struct PredictSetup {
   PredictSetup() = default;
   PredictSetup(const PredictSetup&) = delete;
   PredictSetup& operator=(const PredictSetup&) = delete;
 
   model::PredictOptions options;
-  std::string body_path, body_hash;  // the body file and the FNV-1a hash of its bytes
-  std::string layout_name;           // the model's marker layout ("CMU41", ...)
-  std::string prior_path;            // "none": the isotropic prior
-  engine::PosePrior prior;
-  std::optional<engine::BodyModel> body;
-  engine::MarkerLayout layout;
-  std::unique_ptr<model::Predictor> predictor;
+  model::PredictionKit kit;
 };
+
+// The kit of --model, --body and --prior, the prior's weights of the command line and the
+// options checked against the model.
+int loadSetup(const CommandLine& cl, PredictSetup& s) {
+  // An unreadable model file fails (1); a model without a marker layout (a joints model) is
+  // the wrong kind of model for this command: a usage error (2).
+  if (auto info = model::readModelInfo(cl.get("model")); !info.ok())
+    return fail(info.error().message(), 1);
+  if (auto layout = model::modelLayoutName(cl.get("model")); !layout.ok())
+    return fail(layout.error().message(), 2);
+  if (auto st =
+          model::PredictionKit::load({cl.get("model"), cl.get("body"), cl.get("prior")}, &s.kit);
+      !st.ok())
+    return fail(st.error().message(), 1);
+  if (s.kit.has_prior) {
+    s.options.fit.learned_prior_weight = engine::kLearnedPriorWeight;
+    if (auto st = applyOptions(cl, engine::markerFitOptionTable(), &s.options.fit, kFitFlags);
+        !st.ok())
+      return fail(st.error().message(), 2);
+    s.options.fit.pose_prior = &s.kit.prior;
+  }
+  if (auto st = s.options.validate(s.kit.info()); !st.ok()) return fail(st.error().message(), 2);
+  return 0;
+}
 
 // One window to predict from: the dataset it belongs to (read from a file, or the clip
 // prepared in memory), its index and a human description of where it comes from.
@@ -107,6 +129,7 @@ struct PredictWindow {
   std::string source;          // "clip.bvh frame 40", "clip.bvh (dataset window 3)"
   std::vector<float> history;  // [P, M, 3] markers, the window's canonical frame, metres
   std::vector<float> truth;    // [F, M, 3] the recorded future, same frame
+  int recorded = 0;            // frames of `truth` the clip recorded (the rest hold its last)
 };
 
 // What is asked: an output that may be written, and a clip with --frame or a dataset window.
@@ -117,7 +140,7 @@ int checkRequest(const CommandLine& cl) {
   const bool from_dataset = cl.has("dataset");
   if (from_dataset == (cl.positional().size() == 1))
     return fail("give either a CLIP with --frame, or --dataset with --window", 2);
-  if (!from_dataset && !cl.has("frame")) return fail("a CLIP needs --frame N", 2);
+  if (!from_dataset && !cl.has("frame")) return fail("a CLIP needs --frame N (or --frame end)", 2);
   return 0;
 }
 
@@ -126,57 +149,6 @@ int checkRequest(const CommandLine& cl) {
 int readPredictOptions(const CommandLine& cl, model::PredictOptions* o) {
   if (auto st = applyOptions(cl, model::predictOptionTable(), o, kPredictFlags); !st.ok())
     return fail(st.error().message(), 2);
-  return 0;
-}
-
-// The learned pose prior of --prior (default: the body's, if there is one) and its weights.
-int loadPrior(const CommandLine& cl, PredictSetup& s) {
-  s.prior_path = cl.get("prior");
-  if (s.prior_path.empty()) {
-    s.prior_path = engine::posePriorPath(s.body_path);
-    if (!std::ifstream(s.prior_path).good()) s.prior_path = "none";
-  }
-  if (s.prior_path == "none") return 0;
-  auto loaded = engine::loadPosePrior(s.prior_path);
-  if (!loaded.ok()) return fail(loaded.error().message(), 1);
-  s.prior = std::move(*loaded);
-  // The weights (checked by PredictOptions::validate, with the options).
-  s.options.fit.learned_prior_weight = engine::kLearnedPriorWeight;
-  if (auto st = applyOptions(cl, engine::markerFitOptionTable(), &s.options.fit, kFitFlags);
-      !st.ok())
-    return fail(st.error().message(), 2);
-  s.options.fit.pose_prior = &s.prior;
-  return 0;
-}
-
-// The body the model records (or --body), the prior, the model's layout and the predictor;
-// the options checked against the model.
-int loadSetup(const CommandLine& cl, PredictSetup& s) {
-  auto meta_probe = model::Sampler::load(cl.get("model"));
-  if (!meta_probe.ok()) return fail(meta_probe.error().message(), 1);
-  auto body_path = engine::bodyFor(cl.get("body"), (*meta_probe)->info().body_model_hash);
-  if (!body_path.ok()) return fail(cl.get("model") + ": " + body_path.error().message(), 1);
-  s.body_path = *body_path;
-  if (int rc = loadPrior(cl, s)) return rc;
-  auto body_bytes = engine::readFile(s.body_path);
-  if (!body_bytes.ok()) return fail(body_bytes.error().message(), 1);
-  s.body_hash = engine::fnv1a64Hex(*body_bytes);
-  auto body = engine::loadBodyModel(s.body_path);
-  if (!body.ok()) return fail(body.error().message(), 1);
-  s.body.emplace(std::move(*body));
-  auto layout_found = model::modelLayoutName(cl.get("model"));
-  if (!layout_found.ok()) return fail(layout_found.error().message(), 2);
-  s.layout_name = *layout_found;
-  auto layout = engine::loadMarkerLayout(engine::markerLayoutPath(s.body_path, s.layout_name));
-  if (!layout.ok()) return fail(layout.error().message(), 1);
-  s.layout = std::move(*layout);
-  auto predictor = model::Predictor::load(cl.get("model"), *s.body, s.body_hash, s.layout);
-  if (!predictor.ok()) return fail(predictor.error().message(), 1);
-  s.predictor = std::move(*predictor);
-  if (auto st = s.options.validate(s.predictor->info()); !st.ok())
-    return fail(st.error().message(), 2);
-  if (s.options.fit.pose_prior && !s.prior.body_model.empty() && s.prior.body_model != s.body_hash)
-    return fail(s.prior_path + ": learned for another body model (" + s.prior.body_model + ")", 1);
   return 0;
 }
 
@@ -192,7 +164,7 @@ int datasetWindow(const CommandLine& cl, const PredictSetup& s, PredictWindow* w
   w->window = static_cast<int>(*index);
   w->source = w->d.clips[w->d.window_clip[w->window]].path + " (dataset window " +
               std::to_string(w->window) + ")";
-  if (!w->d.body_model_hash.empty() && w->d.body_model_hash != s.body_hash)
+  if (!w->d.body_model_hash.empty() && w->d.body_model_hash != s.kit.body_hash)
     return fail("the dataset was made with another body model (" + w->d.body_model_hash + ")", 1);
   return 0;
 }
@@ -200,15 +172,18 @@ int datasetWindow(const CommandLine& cl, const PredictSetup& s, PredictWindow* w
 // The clip retargeted onto the body in memory (every start frame, as mojo prepare does), and
 // the window whose prediction starts at --frame (15 fps).
 int clipWindow(const CommandLine& cl, const PredictSetup& s, PredictWindow* w) {
-  const auto& info = s.predictor->info();
-  auto frame = cl.getInt("frame");
+  const auto& info = s.kit.info();
+  const bool at_end = cl.get("frame") == "end";
+  auto frame = at_end ? engine::Expected<long>(info.past_frames) : cl.getInt("frame");
   if (!frame.ok() || *frame < info.past_frames)
-    return fail("--frame: expected a frame >= " + std::to_string(info.past_frames), 2);
+    return fail("--frame: expected 'end' or a frame >= " + std::to_string(info.past_frames) +
+                    " (one second of history at 15 fps), not '" + cl.get("frame") + "'",
+                2);
   engine::ClipWindowsInputs in;
-  in.model = &*s.body;
-  in.model_path = s.body_path;
-  in.model_hash = s.body_hash;
-  in.layouts = {&s.layout};
+  in.model = &s.kit.body;
+  in.model_path = s.kit.body_path;
+  in.model_hash = s.kit.body_hash;
+  in.layouts = {&s.kit.layout};
   engine::PrepareOptions po;
   po.fps = info.fps;
   po.past_frames = info.past_frames;
@@ -219,33 +194,36 @@ int clipWindow(const CommandLine& cl, const PredictSetup& s, PredictWindow* w) {
   auto prepared = engine::prepareClipWindows(cl.positional()[0], in, po);
   if (!prepared.ok()) return fail(prepared.error().message(), 1);
   w->d = std::move(*prepared);
-  w->window = engine::windowStartingPredictionAt(w->d, static_cast<int>(*frame));
+  const int frames = w->d.clips[0].frames;
+  const int first = at_end ? frames : static_cast<int>(*frame);
+  w->window = engine::windowStartingPredictionAt(w->d, first);
   if (w->window < 0)
-    return fail("--frame " + std::to_string(*frame) + ": the clip has " +
-                    std::to_string(w->d.clips[0].frames) + " frames at " +
-                    std::to_string(int(info.fps)) + " fps; a prediction needs frames " +
-                    std::to_string(info.past_frames) + " to " +
-                    std::to_string(w->d.clips[0].frames - info.future_frames),
-                2);
-  w->source = cl.positional()[0] + " frame " + std::to_string(*frame);
+    return fail(
+        "--frame " + cl.get("frame") + ": the clip has " + std::to_string(frames) + " frames at " +
+            std::to_string(int(info.fps)) + " fps; a prediction starts at frame " +
+            std::to_string(info.past_frames) + " to " + std::to_string(frames) + " ('end')" +
+            (first <= frames ? " (the window at that frame has a glitch in its history)" : ""),
+        2);
+  w->source = cl.positional()[0] + " frame " + std::to_string(first);
   return 0;
 }
 
 // The window's markers split into history and truth, once its frames, markers and frame rate
 // are checked to be the model's (a shorter window would be read past its end).
 int takeHistory(const CommandLine& cl, const PredictSetup& s, PredictWindow* w) {
-  const auto& info = s.predictor->info();
+  const auto& info = s.kit.info();
   const engine::MotionDataset& d = w->d;
-  const int li = d.layoutIndex(s.layout_name);
-  if (li < 0) return fail("the dataset has no " + s.layout_name + " markers", 1);
-  const int T = d.windowFrames(), P = info.past_frames, F = info.future_frames, M = s.layout.size();
+  const int li = d.layoutIndex(s.kit.layout.name);
+  if (li < 0) return fail("the dataset has no " + s.kit.layout.name + " markers", 1);
+  const int T = d.windowFrames(), P = info.past_frames, F = info.future_frames,
+            M = s.kit.layout.size();
   if (d.past_frames != P || d.future_frames != F)
     return fail(cl.get("dataset") + ": windows of " + std::to_string(d.past_frames) + " + " +
                     std::to_string(d.future_frames) + " frames; the model needs " +
                     std::to_string(P) + " + " + std::to_string(F),
                 1);
   if (static_cast<int>(d.layouts[li].markers.size()) != M)
-    return fail("the dataset's " + s.layout_name + " layout has " +
+    return fail("the dataset's " + s.kit.layout.name + " layout has " +
                     std::to_string(d.layouts[li].markers.size()) + " markers; the model's has " +
                     std::to_string(M),
                 1);
@@ -256,6 +234,7 @@ int takeHistory(const CommandLine& cl, const PredictSetup& s, PredictWindow* w) 
   const float* wv = d.markers[li].data() + static_cast<std::size_t>(w->window) * T * M * 3;
   w->history.assign(wv, wv + P * M * 3);
   w->truth.assign(wv + P * M * 3, wv + T * M * 3);
+  w->recorded = engine::recordedFutureFrames(d, w->window);
   return 0;
 }
 
@@ -264,7 +243,7 @@ int predictWindow(const PredictSetup& s, const PredictWindow& w,
                   std::shared_ptr<const model::PredictionResult>* result, double* seconds) {
   std::signal(SIGINT, onPredictInterrupt);
   const auto start = std::chrono::steady_clock::now();
-  auto r = s.predictor->predict(w.history, s.options, {}, &g_cancel);
+  auto r = s.kit.predictor->predict(w.history, s.options, {}, &g_cancel);
   *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   engine::installTempFileCleanup();
   if (!r.ok()) return fail(r.error().message(), g_cancel.load() ? 130 : 1);
@@ -279,10 +258,12 @@ engine::NpzFile predictionFile(const CommandLine& cl, const PredictSetup& s, con
                                const model::PredictionResult& r, double seconds) {
   model::PredictionSource source;
   source.model_path = cl.get("model");
-  source.body_path = s.body_path, source.body_hash = s.body_hash;
-  source.layout_name = s.layout_name;
+  source.body_path = s.kit.body_path, source.body_hash = s.kit.body_hash;
+  source.layout_name = s.kit.layout.name;
   source.description = w.source;
-  source.history = w.history, source.truth = w.truth;
+  source.history = w.history;
+  source.truth.assign(w.truth.begin(), w.truth.begin() + static_cast<std::size_t>(w.recorded) * 3 *
+                                                             s.kit.layout.size());
   const auto& rotations = w.d.canonical_rotation;  // [N, 3, 3]
   const auto& origins = w.d.canonical_origin;      // [N, 3] metres
   source.canonical_rotation.assign(rotations.begin() + 9 * w.window,
@@ -290,7 +271,7 @@ engine::NpzFile predictionFile(const CommandLine& cl, const PredictSetup& s, con
   source.canonical_origin.assign(origins.begin() + 3 * w.window,
                                  origins.begin() + 3 * w.window + 3);
   source.seconds_total = seconds;
-  return model::predictionNpz(r, s.predictor->info(), s.layout, source);
+  return model::predictionNpz(r, s.kit.info(), s.kit.layout, source);
 }
 
 // The body deformation of the futures' markers (engine/metrics/body_deformation.h), the mean
@@ -316,21 +297,44 @@ void printBodyDeformation(const model::PredictionResult& r, int F,
               1e3 * def[0] / r.samples, 1e3 * def[1] / r.samples, 1e3 * def[2] / r.samples);
 }
 
+// Diversity, ADE and FDE against the frames of the future the clip recorded (FDE at the last of
+// them), or that there is none.
+void printAgainstRecorded(const model::PredictionResult& r, const PredictWindow& w, int F, int M) {
+  if (w.recorded == 0) {
+    std::printf("  no recorded future (the history ends on the clip's last frame)\n");
+    return;
+  }
+  // The first `recorded` frames of every sample, contiguous.
+  const std::size_t frame = static_cast<std::size_t>(M) * 3;
+  std::vector<float> predicted(static_cast<std::size_t>(r.samples) * w.recorded * frame);
+  for (int k = 0; k < r.samples; ++k)
+    std::copy_n(r.marker_positions.data() + static_cast<std::size_t>(k) * F * frame,
+                w.recorded * frame,
+                predicted.data() + static_cast<std::size_t>(k) * w.recorded * frame);
+  auto m = engine::sampleSetMetrics(predicted.data(), w.truth.data(), r.samples, w.recorded, M * 3);
+  if (w.recorded < F)
+    std::printf(
+        "  against the %d recorded frames of the future (of %d): diversity %.3f, ADE %.3f, "
+        "FDE %.3f at frame %d (metres)\n",
+        w.recorded, F, m.diversity, m.ade, m.fde, w.recorded);
+  else
+    std::printf("  against the recorded future: diversity %.3f, ADE %.3f, FDE %.3f (metres)\n",
+                m.diversity, m.ade, m.fde);
+}
+
 // Timings, the metrics against the recorded future, the body deformation and, with
 // projection, the fitting residuals.
 void printPredictionSummary(const PredictSetup& s, const PredictWindow& w,
                             const model::PredictionResult& r, double seconds) {
-  const auto& info = s.predictor->info();
+  const auto& info = s.kit.info();
   const model::PredictOptions& o = s.options;
-  const int F = info.future_frames, M = s.layout.size();
-  auto m = engine::sampleSetMetrics(r.marker_positions.data(), w.truth.data(), r.samples, F, M * 3);
+  const int F = info.future_frames, M = s.kit.layout.size();
   std::printf(
       "%s: %d futures of %d frames, %s, projection %s, in %.2f s (shape %.2f s, network %.2f s,"
       " fitting %.2f s)\n",
       w.source.c_str(), r.samples, F, o.dlow && info.dlow_bands > 0 ? "DLow" : "N(0, I)",
       o.projection ? "on" : "off", seconds, r.seconds_shape, r.seconds_network, r.seconds_fitting);
-  std::printf("  against the recorded future: diversity %.3f, ADE %.3f, FDE %.3f (metres)\n",
-              m.diversity, m.ade, m.fde);
+  printAgainstRecorded(r, w, F, M);
   if (info.size_reference > 0)
     std::printf("  body size: the network saw the history scaled by %.3f (%s)\n", r.size_scale,
                 o.normalize_size ? "normalised to the training bodies" : "normalisation off");
@@ -339,7 +343,7 @@ void printPredictionSummary(const PredictSetup& s, const PredictWindow& w,
                  "warning: the model was trained on bodies of one size (%.3f m); without "
                  "normalisation the network sees a size it was never trained on\n",
                  info.size_reference);
-  printBodyDeformation(r, F, s.layout);
+  printBodyDeformation(r, F, s.kit.layout);
   if (o.projection) {
     double sum = 0, worst = 0;  // metres
     for (float e : r.residuals) sum += e, worst = std::max(worst, double(e));

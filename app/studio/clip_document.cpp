@@ -3,12 +3,15 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "engine/fit/clip_windows.h"
+#include "engine/io/npz.h"
 #include "engine/motion/canonical_frame.h"
 #include "engine/motion/clip_loader.h"
+#include "model/take_builder.h"
 
 namespace mojo::app {
 
@@ -19,6 +22,7 @@ int ClipDocument::markers() const {
 int ClipDocument::windowForStart(int start) const {
   if (numWindows() == 0) return -1;
   if (from_dataset) return std::clamp(start, 0, numWindows() - 1);
+  if (start == -2) return numWindows() - 1;
   if (start < 0) return numWindows() / 2;
   int best = 0;
   for (int w = 0; w < numWindows(); ++w) {
@@ -40,7 +44,11 @@ std::vector<float> ClipDocument::history(int window) const {
 std::vector<float> ClipDocument::truth(int window) const {
   const float* a = markersAt(window, pastFrames());
   return std::vector<float>(
-      a, a + static_cast<std::size_t>(windowFrames() - pastFrames()) * markers() * 3);
+      a, a + static_cast<std::size_t>(recordedFutureFrames(window)) * markers() * 3);
+}
+
+int ClipDocument::recordedFutureFrames(int window) const {
+  return from_dataset ? data.future_frames : engine::recordedFutureFrames(data, window);
 }
 
 engine::BodyPose ClipDocument::bodyAt(int window, int frame) const {
@@ -177,10 +185,79 @@ void computeCanonicalBodies(const engine::BodyModel& body, ClipDocument* doc) {
 
 }  // namespace
 
+bool isTakeFile(const std::string& path) {
+  if (path.size() <= 4 || path.substr(path.size() - 4) != ".npz") return false;
+  auto npz = engine::NpzFile::read(path);
+  if (!npz.ok()) return false;
+  const engine::NpyArray* meta = npz->find("meta");
+  if (!meta || !meta->isString()) return false;
+  const auto text = meta->toStrings();
+  const auto j = nlohmann::json::parse(text.empty() ? "" : text[0], nullptr, false);
+  return j.is_object() && j.value("format", std::string()) == "mojo-take";
+}
+
+model::ObservedBodies ClipDocument::observedBodies(
+    int window, const std::function<engine::BodyPose(const engine::BodyPose&)>& edit) const {
+  model::ObservedBodies o;
+  for (int f = 0; f < pastFrames(); ++f) {
+    engine::BodyPose p = bodyAt(window, f);
+    if (f == 0) o.betas = p.betas;
+    o.poses.push_back(edit ? edit(p) : p);
+  }
+  return o;
+}
+
+engine::Expected<engine::Take> ClipDocument::takeUpTo(int start,
+                                                      const engine::BodyModel& body) const {
+  if (from_dataset) return engine::Error("a dataset window cannot start a take: open a clip");
+  if (take) {
+    engine::Take t = *take;
+    if (start < 1 || start > t.frames())
+      return engine::Error("take: no frame " + std::to_string(start));
+    t.truncate(start);
+    return t;
+  }
+  return model::takeFromClip(data, body, layout_index, start);
+}
+
+engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::fromTake(
+    std::shared_ptr<const engine::Take> take, const std::string& path, const StudioModel& model) {
+  if (!take->body_model_hash.empty() && take->body_model_hash != model.body_hash)
+    return engine::Error((path.empty() ? std::string("take") : path) +
+                         ": a take of another body model (" + take->body_model_hash +
+                         "); the model predicts bodies of " + model.body_hash);
+  if (take->layout != model.layout.name || take->marker_names != model.layout.names)
+    return engine::Error((path.empty() ? std::string("take") : path) + ": a take of the " +
+                         take->layout + " markers; the model predicts " + model.layout.name);
+  auto doc = std::make_shared<ClipDocument>();
+  doc->path = path;
+  doc->take = take;
+  engine::ClipWindowsInputs in;
+  in.model = &model.body, in.model_path = model.body_path, in.model_hash = model.body_hash;
+  in.layouts = {&model.layout};
+  engine::PrepareOptions o;
+  const auto& info = model.info();
+  o.fps = info.fps, o.past_frames = info.past_frames, o.future_frames = info.future_frames;
+  MOJO_ASSIGN_OR_RETURN(doc->data, engine::takeWindows(*take, in, o));
+  MOJO_RETURN_IF_ERROR(checkWindows(path, info, doc.get()));
+  computeCanonicalBodies(model.body, doc.get());
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s: a take of %d frames (%.1f s at %g fps): %d of the clip, %zu kept futures",
+                path.empty() ? "take" : path.c_str(), take->frames(), take->frames() / take->fps,
+                take->fps, take->source_frames, take->seams.size());
+  doc->summary = line;
+  return std::shared_ptr<const ClipDocument>(std::move(doc));
+}
+
 engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
     const std::string& path, const StudioModel& model, const engine::PrepareOptions& options,
     const std::function<void(const engine::PrepareProgress&)>& progress,
     const std::atomic<bool>* cancel) {
+  if (isTakeFile(path)) {
+    MOJO_ASSIGN_OR_RETURN(auto take, engine::readTake(path));
+    return fromTake(std::make_shared<const engine::Take>(std::move(take)), path, model);
+  }
   auto doc = std::make_shared<ClipDocument>();
   doc->path = path;
   std::string dataset_error;

@@ -12,6 +12,7 @@
 #include "app/studio/studio_app.h"
 #include "app/studio/studio_model.h"
 #include "engine/io/temp_file.h"
+#include "engine/io/text_parser.h"
 
 namespace {
 
@@ -30,6 +31,10 @@ const char* kUsage =
     "                        name: .glb/.gltf (layout: overlay = an animation per sample, else\n"
     "                        side by side), .bvh (sample: --solo or 1), .mp4, .png (filmstrip)\n"
     "  --face-z              with --export: the last observed body faces +Z above the origin\n"
+    "  --keep-samples K,...  headless: keep sample K of each prediction in turn (as Ctrl+K), each\n"
+    "                        predicted from the end of the last one kept\n"
+    "  --save-take FILE      headless: then write the take (a take file; not over an existing "
+    "one)\n"
     "  --frames N            headless: draw at least N frames (it always waits for the work)\n"
     "  --timeout S           headless: give up waiting after S seconds [120]\n"
     "  --log FILE            write the log panel's lines to FILE at exit\n"
@@ -79,6 +84,25 @@ std::optional<int> parseAppOptions(const std::vector<std::string>& args, AppOpti
       next(&run.export_path);
     } else if (a == "--face-z") {
       run.export_face_z = true;
+    } else if (a == "--keep-samples") {
+      next(&v);
+      std::size_t start = 0;
+      while (start <= v.size()) {
+        const std::size_t comma = std::min(v.find(',', start), v.size());
+        long k = 0;
+        if (!mojo::engine::parseLong(v.substr(start, comma - start), &k) || k < 1 || k > 50 ||
+            run.keep_samples.size() >= 1000) {
+          std::fprintf(stderr,
+                       "mojo-studio: --keep-samples: expected samples 1 to 50 separated by "
+                       "commas (at most 1000), got \"%s\"\n",
+                       v.substr(0, 80).c_str());
+          return 2;
+        }
+        run.keep_samples.push_back(static_cast<int>(k));
+        start = comma + 1;
+      }
+    } else if (a == "--save-take") {
+      next(&run.save_take);
     } else if (a == "--ui") {
       run.screenshot_ui = true;
     } else if (a == "--frames") {
@@ -167,7 +191,8 @@ void settleHeadless(StudioRunOptions* run) {
         "mojo-studio: no display (DISPLAY is not set): rendering the same state headless\n");
     run->headless = true;
   }
-  if (run->headless && run->screenshot.empty() && run->export_path.empty())
+  if (run->headless && run->screenshot.empty() && run->export_path.empty() &&
+      run->save_take.empty())
     run->screenshot = "mojo-studio-headless.png";
   if (run->headless && run->headless_timeout <= 0) run->headless_timeout = 120;
   if (run->headless) run->save_settings = false;

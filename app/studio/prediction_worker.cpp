@@ -146,8 +146,10 @@ std::uint64_t PredictionWorker::loadClip(std::shared_ptr<const StudioModel> mode
 
 std::uint64_t PredictionWorker::predict(std::shared_ptr<const StudioModel> model,
                                         std::vector<float> history,
-                                        const model::PredictOptions& options) {
-  return post(JobKind::kPredict, [this, model, history = std::move(history), options](Job& job) {
+                                        const model::PredictOptions& options,
+                                        std::optional<model::ObservedBodies> observed) {
+  return post(JobKind::kPredict, [this, model, history = std::move(history), options,
+                                  observed = std::move(observed)](Job& job) {
     const auto t0 = std::chrono::steady_clock::now();
     WorkerEvent ev;
     ev.kind = job.kind, ev.generation = job.generation, ev.done = true;
@@ -165,7 +167,8 @@ std::uint64_t PredictionWorker::predict(std::shared_ptr<const StudioModel> model
           pe.step = partial->frames_ready, pe.steps = partial->frames;
           pe.prediction = std::move(partial);
           publish(std::move(pe));
-        });
+        },
+        observed ? &*observed : nullptr);
     if (r.ok())
       ev.prediction = *r;
     else

@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -46,8 +47,11 @@ class PredictionWorker {
   std::uint64_t loadClip(std::shared_ptr<const StudioModel> model, const std::string& path,
                          const engine::PrepareOptions& reading = {});
   // history: [P * M * 3] canonical frame (the clip's, or an edited one).
+  // observed: the history's bodies to continue from (model/predictor.h), or none (the shape is
+  // estimated from the markers).
   std::uint64_t predict(std::shared_ptr<const StudioModel> model, std::vector<float> history,
-                        const model::PredictOptions& options);
+                        const model::PredictOptions& options,
+                        std::optional<model::ObservedBodies> observed = std::nullopt);
   void cancel(JobKind kind);
 
   // Events since the last call, oldest first (called by the UI thread every frame).

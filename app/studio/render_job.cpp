@@ -52,6 +52,15 @@ model::PredictOptions predictOptionsFor(const StudioSettings& s, const StudioMod
   return o;
 }
 
+std::optional<model::ObservedBodies> observedBodiesFor(const StudioSettings& s,
+                                                       const ClipDocument& doc, int window,
+                                                       const HistoryEdits* edits) {
+  if (!s.observed_bodies || doc.from_dataset) return std::nullopt;
+  if (!edits || edits->empty()) return doc.observedBodies(window);
+  return doc.observedBodies(window,
+                            [edits](const engine::BodyPose& p) { return applyEdits(*edits, p); });
+}
+
 engine::Expected<RgbaImage> renderStateImage(Renderer* renderer, const RenderState& st,
                                              double frame, int width, int height,
                                              Camera* camera_used) {
@@ -120,8 +129,14 @@ engine::Expected<int> chooseWindow(const StudioSettings& s, const ClipDocument& 
     return engine::Error("--start-frame " + std::to_string(s.start_frame) + ": " + s.clip +
                          " allows predictions from frame " +
                          std::to_string(doc.predictionStart(0)) + " to " +
-                         std::to_string(doc.predictionStart(doc.numWindows() - 1)));
+                         std::to_string(doc.predictionStart(doc.numWindows() - 1)) + " (end)");
   const int window = doc.from_dataset ? s.window : doc.windowForStart(s.start_frame);
+  if (!doc.from_dataset && s.start_frame >= 0 && window >= 0 &&
+      doc.predictionStart(window) != s.start_frame)
+    return engine::Error("--start-frame " + std::to_string(s.start_frame) + ": the history of " +
+                         s.clip +
+                         " before that frame holds a capture glitch; the nearest start is " +
+                         std::to_string(doc.predictionStart(window)));
   if (window < 0 || window >= doc.numWindows())
     return engine::Error("window " + std::to_string(window) + ": the dataset has windows 0 to " +
                          std::to_string(doc.numWindows() - 1));
@@ -155,7 +170,10 @@ engine::Expected<LoadedState> loadAndPredict(const StudioSettings& s, RenderRepo
   const auto opts = predictOptionsFor(s, *st.model);
   MOJO_RETURN_IF_ERROR(opts.validate(st.model->info()));
   auto t1 = clock_type::now();
-  MOJO_ASSIGN_OR_RETURN(st.prediction, st.model->predictor->predict(doc.history(st.window), opts));
+  const auto observed = observedBodiesFor(s, doc, st.window);
+  MOJO_ASSIGN_OR_RETURN(st.prediction,
+                        st.model->predictor->predict(doc.history(st.window), opts, {}, nullptr, {},
+                                                     observed ? &*observed : nullptr));
   report->seconds_predict = since(t1);
   char line[256];
   std::snprintf(line, sizeof line,

@@ -5,11 +5,13 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "app/render/renderer.h"
 #include "app/studio/clip_document.h"
+#include "app/studio/history_edit.h"
 #include "app/studio/studio_model.h"
 #include "app/studio/studio_settings.h"
 
@@ -40,6 +42,11 @@ struct RenderReport {
 
 // The prediction options a Studio state asks for.
 model::PredictOptions predictOptionsFor(const StudioSettings& s, const StudioModel& m);
+// The bodies a prediction of window `window` continues from when the settings ask for them
+// (observed_bodies, a clip or take rather than a dataset); `edits` applied to each.
+std::optional<model::ObservedBodies> observedBodiesFor(const StudioSettings& s,
+                                                       const ClipDocument& doc, int window,
+                                                       const HistoryEdits* edits = nullptr);
 
 // Runs the job; `log` receives progress lines.
 engine::Expected<RenderReport> runRenderJob(

@@ -248,6 +248,8 @@ struct FrameView {
     auto p = d.bodyAt(in.window, f);
     return in.edits && f < P ? applyEdits(*in.edits, p) : p;
   }
+  // Whether the clip recorded window frame fr (false past its end).
+  bool recorded(double fr) const { return fr <= P - 1 + d.recordedFutureFrames(in.window); }
   // The recorded body at a fractional frame.
   engine::BodyPose truthPose(double fr) const {
     const int a = static_cast<int>(std::floor(fr)), b = std::min(T - 1, a + 1);
@@ -285,7 +287,8 @@ void addObserved(const FrameView& v, Scene* scene, Box* box) {
 // The recorded future (ground truth), in slot 0.
 void addRecordedFuture(const FrameView& v, Scene* scene, Box* box) {
   const StudioSettings& s = v.s;
-  if (!s.show_ground_truth || v.frame < v.P) return;
+  // Nothing past the clip's end (a prediction from near or at it).
+  if (!s.show_ground_truth || v.frame < v.P || !v.recorded(v.frame)) return;
   const int truth_mesh = v.in.truth_mesh;
   if (s.show_body && truth_mesh >= 0)
     addBody(scene, box, v.body, truth_mesh, v.truthPose(v.frame), v.origin, kTruthColor, false);
@@ -360,7 +363,7 @@ void addSample(const FrameView& v, const ShownSample& smp, Scene* scene, Box* bo
   const StudioSettings& s = v.s;
   const engine::BodyPose pose = samplePose(v, smp);
   if (s.show_body && smp.bodies) {
-    const bool error_map = s.error_colors && v.frame >= v.P;
+    const bool error_map = s.error_colors && v.frame >= v.P && v.recorded(v.frame);
     const engine::BodyPose truth = error_map ? v.truthPose(v.frame) : engine::BodyPose();
     addBody(scene, box, v.body, v.in.prediction_mesh, pose, smp.off, smp.col, true,
             error_map ? &truth : nullptr);
@@ -372,7 +375,9 @@ void addSample(const FrameView& v, const ShownSample& smp, Scene* scene, Box* bo
     addSkeleton(scene, v.body, pose, smp.off, c);
   }
   if (s.show_markers || !smp.bodies) {
-    const float* truth = v.frame >= v.P ? v.d.markersAt(v.in.window, v.P + smp.i0) : nullptr;
+    const float* truth = v.frame >= v.P && v.recorded(v.P + smp.i0)
+                             ? v.d.markersAt(v.in.window, v.P + smp.i0)
+                             : nullptr;
     addMarkers(scene, box, predictedMarkers(*v.r, smp.k, smp.i0), truth, v.r->markers, smp.off,
                smp.col, s.error_colors);
   }

@@ -173,10 +173,10 @@ std::vector<float> StudioApp::currentHistory() const {
 
 std::string StudioApp::predictionKey() const {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%p/%p/%d/%d/%d/%d/%d/%d/%d/%d/",
+  std::snprintf(buf, sizeof buf, "%p/%p/%d/%d/%d/%d/%d/%d/%d/%d/%d/",
                 static_cast<const void*>(model_.get()), static_cast<const void*>(document_.get()),
                 window_index_, s_.samples, s_.bands, int(s_.dlow), int(s_.projection),
-                int(s_.contacts), int(s_.normalize_size), s_.seed);
+                int(s_.contacts), int(s_.normalize_size), int(s_.observed_bodies), s_.seed);
   return buf + editor_.edits().key();
 }
 
@@ -204,7 +204,9 @@ void StudioApp::maybeRequestPrediction(bool force) {
   }
   progress_what_ = "predicting";
   progress_step_ = 0, progress_steps_ = document_->windowFrames() - document_->pastFrames();
-  predict_gen_ = worker_.predict(model_, currentHistory(), opts);
+  predict_gen_ =
+      worker_.predict(model_, currentHistory(), opts,
+                      observedBodiesFor(s_, *document_, window_index_, &editor_.edits()));
 }
 
 void StudioApp::openClip(const std::string& path) {
@@ -272,9 +274,22 @@ void StudioApp::onClipEvent(const WorkerEvent& e) {
   }
   opened_clip_ = s_.clip;
   document_ = e.document;
+  // A take file opens as the take's one state; a clip starts without a take.
+  takes_.clear();
+  clip_document_ = nullptr;
+  if (document_->take) takes_.start(document_->take);
+  // A take opens at its end (what comes next); a clip at the settings' start frame.
+  if (document_->take) s_.start_frame = StudioSettings::kStartAtEnd;
   window_index_ = document_->from_dataset ? std::clamp(s_.window, 0, document_->numWindows() - 1)
                                           : document_->windowForStart(s_.start_frame);
-  if (!document_->from_dataset) s_.start_frame = document_->predictionStart(window_index_);
+  if (!document_->from_dataset) {
+    const int asked = s_.start_frame;
+    s_.start_frame = document_->predictionStart(window_index_);
+    if (asked >= 0 && asked != s_.start_frame)
+      logMessage(LogEntry::kWarning, "start frame " + std::to_string(asked) +
+                                         ": no prediction starts there; predicting from frame " +
+                                         std::to_string(s_.start_frame));
+  }
   editor_ = HistoryEditor();
   prediction_.reset();
   meshes_dirty_ = true;

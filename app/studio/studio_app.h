@@ -18,6 +18,7 @@
 #include "app/studio/history_edit.h"
 #include "app/studio/prediction_worker.h"
 #include "app/studio/studio_settings.h"
+#include "app/studio/take_session.h"
 #include "engine/metrics/prediction_metrics.h"
 
 struct GLFWwindow;
@@ -44,6 +45,10 @@ struct StudioRunOptions {
   // window: sleep this long after every frame, milliseconds (a slow machine, for tests of input
   // at low frame rates; 0 = none).
   int frame_delay_ms = 0;
+  // headless: after each prediction keep sample N (1-based) of it, in order (a take made as
+  // Keep makes it), then write the take to save_take; a failure exits 1.
+  std::vector<int> keep_samples;
+  std::string save_take;
 };
 
 struct LogEntry {
@@ -125,6 +130,16 @@ class StudioApp {
   void pollExport();
   void drawToast(int width);
   void saveEditedClip(const std::string& path);
+  // Takes (studio_take.cpp): keep the shown future, undo and redo keeps, save the take, the
+  // take bar over the start slider.
+  bool keepFuture(int sample);  // 0-based; false (logged) when it could not
+  void keepShownFuture();
+  void showTake(std::shared_ptr<const engine::Take> take);
+  void undoKeep();
+  void redoKeep();
+  bool saveTake(const std::string& path);
+  void drawTakeBar();
+  void registerTakeCommands();
   std::string predictionKey() const;
   std::vector<float> currentHistory() const;
   void stepFrames(double n);
@@ -173,7 +188,7 @@ class StudioApp {
     std::chrono::steady_clock::time_point start, last;  // the loop's start, the last frame's
     double fps_time = 0;  // seconds and frames since fps_measured_ was last set
     int fps_frames = 0;
-    bool screenshot_done = false, export_done = false;
+    bool screenshot_done = false, export_done = false, take_saved = false;
   } loop_;
   bool hide_ui_ = false, show_help_ = false, show_log_ = true, show_controls_ = true;
   bool follow_ = false, want_frame_ = true, quit_ = false;
@@ -198,9 +213,16 @@ class StudioApp {
   const model::PredictionResult* metrics_for_ = nullptr;
   int metrics_window_ = -1;
   bool metrics_valid_ = false;
+  int metrics_recorded_ = 0;  // future frames the metrics cover (fewer near the clip's end)
   engine::SampleSetMetrics metrics_;
   std::vector<double> metrics_ade_, metrics_fde_;
 
+  // Authoring: the take (kept futures, undo/redo) and the clip it started from.
+  TakeSession takes_;
+  std::shared_ptr<const ClipDocument> clip_document_;
+  bool save_take_popup_ = false;
+  std::size_t headless_keeps_ = 0;  // of o_.keep_samples done
+  bool keep_failed_ = false;
   // Authoring: edits of the history poses with undo/redo.
   HistoryEditor editor_;
   int edit_joint_ = 18;  // left elbow

@@ -42,6 +42,7 @@ void StudioApp::registerCommands() {
   registerEditCommands();
   registerPlaybackCommands();
   registerSamplesCommands();
+  registerTakeCommands();
   registerViewCommands();
   registerHelpCommands();
 }
@@ -63,9 +64,16 @@ void StudioApp::registerFileCommands() {
                prediction_->frames_ready == prediction_->frames;
       });
   add(
-      "file.save_edit", "File", "Save edited clip...", "the window with the edited history as BVH",
-      {{GLFW_KEY_S, C}}, [this] { save_popup_ = true; }, {},
-      [this] { return document_ != nullptr; });
+      "file.save_edit", "File", "Save take or edited clip...",
+      "the take as a take file when one is open; else the window with the edited history as BVH",
+      {{GLFW_KEY_S, C}},
+      [this] {
+        if (document_ && document_->take)
+          save_take_popup_ = true;
+        else
+          save_popup_ = true;
+      },
+      {}, [this] { return document_ != nullptr; });
   add("file.screenshot", "File", "Screenshot", "the viewport as a PNG in the current folder",
       {{GLFW_KEY_P, 0}}, [this] { screenshot(""); });
   add("file.quit", "File", "Quit", "", {{GLFW_KEY_Q, C}}, [this] { quit_ = true; });
@@ -75,12 +83,28 @@ void StudioApp::registerFileCommands() {
 void StudioApp::registerEditCommands() {
   const CommandAdder add{commands_};
   const int C = kModCtrl, S = kModShift;
+  // One undo for both kinds of work: a keep clears the history edits, so the edits come after
+  // the last keep and are undone first.
   add(
-      "edit.undo", "Edit", "Undo", "undo the last history edit", {{GLFW_KEY_Z, C}},
-      [this] { editor_.undo(); }, {}, [this] { return editor_.canUndo(); });
+      "edit.undo", "Edit", "Undo", "undo the last history edit, else the last keep of the take",
+      {{GLFW_KEY_Z, C}},
+      [this] {
+        if (editor_.canUndo())
+          editor_.undo();
+        else
+          undoKeep();
+      },
+      {}, [this] { return editor_.canUndo() || takes_.canUndo(); });
   add(
-      "edit.redo", "Edit", "Redo", "redo", {{GLFW_KEY_Y, C}, {GLFW_KEY_Z, C | S}},
-      [this] { editor_.redo(); }, {}, [this] { return editor_.canRedo(); });
+      "edit.redo", "Edit", "Redo", "redo a history edit, else a keep",
+      {{GLFW_KEY_Y, C}, {GLFW_KEY_Z, C | S}},
+      [this] {
+        if (editor_.canRedo())
+          editor_.redo();
+        else
+          redoKeep();
+      },
+      {}, [this] { return editor_.canRedo() || takes_.canRedo(); });
   add("edit.reset", "Edit", "Reset all edits", "back to the recorded history", {},
       [this] { editor_.resetAll(); });
 }
@@ -171,10 +195,16 @@ void StudioApp::registerSamplesCommands() {
       [this] {
         if (!document_ || document_->from_dataset) return;
         const int P = document_->pastFrames();
-        s_.start_frame = document_->predictionStart(window_index_) +
-                         static_cast<int>(std::lround(s_.frame)) - (P - 1);
-        window_index_ = document_->windowForStart(s_.start_frame);
+        const int asked = document_->predictionStart(window_index_) +
+                          static_cast<int>(std::lround(s_.frame)) - (P - 1);
+        window_index_ = document_->windowForStart(asked);
         s_.start_frame = document_->predictionStart(window_index_);
+        if (s_.start_frame != asked)  // past the clip's end, or a glitch in that history
+          logMessage(LogEntry::kWarning, "no history ends at frame " + std::to_string(asked - 1) +
+                                             " (the clip has frames 0 to " +
+                                             std::to_string(document_->data.clips[0].frames - 1) +
+                                             "); predicting from frame " +
+                                             std::to_string(s_.start_frame));
         s_.frame = P - 1;
         meshes_dirty_ = true;
       },
@@ -255,6 +285,31 @@ void StudioApp::registerHelpCommands() {
   add(
       "help.help", "Help", "Keyboard and commands", "", {{GLFW_KEY_F1, 0}},
       [this] { show_help_ = !show_help_; }, [this] { return show_help_; });
+}
+
+// Take: keep the soloed future, undo and redo keeps, save the take (studio_take.cpp).
+void StudioApp::registerTakeCommands() {
+  const CommandAdder add{commands_};
+  const int C = kModCtrl;
+  add(
+      "take.keep", "Take", "Keep this future",
+      "append the soloed future to the take and predict again from its end", {{GLFW_KEY_K, C}},
+      [this] { keepShownFuture(); }, {},
+      [this] {
+        return prediction_ && prediction_->hasBodies() &&
+               prediction_->frames_ready == prediction_->frames && document_ &&
+               !document_->from_dataset;
+      });
+  add(
+      "take.undo", "Take", "Undo keep", "back to the take before the last keep", {},
+      [this] { undoKeep(); }, {}, [this] { return takes_.canUndo(); });
+  add(
+      "take.redo", "Take", "Redo keep", "", {}, [this] { redoKeep(); }, {},
+      [this] { return takes_.canRedo(); });
+  add(
+      "take.save", "Take", "Save take...", "the take as a take file (mojo export reads it)", {},
+      [this] { save_take_popup_ = true; }, {},
+      [this] { return document_ && document_->take != nullptr; });
 }
 
 }  // namespace mojo::app

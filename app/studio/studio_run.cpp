@@ -134,6 +134,20 @@ void StudioApp::headlessStep(std::chrono::steady_clock::time_point now, int w, i
   }
   if (elapsed > o_.headless_timeout)
     logMessage(LogEntry::kWarning, "headless: timed out waiting for the prediction");
+  // --keep-samples: keep the next one once its prediction is complete, and go on.
+  if (elapsed <= o_.headless_timeout && headless_keeps_ < o_.keep_samples.size() && !keep_failed_) {
+    if (!prediction_ || prediction_->frames_ready < prediction_->frames) {
+      if (!model_failed_ && document_) return;  // the prediction comes
+      keep_failed_ = true;
+    } else if (!keepFuture(o_.keep_samples[headless_keeps_] - 1)) {
+      keep_failed_ = true;
+    } else {
+      ++headless_keeps_;
+      return;
+    }
+  }
+  if (!o_.save_take.empty() && headless_keeps_ == o_.keep_samples.size() && !keep_failed_)
+    loop_.take_saved = saveTake(o_.save_take);
   if (!o_.export_path.empty()) headlessExport();
   if (!o_.screenshot.empty()) headlessScreenshot(w, h);
   quit_ = true;
@@ -197,7 +211,13 @@ int StudioApp::finishRun() {
   const bool screenshot_failed =
       !o_.screenshot.empty() && !loop_.screenshot_done && (o_.headless || o_.quit_after > 0);
   const bool export_failed = o_.headless && !o_.export_path.empty() && !loop_.export_done;
-  return screenshot_failed || export_failed ? 1 : 0;
+  const bool take_failed = o_.headless && (headless_keeps_ < o_.keep_samples.size() ||
+                                           (!o_.save_take.empty() && !loop_.take_saved));
+  if (take_failed)
+    std::fprintf(stderr, "mojo-studio: headless: kept %zu of %zu futures%s\n", headless_keeps_,
+                 o_.keep_samples.size(),
+                 !o_.save_take.empty() && !loop_.take_saved ? "; the take was not saved" : "");
+  return screenshot_failed || export_failed || take_failed ? 1 : 0;
 }
 
 // The log panel's lines, "error: " and "warning: " marked, repeats counted.

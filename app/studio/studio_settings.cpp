@@ -22,6 +22,22 @@ std::string num(double v) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+// "end", "middle", -1 or a frame number (15 fps).
+Status parseStartFrame(StudioSettings& s, const std::string& v, const std::string& name) {
+  if (v == "end") return s.start_frame = StudioSettings::kStartAtEnd, Status::Ok();
+  if (v == "middle") return s.start_frame = -1, Status::Ok();
+  long n = 0;
+  if (!engine::parseLong(v, &n) || n < -1 || n > 100000000)
+    return Error(name + ": expected a frame number (15 fps), -1 (the middle) or end, got \"" +
+                 v.substr(0, 40) + "\"");
+  s.start_frame = static_cast<int>(n);
+  return Status::Ok();
+}
+
+std::string printStartFrame(const StudioSettings& s) {
+  return s.start_frame == StudioSettings::kStartAtEnd ? "end" : std::to_string(s.start_frame);
+}
+
 // "X,Y,Z" in metres.
 Status parseTarget(StudioSettings& s, const std::string& v, const std::string& name) {
   float t[3];
@@ -55,8 +71,8 @@ SettingsTable makeTable() {
          "length unit of the clip: auto, m, cm, mm, inch, cmu, or metres");
   t.number("source-fps", &S::source_fps, "FPS", "the clip's true frame rate (0: from the file)");
   t.integer("window", &S::window, "I", "dataset window (when the clip is a dataset)");
-  t.integer("start-frame", &S::start_frame, "N",
-            "first predicted frame of the clip at 15 fps (-1: middle)");
+  t.custom("start-frame", parseStartFrame, printStartFrame, "N|end",
+           "first predicted frame of the clip at 15 fps (-1: middle; end: after its last frame)");
   // The model, the body, the prior and the prediction's options.
   t.text("model", &S::model, "FILE", "trained model (default: the shipped DLow model)");
   t.text("body", &S::body, "FILE", "body model (default: the built-in body)");
@@ -71,6 +87,9 @@ SettingsTable makeTable() {
   t.boolean("normalize-size", &S::normalize_size,
             "the network sees the history at its training body size (models with a size "
             "reference)");
+  t.boolean("observed-bodies", &S::observed_bodies,
+            "predict from the clip's retargeted bodies (their shape and last pose), so a kept "
+            "future continues them");
   t.integer("seed", &S::seed, "S", "random seed");
   t.integer("threads", &S::threads, 0, 256, "N", "fitting threads (0: all cores)");
   t.enumeration("layout", &S::layout,
@@ -154,7 +173,8 @@ Status StudioSettings::validate() const {
   if (!(source_fps == 0 || (source_fps >= 1 && source_fps <= 10000)))
     return Error("source-fps: expected 0 (from the file) or 1 to 10000");
   if (window < 0) return Error("window: expected a window >= 0");
-  if (start_frame < -1) return Error("start-frame: expected -1 or a frame >= 15");
+  if (start_frame < -1 && start_frame != kStartAtEnd)
+    return Error("start-frame: expected -1 (the middle), end or a frame >= 15");
   if (solo < 0 || solo > samples)
     return Error("solo: expected 0 (all) to the sample count " + std::to_string(samples));
   if (msaa != -1 && msaa != 0 && msaa != 2 && msaa != 4 && msaa != 8)

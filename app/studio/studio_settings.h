@@ -24,16 +24,22 @@ struct StudioSettings {
   double source_fps = 0;       // > 0: the clip's true frame rate (mojo info --fps)
   std::string amass_model;     // the SMPL-H/SMPL-X file AMASS .npz clips are evaluated with
   int window = 0;              // dataset window (clip = dataset .npz)
-  int start_frame = -1;        // first predicted frame of the clip at 15 fps (-1: the middle)
-  std::string model;           // trained model (empty: engine::defaultModelPath())
-  std::string body;            // body model (empty: assets/body/mojo_body.npz)
-  std::string prior;           // projection pose prior (empty: the shipped one; "none": isotropic)
-  int samples = 10;            // K, 1..50
-  int bands = -1;              // L (-1: the model's; 0: N(0, I) everywhere), 0..45
-  bool dlow = true;            // DLow sampling on the lowest L bands
-  bool projection = true;      // recursive projection
-  bool contacts = true;  // projection fits keep hands out of the torso, the body above the floor
+  // First predicted frame of the clip at 15 fps: -1 the middle, kStartAtEnd after its last frame.
+  int start_frame = -1;
+  static constexpr int kStartAtEnd = -2;
+  std::string model;       // trained model (empty: engine::defaultModelPath())
+  std::string body;        // body model (empty: assets/body/mojo_body.npz)
+  std::string prior;       // projection pose prior (empty: the shipped one; "none": isotropic)
+  int samples = 10;        // K, 1..50
+  int bands = -1;          // L (-1: the model's; 0: N(0, I) everywhere), 0..45
+  bool dlow = true;        // DLow sampling on the lowest L bands
+  bool projection = true;  // recursive projection
+  bool contacts = true;    // projection fits keep hands out of the torso, the body above the floor
   bool normalize_size = true;  // the network at its training body size (model/body_size.h)
+  // Predict from the clip's (or take's) retargeted bodies: their shape and last pose start the
+  // projection, so a kept future continues them (model/predictor.h ObservedBodies); off: the
+  // shape estimated from the history's markers, as `mojo predict` and the paper. Clips only.
+  bool observed_bodies = true;
   int seed = 0;
   int threads = 0;  // fitting threads (0: all cores)
   // What to show.

@@ -152,6 +152,8 @@ void StudioApp::drawPopups() {
               else
                 saveEditedClip(p);
             });
+  pathPopup("Save take", &save_take_popup_, "mojo-take.npz", path_buffer_, size,
+            [this](const std::string& p) { saveTake(p); });
   drawGotoFramePopup();
 }
 

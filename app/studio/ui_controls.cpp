@@ -59,6 +59,7 @@ void StudioApp::drawWindowChoice() {
     }
     return;
   }
+  drawTakeBar();
   int start = s_.start_frame;
   const int lo = document_->predictionStart(0),
             hi = document_->predictionStart(document_->numWindows() - 1);
@@ -181,25 +182,37 @@ void StudioApp::drawHistoryEditControls() {
 void StudioApp::updateMetricsCache() {
   if (metrics_for_ == prediction_.get() && metrics_window_ == window_index_) return;
   const int K = prediction_->samples, F = prediction_->frames, D = prediction_->markers * 3;
-  const auto truth = document_->truth(window_index_);  // [F * M * 3] metres
-  metrics_valid_ = static_cast<int>(truth.size()) == F * D;
+  // [R * M * 3] metres: the recorded frames of the future (R < F near the clip's end).
+  const auto truth = document_->truth(window_index_);
+  const int R = D > 0 ? static_cast<int>(truth.size()) / D : 0;
+  metrics_recorded_ = R;
+  metrics_valid_ = R > 0 && R <= F;
   if (metrics_valid_) {
-    metrics_ =
-        engine::sampleSetMetrics(prediction_->marker_positions.data(), truth.data(), K, F, D);
-    engine::perSampleErrors(prediction_->marker_positions.data(), truth.data(), K, F, D,
-                            &metrics_ade_, &metrics_fde_);
+    std::vector<float> predicted(static_cast<std::size_t>(K) * R * D);
+    for (int k = 0; k < K; ++k)
+      std::copy_n(prediction_->marker_positions.data() + static_cast<std::size_t>(k) * F * D,
+                  static_cast<std::size_t>(R) * D,
+                  predicted.data() + static_cast<std::size_t>(k) * R * D);
+    metrics_ = engine::sampleSetMetrics(predicted.data(), truth.data(), K, R, D);
+    engine::perSampleErrors(predicted.data(), truth.data(), K, R, D, &metrics_ade_, &metrics_fde_);
   }
   metrics_for_ = prediction_.get(), metrics_window_ = window_index_;
 }
 
 void StudioApp::drawMetricsReadout() {
   updateMetricsCache();
-  if (!metrics_valid_) return;
+  if (!metrics_valid_) {
+    ImGui::TextDisabled("no recorded future: the history ends on the clip's last frame");
+    return;
+  }
   const auto& m = metrics_;
   ImGui::Text("diversity %.3f   ADE %.3f   FDE %.3f", m.diversity, m.ade, m.fde);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip(
         "metres over all markers (docs/method.md section 7); against the recorded future");
+  if (metrics_recorded_ < prediction_->frames)
+    ImGui::TextDisabled("over the %d recorded frames of %d (the clip ends)", metrics_recorded_,
+                        prediction_->frames);
   drawMetricsTable();
 }
 

@@ -73,10 +73,11 @@ void readClip(const PrepareOptions& options, const BodyModel& model, const BodyM
     return;
   }
   const int frames = resampled->numFrames();
-  if (frames < options.windowFrames()) {
+  if (frames < options.minimumClipFrames()) {
     w->skip = "too short: " + std::to_string(frames) + " frames at " + fixed(options.fps, 0) +
-              " fps (" + fixed(clip.duration(), 2) + " s); a window needs " +
-              std::to_string(options.windowFrames());
+              " fps (" + fixed(clip.duration(), 2) + " s); " +
+              (options.partial_futures ? "a history needs " : "a window needs ") +
+              std::to_string(options.minimumClipFrames());
     return;
   }
   auto targets = retargetTargets(*resampled, model);

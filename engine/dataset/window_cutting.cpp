@@ -134,19 +134,21 @@ Expected<WindowData> cutWindow(const PrepareOptions& options, const PrepareInput
                                                           c.joints[start][2], w.ground));
   const double scale = w.source_fps / options.fps;
   win.source_first = w.first_source_frame + static_cast<int>(std::lround(start * scale));
-  win.source_last = w.first_source_frame + static_cast<int>(std::lround((start + T - 1) * scale));
+  const int covered = std::min(start + T, static_cast<int>(p.size())) - 1;
+  win.source_last = w.first_source_frame + static_cast<int>(std::lround(covered * scale));
   win.markers.resize(in.layouts.size());
   double max_jump = 0, max_accel = 0;
+  const int last = static_cast<int>(p.size()) - 1;
   for (int t = 0; t < T; ++t) {
-    const int f = start + t;
+    const int f = std::min(start + t, last);  // partial futures hold the last recorded frame
     std::size_t offset = 0;
     for (std::size_t l = 0; l < in.layouts.size(); ++l) {
       for (int m = 0; m < in.layouts[l]->size(); ++m) {
         const Eigen::Vector3d x = win.frame.toCanonical(p[f][offset + m]);
         win.markers[l].insert(win.markers[l].end(), {float(x.x()), float(x.y()), float(x.z())});
         const std::size_t k = offset + m;
-        if (t > 0) max_jump = std::max(max_jump, (p[f][k] - p[f - 1][k]).norm());
-        if (t > 1)
+        if (t > 0 && f == start + t) max_jump = std::max(max_jump, (p[f][k] - p[f - 1][k]).norm());
+        if (t > 1 && f == start + t)
           max_accel = std::max(max_accel, (p[f][k] - 2 * p[f - 1][k] + p[f - 2][k]).norm());
       }
       offset += in.layouts[l]->size();
@@ -177,7 +179,9 @@ Status makeWindows(const PrepareOptions& options, const PrepareInputs& in,
     if (!mirrored) w->ground = clipGround(options, c);
     if (options.sequences)
       w->sequences.push_back(makeSequence(options, in, c, w->ground, mirrored));
-    for (int start = 0; start + T <= F; start += options.windowStride()) {
+    // With partial futures the last window's history ends on the clip's last frame.
+    const int reach = options.partial_futures ? options.past_frames : T;
+    for (int start = 0; start + reach <= F; start += options.windowStride()) {
       bool glitched = false;
       MOJO_ASSIGN_OR_RETURN(WindowData win,
                             cutWindow(options, in, c, *w, start, mirrored, &glitched));

@@ -144,6 +144,26 @@ struct GroupShapes {
   std::vector<double> statures;
 };
 
+// Why a performer's fitted shape cannot be trusted, or "": two or more bone-group scales of
+// its skeleton at the fit's lower bound (scale 1 + ScaledTargets::min_delta). Shrinking the
+// source's bones and the body together fits as well as neither, so such a fit has slid along
+// that ambiguity (SNU's boxing rig: a 1.14 m body for a 1.72 m skeleton) instead of finding the
+// performer's proportions.
+std::string degenerateScales(const std::vector<double>& scales) {
+  const double floor = 1.0 + ScaledTargets().min_delta + 0.005;
+  std::string at;
+  int count = 0;
+  for (std::size_t g = 0; g < scales.size(); ++g) {
+    if (scales[g] > floor) continue;
+    ++count;
+    at += (at.empty() ? "" : ", ") + std::string(retargetBoneGroupName(static_cast<int>(g))) + " " +
+          fixed(scales[g], 2);
+  }
+  if (count < 2) return "";
+  return "degenerate: the source's bone-group scales at their lower bound (" + at +
+         ") with the body shrunk to match";
+}
+
 // 2. One shape per skeleton (performer), from frames of all its clips; sets each clip's group.
 GroupShapes fitGroupShapes(const PrepareInputs& in, const PrepareOptions& options,
                            const std::vector<ClipWork*>& active, StageRunner* run) {
@@ -164,7 +184,9 @@ GroupShapes fitGroupShapes(const PrepareInputs& in, const PrepareOptions& option
         std::vector<RetargetTargets*> clips;
         for (auto* w : groups[g]) clips.push_back(&w->targets);
         auto fitted = fitRetargetShapeAndScales(*in.model, clips, options.retarget);
-        if (fitted.ok()) {
+        if (fitted.ok() && !degenerateScales(fitted->scales).empty()) {
+          s.errors[g] = degenerateScales(fitted->scales);
+        } else if (fitted.ok()) {
           s.shapes[g] = fitted->betas;
           s.statures[g] = stature(*in.model, fitted->betas);
         } else {

@@ -50,9 +50,16 @@ struct PrepareOptions {
   // soles touch z = 0 in the canonical frame even when a source's floor is not at its origin),
   // "recorded" = the source's own z = 0.
   std::string ground = "clip";
+  // Also cut the windows whose future runs past the clip's end, down to a history that ends on
+  // the clip's last frame (prediction from any frame: prepareClipWindows sets it; never in a
+  // dataset file). A clip then needs only past_frames frames; the frames past the end hold the
+  // last recorded frame, and recordedFutureFrames (clip_windows.h) says how many are recorded.
+  bool partial_futures = false;
   RetargetOptions retarget;
   Status validate() const;
   int windowFrames() const { return past_frames + future_frames; }
+  // The fewest frames a clip needs at the dataset fps: a window, or a history with partial_futures.
+  int minimumClipFrames() const { return partial_futures ? past_frames : windowFrames(); }
   int windowStride() const { return stride > 0 ? stride : windowFrames(); }
   std::string toJson() const;  // every option, for the dataset's metadata
 };

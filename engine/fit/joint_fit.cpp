@@ -15,7 +15,10 @@
 namespace mojo::engine {
 namespace {
 
-// Skeleton joint names per SMPL body joint (index 0..21), one table per family; "" = none.
+// Skeleton joint names per SMPL body joint (index 0..21), one table per family; "" = none,
+// "a|b": either name (SNU's numbered woody2 takes spell CMU's Hips as hip). SNU's Toes joints are
+// left unmatched: matched to the body's toe-base joints they pull every SNU fit to a 6 mm mean
+// residual and a 1.55 m body (2.5 mm and 1.70 m without them; data/mocap_mh_mirror_v2.npz).
 struct Family {
   const char* name;
   const char* joints[kBodyJoints];
@@ -23,7 +26,7 @@ struct Family {
 
 const Family kFamilies[] = {
     {"CMU MotionBuilder / HDM05 BVH",
-     {"Hips",
+     {"Hips|hip",
       "LeftUpLeg",
       "RightUpLeg",
       "Spine",
@@ -269,9 +272,17 @@ Expected<std::vector<JointCorrespondence>> bodyCorrespondence(const Skeleton& sk
                                                               std::string* family) {
   if (model.numJoints() < kBodyJoints)
     return Error("retargeting needs a body model with the 22 SMPL body joints");
-  auto exact = [&](const std::string& n) {
-    for (int j = 0; j < skeleton.numJoints(); ++j) {
-      if (!skeleton.joint(j).end_site && skeleton.joint(j).name == n) return j;
+  // Names compare without case: rigs spell the same joints "Hips" / "hip" or "Head" / "HEad"
+  // (SNU's), and one skeleton never has two joints that differ only by case.
+  auto exact = [&](const std::string& names) {
+    std::size_t start = 0;
+    while (start <= names.size()) {
+      const std::size_t bar = std::min(names.find('|', start), names.size());
+      const std::string want = toLower(names.substr(start, bar - start));
+      for (int j = 0; j < skeleton.numJoints(); ++j) {
+        if (!skeleton.joint(j).end_site && toLower(skeleton.joint(j).name) == want) return j;
+      }
+      start = bar + 1;
     }
     return -1;
   };

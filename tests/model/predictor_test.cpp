@@ -14,6 +14,7 @@
 #include "model/checkpoint.h"
 #include "model/loaded_model.h"
 #include "model/sampler.h"
+#include "model/take_builder.h"
 #include "model/training.h"
 #include "tests/test_assets.h"
 #include "tests/test_util.h"
@@ -280,6 +281,59 @@ TEST(Predictor, ModelsWithoutSizeReferenceAreNotScaled) {
   auto other_markers = meta;
   other_markers["marker_names"][0] = "XYZ";
   EXPECT_FALSE(rewriteModelMeta(t.model, dir.file("other2.pt"), other_markers.dump()).ok());
+}
+
+// A take continued by the tiny model: every kept frame is a body of the take's one shape (its
+// evaluation gives the take's markers), the seams are where the steps began, the same seed makes
+// the same take, and a prediction given the observed bodies keeps their shape.
+TEST(Predictor, ContinuedTakesChainFittedBodies) {
+  const Trained& t = trained();
+  auto p = Predictor::load(t.model, t.body, t.hash, t.layout);
+  ASSERT_TRUE(p.ok()) << p.error().message();
+  auto start = takeFromClip(t.data, t.body, 0, 40);
+  ASSERT_TRUE(start.ok()) << start.error().message();
+  PredictOptions o;
+  o.samples = 3;
+  o.threads = 1;
+  o.seed = 5;
+  ContinueOptions c;
+  c.seconds = 2.0;  // 30 frames
+  c.keep_frames = 12;
+  engine::Take take = *start;
+  auto steps = continueTake(**p, t.body, o, c, &take);
+  ASSERT_TRUE(steps.ok()) << steps.error().message();
+  ASSERT_EQ(steps->size(), 3u);  // 12 + 12 + 6
+  EXPECT_EQ(take.frames(), 70);
+  EXPECT_EQ(take.seams, (std::vector<int>{40, 52, 64}));
+  EXPECT_EQ((*steps)[2].seed, 7u);
+  EXPECT_TRUE(take.validate().ok());
+  for (int f : {40, 51, 52, 69}) {
+    auto out = t.body.evaluateSubset(take.bodyAt(f), t.layout.vertex_ids);
+    ASSERT_TRUE(out.ok());
+    double worst = 0;
+    for (int m = 0; m < take.numMarkers(); ++m) {
+      const float* q = take.markersAt(f) + 3 * m;
+      worst = std::max(worst, (out->vertices[m] - Eigen::Vector3d(q[0], q[1], q[2])).norm());
+    }
+    EXPECT_LT(worst, 2e-4) << "frame " << f;
+  }
+  engine::Take again = *start;
+  ASSERT_TRUE(continueTake(**p, t.body, o, c, &again).ok());
+  EXPECT_EQ(again.markers, take.markers);
+  // With the observed bodies the prediction keeps their shape and starts from the last of them.
+  auto h = takeHistory(take, t.body, 15);
+  ASSERT_TRUE(h.ok());
+  auto r = (*p)->predict(h->markers, o, {}, nullptr, {}, &h->bodies);
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  EXPECT_EQ((*r)->betas, take.betas);
+  EXPECT_LT((*r)->history_fit_rmse, 1e-3);  // the history is those bodies' own markers
+  ObservedBodies wrong = h->bodies;
+  wrong.poses.pop_back();
+  EXPECT_FALSE((*p)->predict(h->markers, o, {}, nullptr, {}, &wrong).ok());
+  // Without projection there are no bodies to keep.
+  o.projection = false;
+  engine::Take none = *start;
+  EXPECT_FALSE(continueTake(**p, t.body, o, c, &none).ok());
 }
 
 }  // namespace

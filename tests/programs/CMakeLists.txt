@@ -15,7 +15,7 @@ gtest_discover_tests(program_tests PROPERTIES LABELS program DISCOVERY_TIMEOUT 6
 
 # The Studio's programs (headless), the renderer's golden images and the glTF export checks.
 if(TARGET mojo-studio)
-  add_executable(studio_program_tests mojo_studio_test.cpp hostile_input_test.cpp)
+  add_executable(studio_program_tests mojo_studio_test.cpp hostile_input_test.cpp mojo_take_test.cpp)
   target_include_directories(studio_program_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(studio_program_tests PRIVATE mojo_render nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(studio_program_tests PRIVATE
