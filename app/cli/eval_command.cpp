@@ -14,6 +14,7 @@
 #include "app/cli/eval_claims.h"
 #include "app/cli/eval_config.h"
 #include "app/cli/eval_report.h"
+#include "app/cli/eval_takes.h"
 #include "engine/io/file_io.h"
 #include "model/evaluation.h"
 
@@ -111,6 +112,28 @@ int evaluateAndReport(model::Evaluation& evaluation, const EvalConfig& config,
   return 0;
 }
 
+// A config with a "takes" object: long-horizon takes instead of windows (app/cli/eval_takes.h).
+// -1 when the config is not one.
+int maybeEvaluateTakes(const CommandLine& cl) {
+  const std::string& file = cl.positional()[0];
+  auto text = engine::readFile(file);
+  if (!text.ok()) return -1;  // readConfig reports it
+  const auto json = Json::parse(*text, nullptr, false);
+  if (!isTakeEvalConfig(json)) return -1;
+  auto config = parseTakeEvalConfig(file, json);
+  if (!config.ok()) return fail(config.error().message(), 2);
+  if (cl.has("check")) {
+    std::printf("%s: takes of %g s from the %s split: ok\n", file.c_str(), config->takes.seconds,
+                config->takes.split.c_str());
+    return 0;
+  }
+  auto md = runTakeEvaluation(*config, cl.get("out"));
+  if (!md.ok()) return fail(md.error().message(), 1);
+  std::printf("%s", md->c_str());
+  std::printf("wrote %s/report.md and results.json\n", cl.get("out").c_str());
+  return 0;
+}
+
 }  // namespace
 
 int runEvalCommand(const std::vector<std::string>& args) {
@@ -125,6 +148,7 @@ int runEvalCommand(const std::vector<std::string>& args) {
         !why.empty())
       return fail(why, 2);
   }
+  if (int rc = maybeEvaluateTakes(cl); rc >= 0) return rc;
   auto config = readConfig(cl);
   if (!config.ok()) return fail(config.error().message(), 2);
   auto evaluation = model::Evaluation::load(config->options);

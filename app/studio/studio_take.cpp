@@ -129,7 +129,6 @@ void StudioApp::drawTakeBar() {
   const auto take = document_ ? document_->take : nullptr;
   if (!take) return;
   const int T = take->frames();
-  ImGui::Text("take: %d frames (%.1f s), %zu kept futures", T, T / take->fps, take->seams.size());
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   const float w = std::max(50.0f, ImGui::GetContentRegionAvail().x), h = 14;
   ImGui::InvisibleButton("take bar", ImVec2(w, h));
@@ -159,7 +158,7 @@ void StudioApp::drawTakeBar() {
     ImGui::SetTooltip(
         "grey: the clip; colours: the kept futures (a line at each seam); white: the shown "
         "window. Click: predict from there (Keep then replaces what followed)");
-  ImGui::TextDisabled("Ctrl+K keeps the soloed future; Ctrl+Z / Ctrl+Y undo / redo a keep");
+  ImGui::TextDisabled("Ctrl+K keep the soloed future, Ctrl+Z undo");
 }
 
 }  // namespace mojo::app

@@ -26,6 +26,7 @@ Expected<MotionDataset> prepareClipWindows(
   options.stride = 1;
   options.mirror = false;
   options.partial_futures = true;
+  options.refuse_degenerate_shapes = false;
   MOJO_ASSIGN_OR_RETURN(auto d, prepareDataset(in, options, progress, cancel));
   if (d.numWindows() == 0)
     return Error(clip_path + ": " +

@@ -184,7 +184,8 @@ GroupShapes fitGroupShapes(const PrepareInputs& in, const PrepareOptions& option
         std::vector<RetargetTargets*> clips;
         for (auto* w : groups[g]) clips.push_back(&w->targets);
         auto fitted = fitRetargetShapeAndScales(*in.model, clips, options.retarget);
-        if (fitted.ok() && !degenerateScales(fitted->scales).empty()) {
+        if (fitted.ok() && options.refuse_degenerate_shapes &&
+            !degenerateScales(fitted->scales).empty()) {
           s.errors[g] = degenerateScales(fitted->scales);
         } else if (fitted.ok()) {
           s.shapes[g] = fitted->betas;

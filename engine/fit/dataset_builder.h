@@ -55,6 +55,10 @@ struct PrepareOptions {
   // dataset file). A clip then needs only past_frames frames; the frames past the end hold the
   // last recorded frame, and recordedFutureFrames (clip_windows.h) says how many are recorded.
   bool partial_futures = false;
+  // Skip a performer whose shape fit slid into the shape-vs-bone-scale ambiguity (two or more
+  // bone-group scales at their lower bound, the body shrunk to match: dataset_builder.cpp
+  // degenerateScales). prepareClipWindows keeps such a clip (a prediction still runs on it).
+  bool refuse_degenerate_shapes = true;
   RetargetOptions retarget;
   Status validate() const;
   int windowFrames() const { return past_frames + future_frames; }

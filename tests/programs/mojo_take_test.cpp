@@ -159,6 +159,36 @@ TEST(MojoContinue, BadInputIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.npz")));
 }
 
+// `mojo eval` of takes: the demo clip continued 6 s from 2 s in, reported per 3 s; the take's
+// travel is the pelvis path a second way (from results.json's segments against the file's
+// numbers); a bad field is named.
+TEST(MojoEvalTakes, ReportsEverySegmentOfEveryTake) {
+  test::TempDir dir;
+  test::writeFile(dir.file("takes.json"),
+                  "{\"takes\": {\"clips\": [\"" + kDemo +
+                      "\"], \"split\": \"\", \"from_seconds\": 2, \"seconds\": 6, "
+                      "\"segment_seconds\": 3}, \"samples\": 3}");
+  auto r = test::run("eval " + dir.file("takes.json") + " --out " + dir.file("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("### All clips (1 takes)"), std::string::npos) << r.output;
+  std::ifstream in(dir.file("out/results.json"));
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["clips"].size(), 1u);
+  const auto& take = j["clips"][0]["take"];
+  ASSERT_EQ(take["segments"].size(), 2u);
+  EXPECT_EQ(j["clips"][0]["from"], 30);
+  EXPECT_EQ(take["segments"][0]["first"], 30);
+  EXPECT_EQ(take["segments"][1]["frames"], 45);
+  EXPECT_EQ(take["seam_steps"].size(), 2u);  // seams at 30 and 75
+  // The recording goes on for 91 frames after frame 30: both segments are recorded.
+  EXPECT_EQ(j["clips"][0]["recording"]["segments"].size(), 3u);  // 45 + 45 + 1 frames
+  test::writeFile(dir.file("bad.json"),
+                  "{\"takes\": {\"clips\": [\"" + kDemo + "\"], \"secs\": 6}}");
+  r = test::run("eval " + dir.file("bad.json") + " --out " + dir.file("bad"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown field \"secs\""), std::string::npos) << r.output;
+}
+
 // Keep, headless: sample 2 of the first prediction, then sample 1 of the one from its end; the
 // take file reopens in the Studio and grows by one more keep.
 TEST(MojoStudioHeadless, KeepsFuturesIntoATakeAndReopensIt) {
