@@ -53,7 +53,9 @@ struct PrepareOptions {
   // Also cut the windows whose future runs past the clip's end, down to a history that ends on
   // the clip's last frame (prediction from any frame: prepareClipWindows sets it; never in a
   // dataset file). A clip then needs only past_frames frames; the frames past the end hold the
-  // last recorded frame, and recordedFutureFrames (clip_windows.h) says how many are recorded.
+  // last recorded frame, and recordedFutureFrames (clip_windows.h) says how many are recorded;
+  // a window is then dropped for a capture glitch in its history only (max_marker_jump,
+  // max_marker_accel), not in its recorded future.
   bool partial_futures = false;
   // Skip a performer whose shape fit slid into the shape-vs-bone-scale ambiguity (two or more
   // bone-group scales at their lower bound, the body shrunk to match: dataset_builder.cpp
