@@ -129,6 +129,19 @@ engine::Status appendFuture(Take* take, const TakeHistory& h, const engine::Body
                             const PredictionResult& r, int sample, int frames) {
   if (!r.hasBodies()) return Error("take: a kept future needs its bodies (projection on)");
   if (sample < 0 || sample >= r.samples) return Error("take: no such sample");
+  if (sample < static_cast<int>(r.sample_errors.size()) && !r.sample_errors[sample].empty())
+    return Error("take: sample " + std::to_string(sample + 1) + "'s projection failed (" +
+                 r.sample_errors[sample] + "): it has no bodies to keep");
+  {
+    std::vector<double> a = r.betas, b = take->betas;
+    const std::size_t n = std::max(a.size(), b.size());
+    a.resize(n, 0.0), b.resize(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::abs(a[i] - b[i]) > 1e-9)
+        return Error(
+            "take: the prediction's body shape is not the take's (predict from the "
+            "take's bodies: ObservedBodies)");
+  }
   if (frames < 1 || frames > r.frames_ready)
     return Error("take: a kept future has 1 to " + std::to_string(r.frames_ready) + " frames");
   const int M = take->numMarkers(), J = body.numJoints();
@@ -319,6 +332,9 @@ engine::Expected<std::vector<TakeStep>> continueTake(const Predictor& predictor,
     return Error("continue: the take's markers are " + take->layout + "; the model predicts " +
                  info.layout);
   const int wanted = std::max(1, static_cast<int>(std::lround(options.seconds * take->fps)));
+  if (take->frames() + static_cast<long>(wanted) > engine::Take::kMaxFrames)
+    return Error("continue: the take would have " + std::to_string(take->frames() + wanted) +
+                 " frames; a take holds at most " + std::to_string(engine::Take::kMaxFrames));
   const int keep = options.keep_frames > 0 ? options.keep_frames : info.future_frames;
   const PickRule rule = options.rule();
   ContinueOptions o_pick = options;
@@ -339,6 +355,11 @@ engine::Expected<std::vector<TakeStep>> continueTake(const Predictor& predictor,
     step.seam = take->frames();
     step.seed = o.seed;
     step.rule = rule;
+    bool any = false;
+    for (const auto& e : r->sample_errors) any = any || e.empty();
+    if (!any)
+      return Error("continue: every future's projection failed at the take's frame " +
+                   std::to_string(take->frames()) + " (" + r->sample_errors.front() + ")");
     step.sample = pickSample(*r, h, o_pick, rule, frames, o.seed, &step.score);
     MOJO_RETURN_IF_ERROR(appendFuture(take, h, body, *r, step.sample, frames));
     added += frames;

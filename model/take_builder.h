@@ -47,7 +47,7 @@ engine::Status appendFuture(engine::Take* take, const TakeHistory& h, const engi
 
 // How `mojo continue` chooses among the K futures of a step (docs/studio.md, "Make a take").
 enum class PickRule {
-  // Of the more typical half of the futures (kTypical's score), the one whose mean horizontal
+  // Of the more typical 80 % of the futures (kTypical's score), the one whose mean horizontal
   // speed (of the markers' centroid) is nearest the pace: the take keeps the pace it had when
   // continuing began unless every future changes it (the default without a goal: the medoid
   // alone drifts to the slowest futures).

@@ -52,6 +52,21 @@ engine::Expected<std::vector<std::string>> chooseClips(const TakeEvalOptions& o)
   return spread;
 }
 
+// One clip's take from c->from and the recording's own frames after it, measured into c.
+engine::Status measureTake(const PredictionKit& kit, const PredictOptions& predict,
+                           const ContinueOptions& pick, const TakeEvalOptions& options,
+                           const engine::MotionDataset& d, TakeEvalClip* c) {
+  MOJO_ASSIGN_OR_RETURN(auto take, takeFromClip(d, kit.body, 0, c->from));
+  MOJO_ASSIGN_OR_RETURN(auto whole, takeFromClip(d, kit.body, 0, d.clips[0].frames));
+  whole.source_frames = c->from;
+  if (whole.frames() > c->from) whole.seams = {c->from};
+  MOJO_ASSIGN_OR_RETURN(c->recording, engine::takeStats(whole, options.metrics));
+  auto steps = continueTake(*kit.predictor, kit.body, predict, pick, &take);
+  if (!steps.ok()) return steps.error();
+  MOJO_ASSIGN_OR_RETURN(c->take, engine::takeStats(take, options.metrics));
+  return engine::Status::Ok();
+}
+
 }  // namespace
 
 engine::Expected<TakeEvalResult> evaluateTakes(const PredictionKit& kit,
@@ -88,16 +103,14 @@ engine::Expected<TakeEvalResult> evaluateTakes(const PredictionKit& kit,
     c.path = paths[i];
     c.category = engine::motionCategory(paths[i]);
     c.from = from;
-    MOJO_ASSIGN_OR_RETURN(auto take, takeFromClip(*d, kit.body, 0, from));
-    MOJO_ASSIGN_OR_RETURN(auto whole, takeFromClip(*d, kit.body, 0, d->clips[0].frames));
-    whole.source_frames = from;
-    MOJO_ASSIGN_OR_RETURN(c.recording, engine::takeStats(whole, options.metrics));
-    MOJO_ASSIGN_OR_RETURN(auto steps,
-                          continueTake(*kit.predictor, kit.body, predict, pick, &take, {}, cancel));
-    (void)steps;
-    MOJO_ASSIGN_OR_RETURN(c.take, engine::takeStats(take, options.metrics));
-    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    result.clips.push_back(std::move(c));
+    auto made = measureTake(kit, predict, pick, options, *d, &c);
+    if (!made.ok()) {
+      if (cancel && cancel->load()) return made.error();
+      result.skipped.emplace_back(paths[i], made.error().message());
+    } else {
+      c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      result.clips.push_back(std::move(c));
+    }
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(paths.size()));
   }
   return result;

@@ -66,10 +66,11 @@ CommandLine continueCommandLine() {
             {"goal", "X,Z",
              "a place on the floor to walk to, world metres (the clip's X and Z, Y up)", ""},
             {"pick", "RULE",
-             "typical (the future nearest all the others), goal (ends nearest the goal),\n"
-             "random, first; default: goal with --goal, else typical",
+             "steady (keeps the pace, of the more typical futures), typical (the future\n"
+             "nearest all the others), goal (ends nearest the goal), random, first;\n"
+             "default: goal with --goal, else steady",
              "auto"},
-            {"keep", "N", "frames of each chosen future to keep (0: all 45)", "0"},
+            {"keep", "N", "frames of each chosen future to keep (0: the whole future)", "0"},
             {"model", "MODEL.pt", "a trained marker model (CVAE or DLow)",
              engine::defaultModelPath()},
             {"body", "BODY.npz", "its body model (default: the shipped body it records)", ""},
@@ -194,7 +195,8 @@ void recordSteps(const model::PredictionKit& kit, const model::PredictOptions& p
                             {"keep", o.keep_frames},
                             {"pick", o.pick}};
   if (o.has_goal) options["goal"] = {o.goal_x, o.goal_z};
-  if (!meta->contains("continued")) (*meta)["continued"] = nlohmann::json::array();
+  if (!meta->contains("continued") || !(*meta)["continued"].is_array())
+    (*meta)["continued"] = nlohmann::json::array();
   (*meta)["continued"].push_back(options);
   if (!meta->contains("steps") || !(*meta)["steps"].is_array())
     (*meta)["steps"] = nlohmann::json::array();

@@ -47,8 +47,12 @@ engine::Status readTakeConfig(const std::string& file, const Json& cfg, TakeEval
   }
   MOJO_RETURN_IF_ERROR(checkField(t, where, "split", &Json::is_string, "a string"));
   MOJO_RETURN_IF_ERROR(checkField(t, where, "pick", &Json::is_string, "a string"));
-  for (const char* k : {"max_clips", "from_seconds", "seconds", "segment_seconds"})
+  for (const char* k : {"from_seconds", "seconds", "segment_seconds"})
     MOJO_RETURN_IF_ERROR(checkField(t, where, k, &Json::is_number, "a number"));
+  MOJO_RETURN_IF_ERROR(
+      checkField(t, where, "max_clips", &Json::is_number_unsigned, "a whole number"));
+  if (t.contains("max_clips") && t["max_clips"].get<unsigned long>() > 10000)
+    return Error(where + ": \"max_clips\" must be 1 to 10000");
   c->takes.split = t.value("split", c->takes.split);
   c->takes.max_clips = t.value("max_clips", c->takes.max_clips);
   c->takes.from_seconds = t.value("from_seconds", c->takes.from_seconds);
@@ -64,9 +68,13 @@ engine::Status readTakeConfig(const std::string& file, const Json& cfg, TakeEval
   }
   for (const char* k : {"samples", "seed"})
     MOJO_RETURN_IF_ERROR(checkField(cfg, file, k, &Json::is_number_unsigned, "a whole number"));
-  c->samples = cfg.value("samples", 10);
+  if (cfg.contains("samples") && cfg["samples"].get<unsigned long>() > 50)
+    return Error(file + ": \"samples\" must be 1 to 50");
+  if (cfg.contains("seed") && cfg["seed"].get<unsigned long>() > 4294967295UL)
+    return Error(file + ": \"seed\" must be 0 to 4294967295");
+  c->samples = static_cast<int>(cfg.value("samples", 10UL));
   c->seed = cfg.value("seed", 0UL);
-  if (c->samples < 1 || c->samples > 50) return Error(file + ": \"samples\" must be 1 to 50");
+  if (c->samples < 1) return Error(file + ": \"samples\" must be 1 to 50");
   return engine::Status::Ok();
 }
 

@@ -109,7 +109,8 @@ bool isTakeFile(const std::string& path) {
   if (!meta || !meta->isString()) return false;
   const auto text = meta->toStrings();
   const auto j = nlohmann::json::parse(text.empty() ? "" : text[0], nullptr, false);
-  return j.is_object() && j.value("format", std::string()) == "mojo-take";
+  return j.is_object() && j.contains("format") && j["format"].is_string() &&
+         j["format"].get<std::string>() == "mojo-take";
 }
 
 int loadTake(const std::string& path, ExportInputs* in) {
@@ -187,8 +188,12 @@ int writeBvhSample(const CommandLine& cl, const ExportInputs& in, const ExportRe
   else
     return fail("--units: expected m or cm, not '" + cl.get("units") + "'", 2);
   if (auto st = engine::writeBvh(*clip, r.out, bo); !st.ok()) return fail(st.error().message(), 1);
-  std::printf("wrote %s: sample %ld, %zu frames at %g fps, %d joints\n", r.out.c_str(), *s,
-              static_cast<std::size_t>(clip->numFrames()), r.gltf.fps, body.numJoints());
+  if (in.is_take)
+    std::printf("wrote %s: the take, %zu frames at %g fps, %d joints\n", r.out.c_str(),
+                static_cast<std::size_t>(clip->numFrames()), r.gltf.fps, body.numJoints());
+  else
+    std::printf("wrote %s: sample %ld, %zu frames at %g fps, %d joints\n", r.out.c_str(), *s,
+                static_cast<std::size_t>(clip->numFrames()), r.gltf.fps, body.numJoints());
   return 0;
 }
 

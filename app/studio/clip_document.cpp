@@ -193,7 +193,8 @@ bool isTakeFile(const std::string& path) {
   if (!meta || !meta->isString()) return false;
   const auto text = meta->toStrings();
   const auto j = nlohmann::json::parse(text.empty() ? "" : text[0], nullptr, false);
-  return j.is_object() && j.value("format", std::string()) == "mojo-take";
+  return j.is_object() && j.contains("format") && j["format"].is_string() &&
+         j["format"].get<std::string>() == "mojo-take";
 }
 
 model::ObservedBodies ClipDocument::observedBodies(

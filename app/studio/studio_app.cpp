@@ -204,6 +204,7 @@ void StudioApp::maybeRequestPrediction(bool force) {
   }
   progress_what_ = "predicting";
   progress_step_ = 0, progress_steps_ = document_->windowFrames() - document_->pastFrames();
+  pending_key_ = key;
   predict_gen_ =
       worker_.predict(model_, currentHistory(), opts,
                       observedBodiesFor(s_, *document_, window_index_, &editor_.edits()));
@@ -301,6 +302,7 @@ void StudioApp::onClipEvent(const WorkerEvent& e) {
 // changed); a stale one (a newer request replaced it) is dropped.
 void StudioApp::onPredictEvent(const WorkerEvent& e) {
   if (e.generation != predict_gen_) return;
+  prediction_key_ = pending_key_;  // what prediction_ (partial or whole) was asked for
   if (!e.done) {
     progress_step_ = e.step, progress_steps_ = e.steps;
     if (e.prediction) {

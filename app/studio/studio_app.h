@@ -162,6 +162,9 @@ class StudioApp {
   int window_index_ = 0;
   std::uint64_t model_gen_ = 0, clip_gen_ = 0, predict_gen_ = 0;
   std::string requested_key_;
+  // The state (predictionKey) of the running job and of prediction_: Keep refuses a prediction
+  // of another state (the start, seed, edits or settings changed since).
+  std::string pending_key_, prediction_key_;
   const void* warned_unnormalised_ =
       nullptr;  // the model last warned of (see maybeRequestPrediction)
   int progress_step_ = 0, progress_steps_ = 0;

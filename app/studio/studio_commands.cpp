@@ -298,7 +298,7 @@ void StudioApp::registerTakeCommands() {
       [this] {
         return prediction_ && prediction_->hasBodies() &&
                prediction_->frames_ready == prediction_->frames && document_ &&
-               !document_->from_dataset;
+               !document_->from_dataset && prediction_key_ == predictionKey();
       });
   add(
       "take.undo", "Take", "Undo keep", "back to the take before the last keep", {},

@@ -32,12 +32,16 @@ bool StudioApp::keepFuture(int sample) {
     logMessage(LogEntry::kWarning, "keep: the history is edited; save or reset the edit first");
     return false;
   }
+  if (prediction_key_ != predictionKey() || prediction_->frames_ready < prediction_->frames) {
+    logMessage(LogEntry::kWarning, "keep: the prediction of the current state is still running");
+    return false;
+  }
   if (sample < 0 || sample >= prediction_->samples) {
     logMessage(LogEntry::kWarning, "keep: no sample " + std::to_string(sample + 1));
     return false;
   }
-  auto kept = keptTake(*document_, window_index_, *model_, *prediction_, sample,
-                       static_cast<unsigned long>(s_.seed));
+  auto kept =
+      keptTake(*document_, window_index_, *model_, *prediction_, sample, prediction_->options.seed);
   if (!kept.ok()) {
     logMessage(LogEntry::kError, kept.error().message());
     return false;

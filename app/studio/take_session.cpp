@@ -51,13 +51,16 @@ engine::Expected<engine::Take> keptTake(const ClipDocument& doc, int window,
   auto meta = nlohmann::json::parse(take.meta_json, nullptr, false);
   if (!meta.is_object()) meta = nlohmann::json::object();
   if (!doc.take) meta = {{"clip", doc.path}, {"from", start}, {"steps", nlohmann::json::array()}};
+  if (doc.take && start <= doc.take->source_frames) meta["from"] = start;
   meta["model"] = model.model_path;
   meta["body_model"] = model.body_path;
   // The steps kept before the cut stay; those at or after it were replaced.
   nlohmann::json steps = nlohmann::json::array();
   if (meta.contains("steps") && meta["steps"].is_array())
     for (const auto& s : meta["steps"])
-      if (s.is_object() && s.value("seam", 0) < start) steps.push_back(s);
+      if (s.is_object() && s.contains("seam") && s["seam"].is_number_integer() &&
+          s["seam"].get<long>() < start)
+        steps.push_back(s);
   steps.push_back({{"seam", start},
                    {"seed", seed},
                    {"sample", sample + 1},

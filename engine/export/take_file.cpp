@@ -41,7 +41,8 @@ Status readMeta(const NpzFile& npz, const std::string& name, Take* t) {
     return Error(name + ": member 'meta' must be one JSON string");
   const auto j = nlohmann::json::parse(text[0], nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Error(name + ": member 'meta' is not JSON");
-  if (j.value("format", std::string()) != "mojo-take")
+  if (!j.contains("format") || !j["format"].is_string() ||
+      j["format"].get<std::string>() != "mojo-take")
     return Error(name + ": meta field \"format\" is " +
                  (j.contains("format") ? jsonValueText(j["format"]) : std::string("missing")) +
                  ", expected \"mojo-take\" (a prediction or dataset file?)");
@@ -106,6 +107,9 @@ Status Take::validate() const {
   if (!(fps > 0 && fps <= 1000)) return Error("take: fps must be in (0, 1000]");
   if (source_frames < 1 || source_frames > static_cast<int>(T))
     return Error("take: source_frames must be 1 to the take's " + std::to_string(T) + " frames");
+  if (seams.empty() != (static_cast<int>(T) == source_frames))
+    return Error("take: seams must start at source_frames (" + std::to_string(source_frames) +
+                 ") when the take goes on after the clip, and be empty when it does not");
   for (std::size_t i = 0; i < seams.size(); ++i) {
     if (seams[i] < source_frames || seams[i] >= static_cast<int>(T) ||
         (i > 0 && seams[i] <= seams[i - 1]) || (i == 0 && seams[0] != source_frames))

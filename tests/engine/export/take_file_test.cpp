@@ -96,6 +96,9 @@ TEST(TakeFile, BadTakesAreRefusedWithTheMember) {
   source.source_frames = 0;
   source.seams.clear();
   refused(source, "source_frames");
+  Take unseamed = smallTake();  // frames after the clip's but no seam
+  unseamed.seams.clear();
+  refused(unseamed, "seams must start at source_frames");
   // Shapes that disagree: joints of another frame count.
   Take t = smallTake();
   NpzFile npz = takeNpz(t);

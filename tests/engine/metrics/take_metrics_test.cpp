@@ -68,13 +68,15 @@ TEST(TakeMetrics, StandingStillAndBelowTheFloor) {
   Take t = emptyTake();
   for (int f = 0; f < 30; ++f) addFrame(&t, 0.0, 1.6, f < 10 ? 0.02 : -0.03);
   t.source_frames = 10;
+  t.seams = {10};
   auto s = takeStats(t);
   ASSERT_TRUE(s.ok());
   ASSERT_EQ(s->segments.size(), 1u);                    // 20 frames in 5 s segments at 10 fps
   EXPECT_DOUBLE_EQ(s->segments[0].still, 19.0 / 20.0);  // the first frame steps 5 cm down
   EXPECT_NEAR(s->segments[0].ground_penetration, 0.03, 1e-6);
   EXPECT_DOUBLE_EQ(s->segments[0].skating, 0.0);
-  EXPECT_TRUE(s->seam_steps.empty());
+  ASSERT_EQ(s->seam_steps.size(), 1u);
+  EXPECT_NEAR(s->seam_steps[0], 0.05, 1e-6);  // the heels step 5 cm down at the seam
 }
 
 TEST(TakeMetrics, InvalidTakesAndOptionsAreRefused) {
