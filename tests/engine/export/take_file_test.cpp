@@ -139,5 +139,16 @@ TEST(TakeFile, ATruncatedFileIsRefusedAndAnExistingOneKept) {
   EXPECT_TRUE(readTake(path).ok());
 }
 
+// The fuzz corpus's take (numpy's np.savez, tests/fuzz/corpus/prediction/take_small.npz) reads:
+// the fuzzer starts from a valid take, and another writer's files are read.
+TEST(TakeFile, TheFuzzCorpusTakeReads) {
+  auto t = readTake(std::string(MOJO_SOURCE_DIR) + "/tests/fuzz/corpus/prediction/take_small.npz");
+  ASSERT_TRUE(t.ok()) << t.error().message();
+  EXPECT_EQ(t->frames(), 8);
+  EXPECT_EQ(t->source_frames, 4);
+  EXPECT_EQ(t->seams, (std::vector<int>{4, 6}));
+  EXPECT_EQ(t->numBodyJoints(), 2);
+}
+
 }  // namespace
 }  // namespace mojo::engine
