@@ -96,8 +96,9 @@ struct ExportInputs {
   nlohmann::json meta;  // the prediction's metadata; not an object if it does not parse
   std::string body_path;
   std::optional<engine::BodyModel> body;
-  engine::GltfMotion motion;  // the body poses to export, turned with --face-z
-  bool is_take = false;       // a take file: one sample, "take", after the source frames
+  engine::GltfMotion motion;       // the body poses to export, turned with --face-z
+  bool is_take = false;            // a take file: one sample, "take", after the source frames
+  engine::GltfMotion take_motion;  // a take's (engine/export/take_file.h takeMotion)
 };
 
 // A take file (mojo continue, the Studio's Ctrl+S): the source frames as the history and the
@@ -123,15 +124,10 @@ int loadTake(const std::string& path, ExportInputs* in) {
   p.joints = take->numBodyJoints();
   p.betas = take->betas;
   p.history_frames = take->source_frames;
-  for (int f = 0; f < take->source_frames; ++f) p.history.push_back(take->bodyAt(f));
-  if (take->frames() > take->source_frames) {
-    p.futures.emplace_back();
-    for (int f = take->source_frames; f < take->frames(); ++f)
-      p.futures.back().push_back(take->bodyAt(f));
-  }
-  p.samples = static_cast<int>(p.futures.size());
+  p.samples = take->frames() > take->source_frames ? 1 : 0;
   p.frames = take->frames() - take->source_frames;
   in->pred.emplace(std::move(p));
+  in->take_motion = engine::takeMotion(*take);
   in->is_take = true;
   return 0;
 }
@@ -162,8 +158,7 @@ int loadExportInputs(const CommandLine& cl, ExportInputs* in) {
                     in->body_path + " has " + std::to_string(in->body->numShapes()) +
                     " shape components",
                 1);
-  in->motion = p.motion();
-  if (in->is_take && !in->motion.sample_names.empty()) in->motion.sample_names = {"take"};
+  in->motion = in->is_take ? in->take_motion : p.motion();
   return 0;
 }
 

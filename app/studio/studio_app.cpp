@@ -492,7 +492,21 @@ void StudioApp::startExport(const ExportRequest& request) {
   if (export_job_.valid())
     return logMessage(LogEntry::kWarning,
                       "export: " + export_job_path_ + " is still being written");
-  if (request.format == ExportFormat::kGltf || request.format == ExportFormat::kBvh) {
+  const bool file_export =
+      request.format == ExportFormat::kGltf || request.format == ExportFormat::kBvh;
+  if (file_export && document_->take) {  // the take, not one prediction's window
+    std::error_code ec;
+    if (std::filesystem::exists(request.path, ec))
+      return logMessage(LogEntry::kWarning, "export: " + request.path + " exists; not overwritten");
+    auto st = exportTake(request.path, *model_, *document_->take,
+                         request.format == ExportFormat::kBvh, request.face_z);
+    if (!st.ok()) return logMessage(LogEntry::kError, "export: " + st.error().message());
+    loop_.export_done = true;
+    return logMessage(LogEntry::kInfo, "export: wrote the take (" +
+                                           std::to_string(document_->take->frames()) +
+                                           " frames) to " + request.path);
+  }
+  if (file_export) {
     auto r = writeExport(request, *model_, *prediction_, s_);
     if (!r.ok()) return logMessage(LogEntry::kError, r.error().message());
     return logMessage(LogEntry::kInfo, "export: " + *r);

@@ -77,6 +77,29 @@ engine::Status exportPredictionBvh(const std::string& path, const StudioModel& m
   return engine::writeBvh(clip, path);
 }
 
+engine::Status exportTake(const std::string& path, const StudioModel& m, const engine::Take& take,
+                          bool bvh, bool face_z) {
+  engine::GltfMotion motion = engine::takeMotion(take);
+  if (face_z) MOJO_RETURN_IF_ERROR(engine::faceForward(m.body, &motion));
+  if (bvh) {
+    std::vector<engine::BodyPose> frames = motion.history;
+    for (const auto& s : motion.samples) frames.insert(frames.end(), s.begin(), s.end());
+    MOJO_ASSIGN_OR_RETURN(auto clip,
+                          engine::bodyPosesToClip(m.body, motion.betas, frames, take.fps));
+    clip.source.path = path;
+    return engine::writeBvh(clip, path);
+  }
+  engine::GltfExportOptions o;
+  o.layout = engine::GltfLayout::kAnimationPerSample;
+  o.fps = take.fps;
+  nlohmann::json extras = nlohmann::json::parse(take.meta_json, nullptr, false);
+  if (!extras.is_object()) extras = nlohmann::json::object();
+  o.extras_json = nlohmann::json({{"mojo", extras}})
+                      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  o.name = engine::gltfName(engine::bodyStem(m.body_path));
+  return engine::writeGltf(path, m.body, motion, o);
+}
+
 engine::Status saveWindowBvh(const std::string& path, const StudioModel& m, const ClipDocument& d,
                              int window, const HistoryEdits& edits) {
   std::vector<engine::BodyPose> poses;

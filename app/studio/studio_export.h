@@ -31,6 +31,11 @@ engine::Status exportPredictionBvh(const std::string& path, const StudioModel& m
                                    const model::PredictionResult& r, int sample,
                                    bool face_z = false);
 
+// A take (engine/export/take_file.h): glTF with the animations "history" (the clip's frames) and
+// "take" (the whole take), or the whole take as BVH, by `bvh`.
+engine::Status exportTake(const std::string& path, const StudioModel& m, const engine::Take& take,
+                          bool bvh, bool face_z = false);
+
 // The window's body (history with the edits, then the recorded future) as a BVH of the body's
 // skeleton at the dataset fps.
 engine::Status saveWindowBvh(const std::string& path, const StudioModel& m, const ClipDocument& d,

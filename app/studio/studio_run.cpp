@@ -166,6 +166,9 @@ void StudioApp::headlessExport() {
   if (!format.ok()) return logMessage(LogEntry::kError, format.error().message());
   if (!prediction_ || !model_) return logMessage(LogEntry::kError, "export: nothing was predicted");
   request.format = *format;
+  if (document_ && document_->take &&
+      (request.format == ExportFormat::kGltf || request.format == ExportFormat::kBvh))
+    return startExport(request);  // the take (sets loop_.export_done when written)
   auto r = writeExport(request, *model_, *prediction_, s_);
   if (!r.ok()) return logMessage(LogEntry::kError, r.error().message());
   logMessage(LogEntry::kInfo, "export: " + *r), loop_.export_done = true;

@@ -123,6 +123,18 @@ Status Take::validate() const {
   return finite(trans, "take: trans");
 }
 
+GltfMotion takeMotion(const Take& t) {
+  GltfMotion m;
+  m.betas = t.betas;
+  for (int f = 0; f < t.source_frames && f < t.frames(); ++f) m.history.push_back(t.bodyAt(f));
+  if (t.frames() > t.source_frames) {
+    m.samples.emplace_back();
+    for (int f = t.source_frames; f < t.frames(); ++f) m.samples.back().push_back(t.bodyAt(f));
+    m.sample_names = {"take"};
+  }
+  return m;
+}
+
 NpzFile takeNpz(const Take& t) {
   auto meta = nlohmann::json::parse(t.meta_json, nullptr, false);
   if (meta.is_discarded() || !meta.is_object()) meta = nlohmann::json::object();

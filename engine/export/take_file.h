@@ -22,6 +22,7 @@
 
 #include "engine/body/body_model.h"
 #include "engine/body/smpl_skeleton.h"
+#include "engine/export/gltf_writer.h"
 #include "engine/io/error.h"
 
 namespace mojo::engine {
@@ -62,6 +63,10 @@ struct Take {
   // Every array consistent with the others, finite, seams ascending inside (0, frames()).
   Status validate() const;
 };
+
+// The take as glTF motion (engine/export/gltf_writer.h): the clip's frames as the history and, when
+// the take goes on, the kept futures as one sample named "take" (its animation: the whole take).
+GltfMotion takeMotion(const Take& take);
 
 NpzFile takeNpz(const Take& take);
 Status writeTake(const Take& take, const std::string& path);  // atomic

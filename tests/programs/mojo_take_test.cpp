@@ -195,10 +195,15 @@ TEST(MojoStudioHeadless, KeepsFuturesIntoATakeAndReopensIt) {
   test::TempDir dir;
   const std::string take = dir.file("take.npz");
   auto r = studio("--headless " + kDemo + " --samples 3 --start-frame 60 --keep-samples 2,1 " +
-                  "--save-take " + take + " --timeout 240 --log " + dir.file("log.txt"));
+                  "--save-take " + take + " --export " + dir.file("take.bvh") +
+                  " --timeout 240 --log " + dir.file("log.txt"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto t = engine::readTake(take);
   ASSERT_TRUE(t.ok()) << t.error().message();
+  // The export is the take (Ctrl+E with a take open): every frame of it.
+  auto bvh = engine::loadClip(dir.file("take.bvh"));
+  ASSERT_TRUE(bvh.ok()) << bvh.error().message();
+  EXPECT_EQ(bvh->clip.numFrames(), t->frames());
   EXPECT_EQ(t->source_frames, 60);
   EXPECT_EQ(t->frames(), 60 + 90);
   EXPECT_EQ(t->seams, (std::vector<int>{60, 105}));
