@@ -14,6 +14,7 @@
 #include "engine/body/body_model_file.h"
 #include "engine/export/face_forward.h"
 #include "engine/export/prediction_file.h"
+#include "engine/export/take_file.h"
 #include "engine/util/assets.h"
 #include "tests/programs/run_program.h"
 #include "tests/test_assets.h"
@@ -156,6 +157,63 @@ TEST(BlenderImport, ExportsShowTheEngineBodiesInBlender) {
               a["actions"].end())
         << action << name << " in " << a["actions"].dump();
   EXPECT_EQ(reports.back()["bones"].size(), p.body.arrays().joint_names.size());
+}
+
+// A take (mojo continue) exported as glTF and BVH shows the take's bodies in Blender: the skinned
+// mesh of action "take_<body>" at a frame of the clip, the first frame after the seam and the
+// last, and every BVH joint, each within 1 mm of the engine's evaluation of the take's body.
+TEST(BlenderImport, ATakeExportShowsTheTakesBodies) {
+  const std::string exe = blender();
+  if (exe.empty()) GTEST_SKIP() << "Blender is not installed (apt-get install blender)";
+  mojo::test::TempDir dir;
+  Result r = run("continue " + mojo::test::demoClipPath() + " --from 60 --seconds 4 --samples 3 " +
+                 "--out " + dir.file("t.npz"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(run("export " + dir.file("t.npz") + " --out " + dir.file("t.glb")).exit_code, 0);
+  ASSERT_EQ(run("export " + dir.file("t.npz") + " --bvh " + dir.file("t.bvh")).exit_code, 0);
+  auto take = engine::readTake(dir.file("t.npz"));
+  ASSERT_TRUE(take.ok()) << take.error().message();
+  auto body_path = engine::bodyFor("", take->body_model_hash);
+  ASSERT_TRUE(body_path.ok());
+  const engine::BodyModel body = std::move(engine::loadBodyModel(*body_path)).value();
+  const std::string name = engine::gltfName(engine::bodyStem(*body_path));
+  nlohmann::json checks = nlohmann::json::array();
+  int n = 0;
+  const int last = take->frames() - 1;
+  for (int f : {10, 60, last}) {
+    const std::string truth = dir.file("g" + std::to_string(n++) + ".f32");
+    writeTruth(truth, body.evaluate(take->bodyAt(f))->vertices);
+    checks.push_back({{"kind", "gltf"},
+                      {"file", dir.file("t.glb")},
+                      {"fps", take->fps},
+                      {"action", "take_" + name},
+                      {"frame", f},
+                      {"objects", {name + "_mesh"}},
+                      {"truth", truth}});
+  }
+  for (int f : {30, last}) {
+    const std::string truth = dir.file("b" + std::to_string(n++) + ".f32");
+    writeTruth(truth, body.evaluate(take->bodyAt(f))->joints);
+    checks.push_back({{"kind", "bvh"},
+                      {"file", dir.file("t.bvh")},
+                      {"frame", f},
+                      {"joints", body.arrays().joint_names},
+                      {"truth", truth}});
+  }
+  std::ofstream(dir.file("manifest.json")) << nlohmann::json{{"checks", checks}}.dump();
+  r = runCommand(exe + " -b --factory-startup -noaudio --python " + std::string(MOJO_SOURCE_DIR) +
+                 "/tools/blender/check_import.py -- " + dir.file("manifest.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int reports = 0;
+  for (std::size_t at = r.output.find("MOJO_CHECK "); at != std::string::npos;
+       at = r.output.find("MOJO_CHECK ", at + 1), ++reports) {
+    const auto rep =
+        nlohmann::json::parse(r.output.substr(at + 11, r.output.find('\n', at) - at - 11));
+    std::printf("take %s: worst %.6f m\n", rep["kind"].get<std::string>().c_str(),
+                rep["worst_m"].get<double>());
+    EXPECT_LT(rep["worst_m"].get<double>(), 1e-3) << rep.dump();
+  }
+  EXPECT_EQ(reports, static_cast<int>(checks.size())) << r.output;
 }
 
 }  // namespace
