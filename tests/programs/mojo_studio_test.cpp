@@ -338,6 +338,30 @@ TEST(MojoExport, GltfPassesTheKhronosValidatorAndLoadsInThreeJs) {
   EXPECT_EQ(s["skinnedMeshes"].get<int>(), 4);
 }
 
+// A take's glTF (mojo continue, then mojo export) passes the Khronos validator, and in three.js
+// its "take" animation lasts the take: (frames - 1) / fps seconds, "history" the clip's part.
+TEST(MojoExport, ATakeGltfPassesTheValidatorAndLastsTheTake) {
+  mojo::test::TempDir dir;
+  auto c =
+      run("continue " + kDemo + " --from 40 --seconds 4 --samples 3 --out " + dir.file("t.npz"));
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  ASSERT_EQ(run("export " + dir.file("t.npz") + " --out " + dir.file("t.glb")).exit_code, 0);
+  if (!haveNodeTools())
+    GTEST_SKIP() << "node or tools/gltf/node_modules missing: the validator did not run";
+  auto v = runCommand("node " + toolsDir() + "/validate.mjs " + dir.file("t.glb"));
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("\"errors\": 0"), std::string::npos) << v.output;
+  if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "Debian chromium is not installed";
+  auto t = runCommand("node " + toolsDir() + "/three_check.mjs " + dir.file("t.glb"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  auto a = nlohmann::json::parse(t.output.substr(0, t.output.find('\n')), nullptr, false);
+  ASSERT_FALSE(a.is_discarded()) << t.output;
+  EXPECT_EQ(a["animations"].get<int>(), 2);  // history, take
+  EXPECT_NEAR(a["durations"][0].get<double>(), 39.0 / 15.0, 1e-4);
+  EXPECT_NEAR(a["durations"][1].get<double>(), (40 + 60 - 1) / 15.0, 1e-4);
+  EXPECT_EQ(a["extras"]["mojo"]["from"].get<int>(), 40);
+}
+
 TEST(GoldenImages, StudioStatesMatchTheReferences) {
   const std::string golden = std::string(MOJO_SOURCE_DIR) + "/tests/golden";
   auto text = mojo::engine::readFile(golden + "/states.json");
