@@ -29,7 +29,9 @@ CommandLine evalCommandLine() {
   return CommandLine(
       "mojo eval [options] CONFIG.json --out DIR",
       "Runs the configured predictions on every window of a dataset split and writes\n"
-      "DIR/report.md and DIR/results.json (docs/evaluation.md).",
+      "DIR/report.md and DIR/results.json (docs/evaluation.md). A config with a \"takes\"\n"
+      "object makes long takes from clips instead and measures them per segment\n"
+      "(docs/evaluation.md, \"Takes\").",
       {{"out", "DIR", "the report folder", ""},
        forceOption(),
        {"windows", "N", "evaluate the first N windows only (0 = all)", ""},
