@@ -127,6 +127,7 @@ std::optional<int> parseAppOptions(const std::vector<std::string>& args, AppOpti
       next(&run.settings_path);
     } else if (a == "--no-save") {
       run.save_settings = false;
+      run.settings_failed = true;  // a headless run then exits 1 (it did not run as asked)
     } else if (a == "--defaults") {
       o->defaults = true;
     } else {
@@ -158,6 +159,7 @@ StudioSettings startingSettings(const std::vector<std::string>& args, AppOptions
                    "session's settings are not saved)\n",
                    loaded.error().message().c_str());
       run.save_settings = false;
+      run.settings_failed = true;  // a headless run then exits 1 (it did not run as asked)
     }
   }
   return s;

@@ -270,10 +270,12 @@ void StudioApp::onClipEvent(const WorkerEvent& e) {
   progress_what_.clear();
   if (!e.error.empty()) {
     logMessage(LogEntry::kError, e.error);  // the app keeps running with what it had
+    clip_failed_ = true;
     s_.clip = opened_clip_;
     return;
   }
   opened_clip_ = s_.clip;
+  clip_failed_ = false;
   document_ = e.document;
   // A take file opens as the take's one state; a clip starts without a take.
   takes_.clear();

@@ -49,6 +49,8 @@ struct StudioRunOptions {
   // Keep makes it), then write the take to save_take; a failure exits 1.
   std::vector<int> keep_samples;
   std::string save_take;
+  // The settings file could not be read (the defaults ran): a headless run exits 1.
+  bool settings_failed = false;
 };
 
 struct LogEntry {
@@ -226,6 +228,7 @@ class StudioApp {
   bool save_take_popup_ = false;
   std::size_t headless_keeps_ = 0;  // of o_.keep_samples done
   bool keep_failed_ = false;
+  bool clip_failed_ = false;  // the last clip asked for did not open
   // Authoring: edits of the history poses with undo/redo.
   HistoryEditor editor_;
   int edit_joint_ = 18;  // left elbow

@@ -220,7 +220,15 @@ int StudioApp::finishRun() {
     std::fprintf(stderr, "mojo-studio: headless: kept %zu of %zu futures%s\n", headless_keeps_,
                  o_.keep_samples.size(),
                  !o_.save_take.empty() && !loop_.take_saved ? "; the take was not saved" : "");
-  return screenshot_failed || export_failed || take_failed ? 1 : 0;
+  // Headless runs do what they were asked or exit 1: the model, the clip and the settings file
+  // must have loaded (the screenshot still shows what there was), as `mojo render` does.
+  const bool load_failed = o_.headless && (model_failed_ || clip_failed_ || o_.settings_failed);
+  if (load_failed)
+    std::fprintf(stderr, "mojo-studio: headless: %s could not be read (see the log)\n",
+                 model_failed_  ? "the model"
+                 : clip_failed_ ? "the clip"
+                                : "the settings file");
+  return screenshot_failed || export_failed || take_failed || load_failed ? 1 : 0;
 }
 
 // The log panel's lines, "error: " and "warning: " marked, repeats counted.

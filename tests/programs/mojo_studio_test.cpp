@@ -70,7 +70,10 @@ TEST(MojoStudioHeadless, BadFileIsLoggedAndTheAppKeepsRunning) {
   mojo::test::writeFile(dir.file("broken.bvh"), "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");
   auto r = studio("--headless " + dir.file("broken.bvh") + " --frames 20 --ui --screenshot " +
                   dir.file("shot.png") + " --log " + dir.file("log.txt"));
-  ASSERT_EQ(r.exit_code, 0) << r.output;  // the error is in the log panel, not a crash
+  // The error is in the log panel, not a crash; headless, the run did not do what it was asked:
+  // exit 1, as `mojo render` on the same file (the screenshot still shows the empty scene).
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the clip could not be read"), std::string::npos) << r.output;
   auto log = mojo::engine::readFile(dir.file("log.txt"));
   ASSERT_TRUE(log.ok());
   EXPECT_NE(log->find("error: "), std::string::npos) << *log;
