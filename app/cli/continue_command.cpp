@@ -110,24 +110,14 @@ int readRequest(const CommandLine& cl, model::ContinueOptions* o) {
   return 0;
 }
 
-// A take file: the input is one when it reads as an npz whose meta says "mojo-take".
-bool looksLikeTake(const std::string& path) {
-  if (path.size() < 4 || path.substr(path.size() - 4) != ".npz") return false;
-  auto npz = engine::NpzFile::read(path);
-  if (!npz.ok()) return false;
-  const engine::NpyArray* meta = npz->find("meta");
-  if (!meta || !meta->isString()) return false;
-  const auto text = meta->toStrings();
-  return !text.empty() && text[0].find("\"mojo-take\"") != std::string::npos;
-}
-
 // The take to continue: the clip's frames before --from (retargeted as mojo predict does), or
 // the take file, checked to be of the kit's body and layout.
 int startTake(const CommandLine& cl, const model::PredictionKit& kit, engine::Take* take,
               nlohmann::json* meta) {
   const std::string& input = cl.positional()[0];
   const auto& info = kit.info();
-  if (looksLikeTake(input)) {
+  const bool npz = input.size() > 4 && input.substr(input.size() - 4) == ".npz";
+  if (npz && engine::isTakeFile(input)) {  // a clip is not read an extra time for it
     auto read = engine::readTake(input);
     if (!read.ok()) return fail(read.error().message(), 1);
     if (!read->body_model_hash.empty() && read->body_model_hash != kit.body_hash)

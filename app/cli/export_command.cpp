@@ -101,19 +101,6 @@ struct ExportInputs {
   engine::GltfMotion take_motion;  // a take's (engine/export/take_file.h takeMotion)
 };
 
-// A take file (mojo continue, the Studio's Ctrl+S): the source frames as the history and the
-// kept futures as one sample, "take", so its animation is the whole take.
-bool isTakeFile(const std::string& path) {
-  auto npz = engine::NpzFile::read(path);
-  if (!npz.ok()) return false;
-  const engine::NpyArray* meta = npz->find("meta");
-  if (!meta || !meta->isString()) return false;
-  const auto text = meta->toStrings();
-  const auto j = nlohmann::json::parse(text.empty() ? "" : text[0], nullptr, false);
-  return j.is_object() && j.contains("format") && j["format"].is_string() &&
-         j["format"].get<std::string>() == "mojo-take";
-}
-
 int loadTake(const std::string& path, ExportInputs* in) {
   auto take = engine::readTake(path);
   if (!take.ok()) return fail(take.error().message(), 1);
@@ -134,7 +121,7 @@ int loadTake(const std::string& path, ExportInputs* in) {
 
 int loadExportInputs(const CommandLine& cl, ExportInputs* in) {
   const std::string& path = in->path;
-  if (isTakeFile(path)) {
+  if (engine::isTakeFile(path)) {
     if (int rc = loadTake(path, in)) return rc;
   } else {
     auto pred = engine::readPredictionBodies(path);

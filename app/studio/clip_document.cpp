@@ -185,18 +185,6 @@ void computeCanonicalBodies(const engine::BodyModel& body, ClipDocument* doc) {
 
 }  // namespace
 
-bool isTakeFile(const std::string& path) {
-  if (path.size() <= 4 || path.substr(path.size() - 4) != ".npz") return false;
-  auto npz = engine::NpzFile::read(path);
-  if (!npz.ok()) return false;
-  const engine::NpyArray* meta = npz->find("meta");
-  if (!meta || !meta->isString()) return false;
-  const auto text = meta->toStrings();
-  const auto j = nlohmann::json::parse(text.empty() ? "" : text[0], nullptr, false);
-  return j.is_object() && j.contains("format") && j["format"].is_string() &&
-         j["format"].get<std::string>() == "mojo-take";
-}
-
 model::ObservedBodies ClipDocument::observedBodies(
     int window, const std::function<engine::BodyPose(const engine::BodyPose&)>& edit) const {
   model::ObservedBodies o;
@@ -255,7 +243,8 @@ engine::Expected<std::shared_ptr<const ClipDocument>> ClipDocument::load(
     const std::string& path, const StudioModel& model, const engine::PrepareOptions& options,
     const std::function<void(const engine::PrepareProgress&)>& progress,
     const std::atomic<bool>* cancel) {
-  if (isTakeFile(path)) {
+  const bool npz = path.size() > 4 && path.substr(path.size() - 4) == ".npz";
+  if (npz && engine::isTakeFile(path)) {  // a clip (BVH, AMC) is never read twice for it
     MOJO_ASSIGN_OR_RETURN(auto take, engine::readTake(path));
     return fromTake(std::make_shared<const engine::Take>(std::move(take)), path, model);
   }

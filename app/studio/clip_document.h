@@ -65,7 +65,4 @@ struct ClipDocument {
       std::shared_ptr<const engine::Take> take, const std::string& path, const StudioModel& model);
 };
 
-// Whether `path` is a take file (an .npz whose meta says "mojo-take").
-bool isTakeFile(const std::string& path);
-
 }  // namespace mojo::app

@@ -209,6 +209,17 @@ Expected<Take> takeFromNpz(const NpzFile& npz, const std::string& name) {
   return t;
 }
 
+bool isTakeFile(const std::string& path) {
+  auto npz = NpzFile::read(path);
+  if (!npz.ok()) return false;
+  const NpyArray* meta = npz->find("meta");
+  if (!meta || !meta->isString()) return false;
+  const auto text = meta->toStrings();
+  const auto j = nlohmann::json::parse(text.empty() ? "" : text[0], nullptr, false);
+  return j.is_object() && j.contains("format") && j["format"].is_string() &&
+         j["format"].get<std::string>() == "mojo-take";
+}
+
 Expected<Take> readTake(const std::string& path) {
   MOJO_ASSIGN_OR_RETURN(auto npz, NpzFile::read(path));
   return takeFromNpz(npz, path);

@@ -73,5 +73,8 @@ Status writeTake(const Take& take, const std::string& path);  // atomic
 // `name` names the file in messages.
 Expected<Take> takeFromNpz(const NpzFile& npz, const std::string& name);
 Expected<Take> readTake(const std::string& path);
+// Whether `path` is a take file: an npz whose meta says format "mojo-take" (a clip, prediction or
+// dataset .npz is not), whatever its name. Reads the file; false when it cannot be read.
+bool isTakeFile(const std::string& path);
 
 }  // namespace mojo::engine
